@@ -1,0 +1,73 @@
+//! `cellsort bench`: the project's speed benchmark. A 50:50 mix (ζ_e = 0.1,
+//! ζ_c = −0.4) is warmed up into the T1-heavy sorted steady state, then a fixed number
+//! of steps is timed on one thread. The last printed line is `ns_per_cell_step=<x>`.
+
+use crate::error::Result;
+use crate::run::{progress_bar, random_mixture, RunConfig};
+use crate::sim::Simulation;
+use rand::SeedableRng;
+use rand_pcg::Pcg64;
+use std::time::Instant;
+
+#[derive(Debug, Clone, Copy)]
+pub struct BenchOptions {
+    /// Lattice side (cells = side²).
+    pub side: usize,
+    /// Warm-up time (time units).
+    pub warmup: f64,
+    /// Timed steps.
+    pub steps: u64,
+    pub seed: u64,
+}
+
+pub fn run(opts: BenchOptions) -> Result<f64> {
+    let config = RunConfig {
+        lattice: [opts.side, opts.side],
+        seed: opts.seed,
+        ..RunConfig::default()
+    };
+    config.validate()?;
+    let mut rng = Pcg64::seed_from_u64(config.seed);
+    let mut sim = Simulation::new(random_mixture(&config, &mut rng)?, config.model())?;
+    let warm_steps = (opts.warmup / config.dt).round() as u64;
+    eprintln!("warming up: {warm_steps} steps (t = {})", opts.warmup);
+    let bar = progress_bar(warm_steps);
+    let t_warm = Instant::now();
+    let mut done = 0;
+    while done < warm_steps {
+        let n = (warm_steps - done).min(10_000);
+        sim.advance(n, 0)?;
+        done += n;
+        bar.set_position(done);
+    }
+    bar.finish_and_clear();
+    let warm_secs = t_warm.elapsed().as_secs_f64();
+    let t1_before = sim.t1_stats();
+    let start = Instant::now();
+    sim.advance(opts.steps, 0)?;
+    let secs = start.elapsed().as_secs_f64();
+    let t1_after = sim.t1_stats();
+    let cells = sim.tissue().n_cells();
+    let ns = secs * 1e9 / (opts.steps as f64 * cells as f64);
+    let si = crate::measure::segregation_index(sim.tissue());
+    println!("{:<28} {}", "cells", cells);
+    println!("{:<28} {}", "vertices", sim.tissue().n_vertices());
+    println!(
+        "{:<28} {:.1} s ({:.1} ns/cell-step)",
+        "warm-up",
+        warm_secs,
+        warm_secs * 1e9 / (warm_steps.max(1) as f64 * cells as f64)
+    );
+    println!("{:<28} {}", "SI after warm-up", format!("{si:.3}"));
+    println!("{:<28} {}", "timed steps", opts.steps);
+    println!("{:<28} {}", "T1s during timed steps", t1_after.made - t1_before.made);
+    println!(
+        "{:<28} {}",
+        "T1 full scans (timed)",
+        t1_after.full_scans - t1_before.full_scans
+    );
+    println!("{:<28} {:.3} s", "wall time", secs);
+    println!("{:<28} {:.2}", "µs per step", secs * 1e6 / opts.steps as f64);
+    println!("ns_per_cell_step={ns:.2}");
+    Ok(ns)
+}

@@ -1,0 +1,30 @@
+//! cellsort: a periodic active nematic vertex model and the harness that reproduces
+//! *Cell Sorting in an Active Nematic Vertex Model* (Rozman & Yeomans). See
+//! ARCHITECTURE.md for the map.
+
+mod bench;
+pub mod cli;
+mod error;
+mod forces;
+mod measure;
+mod params;
+mod run;
+mod sim;
+mod tissue;
+
+pub use error::{Error, Result};
+pub use forces::elastic::Elastic;
+pub use forces::{compute_forces, ForceBuffers};
+pub use measure::{
+    area_stats, directors, largest_cluster, neighbour_sets, passive_energy, segregation_index, CentreTracker,
+};
+pub use params::ModelParams;
+pub use run::{
+    code_version, execute, random_mixture, sha256_hex, tissue_digest, write_outputs, RunConfig, RunOutput, Sample,
+    TissueState, MODEL_VERSION,
+};
+pub use sim::{Simulation, T1Stats};
+pub use tissue::{
+    cell_centre, cell_shape, hexagon_side, CellShape, CellType, LatticeSpec, PeriodicBox, T1Refusal, Tissue,
+    TopologyError, Vec2, MAX_SIDES,
+};

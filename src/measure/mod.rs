@@ -1,0 +1,149 @@
+//! Measures of a tissue (SPEC §1 "Measures"): segregation index, largest same-type
+//! cluster, passive energy, area statistics per type, directors, and unwrapped cell
+//! centres for the mean squared displacement. Measures read the tissue; they never
+//! change it.
+
+mod msd;
+
+pub use msd::CentreTracker;
+
+use crate::forces::elastic::Elastic;
+use crate::tissue::{cell_shape, CellType, Tissue};
+
+/// Each cell's distinct junction neighbours, sorted.
+pub fn neighbour_sets(tissue: &Tissue) -> Vec<Vec<u32>> {
+    (0..tissue.n_cells())
+        .map(|c| {
+            let mut n: Vec<u32> = tissue.junction_neighbours(c).collect();
+            n.sort_unstable();
+            n.dedup();
+            n
+        })
+        .collect()
+}
+
+/// SI = (1/N) Σ_i n_i / (n_i + n'_i), n_i the distinct neighbours of the same type as
+/// cell i and n'_i those of the other type. ≈ 0.5 for a random 50:50 mix, 1 when sorted.
+pub fn segregation_index(tissue: &Tissue) -> f64 {
+    let types = tissue.cell_types();
+    let sets = neighbour_sets(tissue);
+    let total: f64 = sets
+        .iter()
+        .enumerate()
+        .map(|(c, ns)| {
+            let same = ns.iter().filter(|&&n| types[n as usize] == types[c]).count();
+            same as f64 / ns.len() as f64
+        })
+        .sum();
+    total / tissue.n_cells() as f64
+}
+
+/// Size (in cells) of the largest connected cluster of cells of type `kind`, adjacency
+/// being a shared junction. 0 if there is no such cell.
+pub fn largest_cluster(tissue: &Tissue, kind: CellType) -> usize {
+    let types = tissue.cell_types();
+    let sets = neighbour_sets(tissue);
+    let mut seen = vec![false; tissue.n_cells()];
+    let mut best = 0;
+    let mut stack = Vec::new();
+    for start in 0..tissue.n_cells() {
+        if seen[start] || types[start] != kind {
+            continue;
+        }
+        seen[start] = true;
+        stack.push(start);
+        let mut size = 0;
+        while let Some(c) = stack.pop() {
+            size += 1;
+            for &n in &sets[c] {
+                let n = n as usize;
+                if !seen[n] && types[n] == kind {
+                    seen[n] = true;
+                    stack.push(n);
+                }
+            }
+        }
+        best = best.max(size);
+    }
+    best
+}
+
+/// e_VM, the passive energy.
+pub fn passive_energy(tissue: &Tissue, elastic: &Elastic) -> f64 {
+    elastic.energy(tissue)
+}
+
+/// Mean and (population) standard deviation of the area of cells of type `kind`;
+/// NaN if there are none.
+pub fn area_stats(tissue: &Tissue, kind: CellType) -> (f64, f64) {
+    let areas: Vec<f64> = (0..tissue.n_cells())
+        .filter(|&c| tissue.cell_types()[c] == kind)
+        .map(|c| cell_shape(tissue, c).area)
+        .collect();
+    if areas.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let n = areas.len() as f64;
+    let mean = areas.iter().sum::<f64>() / n;
+    let var = areas.iter().map(|a| (a - mean).powi(2)).sum::<f64>() / n;
+    (mean, var.sqrt())
+}
+
+/// Each cell's director angle (principal axis of Q) and |Q|.
+pub fn directors(tissue: &Tissue) -> Vec<(f64, f64)> {
+    (0..tissue.n_cells())
+        .map(|c| {
+            let s = cell_shape(tissue, c);
+            (s.director_angle(), s.q_magnitude())
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tissue::LatticeSpec;
+    use rand::SeedableRng;
+    use rand_pcg::Pcg64;
+
+    fn lattice(nx: usize, ny: usize) -> Tissue {
+        let mut rng = Pcg64::seed_from_u64(0);
+        LatticeSpec::new(nx, ny).build(&mut rng).unwrap()
+    }
+
+    #[test]
+    fn stripes_and_checkers_have_the_analytic_index() {
+        // Rows alternate type every two rows: each hexagon has 2 same-row neighbours
+        // and, of its 4 off-row neighbours, 2 in its own row pair → SI = 4/6.
+        let mut t = lattice(8, 8);
+        for c in 0..t.n_cells() {
+            let row = c / 8;
+            t.set_cell(c, CellType((row / 2 % 2) as u8), 0.0);
+        }
+        assert!((segregation_index(&t) - 4.0 / 6.0).abs() < 1e-12);
+        assert_eq!(largest_cluster(&t, CellType(0)), 16);
+        // Half the box (rows 0..4 vs 4..8): only the cells on the two interfaces
+        // (2 rows each side of each interface = 4 rows of 8) have 2 unlike neighbours.
+        for c in 0..t.n_cells() {
+            t.set_cell(c, CellType((c / 8 >= 4) as u8), 0.0);
+        }
+        let expected = (32.0 * 1.0 + 32.0 * 4.0 / 6.0) / 64.0;
+        assert!((segregation_index(&t) - expected).abs() < 1e-12);
+        assert_eq!(largest_cluster(&t, CellType(1)), 32);
+        // One type only: SI = 1.
+        for c in 0..t.n_cells() {
+            t.set_cell(c, CellType(0), 0.0);
+        }
+        assert_eq!(segregation_index(&t), 1.0);
+        assert_eq!(largest_cluster(&t, CellType(0)), 64);
+        assert_eq!(largest_cluster(&t, CellType(1)), 0);
+    }
+
+    #[test]
+    fn area_stats_of_unit_lattice() {
+        let t = lattice(4, 4);
+        let (m, s) = area_stats(&t, CellType(0));
+        assert!((m - 1.0).abs() < 0.02 && s < 0.05, "{m} {s}");
+        assert!(area_stats(&t, CellType(1)).0.is_nan());
+    }
+}

@@ -1,0 +1,179 @@
+//! The run config: a flat TOML file whose every key has a default (the paper's
+//! baseline). Unknown keys are rejected. Documented key by key in README.md.
+
+use crate::error::{Error, Result};
+use crate::params::ModelParams;
+use crate::tissue::LatticeSpec;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// One simulation run: tissue, initial condition, model parameters, schedule, seed.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct RunConfig {
+    /// [nx, ny]: cells per row and number of rows (even). Default [32, 32].
+    pub lattice: [usize; 2],
+    /// Vertex perturbation of the initial lattice, as a fraction of the hexagon side a
+    /// (each coordinate uniform in ±perturbation·a). Default 0.05.
+    pub perturbation: f64,
+    /// Final time (time units; steps = t_end / dt). Default 6×10⁵, the paper's.
+    pub t_end: f64,
+    /// Interval between recorded samples (time units). Default 1000.
+    pub sample_every: f64,
+    /// Seed of the random number generator (lattice perturbation, type assignment).
+    pub seed: u64,
+    /// Δt. Default 0.01.
+    pub dt: f64,
+    /// k_A. Default 1.
+    pub k_area: f64,
+    /// k_P. Default 0.02.
+    pub k_perimeter: f64,
+    /// p₀. Default 3.95.
+    pub p0: f64,
+    /// ℓ_T1. Default 0.01.
+    pub t1_threshold: f64,
+    /// ℓ'_T1. Default 0.011.
+    pub t1_new_length: f64,
+    /// ζ_e, activity of the extensile half of the random 50:50 mixture. Default 0.1.
+    pub zeta_extensile: f64,
+    /// ζ_c, activity of the contractile half. Default −0.4.
+    pub zeta_contractile: f64,
+    /// t0 of the mean squared displacement (the paper uses 3×10⁵). Default 0.
+    pub msd_t0: f64,
+    /// Steps between sanity checks (NaN, inverted cells). Default 10000.
+    pub check_every: u64,
+}
+
+impl Default for RunConfig {
+    fn default() -> Self {
+        let m = ModelParams::default();
+        RunConfig {
+            lattice: [32, 32],
+            perturbation: 0.05,
+            t_end: 6e5,
+            sample_every: 1000.0,
+            seed: 1,
+            dt: m.dt,
+            k_area: m.k_area,
+            k_perimeter: m.k_perimeter,
+            p0: m.target_perimeter,
+            t1_threshold: m.t1_threshold,
+            t1_new_length: m.t1_new_length,
+            zeta_extensile: 0.1,
+            zeta_contractile: -0.4,
+            msd_t0: 0.0,
+            check_every: 10_000,
+        }
+    }
+}
+
+impl RunConfig {
+    /// Reads and validates a config file.
+    pub fn load(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let config: RunConfig = toml::from_str(&text).map_err(|e| Error::Config {
+            path: path.into(),
+            message: e.to_string(),
+        })?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    pub fn model(&self) -> ModelParams {
+        ModelParams {
+            k_area: self.k_area,
+            k_perimeter: self.k_perimeter,
+            target_perimeter: self.p0,
+            dt: self.dt,
+            t1_threshold: self.t1_threshold,
+            t1_new_length: self.t1_new_length,
+        }
+    }
+
+    pub fn lattice_spec(&self) -> LatticeSpec {
+        LatticeSpec {
+            nx: self.lattice[0],
+            ny: self.lattice[1],
+            perturbation: self.perturbation,
+        }
+    }
+
+    /// Total number of steps.
+    pub fn total_steps(&self) -> u64 {
+        (self.t_end / self.dt).round() as u64
+    }
+
+    /// Steps between samples.
+    pub fn sample_steps(&self) -> u64 {
+        ((self.sample_every / self.dt).round() as u64).max(1)
+    }
+
+    pub fn validate(&self) -> Result<()> {
+        self.model().validate()?;
+        self.lattice_spec().validate()?;
+        if !(self.t_end.is_finite() && self.t_end >= 0.0) {
+            return Err(Error::invalid(
+                "t_end",
+                format!("{} must be a non-negative number", self.t_end),
+            ));
+        }
+        if !(self.sample_every.is_finite() && self.sample_every >= self.dt) {
+            return Err(Error::invalid(
+                "sample_every",
+                format!("{} must be at least dt = {}", self.sample_every, self.dt),
+            ));
+        }
+        for (name, v) in [
+            ("zeta_extensile", self.zeta_extensile),
+            ("zeta_contractile", self.zeta_contractile),
+        ] {
+            if !v.is_finite() {
+                return Err(Error::invalid(name, format!("{v} is not a finite number")));
+            }
+        }
+        if !(self.msd_t0.is_finite() && self.msd_t0 >= 0.0) {
+            return Err(Error::invalid(
+                "msd_t0",
+                format!("{} must be a non-negative number", self.msd_t0),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The resolved config as canonical JSON (fixed key order), the input of the run's hash.
+    pub fn canonical_json(&self) -> String {
+        serde_json::to_string(self).expect("config serialises")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn empty_file_gives_paper_defaults_and_unknown_keys_are_rejected() {
+        let c: RunConfig = toml::from_str("").unwrap();
+        assert_eq!(c, RunConfig::default());
+        assert_eq!(c.lattice, [32, 32]);
+        assert_eq!((c.k_area, c.k_perimeter, c.p0, c.dt), (1.0, 0.02, 3.95, 0.01));
+        assert_eq!((c.t1_threshold, c.t1_new_length), (0.01, 0.011));
+        let err = toml::from_str::<RunConfig>("zeta_extensil = 0.2")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("zeta_extensil"), "{err}");
+    }
+
+    #[test]
+    fn bad_values_name_the_key() {
+        let c = RunConfig {
+            dt: -1.0,
+            ..Default::default()
+        };
+        assert!(c.validate().unwrap_err().to_string().contains("`dt`"));
+        let c = RunConfig {
+            lattice: [8, 7],
+            ..Default::default()
+        };
+        assert!(c.validate().unwrap_err().to_string().contains("even"));
+    }
+}

@@ -1,0 +1,239 @@
+//! The time-step loop. One step (SPEC §1):
+//! 1. geometry and forces of every cell (T1 candidates noted on the way);
+//! 2. explicit Euler move of every vertex, r += Δt f;
+//! 3. the T1 pass on junctions now shorter than ℓ_T1.
+//!
+//! Observers run between steps (see `crate::measure`); they never change the state.
+//! The simulator does no file I/O.
+
+use crate::error::{Error, Result};
+use crate::forces::{compute_forces, ForceBuffers};
+use crate::params::ModelParams;
+use crate::tissue::{cell_shape, T1Refusal, Tissue, Vec2};
+
+/// How much longer than ℓ_T1 a junction may be in the force pass and still be listed as
+/// a T1 candidate. A step moves a vertex by at most `max_move`; if 2·max_move exceeds
+/// this slack, the T1 pass scans every junction instead, so no T1 is ever missed.
+const CANDIDATE_SLACK: f64 = 0.02;
+
+/// Counters of the T1 pass, cumulative over the run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct T1Stats {
+    /// T1s made.
+    pub made: u64,
+    /// T1s refused because a cell would be left with fewer than three sides.
+    pub refused_too_few_sides: u64,
+    /// T1s skipped because a vertex already took part in a T1 this step.
+    pub skipped_busy_vertex: u64,
+    /// T1s refused for other reasons (too many sides, degenerate topology).
+    pub refused_other: u64,
+    /// Steps in which vertices moved too far for the candidate list (full scan used).
+    pub full_scans: u64,
+}
+
+/// A tissue with its parameters and clock; advances by explicit Euler steps.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    tissue: Tissue,
+    params: ModelParams,
+    step: u64,
+    t1: T1Stats,
+    buffers: ForceBuffers,
+    /// Step index + 1 at which each vertex last took part in a T1.
+    t1_stamp: Vec<u64>,
+    t1_queue: Vec<(u32, u32)>,
+}
+
+impl Simulation {
+    pub fn new(tissue: Tissue, params: ModelParams) -> Result<Self> {
+        params.validate()?;
+        let n = tissue.n_vertices();
+        Ok(Simulation {
+            tissue,
+            params,
+            step: 0,
+            t1: T1Stats::default(),
+            buffers: ForceBuffers::default(),
+            t1_stamp: vec![0; n],
+            t1_queue: Vec::new(),
+        })
+    }
+
+    pub fn tissue(&self) -> &Tissue {
+        &self.tissue
+    }
+    pub fn params(&self) -> &ModelParams {
+        &self.params
+    }
+    /// Steps taken so far.
+    pub fn step_count(&self) -> u64 {
+        self.step
+    }
+    /// t = steps · Δt.
+    pub fn time(&self) -> f64 {
+        self.step as f64 * self.params.dt
+    }
+    pub fn t1_stats(&self) -> T1Stats {
+        self.t1
+    }
+
+    /// Sets the clock (for resuming from a saved state).
+    pub fn set_step_count(&mut self, step: u64) {
+        self.step = step;
+    }
+
+    /// One explicit Euler step: forces → move → T1s.
+    pub fn step(&mut self) {
+        let candidate_length = self.params.t1_threshold + CANDIDATE_SLACK;
+        compute_forces(&self.tissue, &self.params, candidate_length, &mut self.buffers);
+        let max_move = self.move_vertices();
+        self.resolve_t1s(max_move);
+        self.step += 1;
+    }
+
+    /// Advances `n` steps, checking the state every `check_every` steps (0 = only at
+    /// the end).
+    pub fn advance(&mut self, n: u64, check_every: u64) -> Result<()> {
+        for i in 1..=n {
+            self.step();
+            if check_every > 0 && i % check_every == 0 {
+                self.check_sane()?;
+            }
+        }
+        self.check_sane()
+    }
+
+    /// Returns the largest vertex displacement of the move.
+    fn move_vertices(&mut self) -> f64 {
+        let dt = self.params.dt;
+        let bbox = self.tissue.bbox;
+        let mut max_sq: f64 = 0.0;
+        for (r, f) in self.tissue.positions.iter_mut().zip(&self.buffers.forces) {
+            let d = dt * f;
+            max_sq = max_sq.max(d.norm_squared());
+            *r = bbox.wrap(*r + d);
+        }
+        max_sq.sqrt()
+    }
+
+    fn resolve_t1s(&mut self, max_move: f64) {
+        let threshold = self.params.t1_threshold;
+        let bbox = self.tissue.bbox;
+        let positions = &self.tissue.positions;
+        let short_now =
+            |&(a, b): &(u32, u32)| bbox.minimum_image(positions[b as usize] - positions[a as usize]).norm() < threshold;
+        self.t1_queue.clear();
+        if 2.0 * max_move <= CANDIDATE_SLACK {
+            self.t1_queue
+                .extend(self.buffers.short_junctions.iter().filter(|j| short_now(j)));
+        } else {
+            self.t1.full_scans += 1;
+            for ring in &self.tissue.rings {
+                let vs = ring.as_slice();
+                for k in 0..vs.len() {
+                    let j = (vs[k], vs[(k + 1) % vs.len()]);
+                    if j.0 < j.1 && short_now(&j) {
+                        self.t1_queue.push(j);
+                    }
+                }
+            }
+        }
+        let stamp = self.step + 1;
+        for &(a, b) in &self.t1_queue {
+            if self.t1_stamp[a as usize] == stamp || self.t1_stamp[b as usize] == stamp {
+                self.t1.skipped_busy_vertex += 1;
+                continue;
+            }
+            match self.tissue.t1(a, b, self.params.t1_new_length) {
+                Ok(()) => {
+                    self.t1.made += 1;
+                    self.t1_stamp[a as usize] = stamp;
+                    self.t1_stamp[b as usize] = stamp;
+                }
+                Err(T1Refusal::TooFewSides { .. }) => self.t1.refused_too_few_sides += 1,
+                Err(_) => self.t1.refused_other += 1,
+            }
+        }
+    }
+
+    /// Stops the run if any vertex is not finite or any cell is inverted or collapsed.
+    pub fn check_sane(&self) -> Result<()> {
+        let unstable = |cell, what: String| Error::Unstable {
+            step: self.step,
+            time: self.time(),
+            cell,
+            what,
+        };
+        if let Some(v) = self
+            .tissue
+            .positions
+            .iter()
+            .position(|r: &Vec2| !(r.x.is_finite() && r.y.is_finite()))
+        {
+            return Err(unstable(None, format!("vertex {v} has a non-finite position")));
+        }
+        for c in 0..self.tissue.n_cells() {
+            let area = cell_shape(&self.tissue, c).area;
+            if !(area > 0.0) {
+                return Err(unstable(
+                    Some(c),
+                    format!("cell area {area}: the cell is inverted or collapsed"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tissue::LatticeSpec;
+    use rand::SeedableRng;
+    use rand_pcg::Pcg64;
+
+    #[test]
+    fn passive_tissue_relaxes_with_non_increasing_energy() {
+        let mut rng = Pcg64::seed_from_u64(11);
+        let tissue = LatticeSpec {
+            perturbation: 0.2,
+            ..LatticeSpec::new(8, 8)
+        }
+        .build(&mut rng)
+        .unwrap();
+        let mut sim = Simulation::new(tissue, ModelParams::default()).unwrap();
+        let elastic = crate::forces::elastic::Elastic::from(sim.params());
+        let mut last = elastic.energy(sim.tissue());
+        let first = last;
+        for _ in 0..200 {
+            sim.advance(10, 0).unwrap();
+            let e = elastic.energy(sim.tissue());
+            // Overdamped gradient flow; a T1 can only lower e by a term of order ℓ_T1.
+            assert!(
+                e <= last + 1e-12,
+                "energy rose from {last} to {e} at step {}",
+                sim.step_count()
+            );
+            last = e;
+        }
+        assert!(last < first, "the perturbed lattice should relax ({first} -> {last})");
+    }
+
+    #[test]
+    fn inverted_cell_stops_the_run_naming_it() {
+        let mut rng = Pcg64::seed_from_u64(1);
+        let mut tissue = LatticeSpec::new(4, 4).build(&mut rng).unwrap();
+        // A mirror image of the tissue: every ring is now clockwise (negative area).
+        let lx = tissue.periodic_box().lx;
+        for v in 0..tissue.n_vertices() {
+            let r = tissue.positions()[v];
+            tissue.set_position(v, Vec2::new(lx - r.x, r.y));
+        }
+        let sim = Simulation::new(tissue, ModelParams::default()).unwrap();
+        let err = sim.check_sane().unwrap_err().to_string();
+        assert!(
+            err.contains("step 0") && err.contains("inverted") && err.contains("(cell 0)"),
+            "{err}"
+        );
+    }
+}

@@ -1,0 +1,305 @@
+//! The tissue: a periodic box, vertex positions, cells as counter-clockwise rings of
+//! vertex indices, and the per-cell attributes (type, activities). This module owns the
+//! mesh and its topology (lattice construction, T1 transitions, invariant checks).
+//! It knows nothing of forces, time stepping or files.
+//!
+//! **Invariant:** between time steps every vertex is shared by exactly three cells and
+//! every cell lists its vertices counter-clockwise; cell indices never change.
+
+mod geometry;
+mod lattice;
+mod t1;
+mod topology;
+
+pub use geometry::{cell_centre, cell_shape, CellShape};
+pub(crate) use geometry::{trace_ring, Junctions};
+pub use lattice::{hexagon_side, LatticeSpec};
+pub use t1::T1Refusal;
+pub use topology::TopologyError;
+
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+
+/// A 2D vector.
+pub type Vec2 = Vector2<f64>;
+
+/// The most sides a cell may have. A T1 that would exceed it is refused; with area
+/// elasticity a cell this many-sided is never seen in practice.
+pub const MAX_SIDES: usize = 24;
+
+/// A periodic rectangular box [0, lx) × [0, ly) (a torus).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PeriodicBox {
+    /// Box width L_x.
+    pub lx: f64,
+    /// Box height L_y.
+    pub ly: f64,
+}
+
+impl PeriodicBox {
+    /// The minimum image of a difference vector. Valid for |d| < 1.5 L (always true for
+    /// differences of positions inside the box).
+    #[inline(always)]
+    pub fn minimum_image(&self, mut d: Vec2) -> Vec2 {
+        let (hx, hy) = (0.5 * self.lx, 0.5 * self.ly);
+        if d.x > hx {
+            d.x -= self.lx;
+        } else if d.x < -hx {
+            d.x += self.lx;
+        }
+        if d.y > hy {
+            d.y -= self.ly;
+        } else if d.y < -hy {
+            d.y += self.ly;
+        }
+        d
+    }
+
+    /// Brings a position that is at most one box length outside back into the box.
+    #[inline(always)]
+    pub fn wrap(&self, mut r: Vec2) -> Vec2 {
+        if r.x >= self.lx {
+            r.x -= self.lx;
+        } else if r.x < 0.0 {
+            r.x += self.lx;
+        }
+        if r.y >= self.ly {
+            r.y -= self.ly;
+        } else if r.y < 0.0 {
+            r.y += self.ly;
+        }
+        r
+    }
+
+    pub fn area(&self) -> f64 {
+        self.lx * self.ly
+    }
+}
+
+/// A cell's vertices in counter-clockwise order, stored inline (no heap) so that the
+/// force loop walks contiguous memory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Ring {
+    len: u32,
+    vertices: [u32; MAX_SIDES],
+}
+
+impl Ring {
+    pub fn new(vertices: &[u32]) -> Self {
+        assert!(vertices.len() <= MAX_SIDES, "a cell with more than {MAX_SIDES} sides");
+        let mut ring = Ring {
+            len: vertices.len() as u32,
+            vertices: [u32::MAX; MAX_SIDES],
+        };
+        ring.vertices[..vertices.len()].copy_from_slice(vertices);
+        ring
+    }
+
+    #[inline(always)]
+    pub fn as_slice(&self) -> &[u32] {
+        &self.vertices[..self.len as usize]
+    }
+
+    #[inline(always)]
+    pub fn len(&self) -> usize {
+        self.len as usize
+    }
+
+    pub fn position(&self, vertex: u32) -> Option<usize> {
+        self.as_slice().iter().position(|&v| v == vertex)
+    }
+
+    /// The vertex after `at` (cyclically).
+    pub fn next(&self, at: usize) -> u32 {
+        self.vertices[(at + 1) % self.len()]
+    }
+
+    pub(crate) fn remove_at(&mut self, at: usize) {
+        let n = self.len();
+        self.vertices.copy_within(at + 1..n, at);
+        self.vertices[n - 1] = u32::MAX;
+        self.len -= 1;
+    }
+
+    /// Inserts `vertex` so that it sits at index `at` (shifting the rest).
+    pub(crate) fn insert_at(&mut self, at: usize, vertex: u32) {
+        let n = self.len();
+        debug_assert!(n < MAX_SIDES);
+        self.vertices.copy_within(at..n, at + 1);
+        self.vertices[at] = vertex;
+        self.len += 1;
+    }
+}
+
+/// A cell's label for measures (segregation index, clusters, per-type statistics).
+/// Activities are separate from the type, so that e.g. two extensile populations can
+/// be told apart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub struct CellType(pub u8);
+
+impl CellType {
+    /// The ζ_e population of a two-population mixture.
+    pub const EXTENSILE: CellType = CellType(0);
+    /// The ζ_c population of a two-population mixture.
+    pub const CONTRACTILE: CellType = CellType(1);
+}
+
+/// The vertex model's state: geometry, topology and per-cell attributes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tissue {
+    pub(crate) bbox: PeriodicBox,
+    /// Vertex positions, always inside the box.
+    pub(crate) positions: Vec<Vec2>,
+    /// Each cell's vertices, counter-clockwise.
+    pub(crate) rings: Vec<Ring>,
+    /// The three cells that share each vertex (in no particular order).
+    pub(crate) vertex_cells: Vec<[u32; 3]>,
+    pub(crate) cell_type: Vec<CellType>,
+    /// ζ_i: > 0 extensile, < 0 contractile, 0 passive.
+    pub(crate) activity: Vec<f64>,
+    /// α_i, the polar activity (0 = no polar force).
+    pub(crate) polar_activity: Vec<f64>,
+    /// θ_i, the fixed polarity angle.
+    pub(crate) polar_angle: Vec<f64>,
+}
+
+impl Tissue {
+    /// Builds a tissue from raw parts, checking the topology (used to load saved states).
+    pub fn from_parts(
+        bbox: PeriodicBox,
+        positions: Vec<Vec2>,
+        cells: Vec<Vec<u32>>,
+        cell_type: Vec<CellType>,
+        activity: Vec<f64>,
+    ) -> Result<Self, TopologyError> {
+        let n_cells = cells.len();
+        if cell_type.len() != n_cells || activity.len() != n_cells {
+            return Err(TopologyError::new(
+                "cell attribute lists differ in length from the cell list",
+            ));
+        }
+        if let Some((i, c)) = cells
+            .iter()
+            .enumerate()
+            .find(|(_, c)| c.len() < 3 || c.len() > MAX_SIDES)
+        {
+            return Err(TopologyError::new(format!(
+                "cell {i} has {} sides (allowed 3..={MAX_SIDES})",
+                c.len()
+            )));
+        }
+        if cells.iter().flatten().any(|&v| v as usize >= positions.len()) {
+            return Err(TopologyError::new("a cell names a vertex that does not exist"));
+        }
+        let rings: Vec<Ring> = cells.iter().map(|c| Ring::new(c)).collect();
+        let vertex_cells = topology::vertex_cells(positions.len(), &rings)?;
+        let tissue = Tissue {
+            bbox,
+            positions,
+            rings,
+            vertex_cells,
+            cell_type,
+            activity,
+            polar_activity: vec![0.0; n_cells],
+            polar_angle: vec![0.0; n_cells],
+        };
+        tissue.check_topology()?;
+        Ok(tissue)
+    }
+
+    pub fn periodic_box(&self) -> PeriodicBox {
+        self.bbox
+    }
+    pub fn n_cells(&self) -> usize {
+        self.rings.len()
+    }
+    pub fn n_vertices(&self) -> usize {
+        self.positions.len()
+    }
+    pub fn positions(&self) -> &[Vec2] {
+        &self.positions
+    }
+    pub fn cell_vertices(&self, cell: usize) -> &[u32] {
+        self.rings[cell].as_slice()
+    }
+    pub fn vertex_cells(&self, vertex: usize) -> [u32; 3] {
+        self.vertex_cells[vertex]
+    }
+    pub fn cell_types(&self) -> &[CellType] {
+        &self.cell_type
+    }
+    pub fn activities(&self) -> &[f64] {
+        &self.activity
+    }
+    pub fn polar_activities(&self) -> &[f64] {
+        &self.polar_activity
+    }
+    pub fn polar_angles(&self) -> &[f64] {
+        &self.polar_angle
+    }
+
+    /// Sets a cell's type and nematic activity ζ.
+    pub fn set_cell(&mut self, cell: usize, kind: CellType, activity: f64) {
+        self.cell_type[cell] = kind;
+        self.activity[cell] = activity;
+    }
+
+    /// Sets a cell's polar activity α and polarity angle θ.
+    pub fn set_polarity(&mut self, cell: usize, alpha: f64, theta: f64) {
+        self.polar_activity[cell] = alpha;
+        self.polar_angle[cell] = theta;
+    }
+
+    /// Mutable vertex positions (for tests and initial conditions). Positions are
+    /// wrapped back into the box.
+    pub fn set_position(&mut self, vertex: usize, r: Vec2) {
+        let b = self.bbox;
+        self.positions[vertex] = b.wrap(Vec2::new(r.x.rem_euclid(b.lx), r.y.rem_euclid(b.ly)));
+    }
+
+    /// The cell's vertex positions unwrapped around its first vertex (no jumps across
+    /// the periodic boundary), first vertex at its true position.
+    pub fn cell_polygon(&self, cell: usize) -> Vec<Vec2> {
+        let ring = self.rings[cell].as_slice();
+        let mut r = self.positions[ring[0] as usize];
+        let mut out = Vec::with_capacity(ring.len());
+        out.push(r);
+        for w in ring.windows(2) {
+            let d = self
+                .bbox
+                .minimum_image(self.positions[w[1] as usize] - self.positions[w[0] as usize]);
+            r += d;
+            out.push(r);
+        }
+        out
+    }
+
+    /// The neighbours of a cell across each of its junctions, in ring order (junction
+    /// k joins vertex k and k+1). A neighbour appears once per shared junction.
+    pub fn junction_neighbours(&self, cell: usize) -> impl Iterator<Item = u32> + '_ {
+        let ring = self.rings[cell];
+        let n = ring.len();
+        (0..n).map(move |k| {
+            let a = ring.as_slice()[k];
+            let b = ring.as_slice()[(k + 1) % n];
+            self.other_cell(a, b, cell as u32)
+        })
+    }
+
+    /// The cell other than `cell` that shares both vertices `a` and `b`.
+    pub(crate) fn other_cell(&self, a: u32, b: u32, cell: u32) -> u32 {
+        let cb = self.vertex_cells[b as usize];
+        for c in self.vertex_cells[a as usize] {
+            if c != cell && cb.contains(&c) {
+                return c;
+            }
+        }
+        u32::MAX
+    }
+
+    /// Number of junctions (edges).
+    pub fn n_junctions(&self) -> usize {
+        self.rings.iter().map(|r| r.len()).sum::<usize>() / 2
+    }
+}

@@ -1,0 +1,173 @@
+//! T1 transitions (neighbour exchange).
+//!
+//! The paper's two-stage rule — collapse the short junction into a four-fold vertex,
+//! then resolve that vertex the other way — amounts to one flip: the two cells that
+//! shared junction (a, b) stop touching, the two cells at its ends become neighbours, and
+//! the new junction of length ℓ'_T1 is perpendicular to the old one, on its midpoint.
+
+use super::{Tissue, Vec2, MAX_SIDES};
+
+/// Why a T1 was not made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum T1Refusal {
+    /// A cell on the junction would be left with fewer than three sides.
+    TooFewSides { cell: u32 },
+    /// A cell at an end of the junction would exceed `MAX_SIDES` sides.
+    TooManySides { cell: u32 },
+    /// The local topology is not the ordinary two-cells-share-a-junction picture
+    /// (only seen in tiny tissues where a cell meets itself across the box).
+    Degenerate,
+}
+
+impl Tissue {
+    /// Flips junction (a, b). Cells that shared the junction lose a vertex each; the
+    /// cells at its ends gain one each. Cell indices are unchanged.
+    pub fn t1(&mut self, a: u32, b: u32, new_length: f64) -> Result<(), T1Refusal> {
+        let (ca, cb) = (self.vertex_cells[a as usize], self.vertex_cells[b as usize]);
+        let mut shared = ca.iter().copied().filter(|c| cb.contains(c));
+        let (Some(s0), Some(s1), None) = (shared.next(), shared.next(), shared.next()) else {
+            return Err(T1Refusal::Degenerate);
+        };
+        // c1 traverses a → b (it lies to the left of a → b), c2 traverses b → a.
+        let follows = |cell: u32, x: u32, y: u32| {
+            let ring = &self.rings[cell as usize];
+            ring.position(x).is_some_and(|i| ring.next(i) == y)
+        };
+        let (c1, c2) = if follows(s0, a, b) && follows(s1, b, a) {
+            (s0, s1)
+        } else if follows(s1, a, b) && follows(s0, b, a) {
+            (s1, s0)
+        } else {
+            return Err(T1Refusal::Degenerate);
+        };
+        let cell_a = ca
+            .iter()
+            .copied()
+            .find(|&c| c != c1 && c != c2)
+            .ok_or(T1Refusal::Degenerate)?;
+        let cell_b = cb
+            .iter()
+            .copied()
+            .find(|&c| c != c1 && c != c2)
+            .ok_or(T1Refusal::Degenerate)?;
+        if cell_a == cell_b {
+            return Err(T1Refusal::Degenerate);
+        }
+        for c in [c1, c2] {
+            if self.rings[c as usize].len() <= 3 {
+                return Err(T1Refusal::TooFewSides { cell: c });
+            }
+        }
+        for c in [cell_a, cell_b] {
+            if self.rings[c as usize].len() >= MAX_SIDES {
+                return Err(T1Refusal::TooManySides { cell: c });
+            }
+        }
+
+        // Topology. Around a: c1 (edge a1–a), c2 (edge a–a2), cell_a. Around b: c1
+        // (edge b–b1), c2 (edge b2–b), cell_b. Afterwards a belongs to c1, cell_a,
+        // cell_b and b to c2, cell_a, cell_b; cell_a reads a2, b, a, a1 and cell_b reads
+        // b1, a, b, b2.
+        let r1 = &mut self.rings[c1 as usize];
+        r1.remove_at(r1.position(b).unwrap());
+        let r2 = &mut self.rings[c2 as usize];
+        r2.remove_at(r2.position(a).unwrap());
+        let ra = &mut self.rings[cell_a as usize];
+        ra.insert_at(ra.position(a).unwrap(), b);
+        let rb = &mut self.rings[cell_b as usize];
+        rb.insert_at(rb.position(b).unwrap(), a);
+        replace(&mut self.vertex_cells[a as usize], c2, cell_b);
+        replace(&mut self.vertex_cells[b as usize], c1, cell_a);
+
+        // Geometry: a moves towards c1 (left of the old a → b), b towards c2.
+        let (pa, pb) = (self.positions[a as usize], self.positions[b as usize]);
+        let d = self.bbox.minimum_image(pb - pa);
+        let mid = pa + 0.5 * d;
+        let len = d.norm();
+        let left = if len > 0.0 {
+            Vec2::new(-d.y, d.x) / len
+        } else {
+            Vec2::new(0.0, 1.0)
+        };
+        let half = 0.5 * new_length * left;
+        self.positions[a as usize] = self.bbox.wrap(mid + half);
+        self.positions[b as usize] = self.bbox.wrap(mid - half);
+        Ok(())
+    }
+}
+
+fn replace(cells: &mut [u32; 3], old: u32, new: u32) {
+    let slot = cells
+        .iter_mut()
+        .find(|c| **c == old)
+        .expect("vertex-cell table out of date");
+    *slot = new;
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::measure::neighbour_sets;
+    use crate::tissue::LatticeSpec;
+    use rand::SeedableRng;
+    use rand_pcg::Pcg64;
+
+    #[test]
+    fn one_t1_swaps_neighbours_and_keeps_invariants() {
+        let mut rng = Pcg64::seed_from_u64(3);
+        let mut t = LatticeSpec::new(6, 6).build(&mut rng).unwrap();
+        let (a, b) = (t.rings[7].as_slice()[0], t.rings[7].as_slice()[1]);
+        let ca = t.vertex_cells(a as usize);
+        let cb = t.vertex_cells(b as usize);
+        let shared: Vec<u32> = ca.iter().copied().filter(|c| cb.contains(c)).collect();
+        let end_a = *ca.iter().find(|c| !shared.contains(c)).unwrap();
+        let end_b = *cb.iter().find(|c| !shared.contains(c)).unwrap();
+        let before = neighbour_sets(&t);
+        assert!(before[shared[0] as usize].contains(&shared[1]));
+        assert!(!before[end_a as usize].contains(&end_b));
+        let sides: Vec<usize> = (0..t.n_cells()).map(|c| t.cell_vertices(c).len()).collect();
+
+        t.t1(a, b, 0.011).unwrap();
+        t.check_topology().unwrap();
+        let after = neighbour_sets(&t);
+        assert!(
+            !after[shared[0] as usize].contains(&shared[1]),
+            "the cells that shared the junction stop touching"
+        );
+        assert!(
+            after[end_a as usize].contains(&end_b),
+            "the cells at its ends become neighbours"
+        );
+        for c in 0..t.n_cells() as u32 {
+            let expected = sides[c as usize] as i64 - shared.contains(&c) as i64 + [end_a, end_b].contains(&c) as i64;
+            assert_eq!(t.cell_vertices(c as usize).len() as i64, expected, "cell {c}");
+        }
+        let d = t
+            .periodic_box()
+            .minimum_image(t.positions()[b as usize] - t.positions()[a as usize]);
+        assert!((d.norm() - 0.011).abs() < 1e-12, "new junction has length ℓ'_T1");
+    }
+
+    #[test]
+    fn triangle_cannot_lose_a_side() {
+        let mut rng = Pcg64::seed_from_u64(3);
+        let mut t = LatticeSpec::new(6, 6).build(&mut rng).unwrap();
+        // Flip the junctions of cell 0 until one of its neighbours is a triangle, then
+        // check that the refusal names a too-small cell and changes nothing.
+        let mut refused = false;
+        for _ in 0..200 {
+            let tri = (0..t.n_cells()).find(|&c| t.cell_vertices(c).len() == 3);
+            if let Some(c) = tri {
+                let vs = t.cell_vertices(c).to_vec();
+                let before = t.clone();
+                let err = t.t1(vs[0], vs[1], 0.011).unwrap_err();
+                assert_eq!(err, super::T1Refusal::TooFewSides { cell: c as u32 });
+                assert_eq!(t, before);
+                refused = true;
+                break;
+            }
+            let vs = t.cell_vertices(0).to_vec();
+            let _ = t.t1(vs[0], vs[1], 0.011);
+        }
+        assert!(refused, "never produced a triangle to test");
+    }
+}

@@ -1,0 +1,126 @@
+//! Topology bookkeeping and the mesh invariants every test and loader relies on.
+
+use super::{Ring, Tissue};
+use std::collections::HashMap;
+use std::fmt;
+
+/// A broken mesh invariant, described.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TopologyError(pub String);
+
+impl TopologyError {
+    pub fn new(s: impl Into<String>) -> Self {
+        TopologyError(s.into())
+    }
+}
+
+impl fmt::Display for TopologyError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for TopologyError {}
+
+/// The three cells of each vertex, or an error if a vertex is not three-fold.
+pub(super) fn vertex_cells(n_vertices: usize, rings: &[Ring]) -> Result<Vec<[u32; 3]>, TopologyError> {
+    let mut out = vec![[u32::MAX; 3]; n_vertices];
+    let mut count = vec![0usize; n_vertices];
+    for (c, ring) in rings.iter().enumerate() {
+        for &v in ring.as_slice() {
+            let k = count[v as usize];
+            if k >= 3 {
+                return Err(TopologyError::new(format!(
+                    "vertex {v} belongs to more than three cells"
+                )));
+            }
+            out[v as usize][k] = c as u32;
+            count[v as usize] += 1;
+        }
+    }
+    if let Some(v) = count.iter().position(|&k| k != 3) {
+        return Err(TopologyError::new(format!(
+            "vertex {v} belongs to {} cells, not three",
+            count[v]
+        )));
+    }
+    Ok(out)
+}
+
+impl Tissue {
+    /// Checks every mesh invariant: three cells per vertex (and the vertex→cell table
+    /// agrees with the rings), every junction shared by exactly two cells traversing it
+    /// in opposite directions, V − E + F = 0 (torus), every cell counter-clockwise with
+    /// positive area, and the cell areas summing to the box area.
+    pub fn check_topology(&self) -> Result<(), TopologyError> {
+        let fresh = vertex_cells(self.positions.len(), &self.rings)?;
+        for (v, (a, b)) in fresh.iter().zip(&self.vertex_cells).enumerate() {
+            let (mut a, mut b) = (*a, *b);
+            a.sort_unstable();
+            b.sort_unstable();
+            if a != b {
+                return Err(TopologyError::new(format!(
+                    "vertex {v}: cell table {b:?} but rings say {a:?}"
+                )));
+            }
+        }
+        let mut directed: HashMap<(u32, u32), usize> = HashMap::new();
+        for (c, ring) in self.rings.iter().enumerate() {
+            let vs = ring.as_slice();
+            for k in 0..vs.len() {
+                let e = (vs[k], vs[(k + 1) % vs.len()]);
+                if e.0 == e.1 {
+                    return Err(TopologyError::new(format!("cell {c} repeats vertex {}", e.0)));
+                }
+                if directed.insert(e, c).is_some() {
+                    return Err(TopologyError::new(format!(
+                        "junction {e:?} traversed twice in the same direction"
+                    )));
+                }
+            }
+        }
+        for (&(a, b), &c) in &directed {
+            match directed.get(&(b, a)) {
+                None => {
+                    return Err(TopologyError::new(format!(
+                        "junction ({a}, {b}) of cell {c} has no cell on its other side"
+                    )))
+                }
+                Some(&d) if d == c => {
+                    return Err(TopologyError::new(format!(
+                        "cell {c} lies on both sides of junction ({a}, {b})"
+                    )))
+                }
+                _ => {}
+            }
+        }
+        let (v, e, f) = (
+            self.n_vertices() as i64,
+            directed.len() as i64 / 2,
+            self.n_cells() as i64,
+        );
+        if v - e + f != 0 {
+            return Err(TopologyError::new(format!(
+                "Euler characteristic V - E + F = {v} - {e} + {f} = {} (torus needs 0)",
+                v - e + f
+            )));
+        }
+        let mut total = 0.0;
+        for c in 0..self.n_cells() {
+            let area = crate::tissue::cell_shape(self, c).area;
+            if area <= 0.0 || !area.is_finite() {
+                return Err(TopologyError::new(format!(
+                    "cell {c} has area {area} (inverted or collapsed)"
+                )));
+            }
+            total += area;
+        }
+        let box_area = self.bbox.area();
+        if (total - box_area).abs() > 1e-9 * box_area {
+            return Err(TopologyError::new(format!(
+                "cell areas sum to {total}, the box area is {box_area}"
+            )));
+        }
+        Ok(())
+    }
+}
