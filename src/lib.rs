@@ -6,6 +6,7 @@ mod bench;
 pub mod cli;
 mod error;
 mod forces;
+mod lanes;
 mod measure;
 mod params;
 mod run;

@@ -1,8 +1,9 @@
 //! Area and perimeter elasticity: e_VM = Σ_i [ k_A/2 (a_i − 1)² + k_P/2 (p_i − p₀)² ].
 
 use super::ShapeCoefficients;
+use crate::lanes::Lanes;
 use crate::params::ModelParams;
-use crate::tissue::{cell_shape, CellShape, Tissue};
+use crate::tissue::{cell_shape, CellShape, Shapes, Tissue};
 
 /// The passive vertex-model energy term.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,11 +43,11 @@ impl Elastic {
 
     /// −∇e = −k_A (a − 1) ∇a − k_P (p − p₀) ∇p.
     #[inline(always)]
-    pub fn add_coefficients(&self, s: &CellShape, c: &mut ShapeCoefficients) {
-        let pressure = self.k_area * (s.area - 1.0);
-        c.area_xx -= pressure;
-        c.area_yy -= pressure;
-        c.perimeter += self.k_perimeter * (s.perimeter - self.target_perimeter);
+    pub(crate) fn add_coefficients<L: Lanes>(&self, s: &Shapes<L>, c: &mut ShapeCoefficients<L>) {
+        let pressure = L::splat(self.k_area) * (s.area - L::splat(1.0));
+        c.area_xx = c.area_xx - pressure;
+        c.area_yy = c.area_yy - pressure;
+        c.perimeter = c.perimeter + L::splat(self.k_perimeter) * (s.perimeter - L::splat(self.target_perimeter));
     }
 }
 

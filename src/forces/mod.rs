@@ -12,17 +12,30 @@ pub mod elastic;
 pub mod nematic;
 pub mod polar;
 
+use crate::lanes::{F64x8, Lanes};
 use crate::params::ModelParams;
-use crate::tissue::{trace_ring, CellShape, Junctions, Tissue, Vec2};
+use crate::tissue::{trace_cells, CellShape, Junctions, Tissue, Vec2};
 
 /// Per-cell coefficients of the shape forces: the force on vertex j of the cell is
-/// M ∇_j a − c ∇_j p, with M symmetric (stored as xx, xy, yy).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct ShapeCoefficients {
-    pub area_xx: f64,
-    pub area_xy: f64,
-    pub area_yy: f64,
-    pub perimeter: f64,
+/// M ∇_j a − c ∇_j p, with M symmetric (stored as xx, xy, yy). One value per lane.
+#[derive(Debug, Clone, Copy)]
+pub struct ShapeCoefficients<L> {
+    pub area_xx: L,
+    pub area_xy: L,
+    pub area_yy: L,
+    pub perimeter: L,
+}
+
+impl<L: Lanes> ShapeCoefficients<L> {
+    fn zero() -> Self {
+        let z = L::splat(0.0);
+        ShapeCoefficients {
+            area_xx: z,
+            area_xy: z,
+            area_yy: z,
+            perimeter: z,
+        }
+    }
 }
 
 /// Scratch buffers of the force pass, kept apart from the tissue state.
@@ -36,57 +49,86 @@ pub struct ForceBuffers {
     pub short_junctions: Vec<(u32, u32)>,
 }
 
+/// The batch width of the force pass.
+type Batch = F64x8;
+
 /// Computes all forces on all vertices into `out.forces`, records every cell's shape,
 /// and lists the junctions shorter than `candidate_length` (T1 candidates).
 pub fn compute_forces(tissue: &Tissue, params: &ModelParams, candidate_length: f64, out: &mut ForceBuffers) {
+    compute_forces_in::<Batch>(tissue, params, candidate_length, out)
+}
+
+/// The force pass, `L::WIDTH` cells at a time.
+pub(crate) fn compute_forces_in<L: Lanes>(
+    tissue: &Tissue,
+    params: &ModelParams,
+    candidate_length: f64,
+    out: &mut ForceBuffers,
+) {
     out.forces.clear();
     out.forces.resize(tissue.positions.len(), Vec2::zeros());
     out.shapes.resize(tissue.rings.len(), CellShape::default());
     out.short_junctions.clear();
     let elastic = elastic::Elastic::from(params);
-    let mut junctions = Junctions::new();
+    let mut junctions = Junctions::<L>::new();
+    let mut fx = [[0.0; 8]; crate::tissue::MAX_SIDES];
+    let mut fy = fx;
     let forces = &mut out.forces;
     let short = &mut out.short_junctions;
-    for (cell, ring) in tissue.rings.iter().enumerate() {
-        let vs = ring.as_slice();
-        let shape = trace_ring(
+    for (batch, rings) in tissue.rings.chunks(L::WIDTH).enumerate() {
+        let first = batch * L::WIDTH;
+        let cells = tissue.cells(first, rings.len());
+        let sides = L::max_sides(cells);
+        let shapes = trace_cells(
             &tissue.bbox,
             &tissue.positions,
-            vs,
+            cells,
+            sides,
             &mut junctions,
-            |from, to, length| {
-                if length < candidate_length && from < to {
-                    short.push((from, to));
-                }
-            },
+            candidate_length,
+            |a, b| short.push((a, b)),
         );
-        out.shapes[cell] = shape;
-        let mut c = ShapeCoefficients::default();
-        elastic.add_coefficients(&shape, &mut c);
-        nematic::add_coefficients(tissue.activity[cell], &shape, &mut c);
-        scatter_shape_forces(vs, &junctions, &c, forces);
+        shapes.store(&mut out.shapes[first..first + rings.len()]);
+        let mut c = ShapeCoefficients::zero();
+        elastic.add_coefficients(&shapes, &mut c);
+        nematic::add_coefficients(L::load(&tissue.activity[first..]), &shapes, &mut c);
+        shape_forces(cells, sides, &junctions, &c, &mut fx, &mut fy);
+        // Cells in order, so that each vertex sums its cells' forces in a fixed order.
+        // Every lane runs to the batch's most sides (a padded slot adds a zero force
+        // to the cell's first vertex), so the loop length does not depend on the cell.
+        for i in 0..rings.len() {
+            for k in 0..sides {
+                forces[L::slot(cells, k, i) as usize] += Vec2::new(fx[k][i], fy[k][i]);
+            }
+        }
     }
     polar::add_forces(tissue, forces);
 }
 
-/// f_j += M ∇_j a − c ∇_j p for every vertex j of one cell, where (junction k from
-/// vertex k to k+1, e_k its vector) ∇_j a = ½ (e_{j−1} + e_j)^⊥ with (x, y)^⊥ = (y, −x),
-/// and ∇_j p = t̂_{j−1} − t̂_j.
+/// The force M ∇_k a − c ∇_k p on vertex k of each cell of a batch, where (junction k
+/// from vertex k to k+1, e_k its vector) ∇_k a = ½ (e_{k−1} + e_k)^⊥ with
+/// (x, y)^⊥ = (y, −x), and ∇_k p = t̂_{k−1} − t̂_k.
 #[inline(always)]
-fn scatter_shape_forces(vs: &[u32], j: &Junctions, c: &ShapeCoefficients, forces: &mut [Vec2]) {
-    let n = vs.len();
-    let mut km = n - 1;
-    for k in 0..n {
-        let (e0, e1) = (j.edge[km], j.edge[k]);
-        let s = e0 + e1;
-        let (gax, gay) = (0.5 * s.y, -0.5 * s.x);
-        let gp = e0 * j.inv_length[km] - e1 * j.inv_length[k];
-        let f = Vec2::new(
-            c.area_xx * gax + c.area_xy * gay - c.perimeter * gp.x,
-            c.area_xy * gax + c.area_yy * gay - c.perimeter * gp.y,
-        );
-        forces[vs[k] as usize] += f;
-        km = k;
+fn shape_forces<L: Lanes>(
+    cells: crate::tissue::Cells,
+    sides: usize,
+    j: &Junctions<L>,
+    c: &ShapeCoefficients<L>,
+    fx: &mut [[f64; 8]],
+    fy: &mut [[f64; 8]],
+) {
+    let (half, minus_half, zero) = (L::splat(0.5), L::splat(-0.5), L::splat(0.0));
+    let counts = L::side_counts(cells);
+    let [mut e0x, mut e0y, mut i0] = j.closing;
+    for k in 0..sides {
+        let real = L::has_side(counts, k);
+        let (e1x, e1y, i1) = (j.dx[k], j.dy[k], j.inv_length[k]);
+        let (sx, sy) = (e0x + e1x, e0y + e1y);
+        let (gax, gay) = (half * sy, minus_half * sx);
+        let (gpx, gpy) = (e0x * i0 - e1x * i1, e0y * i0 - e1y * i1);
+        L::select(real, c.area_xx * gax + c.area_xy * gay - c.perimeter * gpx, zero).store(&mut fx[k]);
+        L::select(real, c.area_xy * gax + c.area_yy * gay - c.perimeter * gpy, zero).store(&mut fy[k]);
+        (e0x, e0y, i0) = (e1x, e1y, i1);
     }
 }
 
@@ -106,5 +148,41 @@ pub(crate) mod testing {
         }
         .build(&mut rng)
         .unwrap()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::forces::testing::rough_tissue;
+    use crate::tissue::CellType;
+
+    #[test]
+    fn batched_pass_is_bit_identical_to_one_cell_at_a_time() {
+        // 36 cells: four full batches of eight and a partial one of four.
+        let mut t = rough_tissue(21);
+        for c in 0..t.n_cells() {
+            t.set_cell(c, CellType((c % 2) as u8), if c % 2 == 0 { 0.1 } else { -0.4 });
+        }
+        t.set_polarity(3, 0.02, 1.0);
+        // Unequal side counts in a batch, so that padded slots are exercised.
+        let vs = t.cell_vertices(9).to_vec();
+        t.t1(vs[0], vs[1], 0.011).unwrap();
+        let params = ModelParams::default();
+        let (mut one, mut eight) = (ForceBuffers::default(), ForceBuffers::default());
+        compute_forces_in::<f64>(&t, &params, 0.5, &mut one);
+        compute_forces_in::<F64x8>(&t, &params, 0.5, &mut eight);
+        let bits = |v: &[Vec2]| {
+            v.iter()
+                .flat_map(|r| [r.x.to_bits(), r.y.to_bits()])
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(bits(&one.forces), bits(&eight.forces));
+        assert_eq!(one.shapes, eight.shapes);
+        assert!(!one.short_junctions.is_empty());
+        let (mut a, mut b) = (one.short_junctions.clone(), eight.short_junctions.clone());
+        a.sort_unstable();
+        b.sort_unstable();
+        assert_eq!(a, b);
     }
 }

@@ -6,15 +6,16 @@
 //! force on a cell is zero because Σ_j ∇_j a = 0.
 
 use super::ShapeCoefficients;
-use crate::tissue::CellShape;
+use crate::lanes::Lanes;
+use crate::tissue::Shapes;
 
 /// Adds ζ Q to the cell's ∇a coefficient matrix.
 #[inline(always)]
-pub fn add_coefficients(activity: f64, s: &CellShape, c: &mut ShapeCoefficients) {
-    let (qxx, qxy) = (activity * s.q[0], activity * s.q[1]);
-    c.area_xx += qxx;
-    c.area_xy += qxy;
-    c.area_yy -= qxx;
+pub(crate) fn add_coefficients<L: Lanes>(activity: L, s: &Shapes<L>, c: &mut ShapeCoefficients<L>) {
+    let (qxx, qxy) = (activity * s.qxx, activity * s.qxy);
+    c.area_xx = c.area_xx + qxx;
+    c.area_xy = c.area_xy + qxy;
+    c.area_yy = c.area_yy - qxx;
 }
 
 #[cfg(test)]

@@ -11,10 +11,14 @@ use crate::forces::{compute_forces, ForceBuffers};
 use crate::params::ModelParams;
 use crate::tissue::{cell_shape, T1Refusal, Tissue, Vec2};
 
-/// How much longer than ℓ_T1 a junction may be in the force pass and still be listed as
-/// a T1 candidate. A step moves a vertex by at most `max_move`; if 2·max_move exceeds
-/// this slack, the T1 pass scans every junction instead, so no T1 is ever missed.
-const CANDIDATE_SLACK: f64 = 0.02;
+/// T1 candidates are the junctions that the force pass (before the move) sees shorter
+/// than ℓ_T1 + slack. A move changes a junction's length by at most 2·max_move, so the
+/// list is complete when 2·max_move ≤ slack; otherwise the T1 pass scans every junction,
+/// so no T1 is ever missed. The slack follows the previous step's largest move with
+/// this safety factor, so that the list holds only junctions about to flip.
+const SLACK_PER_MOVE: f64 = 4.0;
+/// The smallest slack (a fraction of ℓ_T1).
+const MIN_SLACK: f64 = 0.01;
 
 /// Counters of the T1 pass, cumulative over the run.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
@@ -42,6 +46,8 @@ pub struct Simulation {
     /// Step index + 1 at which each vertex last took part in a T1.
     t1_stamp: Vec<u64>,
     t1_queue: Vec<(u32, u32)>,
+    /// The largest vertex move of the last step.
+    last_max_move: f64,
 }
 
 impl Simulation {
@@ -56,6 +62,7 @@ impl Simulation {
             buffers: ForceBuffers::default(),
             t1_stamp: vec![0; n],
             t1_queue: Vec::new(),
+            last_max_move: f64::INFINITY,
         })
     }
 
@@ -84,10 +91,16 @@ impl Simulation {
 
     /// One explicit Euler step: forces → move → T1s.
     pub fn step(&mut self) {
-        let candidate_length = self.params.t1_threshold + CANDIDATE_SLACK;
-        compute_forces(&self.tissue, &self.params, candidate_length, &mut self.buffers);
+        let slack = (SLACK_PER_MOVE * self.last_max_move).max(MIN_SLACK * self.params.t1_threshold);
+        compute_forces(
+            &self.tissue,
+            &self.params,
+            self.params.t1_threshold + slack,
+            &mut self.buffers,
+        );
         let max_move = self.move_vertices();
-        self.resolve_t1s(max_move);
+        self.resolve_t1s(2.0 * max_move <= slack);
+        self.last_max_move = max_move;
         self.step += 1;
     }
 
@@ -116,14 +129,16 @@ impl Simulation {
         max_sq.sqrt()
     }
 
-    fn resolve_t1s(&mut self, max_move: f64) {
+    /// `complete`: the force pass's candidate list holds every junction that can now be
+    /// shorter than ℓ_T1.
+    fn resolve_t1s(&mut self, complete: bool) {
         let threshold = self.params.t1_threshold;
         let bbox = self.tissue.bbox;
         let positions = &self.tissue.positions;
         let short_now =
             |&(a, b): &(u32, u32)| bbox.minimum_image(positions[b as usize] - positions[a as usize]).norm() < threshold;
         self.t1_queue.clear();
-        if 2.0 * max_move <= CANDIDATE_SLACK {
+        if complete {
             self.t1_queue
                 .extend(self.buffers.short_junctions.iter().filter(|j| short_now(j)));
         } else {
@@ -138,6 +153,8 @@ impl Simulation {
                 }
             }
         }
+        // A canonical order, so that the T1s made do not depend on how they were found.
+        self.t1_queue.sort_unstable();
         let stamp = self.step + 1;
         for &(a, b) in &self.t1_queue {
             if self.t1_stamp[a as usize] == stamp || self.t1_stamp[b as usize] == stamp {

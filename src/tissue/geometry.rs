@@ -1,7 +1,9 @@
 //! Per-cell geometry: area, perimeter and the shape tensor Q, computed in one walk
-//! around the cell's ring. The force pass and the measures share this walk.
+//! around each cell's ring. The kernel is generic over [`Lanes`], so the force pass
+//! walks eight cells in step while the measures walk one, with the same arithmetic.
 
-use super::{PeriodicBox, Tissue, Vec2, MAX_SIDES};
+use super::{Cells, PeriodicBox, Tissue, Vec2, MAX_SIDES};
+use crate::lanes::Lanes;
 
 /// The shape of one cell.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -27,70 +29,148 @@ impl CellShape {
     }
 }
 
-/// The junction vectors of one cell (junction k runs from vertex k to vertex k+1) and
-/// their inverse lengths, kept for the force pass.
-pub(crate) struct Junctions {
-    pub edge: [Vec2; MAX_SIDES],
-    pub inv_length: [f64; MAX_SIDES],
+/// Shapes of a batch of cells, one per lane.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Shapes<L> {
+    pub area: L,
+    pub perimeter: L,
+    pub qxx: L,
+    pub qxy: L,
 }
 
-impl Junctions {
-    pub fn new() -> Self {
-        Junctions {
-            edge: [Vec2::zeros(); MAX_SIDES],
-            inv_length: [0.0; MAX_SIDES],
+impl<L: Lanes> Shapes<L> {
+    /// Writes lane i's shape into `out[i]` (out.len() ≤ WIDTH).
+    pub fn store(&self, out: &mut [CellShape]) {
+        let mut lanes = [[0.0; 8]; 4];
+        for (v, buf) in [self.area, self.perimeter, self.qxx, self.qxy]
+            .into_iter()
+            .zip(&mut lanes)
+        {
+            v.store(buf);
+        }
+        for (i, s) in out.iter_mut().enumerate() {
+            *s = CellShape {
+                area: lanes[0][i],
+                perimeter: lanes[1][i],
+                q: [lanes[2][i], lanes[3][i]],
+            };
         }
     }
 }
 
-/// Walks a ring once: fills `junctions`, calls `on_junction(from, to, length)` for each
-/// junction, and returns the cell's shape.
+/// The junction vectors of a batch of cells (junction k runs from vertex k to k+1)
+/// and their inverse lengths, kept for the force pass.
+pub(crate) struct Junctions<L> {
+    pub dx: [L; MAX_SIDES],
+    pub dy: [L; MAX_SIDES],
+    pub inv_length: [L; MAX_SIDES],
+    /// The closing junction (last vertex → first) of each lane: dx, dy, 1/ℓ.
+    pub closing: [L; 3],
+}
+
+impl<L: Lanes> Junctions<L> {
+    pub fn new() -> Self {
+        let z = L::splat(0.0);
+        Junctions {
+            dx: [z; MAX_SIDES],
+            dy: [z; MAX_SIDES],
+            inv_length: [z; MAX_SIDES],
+            closing: [z; 3],
+        }
+    }
+}
+
+/// Walks the rings of a batch of cells (`sides` = the most sides among them): fills
+/// `junctions`, calls `on_short(from, to)` for each junction shorter than `short`, and
+/// returns the shapes.
 #[inline(always)]
-pub(crate) fn trace_ring(
+pub(crate) fn trace_cells<L: Lanes>(
     bbox: &PeriodicBox,
     positions: &[Vec2],
-    ring: &[u32],
-    junctions: &mut Junctions,
-    mut on_junction: impl FnMut(u32, u32, f64),
-) -> CellShape {
-    let n = ring.len();
-    let mut rel = Vec2::zeros(); // vertex k relative to vertex 0
-    let mut prev = positions[ring[0] as usize];
-    let (mut twice_area, mut perimeter, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0);
-    for k in 0..n {
-        let to = ring[if k + 1 == n { 0 } else { k + 1 }];
-        let next = positions[to as usize];
-        let d = bbox.minimum_image(next - prev);
-        prev = next;
-        let length = d.norm();
-        let inv = 1.0 / length;
-        twice_area += rel.x * d.y - rel.y * d.x;
-        rel += d;
-        perimeter += length;
+    cells: Cells,
+    sides: usize,
+    junctions: &mut Junctions<L>,
+    short: f64,
+    mut on_short: impl FnMut(u32, u32),
+) -> Shapes<L> {
+    let zero = L::splat(0.0);
+    let one = L::splat(1.0);
+    let (lx, ly) = (L::splat(bbox.lx), L::splat(bbox.ly));
+    let (hx, hy) = (L::splat(0.5 * bbox.lx), L::splat(0.5 * bbox.ly));
+    let (mhx, mhy) = (L::splat(-0.5 * bbox.lx), L::splat(-0.5 * bbox.ly));
+    let minimum_image = |d: L, l: L, h: L, mh: L| L::select(L::gt(d, h), d - l, L::select(L::lt(d, mh), d + l, d));
+    let short = L::splat(short);
+    let mut from = L::vertex_at(cells, 0);
+    let (mut px, mut py) = L::gather(positions, from);
+    // vertex k relative to vertex 0
+    let (mut rx, mut ry) = (zero, zero);
+    let (mut twice_area, mut perimeter, mut sxx, mut sxy) = (zero, zero, zero, zero);
+    let mut closing = [zero; 3];
+    let counts = L::side_counts(cells);
+    for k in 0..sides {
+        let real = L::has_side(counts, k);
+        let to = L::vertex_at(cells, k + 1);
+        let (nx, ny) = L::gather(positions, to);
+        // Past a cell's last side both ends are its first vertex: d = 0, ℓ = 0.
+        let dx = minimum_image(nx - px, lx, hx, mhx);
+        let dy = minimum_image(ny - py, ly, hy, mhy);
+        let length = (dx * dx + dy * dy).sqrt();
+        let inv = L::select(real, one / length, zero);
+        twice_area = twice_area + (rx * dy - ry * dx);
+        rx = rx + dx;
+        ry = ry + dy;
+        perimeter = perimeter + length;
         // ℓ t̂⊗t̂ = d⊗d / ℓ
-        sxx += d.x * d.x * inv;
-        sxy += d.x * d.y * inv;
-        junctions.edge[k] = d;
+        sxx = sxx + dx * dx * inv;
+        sxy = sxy + dx * dy * inv;
+        junctions.dx[k] = dx;
+        junctions.dy[k] = dy;
         junctions.inv_length[k] = inv;
-        on_junction(ring[k], to, length);
+        closing = [
+            L::select(real, dx, closing[0]),
+            L::select(real, dy, closing[1]),
+            L::select(real, inv, closing[2]),
+        ];
+        let mut bits = L::mask_bits(L::and(real, L::lt(length, short)));
+        while bits != 0 {
+            let lane = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let (a, b) = (L::index_lane(from, lane), L::index_lane(to, lane));
+            if a < b {
+                on_short(a, b);
+            }
+        }
+        from = to;
+        (px, py) = (nx, ny);
     }
-    CellShape {
-        area: 0.5 * twice_area,
+    junctions.closing = closing;
+    Shapes {
+        area: L::splat(0.5) * twice_area,
         perimeter,
-        q: [sxx / perimeter - 0.5, sxy / perimeter],
+        qxx: sxx / perimeter - L::splat(0.5),
+        qxy: sxy / perimeter,
     }
 }
 
 /// The shape of cell `cell`.
 pub fn cell_shape(tissue: &Tissue, cell: usize) -> CellShape {
-    let mut j = Junctions::new();
-    trace_ring(
+    let cells = Cells {
+        rings: std::slice::from_ref(&tissue.rings[cell]),
+        slots: &tissue.slot_batches[cell / 8],
+    };
+    let mut j = Junctions::<f64>::new();
+    let mut out = [CellShape::default()];
+    trace_cells(
         &tissue.bbox,
         &tissue.positions,
-        tissue.rings[cell].as_slice(),
+        cells,
+        cells.rings[0].len(),
         &mut j,
-        |_, _, _| {},
+        0.0,
+        |_, _| {},
     )
+    .store(&mut out);
+    out[0]
 }
 
 /// The centre of a cell: the mean of its vertices, unwrapped around its first vertex

@@ -12,7 +12,8 @@ mod t1;
 mod topology;
 
 pub use geometry::{cell_centre, cell_shape, CellShape};
-pub(crate) use geometry::{trace_ring, Junctions};
+pub(crate) use geometry::{trace_cells, Junctions, Shapes};
+
 pub use lattice::{hexagon_side, LatticeSpec};
 pub use t1::T1Refusal;
 pub use topology::TopologyError;
@@ -78,22 +79,35 @@ impl PeriodicBox {
 }
 
 /// A cell's vertices in counter-clockwise order, stored inline (no heap) so that the
-/// force loop walks contiguous memory.
+/// force loop walks contiguous memory. The slots after the last vertex repeat the first
+/// one, so that a kernel walking several cells in step can read slot k of any cell: a
+/// padded junction has zero length and contributes nothing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(C)]
 pub(crate) struct Ring {
     len: u32,
-    vertices: [u32; MAX_SIDES],
+    vertices: [u32; MAX_SIDES + 1],
 }
 
 impl Ring {
     pub fn new(vertices: &[u32]) -> Self {
-        assert!(vertices.len() <= MAX_SIDES, "a cell with more than {MAX_SIDES} sides");
+        assert!(
+            (1..=MAX_SIDES).contains(&vertices.len()),
+            "a cell with {} sides",
+            vertices.len()
+        );
         let mut ring = Ring {
             len: vertices.len() as u32,
-            vertices: [u32::MAX; MAX_SIDES],
+            vertices: [0; MAX_SIDES + 1],
         };
         ring.vertices[..vertices.len()].copy_from_slice(vertices);
+        ring.repad();
         ring
+    }
+
+    fn repad(&mut self) {
+        let first = self.vertices[0];
+        self.vertices[self.len as usize..].fill(first);
     }
 
     #[inline(always)]
@@ -104,6 +118,12 @@ impl Ring {
     #[inline(always)]
     pub fn len(&self) -> usize {
         self.len as usize
+    }
+
+    /// Slot k (0 ≤ k ≤ MAX_SIDES): the k-th vertex, or the first vertex past the end.
+    #[inline(always)]
+    pub fn padded(&self, k: usize) -> u32 {
+        self.vertices[k]
     }
 
     pub fn position(&self, vertex: u32) -> Option<usize> {
@@ -118,18 +138,37 @@ impl Ring {
     pub(crate) fn remove_at(&mut self, at: usize) {
         let n = self.len();
         self.vertices.copy_within(at + 1..n, at);
-        self.vertices[n - 1] = u32::MAX;
         self.len -= 1;
+        self.repad();
     }
 
     /// Inserts `vertex` so that it sits at index `at` (shifting the rest).
     pub(crate) fn insert_at(&mut self, at: usize, vertex: u32) {
         let n = self.len();
-        debug_assert!(n < MAX_SIDES);
+        assert!(n < MAX_SIDES);
         self.vertices.copy_within(at..n, at + 1);
         self.vertices[at] = vertex;
         self.len += 1;
+        self.repad();
     }
+}
+
+/// The rings of eight consecutive cells (8b … 8b+7) in slot-major order, for kernels
+/// that walk eight cells in step: `slots[k][l]` is slot k of cell 8b+l. Derived from the
+/// rings and kept in sync by every topology change. Lanes past the last cell have no
+/// sides and read vertex 0.
+#[derive(Debug, Clone, PartialEq, Eq)]
+#[repr(C, align(32))]
+pub(crate) struct SlotBatch {
+    pub sides: [u32; 8],
+    pub slots: [[u32; 8]; MAX_SIDES + 1],
+}
+
+/// The cells a kernel works on at once: their rings, and their slot batch.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Cells<'a> {
+    pub rings: &'a [Ring],
+    pub slots: &'a SlotBatch,
 }
 
 /// A cell's label for measures (segregation index, clusters, per-type statistics).
@@ -155,6 +194,8 @@ pub struct Tissue {
     pub(crate) rings: Vec<Ring>,
     /// The three cells that share each vertex (in no particular order).
     pub(crate) vertex_cells: Vec<[u32; 3]>,
+    /// `rings` in slot-major batches of eight (derived).
+    pub(crate) slot_batches: Vec<SlotBatch>,
     pub(crate) cell_type: Vec<CellType>,
     /// ζ_i: > 0 extensile, < 0 contractile, 0 passive.
     pub(crate) activity: Vec<f64>,
@@ -194,9 +235,14 @@ impl Tissue {
         }
         let rings: Vec<Ring> = cells.iter().map(|c| Ring::new(c)).collect();
         let vertex_cells = topology::vertex_cells(positions.len(), &rings)?;
-        let tissue = Tissue {
+        let empty = SlotBatch {
+            sides: [0; 8],
+            slots: [[0; 8]; MAX_SIDES + 1],
+        };
+        let mut tissue = Tissue {
             bbox,
             positions,
+            slot_batches: vec![empty; rings.len().div_ceil(8)],
             rings,
             vertex_cells,
             cell_type,
@@ -204,8 +250,30 @@ impl Tissue {
             polar_activity: vec![0.0; n_cells],
             polar_angle: vec![0.0; n_cells],
         };
+        for c in 0..n_cells {
+            tissue.refresh_slots(c);
+        }
         tissue.check_topology()?;
         Ok(tissue)
+    }
+
+    /// Copies cell `cell`'s ring into its slot batch.
+    pub(crate) fn refresh_slots(&mut self, cell: usize) {
+        let ring = &self.rings[cell];
+        let batch = &mut self.slot_batches[cell / 8];
+        let lane = cell % 8;
+        batch.sides[lane] = ring.len() as u32;
+        for (k, row) in batch.slots.iter_mut().enumerate() {
+            row[lane] = ring.padded(k);
+        }
+    }
+
+    /// The cells `first .. first + count` as a kernel batch (`first` a multiple of 8).
+    pub(crate) fn cells(&self, first: usize, count: usize) -> Cells<'_> {
+        Cells {
+            rings: &self.rings[first..first + count],
+            slots: &self.slot_batches[first / 8],
+        }
     }
 
     pub fn periodic_box(&self) -> PeriodicBox {

@@ -78,6 +78,9 @@ impl Tissue {
         rb.insert_at(rb.position(b).unwrap(), a);
         replace(&mut self.vertex_cells[a as usize], c2, cell_b);
         replace(&mut self.vertex_cells[b as usize], c1, cell_a);
+        for c in [c1, c2, cell_a, cell_b] {
+            self.refresh_slots(c as usize);
+        }
 
         // Geometry: a moves towards c1 (left of the old a → b), b towards c2.
         let (pa, pb) = (self.positions[a as usize], self.positions[b as usize]);

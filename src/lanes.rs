@@ -1,0 +1,361 @@
+//! Lanes: the arithmetic the geometry and force kernels are written in. A kernel is
+//! generic over `L: Lanes` and processes `L::WIDTH` cells at once: `f64` is one cell
+//! (used by measures and as the reference), `F64x8` eight cells side by side, which the
+//! compiler turns into SIMD instructions where the target has them (AVX-512 here).
+//!
+//! **Invariant:** every operation is lane-wise IEEE arithmetic in the same order for
+//! both widths, so a batch of eight gives bit-identical results to eight single cells.
+
+use crate::tissue::{Cells, Vec2};
+use std::ops::{Add, Div, Mul, Sub};
+
+pub trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> {
+    const WIDTH: usize;
+    type Mask: Copy;
+    type Index: Copy;
+
+    fn splat(x: f64) -> Self;
+    fn sqrt(self) -> Self;
+    fn lt(self, other: Self) -> Self::Mask;
+    fn gt(self, other: Self) -> Self::Mask;
+    fn select(mask: Self::Mask, yes: Self, no: Self) -> Self;
+    fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask;
+    /// Bit `i` set where lane `i` of the mask is true.
+    fn mask_bits(mask: Self::Mask) -> u32;
+    /// Loads up to WIDTH consecutive values (missing lanes read 0).
+    fn load(values: &[f64]) -> Self;
+    /// Stores the WIDTH lanes into `out[..WIDTH]`.
+    fn store(self, out: &mut [f64]);
+
+    /// The k-th vertex of each cell's ring (rings are padded with their first vertex,
+    /// so any k ≤ MAX_SIDES is valid; missing lanes read vertex 0).
+    fn vertex_at(cells: Cells, k: usize) -> Self::Index;
+    fn index_lane(index: Self::Index, i: usize) -> u32;
+    /// Slot k of lane i (as `vertex_at`, for one lane).
+    fn slot(cells: Cells, k: usize, i: usize) -> u32;
+    /// The most sides among the batch's cells.
+    fn max_sides(cells: Cells) -> usize;
+    /// Each cell's number of sides.
+    fn side_counts(cells: Cells) -> Self::Index;
+    /// Lanes whose cell has more than k sides.
+    fn has_side(counts: Self::Index, k: usize) -> Self::Mask;
+    /// x and y of the indexed vertices.
+    fn gather(positions: &[Vec2], index: Self::Index) -> (Self, Self);
+}
+
+impl Lanes for f64 {
+    const WIDTH: usize = 1;
+    type Mask = bool;
+    type Index = u32;
+
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn lt(self, other: Self) -> bool {
+        self < other
+    }
+    #[inline(always)]
+    fn gt(self, other: Self) -> bool {
+        self > other
+    }
+    #[inline(always)]
+    fn select(mask: bool, yes: Self, no: Self) -> Self {
+        if mask {
+            yes
+        } else {
+            no
+        }
+    }
+    #[inline(always)]
+    fn and(a: bool, b: bool) -> bool {
+        a & b
+    }
+    #[inline(always)]
+    fn mask_bits(mask: bool) -> u32 {
+        mask as u32
+    }
+    #[inline(always)]
+    fn load(values: &[f64]) -> Self {
+        values[0]
+    }
+    #[inline(always)]
+    fn store(self, out: &mut [f64]) {
+        out[0] = self;
+    }
+    #[inline(always)]
+    fn vertex_at(cells: Cells, k: usize) -> u32 {
+        cells.rings[0].padded(k)
+    }
+    #[inline(always)]
+    fn index_lane(index: u32, _: usize) -> u32 {
+        index
+    }
+    #[inline(always)]
+    fn slot(cells: Cells, k: usize, _: usize) -> u32 {
+        cells.rings[0].padded(k)
+    }
+    #[inline(always)]
+    fn max_sides(cells: Cells) -> usize {
+        cells.rings[0].len()
+    }
+    #[inline(always)]
+    fn side_counts(cells: Cells) -> u32 {
+        cells.rings[0].len() as u32
+    }
+    #[inline(always)]
+    fn has_side(counts: u32, k: usize) -> bool {
+        (k as u32) < counts
+    }
+    #[inline(always)]
+    fn gather(positions: &[Vec2], index: u32) -> (Self, Self) {
+        let r = positions[index as usize];
+        (r.x, r.y)
+    }
+}
+
+#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+pub use avx512::F64x8;
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+pub use portable::F64x8;
+
+#[cfg_attr(all(target_arch = "x86_64", target_feature = "avx512f"), allow(dead_code))]
+mod portable {
+    use super::*;
+
+    /// Eight f64 lanes, as plain arrays (the compiler vectorises what it can).
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    #[repr(C, align(64))]
+    pub struct F64x8(pub [f64; 8]);
+
+    macro_rules! lanewise {
+    ($trait:ident, $method:ident, $op:tt) => {
+        impl $trait for F64x8 {
+            type Output = F64x8;
+            #[inline(always)]
+            fn $method(self, o: F64x8) -> F64x8 {
+                let mut out = [0.0; 8];
+                for i in 0..8 {
+                    out[i] = self.0[i] $op o.0[i];
+                }
+                F64x8(out)
+            }
+        }
+    };
+}
+    lanewise!(Add, add, +);
+    lanewise!(Sub, sub, -);
+    lanewise!(Mul, mul, *);
+    lanewise!(Div, div, /);
+
+    impl Lanes for F64x8 {
+        const WIDTH: usize = 8;
+        type Mask = [bool; 8];
+        type Index = [u32; 8];
+
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            F64x8([x; 8])
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            F64x8(self.0.map(f64::sqrt))
+        }
+        #[inline(always)]
+        fn lt(self, o: Self) -> [bool; 8] {
+            std::array::from_fn(|i| self.0[i] < o.0[i])
+        }
+        #[inline(always)]
+        fn gt(self, o: Self) -> [bool; 8] {
+            std::array::from_fn(|i| self.0[i] > o.0[i])
+        }
+        #[inline(always)]
+        fn select(mask: [bool; 8], yes: Self, no: Self) -> Self {
+            F64x8(std::array::from_fn(|i| if mask[i] { yes.0[i] } else { no.0[i] }))
+        }
+        #[inline(always)]
+        fn and(a: [bool; 8], b: [bool; 8]) -> [bool; 8] {
+            std::array::from_fn(|i| a[i] & b[i])
+        }
+        #[inline(always)]
+        fn mask_bits(mask: [bool; 8]) -> u32 {
+            let mut bits = 0;
+            for (i, &m) in mask.iter().enumerate() {
+                bits |= (m as u32) << i;
+            }
+            bits
+        }
+        #[inline(always)]
+        fn load(values: &[f64]) -> Self {
+            if values.len() >= 8 {
+                F64x8(values[..8].try_into().unwrap())
+            } else {
+                F64x8(std::array::from_fn(|i| values.get(i).copied().unwrap_or(0.0)))
+            }
+        }
+        #[inline(always)]
+        fn store(self, out: &mut [f64]) {
+            out[..8].copy_from_slice(&self.0);
+        }
+        #[inline(always)]
+        fn vertex_at(cells: Cells, k: usize) -> [u32; 8] {
+            cells.slots.slots[k]
+        }
+        #[inline(always)]
+        fn index_lane(index: [u32; 8], i: usize) -> u32 {
+            index[i]
+        }
+        #[inline(always)]
+        fn slot(cells: Cells, k: usize, i: usize) -> u32 {
+            cells.slots.slots[k][i]
+        }
+        #[inline(always)]
+        fn max_sides(cells: Cells) -> usize {
+            cells.slots.sides.into_iter().max().unwrap_or(0) as usize
+        }
+        #[inline(always)]
+        fn side_counts(cells: Cells) -> [u32; 8] {
+            cells.slots.sides
+        }
+        #[inline(always)]
+        fn has_side(counts: [u32; 8], k: usize) -> [bool; 8] {
+            counts.map(|n| (k as u32) < n)
+        }
+        #[inline(always)]
+        fn gather(positions: &[Vec2], index: [u32; 8]) -> (Self, Self) {
+            let x = std::array::from_fn(|i| positions[index[i] as usize].x);
+            let y = std::array::from_fn(|i| positions[index[i] as usize].y);
+            (F64x8(x), F64x8(y))
+        }
+    }
+}
+
+/// Eight f64 lanes in one AVX-512 register.
+///
+/// SAFETY (for every `unsafe` block below that only does register arithmetic): this
+/// module is compiled only when the whole build targets avx512f, so the intrinsics'
+/// target feature is always present.
+#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+mod avx512 {
+    use super::Lanes;
+    use crate::tissue::{Cells, Vec2};
+    use std::arch::x86_64::*;
+    use std::ops::{Add, Div, Mul, Sub};
+
+    #[derive(Debug, Clone, Copy)]
+    pub struct F64x8(__m512d);
+
+    macro_rules! op {
+        ($trait:ident, $method:ident, $intrinsic:ident) => {
+            impl $trait for F64x8 {
+                type Output = F64x8;
+                #[inline(always)]
+                fn $method(self, o: F64x8) -> F64x8 {
+                    F64x8(unsafe { $intrinsic(self.0, o.0) })
+                }
+            }
+        };
+    }
+    op!(Add, add, _mm512_add_pd);
+    op!(Sub, sub, _mm512_sub_pd);
+    op!(Mul, mul, _mm512_mul_pd);
+    op!(Div, div, _mm512_div_pd);
+
+    impl Lanes for F64x8 {
+        const WIDTH: usize = 8;
+        type Mask = __mmask8;
+        type Index = __m256i;
+
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            F64x8(unsafe { _mm512_set1_pd(x) })
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            F64x8(unsafe { _mm512_sqrt_pd(self.0) })
+        }
+        #[inline(always)]
+        fn lt(self, o: Self) -> __mmask8 {
+            unsafe { _mm512_cmp_pd_mask::<_CMP_LT_OQ>(self.0, o.0) }
+        }
+        #[inline(always)]
+        fn gt(self, o: Self) -> __mmask8 {
+            unsafe { _mm512_cmp_pd_mask::<_CMP_GT_OQ>(self.0, o.0) }
+        }
+        #[inline(always)]
+        fn select(mask: __mmask8, yes: Self, no: Self) -> Self {
+            F64x8(unsafe { _mm512_mask_blend_pd(mask, no.0, yes.0) })
+        }
+        #[inline(always)]
+        fn and(a: __mmask8, b: __mmask8) -> __mmask8 {
+            a & b
+        }
+        #[inline(always)]
+        fn mask_bits(mask: __mmask8) -> u32 {
+            mask as u32
+        }
+        #[inline(always)]
+        fn load(values: &[f64]) -> Self {
+            if values.len() >= 8 {
+                // SAFETY: at least eight values are readable.
+                F64x8(unsafe { _mm512_loadu_pd(values.as_ptr()) })
+            } else {
+                let a: [f64; 8] = std::array::from_fn(|i| values.get(i).copied().unwrap_or(0.0));
+                // SAFETY: `a` holds eight f64.
+                F64x8(unsafe { _mm512_loadu_pd(a.as_ptr()) })
+            }
+        }
+        #[inline(always)]
+        fn store(self, out: &mut [f64]) {
+            assert!(out.len() >= 8);
+            // SAFETY: `out` has room for eight f64 (checked above).
+            unsafe { _mm512_storeu_pd(out.as_mut_ptr(), self.0) }
+        }
+        #[inline(always)]
+        fn vertex_at(cells: Cells, k: usize) -> __m256i {
+            // SAFETY: a slot row is eight u32, 32-byte aligned (SlotBatch is align(32)).
+            unsafe { _mm256_load_si256(cells.slots.slots[k].as_ptr() as *const __m256i) }
+        }
+        #[inline(always)]
+        fn slot(cells: Cells, k: usize, i: usize) -> u32 {
+            cells.slots.slots[k][i]
+        }
+        #[inline(always)]
+        fn max_sides(cells: Cells) -> usize {
+            cells.slots.sides.into_iter().max().unwrap_or(0) as usize
+        }
+        #[inline(always)]
+        fn index_lane(index: __m256i, i: usize) -> u32 {
+            let mut out = [0u32; 8];
+            // SAFETY: `out` holds eight 32-bit integers.
+            unsafe { _mm256_storeu_si256(out.as_mut_ptr() as *mut __m256i, index) };
+            out[i]
+        }
+        #[inline(always)]
+        fn side_counts(cells: Cells) -> __m256i {
+            // SAFETY: `sides` is eight u32, 32-byte aligned.
+            unsafe { _mm256_load_si256(cells.slots.sides.as_ptr() as *const __m256i) }
+        }
+        #[inline(always)]
+        fn has_side(counts: __m256i, k: usize) -> __mmask8 {
+            unsafe { _mm256_cmpgt_epi32_mask(counts, _mm256_set1_epi32(k as i32)) }
+        }
+        #[inline(always)]
+        fn gather(positions: &[Vec2], index: __m256i) -> (Self, Self) {
+            let base = positions.as_ptr() as *const f64;
+            // SAFETY: every index names a vertex (the rings' invariant), and a Vec2 is
+            // two contiguous f64, so offsets 2i and 2i + 1 are inside `positions`.
+            unsafe {
+                let twice = _mm256_slli_epi32::<1>(index);
+                let x = _mm512_i32gather_pd::<8>(twice, base);
+                let y = _mm512_i32gather_pd::<8>(twice, base.add(1));
+                (F64x8(x), F64x8(y))
+            }
+        }
+    }
+}
