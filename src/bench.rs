@@ -58,7 +58,7 @@ pub fn run(opts: BenchOptions) -> Result<f64> {
         warm_secs,
         warm_secs * 1e9 / (warm_steps.max(1) as f64 * cells as f64)
     );
-    println!("{:<28} {}", "SI after warm-up", format!("{si:.3}"));
+    println!("{:<28} {si:.3}", "SI after warm-up");
     println!("{:<28} {}", "timed steps", opts.steps);
     println!("{:<28} {}", "T1s during timed steps", t1_after.made - t1_before.made);
     println!(

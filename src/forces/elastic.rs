@@ -64,7 +64,7 @@ mod tests {
         let mut worst: f64 = 0.0;
         let scale = force.iter().map(|f| f.norm()).fold(0.0, f64::max).max(1e-3);
         let mut t = tissue.clone();
-        for v in 0..tissue.n_vertices() {
+        for (v, f) in force.iter().enumerate() {
             for axis in 0..2 {
                 let r = tissue.positions()[v];
                 let mut plus = r;
@@ -77,7 +77,7 @@ mod tests {
                 let em = energy(&t);
                 t.set_position(v, r);
                 let fd = -(ep - em) / (2.0 * h);
-                worst = worst.max((fd - force[v][axis]).abs());
+                worst = worst.max((fd - f[axis]).abs());
             }
         }
         assert!(

@@ -134,7 +134,7 @@ pub fn execute_from(config: &RunConfig, mut sim: Simulation, progress: &Progress
         if step >= t0_step && !tracker.has_origin() {
             tracker.set_origin();
         }
-        if step % sample_steps == 0 || step == total {
+        if step.is_multiple_of(sample_steps) || step == total {
             samples.push(sample(&sim, &tracker, &elastic));
         }
         if step >= total {

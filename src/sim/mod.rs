@@ -191,7 +191,7 @@ impl Simulation {
         }
         for c in 0..self.tissue.n_cells() {
             let area = cell_shape(&self.tissue, c).area;
-            if !(area > 0.0) {
+            if area.is_nan() || area <= 0.0 {
                 return Err(unstable(
                     Some(c),
                     format!("cell area {area}: the cell is inverted or collapsed"),

@@ -39,7 +39,7 @@ impl LatticeSpec {
                 format!("[{}, {}]: need at least 2 × 2 cells", self.nx, self.ny),
             ));
         }
-        if self.ny % 2 != 0 {
+        if !self.ny.is_multiple_of(2) {
             return Err(Error::invalid(
                 "lattice",
                 format!(
