@@ -38,7 +38,7 @@ pub fn run(opts: BenchOptions) -> Result<f64> {
         let n = (warm_steps - done).min(10_000);
         sim.advance(n, 0)?;
         done += n;
-        bar.set_position(done);
+        bar.inc(n);
     }
     bar.finish_and_clear();
     let warm_secs = t_warm.elapsed().as_secs_f64();

@@ -5,17 +5,24 @@
 mod bench;
 pub mod cli;
 mod error;
+mod experiments;
 mod forces;
+mod jobs;
 mod lanes;
 mod measure;
 mod params;
+mod plot;
 mod run;
 mod sim;
 mod tissue;
 
 pub use error::{Error, Result};
+pub use experiments::{
+    find as find_experiment, make_figures, registry, Claim, ClaimsFile, Experiment, FigureOptions, Scale, Verdict,
+};
 pub use forces::elastic::Elastic;
 pub use forces::{compute_forces, ForceBuffers};
+pub use jobs::{run_key, Cache, RunData};
 pub use measure::{
     area_stats, directors, largest_cluster, neighbour_sets, passive_energy, segregation_index, CentreTracker,
 };

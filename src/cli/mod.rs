@@ -3,6 +3,7 @@
 
 use crate::bench::{self, BenchOptions};
 use crate::error::{Error, Result};
+use crate::experiments::{self, FigureOptions, Scale};
 use crate::run::{self, RunConfig};
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -22,6 +23,28 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// List every experiment (figure panel) with its caption and scales.
+    List,
+    /// Make a figure: run (or reuse) its simulations, write NAME.svg, NAME.csv and
+    /// NAME.claims.json, and print each claim's verdict.
+    Figure {
+        /// Experiment name (see `cellsort list`), or `all`.
+        name: String,
+        #[command(flatten)]
+        opts: FigureArgs,
+    },
+    /// Check every claim at a scale against the committed verdicts in expected/; exits
+    /// non-zero if any verdict differs.
+    Validate {
+        #[command(flatten)]
+        opts: FigureArgs,
+        /// The verdict snapshot to compare with [default: expected/claims-SCALE.snap].
+        #[arg(long)]
+        expected: Option<PathBuf>,
+        /// Write the snapshot instead of comparing.
+        #[arg(long)]
+        update: bool,
+    },
     /// Run one simulation from a TOML config; writes timeseries.csv, final_state.json, run.json.
     Simulate {
         /// The run config (TOML). Every key has a default; omit to run the paper's baseline.
@@ -48,6 +71,46 @@ enum Command {
     },
 }
 
+#[derive(Debug, clap::Args)]
+struct FigureArgs {
+    /// smoke (seconds, plumbing only), reduced (minutes, claims judged), full (the paper's).
+    #[arg(long, value_enum, default_value_t = Scale::Reduced)]
+    scale: Scale,
+    /// Repeats per parameter point (default: the experiment's, per scale).
+    #[arg(long)]
+    seeds: Option<usize>,
+    /// Simulations run in parallel [default: the number of cores].
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Where the figure files go.
+    #[arg(long, default_value = "figures")]
+    out: PathBuf,
+    /// The run cache [default: $CELLSORT_CACHE, else ./cache].
+    #[arg(long)]
+    cache: Option<PathBuf>,
+}
+
+impl FigureArgs {
+    fn resolve(self) -> Result<FigureOptions> {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let jobs = self.jobs.unwrap_or(cores);
+        if jobs == 0 {
+            return Err(Error::invalid("--jobs", "must be at least 1"));
+        }
+        if self.seeds == Some(0) {
+            return Err(Error::invalid("--seeds", "must be at least 1"));
+        }
+        Ok(FigureOptions {
+            scale: self.scale,
+            seeds: self.seeds,
+            jobs,
+            out: self.out,
+            cache: self.cache.unwrap_or_else(crate::jobs::default_cache_dir),
+            progress: true,
+        })
+    }
+}
+
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     match dispatch(cli) {
@@ -66,6 +129,12 @@ pub fn main() -> ExitCode {
 
 fn dispatch(cli: Cli) -> Result<()> {
     match cli.command {
+        Command::List => {
+            print!("{}", experiments::list());
+            Ok(())
+        }
+        Command::Figure { name, opts } => figure(&name, opts.resolve()?),
+        Command::Validate { opts, expected, update } => validate(opts.resolve()?, expected, update),
         Command::Simulate { config, out } => simulate(config, out),
         Command::Bench {
             side,
@@ -93,6 +162,54 @@ fn dispatch(cli: Cli) -> Result<()> {
     }
 }
 
+fn figure(name: &str, opts: FigureOptions) -> Result<()> {
+    let chosen = if name == "all" {
+        experiments::registry()
+    } else {
+        vec![experiments::find(name)?]
+    };
+    let start = Instant::now();
+    let files = experiments::make_figures(&chosen, &opts)?;
+    print!("{}", experiments::claims_table(&files));
+    let names: Vec<&str> = chosen.iter().map(|e| e.name()).collect();
+    eprintln!(
+        "wrote {} ({}.svg, .csv, .claims.json) at scale {} in {:.1} s",
+        opts.out.display(),
+        names.join(", "),
+        opts.scale.name(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+fn validate(opts: FigureOptions, expected: Option<PathBuf>, update: bool) -> Result<()> {
+    let path = expected.unwrap_or_else(|| PathBuf::from(format!("expected/claims-{}.snap", opts.scale.name())));
+    let files = experiments::make_figures(&experiments::registry(), &opts)?;
+    print!("{}", experiments::claims_table(&files));
+    let now = experiments::verdict_lines(&files);
+    if update {
+        crate::jobs::write_atomic(&path, experiments::verdict_snapshot(&now).as_bytes())?;
+        eprintln!("wrote {}", path.display());
+        return Ok(());
+    }
+    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    let committed = experiments::parse_verdict_snapshot(&text);
+    if committed == now {
+        eprintln!("all {} verdicts match {}", now.len(), path.display());
+        return Ok(());
+    }
+    for line in committed.iter().filter(|l| !now.contains(l)) {
+        eprintln!("- {line}");
+    }
+    for line in now.iter().filter(|l| !committed.contains(l)) {
+        eprintln!("+ {line}");
+    }
+    Err(Error::BadData {
+        path,
+        message: "claim verdicts differ from the committed snapshot (- committed, + now)".into(),
+    })
+}
+
 fn simulate(config: Option<PathBuf>, out: PathBuf) -> Result<()> {
     let config = match config {
         Some(path) => RunConfig::load(&path)?,
@@ -103,6 +220,7 @@ fn simulate(config: Option<PathBuf>, out: PathBuf) -> Result<()> {
     let start = Instant::now();
     let bar = run::progress_bar(config.total_steps());
     let output = run::execute(&config, &bar)?;
+    bar.finish_and_clear();
     let secs = start.elapsed().as_secs_f64();
     run::write_outputs(&out, &config, &output, secs)?;
     let last = output.samples.last().expect("at least the initial sample");

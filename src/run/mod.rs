@@ -4,7 +4,8 @@
 //!
 //! Files written to the output directory:
 //! - `timeseries.csv`: one row per sample (columns: see [`Sample`]);
-//! - `final_state.json`: the final tissue ([`TissueState`]);
+//! - `initial_state.json`, `final_state.json`: the tissue at t = 0 and at t_end
+//!   ([`TissueState`]);
 //! - `run.json`: resolved config, seed, sha256 of the config, code version, digest of
 //!   the final state, T1 counters. Written last: its presence marks a finished run.
 
@@ -23,7 +24,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The version of the physics: bump when a change alters any run's results.
@@ -39,7 +41,7 @@ pub fn code_version() -> String {
 }
 
 /// One recorded row of `timeseries.csv`.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Sample {
     /// Time.
     pub t: f64,
@@ -82,6 +84,7 @@ pub fn random_mixture(config: &RunConfig, rng: &mut Pcg64) -> Result<Tissue> {
 #[derive(Debug, Clone)]
 pub struct RunOutput {
     pub samples: Vec<Sample>,
+    pub initial_state: TissueState,
     pub simulation: Simulation,
 }
 
@@ -110,8 +113,8 @@ fn sample(sim: &Simulation, tracker: &CentreTracker, elastic: &Elastic) -> Sampl
 /// between two looks.
 const TRACK_EVERY_STEPS: u64 = 1000;
 
-/// Runs a config from its initial condition to t_end. `progress` (may be hidden) is
-/// advanced in steps.
+/// Runs a config from its initial condition to t_end. `progress` (may be hidden, may be
+/// shared by several runs) is advanced by the steps taken.
 pub fn execute(config: &RunConfig, progress: &ProgressBar) -> Result<RunOutput> {
     config.validate()?;
     let mut rng = Pcg64::seed_from_u64(config.seed);
@@ -126,7 +129,7 @@ pub fn execute_from(config: &RunConfig, mut sim: Simulation, progress: &Progress
     let sample_steps = config.sample_steps();
     let t0_step = (config.msd_t0 / config.dt).round() as u64;
     let mut tracker = CentreTracker::new(sim.tissue());
-    progress.set_length(total);
+    let initial_state = TissueState::of(&sim);
     let mut samples = Vec::new();
     let mut since_check = 0;
     loop {
@@ -157,20 +160,20 @@ pub fn execute_from(config: &RunConfig, mut sim: Simulation, progress: &Progress
             since_check = 0;
         }
         tracker.update(sim.tissue());
-        progress.set_position(sim.step_count());
+        progress.inc(next - step);
     }
     sim.check_sane()?;
-    progress.finish_and_clear();
     Ok(RunOutput {
         samples,
+        initial_state,
         simulation: sim,
     })
 }
 
 /// The run.json record.
-#[derive(Debug, Clone, Serialize)]
-pub struct RunRecord<'a> {
-    pub config: &'a RunConfig,
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct RunRecord {
+    pub config: RunConfig,
     pub seed: u64,
     /// sha256 of the canonical JSON of the resolved config (which includes the seed).
     pub config_sha256: String,
@@ -180,7 +183,12 @@ pub struct RunRecord<'a> {
     pub steps: u64,
     pub t1: T1Stats,
     pub wall_seconds: f64,
+    /// sha256 of each data file written beside run.json.
+    pub files_sha256: BTreeMap<String, String>,
 }
+
+/// The data files of a run directory (besides run.json).
+pub const DATA_FILES: [&str; 3] = ["timeseries.csv", "initial_state.json", "final_state.json"];
 
 /// Refuses an output directory that already holds a finished run.
 pub fn ensure_fresh(dir: &Path) -> Result<()> {
@@ -201,9 +209,14 @@ pub fn write_outputs(dir: &Path, config: &RunConfig, out: &RunOutput, wall_secon
         w.serialize(s).map_err(|e| Error::io(&ts, e.into()))?;
     }
     w.flush().map_err(|e| Error::io(&ts, e))?;
+    write_json(&dir.join("initial_state.json"), &out.initial_state)?;
     write_json(&dir.join("final_state.json"), &TissueState::of(&out.simulation))?;
+    let mut files_sha256 = BTreeMap::new();
+    for name in DATA_FILES {
+        files_sha256.insert(name.to_string(), file_sha256(&dir.join(name))?);
+    }
     let record = RunRecord {
-        config,
+        config: config.clone(),
         seed: config.seed,
         config_sha256: sha256_hex(config.canonical_json().as_bytes()),
         code_version: code_version(),
@@ -211,8 +224,25 @@ pub fn write_outputs(dir: &Path, config: &RunConfig, out: &RunOutput, wall_secon
         steps: out.simulation.step_count(),
         t1: out.simulation.t1_stats(),
         wall_seconds,
+        files_sha256,
     };
     write_json(&dir.join("run.json"), &record)
+}
+
+/// sha256 of a file's bytes.
+pub fn file_sha256(path: &Path) -> Result<String> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    Ok(sha256_hex(&bytes))
+}
+
+/// Reads timeseries.csv.
+pub fn read_samples(path: &Path) -> Result<Vec<Sample>> {
+    let bad = |m: String| Error::BadData {
+        path: path.into(),
+        message: m,
+    };
+    let mut r = csv::Reader::from_path(path).map_err(|e| bad(e.to_string()))?;
+    r.deserialize().map(|row| row.map_err(|e| bad(e.to_string()))).collect()
 }
 
 fn write_json(path: &Path, value: &impl Serialize) -> Result<()> {

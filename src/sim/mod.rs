@@ -21,7 +21,7 @@ const SLACK_PER_MOVE: f64 = 4.0;
 const MIN_SLACK: f64 = 0.01;
 
 /// Counters of the T1 pass, cumulative over the run.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct T1Stats {
     /// T1s made.
     pub made: u64,

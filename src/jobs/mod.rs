@@ -1,0 +1,213 @@
+//! Running many simulations: a content-addressed cache of finished runs and a parallel
+//! executor. A run's key is the sha256 of the model version and its resolved config
+//! (which includes the seed), so a second request for the same run is a cache hit, a
+//! changed parameter re-runs only what changed, and an interrupted sweep resumes where it
+//! stopped. This module owns the cache directory; it never touches figure outputs.
+//!
+//! **Invariant:** an entry is used only if its run.json names the same config and its
+//! data files match the sha256 recorded there; otherwise it is set aside and re-run.
+
+use crate::error::{Error, Result};
+use crate::run::{self, read_samples, RunConfig, RunRecord, Sample, TissueState, DATA_FILES, MODEL_VERSION};
+use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// A finished run, read back from the cache.
+#[derive(Debug, Clone)]
+pub struct RunData {
+    pub key: String,
+    pub record: RunRecord,
+    pub samples: Vec<Sample>,
+    pub initial_state: TissueState,
+    pub final_state: TissueState,
+}
+
+impl RunData {
+    pub fn config(&self) -> &RunConfig {
+        &self.record.config
+    }
+}
+
+/// The cache key of a run.
+pub fn run_key(config: &RunConfig) -> String {
+    run::sha256_hex(format!("model {MODEL_VERSION}\n{}", config.canonical_json()).as_bytes())
+}
+
+/// The cache of finished runs, one directory per key.
+#[derive(Debug, Clone)]
+pub struct Cache {
+    root: PathBuf,
+}
+
+/// Why a cache entry was not used.
+enum Miss {
+    Absent,
+    Invalid(String),
+}
+
+impl Cache {
+    pub fn new(root: impl Into<PathBuf>) -> Self {
+        Cache { root: root.into() }
+    }
+
+    pub fn entry(&self, key: &str) -> PathBuf {
+        self.root.join("runs").join(key)
+    }
+
+    fn load(&self, key: &str, config: &RunConfig) -> std::result::Result<RunData, Miss> {
+        let dir = self.entry(key);
+        let record_path = dir.join("run.json");
+        if !record_path.exists() {
+            return Err(Miss::Absent);
+        }
+        let invalid = |m: String| Miss::Invalid(m);
+        let text = std::fs::read_to_string(&record_path).map_err(|e| invalid(e.to_string()))?;
+        let record: RunRecord = serde_json::from_str(&text).map_err(|e| invalid(format!("run.json: {e}")))?;
+        if &record.config != config || run_key(&record.config) != key {
+            return Err(invalid("run.json holds a different config than its key says".into()));
+        }
+        for name in DATA_FILES {
+            let expected = record
+                .files_sha256
+                .get(name)
+                .ok_or_else(|| invalid(format!("no sha256 for {name}")))?;
+            let actual = run::file_sha256(&dir.join(name)).map_err(|e| invalid(e.to_string()))?;
+            if &actual != expected {
+                return Err(invalid(format!("{name} does not match its recorded sha256")));
+            }
+        }
+        let samples = read_samples(&dir.join("timeseries.csv")).map_err(|e| invalid(e.to_string()))?;
+        let state = |name: &str| TissueState::load(&dir.join(name)).map_err(|e| invalid(e.to_string()));
+        let (initial_state, final_state) = (state("initial_state.json")?, state("final_state.json")?);
+        Ok(RunData {
+            key: key.to_string(),
+            record,
+            samples,
+            initial_state,
+            final_state,
+        })
+    }
+
+    /// Moves an invalid entry out of the way (kept for inspection, never deleted).
+    fn set_aside(&self, key: &str) -> Result<PathBuf> {
+        let from = self.entry(key);
+        let stamp = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_secs());
+        let to = self.root.join("invalid").join(format!("{key}-{stamp}"));
+        std::fs::create_dir_all(to.parent().unwrap()).map_err(|e| Error::io(&to, e))?;
+        std::fs::rename(&from, &to).map_err(|e| Error::io(&from, e))?;
+        Ok(to)
+    }
+
+    /// Runs one config and stores it under its key: written into a fresh temporary
+    /// directory, then renamed into place, so an interrupted run leaves no entry.
+    fn compute(&self, key: &str, config: &RunConfig, progress: &ProgressBar) -> Result<()> {
+        let start = Instant::now();
+        let out = run::execute(config, progress)?;
+        let tmp = self.root.join("tmp").join(format!("{key}-{}", std::process::id()));
+        if tmp.exists() {
+            std::fs::remove_dir_all(&tmp).map_err(|e| Error::io(&tmp, e))?;
+        }
+        run::write_outputs(&tmp, config, &out, start.elapsed().as_secs_f64())?;
+        let dest = self.entry(key);
+        std::fs::create_dir_all(dest.parent().unwrap()).map_err(|e| Error::io(&dest, e))?;
+        std::fs::rename(&tmp, &dest).map_err(|e| Error::io(&dest, e))
+    }
+
+    /// Makes sure every config has a valid entry (running the missing ones on `jobs`
+    /// threads with progress on stderr) and returns them all, in the given order.
+    pub fn ensure(&self, configs: &[RunConfig], jobs: usize, show_progress: bool) -> Result<Vec<RunData>> {
+        let keys: Vec<String> = configs.iter().map(run_key).collect();
+        let mut missing = Vec::new();
+        for (i, (key, config)) in keys.iter().zip(configs).enumerate() {
+            if missing.iter().any(|&j: &usize| keys[j] == *key) {
+                continue;
+            }
+            match self.load(key, config) {
+                Ok(_) => {}
+                Err(Miss::Absent) => missing.push(i),
+                Err(Miss::Invalid(why)) => {
+                    let moved = self.set_aside(key)?;
+                    eprintln!(
+                        "cache entry {key} is invalid ({why}); moved to {} and re-running",
+                        moved.display()
+                    );
+                    missing.push(i);
+                }
+            }
+        }
+        if !missing.is_empty() {
+            self.run_missing(configs, &keys, &missing, jobs, show_progress)?;
+        }
+        keys.iter()
+            .zip(configs)
+            .map(|(key, config)| {
+                self.load(key, config).map_err(|m| Error::BadData {
+                    path: self.entry(key),
+                    message: match m {
+                        Miss::Absent => "missing right after it was computed".into(),
+                        Miss::Invalid(why) => why,
+                    },
+                })
+            })
+            .collect()
+    }
+
+    fn run_missing(
+        &self,
+        configs: &[RunConfig],
+        keys: &[String],
+        missing: &[usize],
+        jobs: usize,
+        show_progress: bool,
+    ) -> Result<()> {
+        let total_steps: u64 = missing.iter().map(|&i| configs[i].total_steps()).sum();
+        let multi = MultiProgress::new();
+        if !show_progress {
+            multi.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+        }
+        let overall = multi.add(ProgressBar::new(total_steps));
+        overall.set_style(
+            ProgressStyle::with_template("{msg} [{elapsed_precise}] {wide_bar} {percent}% (ETA {eta})")
+                .expect("valid template"),
+        );
+        let done = std::sync::atomic::AtomicUsize::new(0);
+        let message = |d: usize| format!("runs {d}/{}", missing.len());
+        overall.set_message(message(0));
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(jobs.max(1))
+            .build()
+            .map_err(|e| Error::invalid("--jobs", e.to_string()))?;
+        let results: Vec<Result<()>> = pool.install(|| {
+            missing
+                .par_iter()
+                .map(|&i| {
+                    let r = self.compute(&keys[i], &configs[i], &overall);
+                    let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                    overall.set_message(message(d));
+                    r
+                })
+                .collect()
+        });
+        overall.finish_and_clear();
+        results.into_iter().collect()
+    }
+}
+
+/// The default cache directory: `$CELLSORT_CACHE`, else `cache/` in the working directory.
+pub fn default_cache_dir() -> PathBuf {
+    std::env::var_os("CELLSORT_CACHE").map_or_else(|| PathBuf::from("cache"), PathBuf::from)
+}
+
+/// Writes `text` to `path` atomically (temporary file, then rename).
+pub fn write_atomic(path: &Path, text: &[u8]) -> Result<()> {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    }
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
+}
