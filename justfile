@@ -12,3 +12,15 @@ bench *ARGS:
 # Run one simulation from a TOML config into DIR.
 simulate CONFIG DIR:
     cargo run --release -- simulate --config {{CONFIG}} --out {{DIR}}
+
+# Make one figure at a scale (smoke | reduced | full).
+figure NAME SCALE="reduced":
+    cargo run --release -- figure {{NAME}} --scale {{SCALE}}
+
+# Every figure at reduced scale.
+figures:
+    cargo run --release -- figure all
+
+# Every claim at reduced scale against expected/claims-reduced.snap (non-zero exit on a difference).
+validate:
+    cargo run --release -- validate

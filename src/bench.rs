@@ -46,6 +46,17 @@ pub fn run(opts: BenchOptions) -> Result<f64> {
     let start = Instant::now();
     sim.advance(opts.steps, 0)?;
     let secs = start.elapsed().as_secs_f64();
+    // A second pass, timing each stage (the clock reads cost a little; the headline
+    // number above is taken without them).
+    let mut stage_secs = [0.0; 3];
+    let mut last = Instant::now();
+    for _ in 0..opts.steps {
+        sim.step_marked(|stage| {
+            let now = Instant::now();
+            stage_secs[stage as usize] += (now - last).as_secs_f64();
+            last = now;
+        });
+    }
     let t1_after = sim.t1_stats();
     let cells = sim.tissue().n_cells();
     let ns = secs * 1e9 / (opts.steps as f64 * cells as f64);
@@ -66,8 +77,24 @@ pub fn run(opts: BenchOptions) -> Result<f64> {
         "T1 full scans (timed)",
         t1_after.full_scans - t1_before.full_scans
     );
+    let per_step = |a: u64, b: u64| (a - b) as f64 / opts.steps as f64;
+    println!(
+        "{:<28} {:.1} listed, {:.1} short, {:.1} made",
+        "T1 candidates per step",
+        per_step(t1_after.candidates, t1_before.candidates),
+        per_step(t1_after.short, t1_before.short),
+        per_step(t1_after.made, t1_before.made)
+    );
     println!("{:<28} {:.3} s", "wall time", secs);
     println!("{:<28} {:.2}", "µs per step", secs * 1e6 / opts.steps as f64);
+    let per = |s: f64| s * 1e9 / (opts.steps as f64 * cells as f64);
+    println!(
+        "{:<28} forces {:.2}, move {:.2}, T1s {:.2}",
+        "stages (ns per cell-step)",
+        per(stage_secs[0]),
+        per(stage_secs[1]),
+        per(stage_secs[2])
+    );
     println!("ns_per_cell_step={ns:.2}");
     Ok(ns)
 }

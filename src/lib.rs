@@ -31,7 +31,7 @@ pub use run::{
     code_version, execute, random_mixture, sha256_hex, tissue_digest, write_outputs, RunConfig, RunOutput, Sample,
     TissueState, MODEL_VERSION,
 };
-pub use sim::{Simulation, T1Stats};
+pub use sim::{Simulation, Stage, T1Stats};
 pub use tissue::{
     cell_centre, cell_shape, hexagon_side, CellShape, CellType, LatticeSpec, PeriodicBox, T1Refusal, Tissue,
     TopologyError, Vec2, MAX_SIDES,

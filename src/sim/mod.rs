@@ -20,6 +20,14 @@ const SLACK_PER_MOVE: f64 = 4.0;
 /// The smallest slack (a fraction of ℓ_T1).
 const MIN_SLACK: f64 = 0.01;
 
+/// The stages of a step, in order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    Forces,
+    Move,
+    T1,
+}
+
 /// Counters of the T1 pass, cumulative over the run.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct T1Stats {
@@ -33,6 +41,10 @@ pub struct T1Stats {
     pub refused_other: u64,
     /// Steps in which vertices moved too far for the candidate list (full scan used).
     pub full_scans: u64,
+    /// Junctions listed as T1 candidates by the force pass.
+    pub candidates: u64,
+    /// Candidates that were shorter than ℓ_T1 after the move.
+    pub short: u64,
 }
 
 /// A tissue with its parameters and clock; advances by explicit Euler steps.
@@ -91,17 +103,23 @@ impl Simulation {
 
     /// One explicit Euler step: forces → move → T1s.
     pub fn step(&mut self) {
+        self.step_marked(|_| {});
+    }
+
+    /// One step, calling `mark(stage)` as each stage ends (for the benchmark's
+    /// breakdown; a no-op `mark` compiles away).
+    #[inline(always)]
+    pub fn step_marked(&mut self, mut mark: impl FnMut(Stage)) {
         let slack = (SLACK_PER_MOVE * self.last_max_move).max(MIN_SLACK * self.params.t1_threshold);
-        compute_forces(
-            &self.tissue,
-            &self.params,
-            self.params.t1_threshold + slack,
-            &mut self.buffers,
-        );
+        let candidate_length = self.params.t1_threshold + slack;
+        compute_forces(&self.tissue, &self.params, candidate_length, &mut self.buffers);
+        mark(Stage::Forces);
         let max_move = self.move_vertices();
+        mark(Stage::Move);
         self.resolve_t1s(2.0 * max_move <= slack);
         self.last_max_move = max_move;
         self.step += 1;
+        mark(Stage::T1);
     }
 
     /// Advances `n` steps, checking the state every `check_every` steps (0 = only at
@@ -120,13 +138,14 @@ impl Simulation {
     fn move_vertices(&mut self) -> f64 {
         let dt = self.params.dt;
         let bbox = self.tissue.bbox;
-        let mut max_sq: f64 = 0.0;
-        for (r, f) in self.tissue.positions.iter_mut().zip(&self.buffers.forces) {
+        // Four running maxima, so that the maximum is not one long dependency chain.
+        let mut max_sq = [0.0f64; 4];
+        for (i, (r, f)) in self.tissue.positions.iter_mut().zip(&self.buffers.forces).enumerate() {
             let d = dt * f;
-            max_sq = max_sq.max(d.norm_squared());
+            max_sq[i % 4] = max_sq[i % 4].max(d.norm_squared());
             *r = bbox.wrap(*r + d);
         }
-        max_sq.sqrt()
+        max_sq.into_iter().fold(0.0, f64::max).sqrt()
     }
 
     /// `complete`: the force pass's candidate list holds every junction that can now be
@@ -138,6 +157,7 @@ impl Simulation {
         let short_now =
             |&(a, b): &(u32, u32)| bbox.minimum_image(positions[b as usize] - positions[a as usize]).norm() < threshold;
         self.t1_queue.clear();
+        self.t1.candidates += self.buffers.short_junctions.len() as u64;
         if complete {
             self.t1_queue
                 .extend(self.buffers.short_junctions.iter().filter(|j| short_now(j)));
@@ -155,6 +175,7 @@ impl Simulation {
         }
         // A canonical order, so that the T1s made do not depend on how they were found.
         self.t1_queue.sort_unstable();
+        self.t1.short += self.t1_queue.len() as u64;
         let stamp = self.step + 1;
         for &(a, b) in &self.t1_queue {
             if self.t1_stamp[a as usize] == stamp || self.t1_stamp[b as usize] == stamp {

@@ -130,26 +130,33 @@ impl Ring {
         self.as_slice().iter().position(|&v| v == vertex)
     }
 
-    /// The vertex after `at` (cyclically).
-    pub fn next(&self, at: usize) -> u32 {
-        self.vertices[(at + 1) % self.len()]
-    }
-
+    // T1s call these constantly; they shift a handful of slots by hand and re-pad only
+    // what changed (all the padding only when the first vertex changes).
     pub(crate) fn remove_at(&mut self, at: usize) {
         let n = self.len();
-        self.vertices.copy_within(at + 1..n, at);
+        for k in at..n - 1 {
+            self.vertices[k] = self.vertices[k + 1];
+        }
         self.len -= 1;
-        self.repad();
+        if at == 0 {
+            self.repad();
+        } else {
+            self.vertices[n - 1] = self.vertices[0];
+        }
     }
 
     /// Inserts `vertex` so that it sits at index `at` (shifting the rest).
     pub(crate) fn insert_at(&mut self, at: usize, vertex: u32) {
         let n = self.len();
         assert!(n < MAX_SIDES);
-        self.vertices.copy_within(at..n, at + 1);
+        for k in (at..n).rev() {
+            self.vertices[k + 1] = self.vertices[k];
+        }
         self.vertices[at] = vertex;
         self.len += 1;
-        self.repad();
+        if at == 0 {
+            self.repad();
+        }
     }
 }
 
@@ -262,8 +269,16 @@ impl Tissue {
         let ring = &self.rings[cell];
         let batch = &mut self.slot_batches[cell / 8];
         let lane = cell % 8;
+        let old_len = batch.sides[lane] as usize;
         batch.sides[lane] = ring.len() as u32;
-        for (k, row) in batch.slots.iter_mut().enumerate() {
+        // Slots past both the old and the new length hold the first vertex already,
+        // unless the first vertex itself changed.
+        let rows = if batch.slots[0][lane] == ring.padded(0) {
+            old_len.max(ring.len()) + 1
+        } else {
+            MAX_SIDES + 1
+        };
+        for (k, row) in batch.slots.iter_mut().enumerate().take(rows) {
             row[lane] = ring.padded(k);
         }
     }

@@ -24,20 +24,22 @@ impl Tissue {
     /// cells at its ends gain one each. Cell indices are unchanged.
     pub fn t1(&mut self, a: u32, b: u32, new_length: f64) -> Result<(), T1Refusal> {
         let (ca, cb) = (self.vertex_cells[a as usize], self.vertex_cells[b as usize]);
-        let mut shared = ca.iter().copied().filter(|c| cb.contains(c));
-        let (Some(s0), Some(s1), None) = (shared.next(), shared.next(), shared.next()) else {
-            return Err(T1Refusal::Degenerate);
-        };
-        // c1 traverses a → b (it lies to the left of a → b), c2 traverses b → a.
-        let follows = |cell: u32, x: u32, y: u32| {
-            let ring = &self.rings[cell as usize];
-            ring.position(x).is_some_and(|i| ring.next(i) == y)
-        };
-        let (c1, c2) = if follows(s0, a, b) && follows(s1, b, a) {
-            (s0, s1)
-        } else if follows(s1, a, b) && follows(s0, b, a) {
-            (s1, s0)
-        } else {
+        // The two cells that share the junction: c1 traverses a → b (it lies to the
+        // left of a → b), c2 traverses b → a. `at1`, `at2`: where a sits in each.
+        let (mut c1, mut c2) = (None, None);
+        for c in ca.into_iter().filter(|c| cb.contains(c)) {
+            let ring = &self.rings[c as usize];
+            let at = ring.position(a).ok_or(T1Refusal::Degenerate)?;
+            let n = ring.len();
+            if ring.padded((at + 1) % n) == b && c1.is_none() {
+                c1 = Some((c, at));
+            } else if ring.padded((at + n - 1) % n) == b && c2.is_none() {
+                c2 = Some((c, at));
+            } else {
+                return Err(T1Refusal::Degenerate);
+            }
+        }
+        let (Some((c1, at1)), Some((c2, at2))) = (c1, c2) else {
             return Err(T1Refusal::Degenerate);
         };
         let cell_a = ca
@@ -69,13 +71,12 @@ impl Tissue {
         // cell_b and b to c2, cell_a, cell_b; cell_a reads a2, b, a, a1 and cell_b reads
         // b1, a, b, b2.
         let r1 = &mut self.rings[c1 as usize];
-        r1.remove_at(r1.position(b).unwrap());
-        let r2 = &mut self.rings[c2 as usize];
-        r2.remove_at(r2.position(a).unwrap());
+        r1.remove_at((at1 + 1) % r1.len());
+        self.rings[c2 as usize].remove_at(at2);
         let ra = &mut self.rings[cell_a as usize];
-        ra.insert_at(ra.position(a).unwrap(), b);
+        ra.insert_at(ra.position(a).ok_or(T1Refusal::Degenerate)?, b);
         let rb = &mut self.rings[cell_b as usize];
-        rb.insert_at(rb.position(b).unwrap(), a);
+        rb.insert_at(rb.position(b).ok_or(T1Refusal::Degenerate)?, a);
         replace(&mut self.vertex_cells[a as usize], c2, cell_b);
         replace(&mut self.vertex_cells[b as usize], c1, cell_a);
         for c in [c1, c2, cell_a, cell_b] {
