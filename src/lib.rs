@@ -18,7 +18,8 @@ mod tissue;
 
 pub use error::{Error, Result};
 pub use experiments::{
-    find as find_experiment, make_figures, registry, Claim, ClaimsFile, Experiment, FigureOptions, Scale, Verdict,
+    find as find_experiment, make_figures, registry, verdict_lines, Claim, ClaimsFile, Experiment, FigureOptions,
+    Scale, Verdict,
 };
 pub use forces::elastic::Elastic;
 pub use forces::{compute_forces, ForceBuffers};

@@ -2,7 +2,7 @@
 //! the paper's headline claims (1–3) at reduced scale, the smallest at which they are
 //! judged (about ten minutes on two cores: the whole Fig. 1 grid).
 
-use cellsort::{make_figures, registry, Experiment, FigureOptions, Scale, Verdict};
+use cellsort::{make_figures, registry, Experiment, FigureOptions, Scale};
 use std::path::PathBuf;
 
 fn scratch(name: &str) -> PathBuf {
@@ -84,13 +84,7 @@ fn headline_claims_at_reduced_scale() {
         .map(|n| cellsort::find_experiment(n).unwrap())
         .collect();
     let files = make_figures(&chosen, &opts).unwrap();
-    let mut report = String::new();
-    for f in &files {
-        for c in &f.claims {
-            let v = if c.verdict == Verdict::Pass { "PASS" } else { "FAIL" };
-            report += &format!("{} claim {}: {v}\n", f.experiment, c.id);
-        }
-    }
+    let report = cellsort::verdict_lines(&files).join("\n");
     insta::with_settings!({ snapshot_path => "../expected", prepend_module_to_snapshot => false }, {
         insta::assert_snapshot!("claims_fig1_reduced", report);
     });

@@ -46,6 +46,15 @@ pub enum Verdict {
     Fail,
 }
 
+impl std::fmt::Display for Verdict {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Verdict::Pass => "PASS",
+            Verdict::Fail => "FAIL",
+        })
+    }
+}
+
 impl Verdict {
     pub fn from_bool(ok: bool) -> Self {
         if ok {
@@ -163,11 +172,10 @@ pub fn claims_table(files: &[ClaimsFile]) -> String {
     let mut s = String::new();
     for f in files.iter().filter(|f| !f.claims.is_empty()) {
         for c in &f.claims {
-            let verdict = match c.verdict {
-                Verdict::Pass => "PASS",
-                Verdict::Fail => "FAIL",
-            };
-            s += &format!("{:<7} claim {:<3} {:<5} {}\n", f.experiment, c.id, verdict, c.statement);
+            s += &format!(
+                "{:<7} claim {:<3} {:<5} {}\n",
+                f.experiment, c.id, c.verdict, c.statement
+            );
             s += &format!("{:<19}{}\n", "", c.numbers);
         }
     }
@@ -199,7 +207,7 @@ pub fn verdict_lines(files: &[ClaimsFile]) -> Vec<String> {
         .flat_map(|f| {
             f.claims
                 .iter()
-                .map(move |c| format!("{} claim {}: {:?}", f.experiment, c.id, c.verdict))
+                .map(move |c| format!("{} claim {}: {}", f.experiment, c.id, c.verdict))
         })
         .collect();
     v.sort();

@@ -63,6 +63,16 @@ fn range_of(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// A tick label: shortest form, no "-0".
+fn tick(v: f64) -> String {
+    let r = (v * 1e6).round() / 1e6;
+    if r == 0.0 {
+        "0".into()
+    } else {
+        format!("{r}")
+    }
+}
+
 /// Draws a line plot into an SVG file.
 pub fn line_plot(path: &Path, plot: &LinePlot) -> Result<()> {
     let err = |e: &dyn std::fmt::Display| plot_error(path, e);
@@ -90,6 +100,8 @@ pub fn line_plot(path: &Path, plot: &LinePlot) -> Result<()> {
         .x_desc(plot.x_label.as_str())
         .y_desc(plot.y_label.as_str())
         .axis_desc_style(("sans-serif", 18))
+        .x_label_formatter(&|x| tick(*x))
+        .y_label_formatter(&|y| tick(*y))
         .light_line_style(WHITE.mix(0.0))
         .draw()
         .map_err(|e| err(&e))?;
@@ -128,7 +140,7 @@ pub fn line_plot(path: &Path, plot: &LinePlot) -> Result<()> {
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 14))
-            .position(SeriesLabelPosition::LowerRight)
+            .position(SeriesLabelPosition::UpperRight)
             .draw()
             .map_err(|e| err(&e))?;
     }
