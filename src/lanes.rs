@@ -20,8 +20,6 @@ pub trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = S
     fn gt(self, other: Self) -> Self::Mask;
     fn select(mask: Self::Mask, yes: Self, no: Self) -> Self;
     fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask;
-    /// Bit `i` set where lane `i` of the mask is true.
-    fn mask_bits(mask: Self::Mask) -> u32;
     /// Loads up to WIDTH consecutive values (missing lanes read 0).
     fn load(values: &[f64]) -> Self;
     /// Stores the WIDTH lanes into `out[..WIDTH]`.
@@ -30,7 +28,8 @@ pub trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = S
     /// The k-th vertex of each cell's ring (rings are padded with their first vertex,
     /// so any k ≤ MAX_SIDES is valid; missing lanes read vertex 0).
     fn vertex_at(cells: Cells, k: usize) -> Self::Index;
-    fn index_lane(index: Self::Index, i: usize) -> u32;
+    /// Appends [from_i, to_i] for every lane i where `mask` holds and from_i < to_i.
+    fn push_ordered_pairs(out: &mut Vec<[u32; 2]>, mask: Self::Mask, from: Self::Index, to: Self::Index);
     /// Slot k of lane i (as `vertex_at`, for one lane).
     fn slot(cells: Cells, k: usize, i: usize) -> u32;
     /// The most sides among the batch's cells.
@@ -77,10 +76,6 @@ impl Lanes for f64 {
         a & b
     }
     #[inline(always)]
-    fn mask_bits(mask: bool) -> u32 {
-        mask as u32
-    }
-    #[inline(always)]
     fn load(values: &[f64]) -> Self {
         values[0]
     }
@@ -93,8 +88,10 @@ impl Lanes for f64 {
         cells.rings[0].padded(k)
     }
     #[inline(always)]
-    fn index_lane(index: u32, _: usize) -> u32 {
-        index
+    fn push_ordered_pairs(out: &mut Vec<[u32; 2]>, mask: bool, from: u32, to: u32) {
+        if mask && from < to {
+            out.push([from, to]);
+        }
     }
     #[inline(always)]
     fn slot(cells: Cells, k: usize, _: usize) -> u32 {
@@ -183,14 +180,6 @@ mod portable {
             std::array::from_fn(|i| a[i] & b[i])
         }
         #[inline(always)]
-        fn mask_bits(mask: [bool; 8]) -> u32 {
-            let mut bits = 0;
-            for (i, &m) in mask.iter().enumerate() {
-                bits |= (m as u32) << i;
-            }
-            bits
-        }
-        #[inline(always)]
         fn load(values: &[f64]) -> Self {
             if values.len() >= 8 {
                 F64x8(values[..8].try_into().unwrap())
@@ -207,8 +196,12 @@ mod portable {
             cells.slots.slots[k]
         }
         #[inline(always)]
-        fn index_lane(index: [u32; 8], i: usize) -> u32 {
-            index[i]
+        fn push_ordered_pairs(out: &mut Vec<[u32; 2]>, mask: [bool; 8], from: [u32; 8], to: [u32; 8]) {
+            for i in 0..8 {
+                if mask[i] && from[i] < to[i] {
+                    out.push([from[i], to[i]]);
+                }
+            }
         }
         #[inline(always)]
         fn slot(cells: Cells, k: usize, i: usize) -> u32 {
@@ -296,10 +289,6 @@ mod avx512 {
             a & b
         }
         #[inline(always)]
-        fn mask_bits(mask: __mmask8) -> u32 {
-            mask as u32
-        }
-        #[inline(always)]
         fn load(values: &[f64]) -> Self {
             if values.len() >= 8 {
                 // SAFETY: at least eight values are readable.
@@ -330,11 +319,20 @@ mod avx512 {
             cells.slots.sides.into_iter().max().unwrap_or(0) as usize
         }
         #[inline(always)]
-        fn index_lane(index: __m256i, i: usize) -> u32 {
-            let mut out = [0u32; 8];
-            // SAFETY: `out` holds eight 32-bit integers.
-            unsafe { _mm256_storeu_si256(out.as_mut_ptr() as *mut __m256i, index) };
-            out[i]
+        fn push_ordered_pairs(out: &mut Vec<[u32; 2]>, mask: __mmask8, from: __m256i, to: __m256i) {
+            // Branch-free: compress the selected pairs (as u64 = to << 32 | from, i.e. the
+            // memory layout of [from, to]) straight into the vector's spare capacity.
+            out.reserve(8);
+            // SAFETY: `reserve(8)` leaves room for the at most eight pairs written, and
+            // `set_len` covers exactly the pairs the compress store wrote.
+            unsafe {
+                let m = mask & _mm256_cmplt_epu32_mask(from, to);
+                let pairs =
+                    _mm512_or_si512(_mm512_cvtepu32_epi64(from), _mm512_slli_epi64::<32>(_mm512_cvtepu32_epi64(to)));
+                let len = out.len();
+                _mm512_mask_compressstoreu_epi64(out.as_mut_ptr().add(len) as *mut i64, m, pairs);
+                out.set_len(len + m.count_ones() as usize);
+            }
         }
         #[inline(always)]
         fn side_counts(cells: Cells) -> __m256i {

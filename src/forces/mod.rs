@@ -46,7 +46,7 @@ pub struct ForceBuffers {
     /// Each cell's shape, as seen by the last force pass.
     pub shapes: Vec<CellShape>,
     /// Junctions (from, to) with from < to that were shorter than the candidate length.
-    pub short_junctions: Vec<(u32, u32)>,
+    pub short_junctions: Vec<[u32; 2]>,
 }
 
 /// The batch width of the force pass.
@@ -86,7 +86,7 @@ pub(crate) fn compute_forces_in<L: Lanes>(
             sides,
             &mut junctions,
             candidate_length,
-            |a, b| short.push((a, b)),
+            short,
         );
         shapes.store(&mut out.shapes[first..first + rings.len()]);
         let mut c = ShapeCoefficients::zero();

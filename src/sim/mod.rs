@@ -57,7 +57,7 @@ pub struct Simulation {
     buffers: ForceBuffers,
     /// Step index + 1 at which each vertex last took part in a T1.
     t1_stamp: Vec<u64>,
-    t1_queue: Vec<(u32, u32)>,
+    t1_queue: Vec<[u32; 2]>,
     /// The largest vertex move of the last step.
     last_max_move: f64,
 }
@@ -155,7 +155,7 @@ impl Simulation {
         let bbox = self.tissue.bbox;
         let positions = &self.tissue.positions;
         let short_now =
-            |&(a, b): &(u32, u32)| bbox.minimum_image(positions[b as usize] - positions[a as usize]).norm() < threshold;
+            |&[a, b]: &[u32; 2]| bbox.minimum_image(positions[b as usize] - positions[a as usize]).norm() < threshold;
         self.t1_queue.clear();
         self.t1.candidates += self.buffers.short_junctions.len() as u64;
         if complete {
@@ -166,8 +166,8 @@ impl Simulation {
             for ring in &self.tissue.rings {
                 let vs = ring.as_slice();
                 for k in 0..vs.len() {
-                    let j = (vs[k], vs[(k + 1) % vs.len()]);
-                    if j.0 < j.1 && short_now(&j) {
+                    let j = [vs[k], vs[(k + 1) % vs.len()]];
+                    if j[0] < j[1] && short_now(&j) {
                         self.t1_queue.push(j);
                     }
                 }
@@ -177,7 +177,7 @@ impl Simulation {
         self.t1_queue.sort_unstable();
         self.t1.short += self.t1_queue.len() as u64;
         let stamp = self.step + 1;
-        for &(a, b) in &self.t1_queue {
+        for &[a, b] in &self.t1_queue {
             if self.t1_stamp[a as usize] == stamp || self.t1_stamp[b as usize] == stamp {
                 self.t1.skipped_busy_vertex += 1;
                 continue;

@@ -81,8 +81,8 @@ impl<L: Lanes> Junctions<L> {
 }
 
 /// Walks the rings of a batch of cells (`sides` = the most sides among them): fills
-/// `junctions`, calls `on_short(from, to)` for each junction shorter than `short`, and
-/// returns the shapes.
+/// `junctions`, appends each junction [from, to] with from < to that is shorter than
+/// `short` to `short_out`, and returns the shapes.
 #[inline(always)]
 pub(crate) fn trace_cells<L: Lanes>(
     bbox: &PeriodicBox,
@@ -91,7 +91,7 @@ pub(crate) fn trace_cells<L: Lanes>(
     sides: usize,
     junctions: &mut Junctions<L>,
     short: f64,
-    mut on_short: impl FnMut(u32, u32),
+    short_out: &mut Vec<[u32; 2]>,
 ) -> Shapes<L> {
     let zero = L::splat(0.0);
     let one = L::splat(1.0);
@@ -131,15 +131,7 @@ pub(crate) fn trace_cells<L: Lanes>(
             L::select(real, dy, closing[1]),
             L::select(real, inv, closing[2]),
         ];
-        let mut bits = L::mask_bits(L::and(real, L::lt(length, short)));
-        while bits != 0 {
-            let lane = bits.trailing_zeros() as usize;
-            bits &= bits - 1;
-            let (a, b) = (L::index_lane(from, lane), L::index_lane(to, lane));
-            if a < b {
-                on_short(a, b);
-            }
-        }
+        L::push_ordered_pairs(short_out, L::and(real, L::lt(length, short)), from, to);
         from = to;
         (px, py) = (nx, ny);
     }
@@ -160,15 +152,7 @@ pub fn cell_shape(tissue: &Tissue, cell: usize) -> CellShape {
     };
     let mut j = Junctions::<f64>::new();
     let mut out = [CellShape::default()];
-    trace_cells(
-        &tissue.bbox,
-        &tissue.positions,
-        cells,
-        cells.rings[0].len(),
-        &mut j,
-        0.0,
-        |_, _| {},
-    )
+    trace_cells(&tissue.bbox, &tissue.positions, cells, cells.rings[0].len(), &mut j, 0.0, &mut Vec::new())
     .store(&mut out);
     out[0]
 }
