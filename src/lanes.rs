@@ -19,6 +19,11 @@ pub trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = S
     fn lt(self, other: Self) -> Self::Mask;
     fn gt(self, other: Self) -> Self::Mask;
     fn select(mask: Self::Mask, yes: Self, no: Self) -> Self;
+    /// Lane-wise maximum (`other` where other > self).
+    fn max(self, other: Self) -> Self;
+    fn abs(self) -> Self;
+    /// The largest lane.
+    fn max_lane(self) -> f64;
     fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask;
     /// Loads up to WIDTH consecutive values (missing lanes read 0).
     fn load(values: &[f64]) -> Self;
@@ -76,6 +81,22 @@ impl Lanes for f64 {
         a & b
     }
     #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        if other > self {
+            other
+        } else {
+            self
+        }
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        f64::abs(self)
+    }
+    #[inline(always)]
+    fn max_lane(self) -> f64 {
+        self
+    }
+    #[inline(always)]
     fn load(values: &[f64]) -> Self {
         values[0]
     }
@@ -114,6 +135,59 @@ impl Lanes for f64 {
         let r = positions[index as usize];
         (r.x, r.y)
     }
+}
+
+/// The explicit Euler move r ← r + Δt f of every vertex, wrapped back into the box,
+/// `L::WIDTH / 2` vertices at a time (x and y interleaved). Returns √2 times the
+/// largest displacement component, a bound on the largest displacement.
+#[inline(always)]
+pub fn euler_move<L: Lanes>(
+    positions: &mut [Vec2],
+    forces: &[Vec2],
+    dt: f64,
+    bbox: &crate::tissue::PeriodicBox,
+) -> f64 {
+    assert_eq!(positions.len(), forces.len());
+    // SAFETY: a Vec2 is two contiguous f64 (nalgebra's column storage), so a slice of n
+    // Vec2 is a slice of 2n f64 with the same alignment.
+    let (r, f) = unsafe {
+        (
+            std::slice::from_raw_parts_mut(positions.as_mut_ptr() as *mut f64, 2 * positions.len()),
+            std::slice::from_raw_parts(forces.as_ptr() as *const f64, 2 * forces.len()),
+        )
+    };
+    let lengths: [f64; 8] = std::array::from_fn(|i| if i % 2 == 0 { bbox.lx } else { bbox.ly });
+    let (box_len, zero, step) = (L::load(&lengths), L::splat(0.0), L::splat(dt));
+    let mut largest = zero;
+    let mut chunks = r.chunks_exact_mut(L::WIDTH).zip(f.chunks_exact(L::WIDTH));
+    for (rc, fc) in &mut chunks {
+        let d = step * L::load(fc);
+        largest = largest.max(d.abs());
+        let moved = L::load(rc) + d;
+        // As PeriodicBox::wrap: subtract L at or past L, add L below 0.
+        L::select(
+            L::lt(moved, box_len),
+            L::select(L::lt(moved, zero), moved + box_len, moved),
+            moved - box_len,
+        )
+        .store(rc);
+    }
+    let mut largest = largest.max_lane();
+    let done = r.len() / L::WIDTH * L::WIDTH;
+    for i in done..r.len() {
+        let d = dt * f[i];
+        largest = <f64 as Lanes>::max(largest, d.abs());
+        let l = if i % 2 == 0 { bbox.lx } else { bbox.ly };
+        let moved = r[i] + d;
+        r[i] = if moved >= l {
+            moved - l
+        } else if moved < 0.0 {
+            moved + l
+        } else {
+            moved
+        };
+    }
+    std::f64::consts::SQRT_2 * largest
 }
 
 #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
@@ -178,6 +252,18 @@ mod portable {
         #[inline(always)]
         fn and(a: [bool; 8], b: [bool; 8]) -> [bool; 8] {
             std::array::from_fn(|i| a[i] & b[i])
+        }
+        #[inline(always)]
+        fn max(self, o: Self) -> Self {
+            F64x8(std::array::from_fn(|i| <f64 as Lanes>::max(self.0[i], o.0[i])))
+        }
+        #[inline(always)]
+        fn abs(self) -> Self {
+            F64x8(self.0.map(f64::abs))
+        }
+        #[inline(always)]
+        fn max_lane(self) -> f64 {
+            self.0.into_iter().fold(f64::NEG_INFINITY, <f64 as Lanes>::max)
         }
         #[inline(always)]
         fn load(values: &[f64]) -> Self {
@@ -289,6 +375,20 @@ mod avx512 {
             a & b
         }
         #[inline(always)]
+        fn max(self, o: Self) -> Self {
+            Self::select(Self::gt(o, self), o, self)
+        }
+        #[inline(always)]
+        fn abs(self) -> Self {
+            F64x8(unsafe { _mm512_abs_pd(self.0) })
+        }
+        #[inline(always)]
+        fn max_lane(self) -> f64 {
+            let mut out = [0.0; 8];
+            self.store(&mut out);
+            out.into_iter().fold(f64::NEG_INFINITY, <f64 as Lanes>::max)
+        }
+        #[inline(always)]
         fn load(values: &[f64]) -> Self {
             if values.len() >= 8 {
                 // SAFETY: at least eight values are readable.
@@ -327,8 +427,10 @@ mod avx512 {
             // `set_len` covers exactly the pairs the compress store wrote.
             unsafe {
                 let m = mask & _mm256_cmplt_epu32_mask(from, to);
-                let pairs =
-                    _mm512_or_si512(_mm512_cvtepu32_epi64(from), _mm512_slli_epi64::<32>(_mm512_cvtepu32_epi64(to)));
+                let pairs = _mm512_or_si512(
+                    _mm512_cvtepu32_epi64(from),
+                    _mm512_slli_epi64::<32>(_mm512_cvtepu32_epi64(to)),
+                );
                 let len = out.len();
                 _mm512_mask_compressstoreu_epi64(out.as_mut_ptr().add(len) as *mut i64, m, pairs);
                 out.set_len(len + m.count_ones() as usize);
@@ -355,5 +457,30 @@ mod avx512 {
                 (F64x8(x), F64x8(y))
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tissue::PeriodicBox;
+
+    #[test]
+    fn euler_move_wraps_like_the_box_and_is_the_same_at_every_width() {
+        let bbox = PeriodicBox { lx: 3.0, ly: 2.0 };
+        // 11 vertices (not a multiple of 4, so the scalar tail runs too), some pushed
+        // across each edge of the box.
+        let start: Vec<Vec2> = (0..11).map(|i| Vec2::new(0.29 * i as f64 % 3.0, 0.37 * i as f64 % 2.0)).collect();
+        let forces: Vec<Vec2> = (0..11).map(|i| Vec2::new(40.0 * ((i % 3) as f64 - 1.0), -30.0 * ((i % 2) as f64))).collect();
+        let (mut one, mut eight) = (start.clone(), start.clone());
+        let a = euler_move::<f64>(&mut one, &forces, 0.01, &bbox);
+        let b = euler_move::<F64x8>(&mut eight, &forces, 0.01, &bbox);
+        assert_eq!(a.to_bits(), b.to_bits());
+        for ((p, q), (r, f)) in one.iter().zip(&eight).zip(start.iter().zip(&forces)) {
+            assert_eq!((p.x.to_bits(), p.y.to_bits()), (q.x.to_bits(), q.y.to_bits()));
+            assert_eq!(*p, bbox.wrap(r + 0.01 * f), "same as PeriodicBox::wrap");
+            assert!((0.0..3.0).contains(&p.x) && (0.0..2.0).contains(&p.y));
+        }
+        assert!((a - std::f64::consts::SQRT_2 * 0.4).abs() < 1e-12);
     }
 }

@@ -135,17 +135,15 @@ impl Simulation {
     }
 
     /// Returns the largest vertex displacement of the move.
+    /// Returns a bound on the largest vertex displacement of the move (√2 times the
+    /// largest displacement component).
     fn move_vertices(&mut self) -> f64 {
-        let dt = self.params.dt;
-        let bbox = self.tissue.bbox;
-        // Four running maxima, so that the maximum is not one long dependency chain.
-        let mut max_sq = [0.0f64; 4];
-        for (i, (r, f)) in self.tissue.positions.iter_mut().zip(&self.buffers.forces).enumerate() {
-            let d = dt * f;
-            max_sq[i % 4] = max_sq[i % 4].max(d.norm_squared());
-            *r = bbox.wrap(*r + d);
-        }
-        max_sq.into_iter().fold(0.0, f64::max).sqrt()
+        crate::lanes::euler_move::<crate::lanes::F64x8>(
+            &mut self.tissue.positions,
+            &self.buffers.forces,
+            self.params.dt,
+            &self.tissue.bbox,
+        )
     }
 
     /// `complete`: the force pass's candidate list holds every junction that can now be

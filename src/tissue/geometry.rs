@@ -152,7 +152,15 @@ pub fn cell_shape(tissue: &Tissue, cell: usize) -> CellShape {
     };
     let mut j = Junctions::<f64>::new();
     let mut out = [CellShape::default()];
-    trace_cells(&tissue.bbox, &tissue.positions, cells, cells.rings[0].len(), &mut j, 0.0, &mut Vec::new())
+    trace_cells(
+        &tissue.bbox,
+        &tissue.positions,
+        cells,
+        cells.rings[0].len(),
+        &mut j,
+        0.0,
+        &mut Vec::new(),
+    )
     .store(&mut out);
     out[0]
 }
