@@ -35,10 +35,16 @@ pub trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = S
     fn vertex_at(cells: Cells, k: usize) -> Self::Index;
     /// Appends [from_i, to_i] for every lane i where `mask` holds and from_i < to_i.
     fn push_ordered_pairs(out: &mut Vec<[u32; 2]>, mask: Self::Mask, from: Self::Index, to: Self::Index);
-    /// Slot k of lane i (as `vertex_at`, for one lane).
-    fn slot(cells: Cells, k: usize, i: usize) -> u32;
-    /// The most sides among the batch's cells.
-    fn max_sides(cells: Cells) -> usize;
+    /// Slot k of lane i (as `vertex_at`, for one lane). By default: a batch of eight.
+    #[inline(always)]
+    fn slot(cells: Cells, k: usize, i: usize) -> u32 {
+        cells.slots.slots[k][i]
+    }
+    /// The most sides among the batch's cells. By default: a batch of eight.
+    #[inline(always)]
+    fn max_sides(cells: Cells) -> usize {
+        cells.slots.sides.into_iter().max().unwrap_or(0) as usize
+    }
     /// Each cell's number of sides.
     fn side_counts(cells: Cells) -> Self::Index;
     /// Lanes whose cell has more than k sides.
@@ -290,14 +296,6 @@ mod portable {
             }
         }
         #[inline(always)]
-        fn slot(cells: Cells, k: usize, i: usize) -> u32 {
-            cells.slots.slots[k][i]
-        }
-        #[inline(always)]
-        fn max_sides(cells: Cells) -> usize {
-            cells.slots.sides.into_iter().max().unwrap_or(0) as usize
-        }
-        #[inline(always)]
         fn side_counts(cells: Cells) -> [u32; 8] {
             cells.slots.sides
         }
@@ -411,14 +409,6 @@ mod avx512 {
             unsafe { _mm256_load_si256(cells.slots.slots[k].as_ptr() as *const __m256i) }
         }
         #[inline(always)]
-        fn slot(cells: Cells, k: usize, i: usize) -> u32 {
-            cells.slots.slots[k][i]
-        }
-        #[inline(always)]
-        fn max_sides(cells: Cells) -> usize {
-            cells.slots.sides.into_iter().max().unwrap_or(0) as usize
-        }
-        #[inline(always)]
         fn push_ordered_pairs(out: &mut Vec<[u32; 2]>, mask: __mmask8, from: __m256i, to: __m256i) {
             // Branch-free: compress the selected pairs (as u64 = to << 32 | from, i.e. the
             // memory layout of [from, to]) straight into the vector's spare capacity.
@@ -470,8 +460,12 @@ mod tests {
         let bbox = PeriodicBox { lx: 3.0, ly: 2.0 };
         // 11 vertices (not a multiple of 4, so the scalar tail runs too), some pushed
         // across each edge of the box.
-        let start: Vec<Vec2> = (0..11).map(|i| Vec2::new(0.29 * i as f64 % 3.0, 0.37 * i as f64 % 2.0)).collect();
-        let forces: Vec<Vec2> = (0..11).map(|i| Vec2::new(40.0 * ((i % 3) as f64 - 1.0), -30.0 * ((i % 2) as f64))).collect();
+        let start: Vec<Vec2> = (0..11)
+            .map(|i| Vec2::new(0.29 * i as f64 % 3.0, 0.37 * i as f64 % 2.0))
+            .collect();
+        let forces: Vec<Vec2> = (0..11)
+            .map(|i| Vec2::new(40.0 * ((i % 3) as f64 - 1.0), -30.0 * ((i % 2) as f64)))
+            .collect();
         let (mut one, mut eight) = (start.clone(), start.clone());
         let a = euler_move::<f64>(&mut one, &forces, 0.01, &bbox);
         let b = euler_move::<F64x8>(&mut eight, &forces, 0.01, &bbox);
