@@ -12,8 +12,9 @@
 //! - smoke: 6 × 6 cells, t_end = 50, a 2 × 2 grid: plumbing only.
 //!
 //! "SI at t_end" is the mean of SI over the final fifth of the run, and its noise σ the
-//! standard deviation over that window (pooled with the seed-to-seed spread when there
-//! are repeats, see `stats::combine`). Claim rules:
+//! standard deviation of SI about a straight-line fit over that window, so that a rise
+//! still under way is not counted as noise (pooled with the seed-to-seed spread when
+//! there are repeats, see `stats::combine`). Claim rules:
 //! - claim 1 (fig1c): SI(0) within 0.05 of 0.5, and SI_end − 2σ ≥ 0.5 + 0.15 ("well
 //!   above": at least 30 % of the way to full separation);
 //! - claim 2 (fig1d): for every ζ_e > 0, going to the next larger |ζ_c| never lowers SI

@@ -8,7 +8,9 @@
 //! data files match the sha256 recorded there; otherwise it is set aside and re-run.
 
 use crate::error::{Error, Result};
-use crate::run::{self, read_samples, RunConfig, RunRecord, Sample, TissueState, DATA_FILES, MODEL_VERSION};
+use crate::run::{
+    self, read_samples, RunConfig, RunRecord, Sample, TissueState, DATA_FILES, MODEL_VERSION, SOURCE_FINGERPRINT,
+};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -30,9 +32,14 @@ impl RunData {
     }
 }
 
-/// The cache key of a run.
+/// The cache key of a run: the model version, the fingerprint of the simulation
+/// sources, and the resolved config.
 pub fn run_key(config: &RunConfig) -> String {
-    run::sha256_hex(format!("model {MODEL_VERSION}\n{}", config.canonical_json()).as_bytes())
+    let text = format!(
+        "model {MODEL_VERSION}\nsources {SOURCE_FINGERPRINT}\n{}",
+        config.canonical_json()
+    );
+    run::sha256_hex(text.as_bytes())
 }
 
 /// The cache of finished runs, one directory per key.
@@ -59,10 +66,13 @@ impl Cache {
     fn load(&self, key: &str, config: &RunConfig) -> std::result::Result<RunData, Miss> {
         let dir = self.entry(key);
         let record_path = dir.join("run.json");
-        if !record_path.exists() {
+        if !dir.exists() {
             return Err(Miss::Absent);
         }
         let invalid = |m: String| Miss::Invalid(m);
+        if !record_path.exists() {
+            return Err(invalid("no run.json".into()));
+        }
         let text = std::fs::read_to_string(&record_path).map_err(|e| invalid(e.to_string()))?;
         let record: RunRecord = serde_json::from_str(&text).map_err(|e| invalid(format!("run.json: {e}")))?;
         if &record.config != config || run_key(&record.config) != key {
@@ -95,8 +105,11 @@ impl Cache {
         let from = self.entry(key);
         let stamp = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
-            .map_or(0, |d| d.as_secs());
-        let to = self.root.join("invalid").join(format!("{key}-{stamp}"));
+            .map_or(0, |d| d.as_nanos());
+        let to = self
+            .root
+            .join("invalid")
+            .join(format!("{key}-{stamp}-{}", std::process::id()));
         std::fs::create_dir_all(to.parent().unwrap()).map_err(|e| Error::io(&to, e))?;
         std::fs::rename(&from, &to).map_err(|e| Error::io(&from, e))?;
         Ok(to)
@@ -114,7 +127,12 @@ impl Cache {
         run::write_outputs(&tmp, config, &out, start.elapsed().as_secs_f64())?;
         let dest = self.entry(key);
         std::fs::create_dir_all(dest.parent().unwrap()).map_err(|e| Error::io(&dest, e))?;
-        std::fs::rename(&tmp, &dest).map_err(|e| Error::io(&dest, e))
+        match std::fs::rename(&tmp, &dest) {
+            Ok(()) => Ok(()),
+            // Another process finished the same run first: keep its entry if it is valid.
+            Err(_) if self.load(key, config).is_ok() => std::fs::remove_dir_all(&tmp).map_err(|e| Error::io(&tmp, e)),
+            Err(e) => Err(Error::io(&dest, e)),
+        }
     }
 
     /// Makes sure every config has a valid entry (running the missing ones on `jobs`

@@ -31,10 +31,14 @@ use std::path::Path;
 /// The version of the physics: bump when a change alters any run's results.
 pub const MODEL_VERSION: u32 = 1;
 
+/// A fingerprint (sha256 prefix) of every source file a run's results depend on,
+/// taken at build time (see build.rs).
+pub const SOURCE_FINGERPRINT: &str = env!("CELLSORT_SOURCE_FINGERPRINT");
+
 /// The code version recorded with every output.
 pub fn code_version() -> String {
     format!(
-        "cellsort {} (model {MODEL_VERSION}, git {})",
+        "cellsort {} (model {MODEL_VERSION}, simulation sources {SOURCE_FINGERPRINT}, git {})",
         env!("CARGO_PKG_VERSION"),
         option_env!("CELLSORT_GIT_COMMIT").unwrap_or("unknown")
     )

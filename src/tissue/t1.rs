@@ -70,13 +70,14 @@ impl Tissue {
         // (edge b–b1), c2 (edge b2–b), cell_b. Afterwards a belongs to c1, cell_a,
         // cell_b and b to c2, cell_a, cell_b; cell_a reads a2, b, a, a1 and cell_b reads
         // b1, a, b, b2.
+        // Every lookup happens before anything changes, so a refusal leaves no trace.
+        let at_a = self.rings[cell_a as usize].position(a).ok_or(T1Refusal::Degenerate)?;
+        let at_b = self.rings[cell_b as usize].position(b).ok_or(T1Refusal::Degenerate)?;
         let r1 = &mut self.rings[c1 as usize];
         r1.remove_at((at1 + 1) % r1.len());
         self.rings[c2 as usize].remove_at(at2);
-        let ra = &mut self.rings[cell_a as usize];
-        ra.insert_at(ra.position(a).ok_or(T1Refusal::Degenerate)?, b);
-        let rb = &mut self.rings[cell_b as usize];
-        rb.insert_at(rb.position(b).ok_or(T1Refusal::Degenerate)?, a);
+        self.rings[cell_a as usize].insert_at(at_a, b);
+        self.rings[cell_b as usize].insert_at(at_b, a);
         replace(&mut self.vertex_cells[a as usize], c2, cell_b);
         replace(&mut self.vertex_cells[b as usize], c1, cell_a);
         for c in [c1, c2, cell_a, cell_b] {
