@@ -1,7 +1,8 @@
 //! Running many simulations: a content-addressed cache of finished runs and a parallel
-//! executor. A run's key is the sha256 of the model version and its resolved config
-//! (which includes the seed), so a second request for the same run is a cache hit, a
-//! changed parameter re-runs only what changed, and an interrupted sweep resumes where it
+//! executor. A run's key is the sha256 of the model version, a build-time fingerprint
+//! of the simulation sources (build.rs) and its resolved config (which includes the
+//! seed), so a second request for the same run is a cache hit, a changed parameter or
+//! simulator edit re-runs only what changed, and an interrupted sweep resumes where it
 //! stopped. This module owns the cache directory; it never touches figure outputs.
 //!
 //! **Invariant:** an entry is used only if its run.json names the same config and its
