@@ -24,9 +24,7 @@ pub use experiments::{
 pub use forces::elastic::Elastic;
 pub use forces::{compute_forces, ForceBuffers};
 pub use jobs::{run_key, Cache, RunData};
-pub use measure::{
-    area_stats, directors, largest_cluster, neighbour_sets, passive_energy, segregation_index, CentreTracker,
-};
+pub use measure::{area_stats, directors, largest_cluster, neighbour_sets, segregation_index, CentreTracker};
 pub use params::ModelParams;
 pub use run::{
     code_version, execute, random_mixture, sha256_hex, tissue_digest, write_outputs, RunConfig, RunOutput, Sample,

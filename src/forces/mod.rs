@@ -14,7 +14,7 @@ pub mod polar;
 
 use crate::lanes::{F64x8, Lanes};
 use crate::params::ModelParams;
-use crate::tissue::{trace_cells, CellShape, Junctions, Tissue, Vec2};
+use crate::tissue::{trace_cells, Junctions, Tissue, Vec2};
 
 /// Per-cell coefficients of the shape forces: the force on vertex j of the cell is
 /// M ∇_j a − c ∇_j p, with M symmetric (stored as xx, xy, yy). One value per lane.
@@ -43,8 +43,6 @@ impl<L: Lanes> ShapeCoefficients<L> {
 pub struct ForceBuffers {
     /// Total force on each vertex.
     pub forces: Vec<Vec2>,
-    /// Each cell's shape, as seen by the last force pass.
-    pub shapes: Vec<CellShape>,
     /// Junctions (from, to) with from < to that were shorter than the candidate length.
     pub short_junctions: Vec<[u32; 2]>,
 }
@@ -52,8 +50,8 @@ pub struct ForceBuffers {
 /// The batch width of the force pass.
 type Batch = F64x8;
 
-/// Computes all forces on all vertices into `out.forces`, records every cell's shape,
-/// and lists the junctions shorter than `candidate_length` (T1 candidates).
+/// Computes all forces on all vertices into `out.forces` and lists the junctions
+/// shorter than `candidate_length` (T1 candidates).
 pub fn compute_forces(tissue: &Tissue, params: &ModelParams, candidate_length: f64, out: &mut ForceBuffers) {
     compute_forces_in::<Batch>(tissue, params, candidate_length, out)
 }
@@ -67,7 +65,6 @@ pub(crate) fn compute_forces_in<L: Lanes>(
 ) {
     out.forces.clear();
     out.forces.resize(tissue.positions.len(), Vec2::zeros());
-    out.shapes.resize(tissue.rings.len(), CellShape::default());
     out.short_junctions.clear();
     let elastic = elastic::Elastic::from(params);
     let mut junctions = Junctions::<L>::new();
@@ -88,7 +85,6 @@ pub(crate) fn compute_forces_in<L: Lanes>(
             candidate_length,
             short,
         );
-        shapes.store(&mut out.shapes[first..first + rings.len()]);
         let mut c = ShapeCoefficients::zero();
         elastic.add_coefficients(&shapes, &mut c);
         nematic::add_coefficients(L::load(&tissue.activity[first..]), &shapes, &mut c);
@@ -178,7 +174,6 @@ mod tests {
                 .collect::<Vec<_>>()
         };
         assert_eq!(bits(&one.forces), bits(&eight.forces));
-        assert_eq!(one.shapes, eight.shapes);
         assert!(!one.short_junctions.is_empty());
         let (mut a, mut b) = (one.short_junctions.clone(), eight.short_junctions.clone());
         a.sort_unstable();

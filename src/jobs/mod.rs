@@ -14,6 +14,7 @@ use crate::run::{
 };
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -140,13 +141,18 @@ impl Cache {
     /// threads with progress on stderr) and returns them all, in the given order.
     pub fn ensure(&self, configs: &[RunConfig], jobs: usize, show_progress: bool) -> Result<Vec<RunData>> {
         let keys: Vec<String> = configs.iter().map(run_key).collect();
-        let mut missing = Vec::new();
+        // Each distinct key is loaded (and hash-checked) once, however many experiments
+        // share it.
+        let mut found: HashMap<&str, RunData> = HashMap::new();
+        let mut missing: Vec<usize> = Vec::new();
         for (i, (key, config)) in keys.iter().zip(configs).enumerate() {
-            if missing.iter().any(|&j: &usize| keys[j] == *key) {
+            if found.contains_key(key.as_str()) || missing.iter().any(|&j| keys[j] == *key) {
                 continue;
             }
             match self.load(key, config) {
-                Ok(_) => {}
+                Ok(data) => {
+                    found.insert(key, data);
+                }
                 Err(Miss::Absent) => missing.push(i),
                 Err(Miss::Invalid(why)) => {
                     let moved = self.set_aside(key)?;
@@ -160,19 +166,18 @@ impl Cache {
         }
         if !missing.is_empty() {
             self.run_missing(configs, &keys, &missing, jobs, show_progress)?;
-        }
-        keys.iter()
-            .zip(configs)
-            .map(|(key, config)| {
-                self.load(key, config).map_err(|m| Error::BadData {
-                    path: self.entry(key),
+            for &i in &missing {
+                let data = self.load(&keys[i], &configs[i]).map_err(|m| Error::BadData {
+                    path: self.entry(&keys[i]),
                     message: match m {
                         Miss::Absent => "missing right after it was computed".into(),
                         Miss::Invalid(why) => why,
                     },
-                })
-            })
-            .collect()
+                })?;
+                found.insert(&keys[i], data);
+            }
+        }
+        Ok(keys.iter().map(|key| found[key.as_str()].clone()).collect())
     }
 
     fn run_missing(

@@ -1,13 +1,12 @@
 //! Measures of a tissue (SPEC §1 "Measures"): segregation index, largest same-type
-//! cluster, passive energy, area statistics per type, directors, and unwrapped cell
-//! centres for the mean squared displacement. Measures read the tissue; they never
+//! cluster, area statistics per type, directors, and unwrapped cell centres for the
+//! mean squared displacement (the passive energy is `Elastic::energy`). Measures read the tissue; they never
 //! change it.
 
 mod msd;
 
 pub use msd::CentreTracker;
 
-use crate::forces::elastic::Elastic;
 use crate::tissue::{cell_shape, CellType, Tissue};
 
 /// Each cell's distinct junction neighbours, sorted.
@@ -66,11 +65,6 @@ pub fn largest_cluster(tissue: &Tissue, kind: CellType) -> usize {
         best = best.max(size);
     }
     best
-}
-
-/// e_VM, the passive energy.
-pub fn passive_energy(tissue: &Tissue, elastic: &Elastic) -> f64 {
-    elastic.energy(tissue)
 }
 
 /// Mean and (population) standard deviation of the area of cells of type `kind`;

@@ -380,9 +380,4 @@ impl Tissue {
         }
         u32::MAX
     }
-
-    /// Number of junctions (edges).
-    pub fn n_junctions(&self) -> usize {
-        self.rings.iter().map(|r| r.len()).sum::<usize>() / 2
-    }
 }
