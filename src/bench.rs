@@ -1,6 +1,7 @@
 //! `cellsort bench`: the project's speed benchmark. A 50:50 mix (ζ_e = 0.1,
 //! ζ_c = −0.4) is warmed up into the T1-heavy sorted steady state, then a fixed number
-//! of steps is timed on one thread. The last printed line is `ns_per_cell_step=<x>`.
+//! of steps is timed on one thread, a few times over from the same warmed-up state;
+//! the fastest repeat counts. The last printed line is `ns_per_cell_step=<x>`.
 
 use crate::error::Result;
 use crate::run::{progress_bar, random_mixture, RunConfig};
@@ -17,6 +18,8 @@ pub struct BenchOptions {
     pub warmup: f64,
     /// Timed steps.
     pub steps: u64,
+    /// Repeats of the timed steps from the same warmed-up state (the fastest counts).
+    pub repeats: u32,
     pub seed: u64,
 }
 
@@ -43,9 +46,19 @@ pub fn run(opts: BenchOptions) -> Result<f64> {
     bar.finish_and_clear();
     let warm_secs = t_warm.elapsed().as_secs_f64();
     let t1_before = sim.t1_stats();
-    let start = Instant::now();
-    sim.advance(opts.steps, 0)?;
-    let secs = start.elapsed().as_secs_f64();
+    // Every repeat does the same work (same state, deterministic), so the spread of
+    // their times is the machine's noise, and the fastest is the code's speed.
+    let warm = sim.clone();
+    let mut times = Vec::new();
+    for _ in 0..opts.repeats {
+        sim = warm.clone();
+        let start = Instant::now();
+        sim.advance(opts.steps, 0)?;
+        times.push(start.elapsed().as_secs_f64());
+    }
+    let secs = times.iter().copied().fold(f64::INFINITY, f64::min);
+    let after_timed = sim.t1_stats();
+    sim = warm;
     // A second pass, timing each stage (the clock reads cost a little; the headline
     // number above is taken without them).
     let mut stage_secs = [0.0; 3];
@@ -57,7 +70,7 @@ pub fn run(opts: BenchOptions) -> Result<f64> {
             last = now;
         });
     }
-    let t1_after = sim.t1_stats();
+    let t1_after = after_timed;
     let cells = sim.tissue().n_cells();
     let ns = secs * 1e9 / (opts.steps as f64 * cells as f64);
     let si = crate::measure::segregation_index(sim.tissue());
@@ -85,7 +98,16 @@ pub fn run(opts: BenchOptions) -> Result<f64> {
         per_step(t1_after.short, t1_before.short),
         per_step(t1_after.made, t1_before.made)
     );
-    println!("{:<28} {:.3} s", "wall time", secs);
+    let list: Vec<String> = times
+        .iter()
+        .map(|t| format!("{:.2}", t * 1e9 / (opts.steps as f64 * cells as f64)))
+        .collect();
+    println!(
+        "{:<28} {} (the fastest counts)",
+        "repeats (ns/cell-step)",
+        list.join(", ")
+    );
+    println!("{:<28} {:.3} s", "wall time (fastest)", secs);
     println!("{:<28} {:.2}", "µs per step", secs * 1e6 / opts.steps as f64);
     let per = |s: f64| s * 1e9 / (opts.steps as f64 * cells as f64);
     println!(

@@ -6,7 +6,7 @@
 //! **Invariant:** every operation is lane-wise IEEE arithmetic in the same order for
 //! both widths, so a batch of eight gives bit-identical results to eight single cells.
 
-use crate::tissue::{Cells, Vec2};
+use crate::tissue::{Cells, Vec2, MAX_SIDES};
 use std::ops::{Add, Div, Mul, Sub};
 
 pub trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> {
@@ -15,7 +15,32 @@ pub trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = S
     type Index: Copy;
 
     fn splat(x: f64) -> Self;
-    fn sqrt(self) -> Self;
+    /// self · b + c with a single rounding (IEEE fused multiply-add: the same bits on
+    /// every target, in hardware where there is FMA).
+    fn mul_add(self, b: Self, c: Self) -> Self;
+    /// c − self · b with a single rounding (fused).
+    #[inline(always)]
+    fn neg_mul_add(self, b: Self, c: Self) -> Self {
+        (Self::splat(0.0) - self).mul_add(b, c)
+    }
+    /// A first guess at 1/√x for x > 0 (relative error below 3.5 %), from the bits of x
+    /// alone: `INV_SQRT_MAGIC − (bits(x) >> 1)`, read as an f64.
+    fn inv_sqrt_seed(self) -> Self;
+    /// 1/√x for x ≥ 0 to within a few ulps, with no divider: four Newton steps
+    /// y ← y (3/2 − (x/2) y²) from `inv_sqrt_seed`. Built from +, − and × only, so every
+    /// width and every target gives the same bits. At x = 0 it returns a large finite
+    /// number (x · inv_sqrt(x) is then 0).
+    #[inline(always)]
+    fn inv_sqrt(self) -> Self {
+        let three_halves = Self::splat(1.5);
+        let half = Self::splat(0.5) * self;
+        let mut y = self.inv_sqrt_seed();
+        for _ in 0..4 {
+            // (x/2 · y) first, so that x = 0 gives 3/2 and never 0 · ∞.
+            y = y * (half * y).neg_mul_add(y, three_halves);
+        }
+        y
+    }
     fn lt(self, other: Self) -> Self::Mask;
     fn gt(self, other: Self) -> Self::Mask;
     fn select(mask: Self::Mask, yes: Self, no: Self) -> Self;
@@ -24,7 +49,6 @@ pub trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = S
     fn abs(self) -> Self;
     /// The largest lane.
     fn max_lane(self) -> f64;
-    fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask;
     /// Loads up to WIDTH consecutive values (missing lanes read 0).
     fn load(values: &[f64]) -> Self;
     /// Stores the WIDTH lanes into `out[..WIDTH]`.
@@ -35,11 +59,6 @@ pub trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = S
     fn vertex_at(cells: Cells, k: usize) -> Self::Index;
     /// Appends [from_i, to_i] for every lane i where `mask` holds and from_i < to_i.
     fn push_ordered_pairs(out: &mut Vec<[u32; 2]>, mask: Self::Mask, from: Self::Index, to: Self::Index);
-    /// Slot k of lane i (as `vertex_at`, for one lane). By default: a batch of eight.
-    #[inline(always)]
-    fn slot(cells: Cells, k: usize, i: usize) -> u32 {
-        cells.slots.slots[k][i]
-    }
     /// The most sides among the batch's cells. By default: a batch of eight.
     #[inline(always)]
     fn max_sides(cells: Cells) -> usize {
@@ -47,11 +66,26 @@ pub trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = S
     }
     /// Each cell's number of sides.
     fn side_counts(cells: Cells) -> Self::Index;
-    /// Lanes whose cell has more than k sides.
-    fn has_side(counts: Self::Index, k: usize) -> Self::Mask;
     /// x and y of the indexed vertices.
     fn gather(positions: &[Vec2], index: Self::Index) -> (Self, Self);
+    /// Each cell's last slot, n − 1 for n sides (0 for a lane with no cell).
+    fn last_slots(cells: Cells) -> Self::Index;
+    /// Lane i of `rows[index_i]` (rows past the end read as the last row).
+    fn pick(rows: &[Self; MAX_SIDES], index: Self::Index) -> Self;
+    /// `WIDTH` indices from the start of `values`.
+    fn load_index(values: &[u32]) -> Self::Index;
+    /// `values[index_i]` in lane i.
+    ///
+    /// # Safety
+    /// Every index must be inside `values`.
+    unsafe fn gather_values(values: &[f64], index: Self::Index) -> Self;
+    /// Writes lane i as the vector (x_i, y_i) into `out[i]`, for the `WIDTH` lanes.
+    fn store_vec2(x: Self, y: Self, out: &mut [Vec2]);
 }
+
+/// The constant of the bit-level first guess at 1/√x for f64 (Lomont's, the f64
+/// analogue of the well-known 0x5f3759df).
+const INV_SQRT_MAGIC: u64 = 0x5FE6_EB50_C7B5_37A9;
 
 impl Lanes for f64 {
     const WIDTH: usize = 1;
@@ -63,8 +97,12 @@ impl Lanes for f64 {
         x
     }
     #[inline(always)]
-    fn sqrt(self) -> Self {
-        f64::sqrt(self)
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        f64::mul_add(self, b, c)
+    }
+    #[inline(always)]
+    fn inv_sqrt_seed(self) -> Self {
+        f64::from_bits(INV_SQRT_MAGIC.wrapping_sub(self.to_bits() >> 1))
     }
     #[inline(always)]
     fn lt(self, other: Self) -> bool {
@@ -81,10 +119,6 @@ impl Lanes for f64 {
         } else {
             no
         }
-    }
-    #[inline(always)]
-    fn and(a: bool, b: bool) -> bool {
-        a & b
     }
     #[inline(always)]
     fn max(self, other: Self) -> Self {
@@ -121,10 +155,6 @@ impl Lanes for f64 {
         }
     }
     #[inline(always)]
-    fn slot(cells: Cells, k: usize, _: usize) -> u32 {
-        cells.rings[0].padded(k)
-    }
-    #[inline(always)]
     fn max_sides(cells: Cells) -> usize {
         cells.rings[0].len()
     }
@@ -133,13 +163,29 @@ impl Lanes for f64 {
         cells.rings[0].len() as u32
     }
     #[inline(always)]
-    fn has_side(counts: u32, k: usize) -> bool {
-        (k as u32) < counts
-    }
-    #[inline(always)]
     fn gather(positions: &[Vec2], index: u32) -> (Self, Self) {
         let r = positions[index as usize];
         (r.x, r.y)
+    }
+    #[inline(always)]
+    fn last_slots(cells: Cells) -> u32 {
+        cells.rings[0].len().max(1) as u32 - 1
+    }
+    #[inline(always)]
+    fn pick(rows: &[Self; MAX_SIDES], index: u32) -> Self {
+        rows[(index as usize).min(MAX_SIDES - 1)]
+    }
+    #[inline(always)]
+    fn load_index(values: &[u32]) -> u32 {
+        values[0]
+    }
+    #[inline(always)]
+    unsafe fn gather_values(values: &[f64], index: u32) -> Self {
+        values[index as usize]
+    }
+    #[inline(always)]
+    fn store_vec2(x: Self, y: Self, out: &mut [Vec2]) {
+        out[0] = Vec2::new(x, y);
     }
 }
 
@@ -240,8 +286,12 @@ mod portable {
             F64x8([x; 8])
         }
         #[inline(always)]
-        fn sqrt(self) -> Self {
-            F64x8(self.0.map(f64::sqrt))
+        fn mul_add(self, b: Self, c: Self) -> Self {
+            F64x8(std::array::from_fn(|i| f64::mul_add(self.0[i], b.0[i], c.0[i])))
+        }
+        #[inline(always)]
+        fn inv_sqrt_seed(self) -> Self {
+            F64x8(self.0.map(<f64 as Lanes>::inv_sqrt_seed))
         }
         #[inline(always)]
         fn lt(self, o: Self) -> [bool; 8] {
@@ -254,10 +304,6 @@ mod portable {
         #[inline(always)]
         fn select(mask: [bool; 8], yes: Self, no: Self) -> Self {
             F64x8(std::array::from_fn(|i| if mask[i] { yes.0[i] } else { no.0[i] }))
-        }
-        #[inline(always)]
-        fn and(a: [bool; 8], b: [bool; 8]) -> [bool; 8] {
-            std::array::from_fn(|i| a[i] & b[i])
         }
         #[inline(always)]
         fn max(self, o: Self) -> Self {
@@ -300,14 +346,34 @@ mod portable {
             cells.slots.sides
         }
         #[inline(always)]
-        fn has_side(counts: [u32; 8], k: usize) -> [bool; 8] {
-            counts.map(|n| (k as u32) < n)
-        }
-        #[inline(always)]
         fn gather(positions: &[Vec2], index: [u32; 8]) -> (Self, Self) {
             let x = std::array::from_fn(|i| positions[index[i] as usize].x);
             let y = std::array::from_fn(|i| positions[index[i] as usize].y);
             (F64x8(x), F64x8(y))
+        }
+        #[inline(always)]
+        fn last_slots(cells: Cells) -> [u32; 8] {
+            cells.slots.sides.map(|n| n.max(1) - 1)
+        }
+        #[inline(always)]
+        fn pick(rows: &[Self; MAX_SIDES], index: [u32; 8]) -> Self {
+            F64x8(std::array::from_fn(|i| {
+                rows[(index[i] as usize).min(MAX_SIDES - 1)].0[i]
+            }))
+        }
+        #[inline(always)]
+        fn load_index(values: &[u32]) -> [u32; 8] {
+            values[..8].try_into().unwrap()
+        }
+        #[inline(always)]
+        unsafe fn gather_values(values: &[f64], index: [u32; 8]) -> Self {
+            F64x8(index.map(|i| values[i as usize]))
+        }
+        #[inline(always)]
+        fn store_vec2(x: Self, y: Self, out: &mut [Vec2]) {
+            for (i, r) in out[..8].iter_mut().enumerate() {
+                *r = Vec2::new(x.0[i], y.0[i]);
+            }
         }
     }
 }
@@ -320,7 +386,7 @@ mod portable {
 #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
 mod avx512 {
     use super::Lanes;
-    use crate::tissue::{Cells, Vec2};
+    use crate::tissue::{Cells, Vec2, MAX_SIDES};
     use std::arch::x86_64::*;
     use std::ops::{Add, Div, Mul, Sub};
 
@@ -353,8 +419,20 @@ mod avx512 {
             F64x8(unsafe { _mm512_set1_pd(x) })
         }
         #[inline(always)]
-        fn sqrt(self) -> Self {
-            F64x8(unsafe { _mm512_sqrt_pd(self.0) })
+        fn mul_add(self, b: Self, c: Self) -> Self {
+            F64x8(unsafe { _mm512_fmadd_pd(self.0, b.0, c.0) })
+        }
+        #[inline(always)]
+        fn neg_mul_add(self, b: Self, c: Self) -> Self {
+            F64x8(unsafe { _mm512_fnmadd_pd(self.0, b.0, c.0) })
+        }
+        #[inline(always)]
+        fn inv_sqrt_seed(self) -> Self {
+            unsafe {
+                let bits = _mm512_srli_epi64::<1>(_mm512_castpd_si512(self.0));
+                let magic = _mm512_set1_epi64(super::INV_SQRT_MAGIC as i64);
+                F64x8(_mm512_castsi512_pd(_mm512_sub_epi64(magic, bits)))
+            }
         }
         #[inline(always)]
         fn lt(self, o: Self) -> __mmask8 {
@@ -367,10 +445,6 @@ mod avx512 {
         #[inline(always)]
         fn select(mask: __mmask8, yes: Self, no: Self) -> Self {
             F64x8(unsafe { _mm512_mask_blend_pd(mask, no.0, yes.0) })
-        }
-        #[inline(always)]
-        fn and(a: __mmask8, b: __mmask8) -> __mmask8 {
-            a & b
         }
         #[inline(always)]
         fn max(self, o: Self) -> Self {
@@ -432,10 +506,6 @@ mod avx512 {
             unsafe { _mm256_load_si256(cells.slots.sides.as_ptr() as *const __m256i) }
         }
         #[inline(always)]
-        fn has_side(counts: __m256i, k: usize) -> __mmask8 {
-            unsafe { _mm256_cmpgt_epi32_mask(counts, _mm256_set1_epi32(k as i32)) }
-        }
-        #[inline(always)]
         fn gather(positions: &[Vec2], index: __m256i) -> (Self, Self) {
             let base = positions.as_ptr() as *const f64;
             // SAFETY: every index names a vertex (the rings' invariant), and a Vec2 is
@@ -447,6 +517,47 @@ mod avx512 {
                 (F64x8(x), F64x8(y))
             }
         }
+        #[inline(always)]
+        fn last_slots(cells: Cells) -> __m256i {
+            unsafe {
+                let one = _mm256_set1_epi32(1);
+                _mm256_sub_epi32(_mm256_max_epu32(Self::side_counts(cells), one), one)
+            }
+        }
+        #[inline(always)]
+        fn pick(rows: &[Self; MAX_SIDES], index: __m256i) -> Self {
+            // SAFETY: the row is clamped below MAX_SIDES, so element 8 row + i lies
+            // inside the MAX_SIDES rows of eight f64.
+            unsafe {
+                let row = _mm256_min_epu32(index, _mm256_set1_epi32(MAX_SIDES as i32 - 1));
+                let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+                let at = _mm256_add_epi32(_mm256_slli_epi32::<3>(row), lane);
+                F64x8(_mm512_i32gather_pd::<8>(at, rows.as_ptr() as *const f64))
+            }
+        }
+        #[inline(always)]
+        fn load_index(values: &[u32]) -> __m256i {
+            assert!(values.len() >= 8);
+            // SAFETY: eight u32 are readable (checked above).
+            unsafe { _mm256_loadu_si256(values.as_ptr() as *const __m256i) }
+        }
+        #[inline(always)]
+        unsafe fn gather_values(values: &[f64], index: __m256i) -> Self {
+            // SAFETY: the caller guarantees that every index is inside `values`.
+            F64x8(unsafe { _mm512_i32gather_pd::<8>(index, values.as_ptr()) })
+        }
+        #[inline(always)]
+        fn store_vec2(x: Self, y: Self, out: &mut [Vec2]) {
+            assert!(out.len() >= 8);
+            // SAFETY: eight Vec2 (sixteen contiguous f64) are writable (checked above).
+            unsafe {
+                let low = _mm512_setr_epi64(0, 8, 1, 9, 2, 10, 3, 11);
+                let high = _mm512_setr_epi64(4, 12, 5, 13, 6, 14, 7, 15);
+                let p = out.as_mut_ptr() as *mut f64;
+                _mm512_storeu_pd(p, _mm512_permutex2var_pd(x.0, low, y.0));
+                _mm512_storeu_pd(p.add(8), _mm512_permutex2var_pd(x.0, high, y.0));
+            }
+        }
     }
 }
 
@@ -454,6 +565,27 @@ mod avx512 {
 mod tests {
     use super::*;
     use crate::tissue::PeriodicBox;
+
+    #[test]
+    fn inv_sqrt_is_accurate_and_the_same_at_every_width() {
+        // Junction lengths² span from far below ℓ_T1² to the box size².
+        let xs: Vec<f64> = (0..4000)
+            .map(|i| 1e-12 * 1.0137f64.powi(i))
+            .chain([1.0, 4.0, 0.25])
+            .collect();
+        let mut worst: f64 = 0.0;
+        for chunk in xs.chunks(8) {
+            let mut lanes = [0.0; 8];
+            F64x8::load(chunk).inv_sqrt().store(&mut lanes);
+            for (&x, &y) in chunk.iter().zip(&lanes) {
+                assert_eq!(y.to_bits(), x.inv_sqrt().to_bits(), "x = {x}");
+                worst = worst.max((y * x.sqrt() - 1.0).abs());
+            }
+        }
+        assert!(worst < 4.0 * f64::EPSILON, "relative error {worst}");
+        assert_eq!(0.0 * 0.0f64.inv_sqrt(), 0.0);
+        assert!(0.0f64.inv_sqrt().is_finite());
+    }
 
     #[test]
     fn euler_move_wraps_like_the_box_and_is_the_same_at_every_width() {

@@ -119,4 +119,6 @@ fn bad_input_is_named_and_exits_non_zero_without_a_backtrace() {
     );
     let o = cellsort(&["bench", "--steps", "0"]);
     assert!(!o.status.success() && stderr(&o).contains("--steps"));
+    let o = cellsort(&["bench", "--repeats", "0"]);
+    assert!(!o.status.success() && stderr(&o).contains("--repeats"));
 }

@@ -65,6 +65,10 @@ enum Command {
         /// Number of timed steps.
         #[arg(long, default_value_t = 20_000)]
         steps: u64,
+        /// Times the timed steps are repeated, each from the same warmed-up state; the
+        /// fastest counts (the others show the machine's noise).
+        #[arg(long, default_value_t = 3)]
+        repeats: u32,
         /// Seed of the benchmark tissue.
         #[arg(long, default_value_t = 1)]
         seed: u64,
@@ -140,6 +144,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             side,
             warmup,
             steps,
+            repeats,
             seed,
         } => {
             if !(warmup.is_finite() && warmup >= 0.0) {
@@ -151,10 +156,14 @@ fn dispatch(cli: Cli) -> Result<()> {
             if steps == 0 {
                 return Err(Error::invalid("--steps", "must be at least 1"));
             }
+            if repeats == 0 {
+                return Err(Error::invalid("--repeats", "must be at least 1"));
+            }
             bench::run(BenchOptions {
                 side,
                 warmup,
                 steps,
+                repeats,
                 seed,
             })
             .map(|_| ())

@@ -14,7 +14,7 @@ pub mod polar;
 
 use crate::lanes::{F64x8, Lanes};
 use crate::params::ModelParams;
-use crate::tissue::{trace_cells, Junctions, Tissue, Vec2};
+use crate::tissue::{slot_buffer_len, slot_index, trace_cells, Junctions, Tissue, Vec2};
 
 /// Per-cell coefficients of the shape forces: the force on vertex j of the cell is
 /// M ∇_j a − c ∇_j p, with M symmetric (stored as xx, xy, yy). One value per lane.
@@ -45,6 +45,10 @@ pub struct ForceBuffers {
     pub forces: Vec<Vec2>,
     /// Junctions (from, to) with from < to that were shorter than the candidate length.
     pub short_junctions: Vec<[u32; 2]>,
+    /// The force of each cell on each of its vertices, x and y, laid out by
+    /// [`slot_index`] (slots past a cell's last vertex hold values nobody reads).
+    slot_x: Vec<f64>,
+    slot_y: Vec<f64>,
 }
 
 /// The batch width of the force pass.
@@ -56,22 +60,21 @@ pub fn compute_forces(tissue: &Tissue, params: &ModelParams, candidate_length: f
     compute_forces_in::<Batch>(tissue, params, candidate_length, out)
 }
 
-/// The force pass, `L::WIDTH` cells at a time.
+/// The force pass, `L::WIDTH` cells (then vertices) at a time. Each cell writes its
+/// force on each of its vertices into that vertex's slot; then each vertex sums its
+/// three slots, in increasing cell order (no scattered writes, and a fixed order).
 pub(crate) fn compute_forces_in<L: Lanes>(
     tissue: &Tissue,
     params: &ModelParams,
     candidate_length: f64,
     out: &mut ForceBuffers,
 ) {
-    out.forces.clear();
-    out.forces.resize(tissue.positions.len(), Vec2::zeros());
+    let n_slots = slot_buffer_len(tissue.n_cells());
+    out.slot_x.resize(n_slots, 0.0);
+    out.slot_y.resize(n_slots, 0.0);
     out.short_junctions.clear();
     let elastic = elastic::Elastic::from(params);
     let mut junctions = Junctions::<L>::new();
-    let mut fx = [[0.0; 8]; crate::tissue::MAX_SIDES];
-    let mut fy = fx;
-    let forces = &mut out.forces;
-    let short = &mut out.short_junctions;
     for (batch, rings) in tissue.rings.chunks(L::WIDTH).enumerate() {
         let first = batch * L::WIDTH;
         let cells = tissue.cells(first, rings.len());
@@ -83,48 +86,73 @@ pub(crate) fn compute_forces_in<L: Lanes>(
             sides,
             &mut junctions,
             candidate_length,
-            short,
+            &mut out.short_junctions,
         );
         let mut c = ShapeCoefficients::zero();
         elastic.add_coefficients(&shapes, &mut c);
         nematic::add_coefficients(L::load(&tissue.activity[first..]), &shapes, &mut c);
-        shape_forces(cells, sides, &junctions, &c, &mut fx, &mut fy);
-        // Cells in order, so that each vertex sums its cells' forces in a fixed order.
-        // Every lane runs to the batch's most sides (a padded slot adds a zero force
-        // to the cell's first vertex), so the loop length does not depend on the cell.
-        for i in 0..rings.len() {
-            for k in 0..sides {
-                forces[L::slot(cells, k, i) as usize] += Vec2::new(fx[k][i], fy[k][i]);
-            }
-        }
+        // Slot k of these cells is at `at + 8k`.
+        let at = slot_index(first, 0) as usize;
+        shape_forces(sides, &junctions, &c, &mut out.slot_x[at..], &mut out.slot_y[at..]);
     }
-    polar::add_forces(tissue, forces);
+    sum_vertex_slots::<L>(tissue, &out.slot_x, &out.slot_y, &mut out.forces);
+    polar::add_forces(tissue, &mut out.forces);
 }
 
 /// The force M ∇_k a − c ∇_k p on vertex k of each cell of a batch, where (junction k
 /// from vertex k to k+1, e_k its vector) ∇_k a = ½ (e_{k−1} + e_k)^⊥ with
-/// (x, y)^⊥ = (y, −x), and ∇_k p = t̂_{k−1} − t̂_k.
+/// (x, y)^⊥ = (y, −x), and ∇_k p = t̂_{k−1} − t̂_k. Slot k goes to `x[8k..]`, `y[8k..]`.
 #[inline(always)]
-fn shape_forces<L: Lanes>(
-    cells: crate::tissue::Cells,
-    sides: usize,
-    j: &Junctions<L>,
-    c: &ShapeCoefficients<L>,
-    fx: &mut [[f64; 8]],
-    fy: &mut [[f64; 8]],
-) {
-    let (half, minus_half, zero) = (L::splat(0.5), L::splat(-0.5), L::splat(0.0));
-    let counts = L::side_counts(cells);
+fn shape_forces<L: Lanes>(sides: usize, j: &Junctions<L>, c: &ShapeCoefficients<L>, x: &mut [f64], y: &mut [f64]) {
+    let half = L::splat(0.5);
+    // ½ M, so that M ∇a = ½ M (sy, −sx) for s = e_{k−1} + e_k.
+    let (hxx, hxy, hyy) = (half * c.area_xx, half * c.area_xy, half * c.area_yy);
     let [mut e0x, mut e0y, mut i0] = j.closing;
     for k in 0..sides {
-        let real = L::has_side(counts, k);
         let (e1x, e1y, i1) = (j.dx[k], j.dy[k], j.inv_length[k]);
         let (sx, sy) = (e0x + e1x, e0y + e1y);
-        let (gax, gay) = (half * sy, minus_half * sx);
-        let (gpx, gpy) = (e0x * i0 - e1x * i1, e0y * i0 - e1y * i1);
-        L::select(real, c.area_xx * gax + c.area_xy * gay - c.perimeter * gpx, zero).store(&mut fx[k]);
-        L::select(real, c.area_xy * gax + c.area_yy * gay - c.perimeter * gpy, zero).store(&mut fy[k]);
+        let gpx = e1x.neg_mul_add(i1, e0x * i0);
+        let gpy = e1y.neg_mul_add(i1, e0y * i0);
+        c.perimeter
+            .neg_mul_add(gpx, hxy.neg_mul_add(sx, hxx * sy))
+            .store(&mut x[8 * k..]);
+        c.perimeter
+            .neg_mul_add(gpy, hyy.neg_mul_add(sx, hxy * sy))
+            .store(&mut y[8 * k..]);
         (e0x, e0y, i0) = (e1x, e1y, i1);
+    }
+}
+
+/// f_v = the sum of vertex v's three slots (its cells in increasing order).
+#[inline(always)]
+fn sum_vertex_slots<L: Lanes>(tissue: &Tissue, slot_x: &[f64], slot_y: &[f64], forces: &mut Vec<Vec2>) {
+    let n = tissue.n_vertices();
+    forces.resize(n, Vec2::zeros());
+    let [s0, s1, s2] = &tissue.vertex_slots;
+    let len = slot_buffer_len(tissue.n_cells());
+    assert!(slot_x.len() >= len && slot_y.len() >= len && s0.len() == n && s1.len() == n && s2.len() == n);
+    let full = n / L::WIDTH * L::WIDTH;
+    for v in (0..full).step_by(L::WIDTH) {
+        let (i0, i1, i2) = (
+            L::load_index(&s0[v..]),
+            L::load_index(&s1[v..]),
+            L::load_index(&s2[v..]),
+        );
+        // SAFETY: every vertex slot is `slot_index(cell, k)` of a cell of the tissue
+        // and k < MAX_SIDES (the tissue's invariant), so below `len` (checked above).
+        let (x, y) = unsafe {
+            let x = L::gather_values(slot_x, i0) + L::gather_values(slot_x, i1) + L::gather_values(slot_x, i2);
+            let y = L::gather_values(slot_y, i0) + L::gather_values(slot_y, i1) + L::gather_values(slot_y, i2);
+            (x, y)
+        };
+        L::store_vec2(x, y, &mut forces[v..]);
+    }
+    for v in full..n {
+        let (i0, i1, i2) = (s0[v] as usize, s1[v] as usize, s2[v] as usize);
+        forces[v] = Vec2::new(
+            slot_x[i0] + slot_x[i1] + slot_x[i2],
+            slot_y[i0] + slot_y[i1] + slot_y[i2],
+        );
     }
 }
 

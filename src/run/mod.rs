@@ -29,7 +29,8 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The version of the physics: bump when a change alters any run's results.
-pub const MODEL_VERSION: u32 = 1;
+/// 2: fused multiply-adds, 1/ℓ by Newton steps, per-slot force sums (rounding only).
+pub const MODEL_VERSION: u32 = 2;
 
 /// A fingerprint (sha256 prefix) of every source file a run's results depend on,
 /// taken at build time (see build.rs).

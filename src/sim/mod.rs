@@ -152,8 +152,12 @@ impl Simulation {
         let threshold = self.params.t1_threshold;
         let bbox = self.tissue.bbox;
         let positions = &self.tissue.positions;
-        let short_now =
-            |&[a, b]: &[u32; 2]| bbox.minimum_image(positions[b as usize] - positions[a as usize]).norm() < threshold;
+        let threshold_squared = threshold * threshold;
+        let short_now = |&[a, b]: &[u32; 2]| {
+            bbox.minimum_image(positions[b as usize] - positions[a as usize])
+                .norm_squared()
+                < threshold_squared
+        };
         self.t1_queue.clear();
         self.t1.candidates += self.buffers.short_junctions.len() as u64;
         if complete {

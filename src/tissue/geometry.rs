@@ -94,7 +94,6 @@ pub(crate) fn trace_cells<L: Lanes>(
     short_out: &mut Vec<[u32; 2]>,
 ) -> Shapes<L> {
     let zero = L::splat(0.0);
-    let one = L::splat(1.0);
     let (lx, ly) = (L::splat(bbox.lx), L::splat(bbox.ly));
     let (hx, hy) = (L::splat(0.5 * bbox.lx), L::splat(0.5 * bbox.ly));
     let (mhx, mhy) = (L::splat(-0.5 * bbox.lx), L::splat(-0.5 * bbox.ly));
@@ -105,37 +104,39 @@ pub(crate) fn trace_cells<L: Lanes>(
     // vertex k relative to vertex 0
     let (mut rx, mut ry) = (zero, zero);
     let (mut twice_area, mut perimeter, mut sxx, mut sxy) = (zero, zero, zero, zero);
-    let mut closing = [zero; 3];
-    let counts = L::side_counts(cells);
     for k in 0..sides {
-        let real = L::has_side(counts, k);
         let to = L::vertex_at(cells, k + 1);
         let (nx, ny) = L::gather(positions, to);
-        // Past a cell's last side both ends are its first vertex: d = 0, ℓ = 0.
+        // Past a cell's last side both ends are its first vertex: d = 0, so ℓ = 0 and
+        // 1/ℓ is large but finite; every term below then adds exactly 0.
         let dx = minimum_image(nx - px, lx, hx, mhx);
         let dy = minimum_image(ny - py, ly, hy, mhy);
-        let length = (dx * dx + dy * dy).sqrt();
-        let inv = L::select(real, one / length, zero);
-        twice_area = twice_area + (rx * dy - ry * dx);
+        let dxx = dx * dx;
+        let squared = dy.mul_add(dy, dxx);
+        let inv = squared.inv_sqrt();
+        let length = squared * inv;
+        twice_area = ry.neg_mul_add(dx, rx.mul_add(dy, twice_area));
         rx = rx + dx;
         ry = ry + dy;
         perimeter = perimeter + length;
         // ℓ t̂⊗t̂ = d⊗d / ℓ
-        sxx = sxx + dx * dx * inv;
-        sxy = sxy + dx * dy * inv;
+        sxx = dxx.mul_add(inv, sxx);
+        sxy = (dx * dy).mul_add(inv, sxy);
         junctions.dx[k] = dx;
         junctions.dy[k] = dy;
         junctions.inv_length[k] = inv;
-        closing = [
-            L::select(real, dx, closing[0]),
-            L::select(real, dy, closing[1]),
-            L::select(real, inv, closing[2]),
-        ];
-        L::push_ordered_pairs(short_out, L::and(real, L::lt(length, short)), from, to);
+        // A padded junction has from = to, so the ordering test leaves it out.
+        L::push_ordered_pairs(short_out, L::lt(length, short), from, to);
         from = to;
         (px, py) = (nx, ny);
     }
-    junctions.closing = closing;
+    // The closing junction, n − 1 for a cell with n sides.
+    let last = L::last_slots(cells);
+    junctions.closing = [
+        L::pick(&junctions.dx, last),
+        L::pick(&junctions.dy, last),
+        L::pick(&junctions.inv_length, last),
+    ];
     Shapes {
         area: L::splat(0.5) * twice_area,
         perimeter,

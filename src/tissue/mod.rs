@@ -171,6 +171,19 @@ pub(crate) struct SlotBatch {
     pub slots: [[u32; 8]; MAX_SIDES + 1],
 }
 
+/// Where slot k of cell `cell` lives in a per-slot buffer laid out like the slot
+/// batches: batch-major, then slot, then lane (eight lanes per slot, `MAX_SIDES` slots
+/// per batch). A buffer for n cells has [`slot_buffer_len`]`(n)` values.
+#[inline(always)]
+pub(crate) fn slot_index(cell: usize, k: usize) -> u32 {
+    (((cell / 8) * MAX_SIDES + k) * 8 + cell % 8) as u32
+}
+
+/// The length of a per-slot buffer for `n_cells` cells.
+pub(crate) fn slot_buffer_len(n_cells: usize) -> usize {
+    n_cells.div_ceil(8) * MAX_SIDES * 8
+}
+
 /// The cells a kernel works on at once: their rings, and their slot batch.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Cells<'a> {
@@ -199,8 +212,11 @@ pub struct Tissue {
     pub(crate) positions: Vec<Vec2>,
     /// Each cell's vertices, counter-clockwise.
     pub(crate) rings: Vec<Ring>,
-    /// The three cells that share each vertex (in no particular order).
+    /// The three cells that share each vertex, in increasing order.
     pub(crate) vertex_cells: Vec<[u32; 3]>,
+    /// `vertex_slots[m][v]`: the slot (see [`slot_index`]) at which vertex v sits in
+    /// its m-th cell `vertex_cells[v][m]` (derived, kept in sync with the rings).
+    pub(crate) vertex_slots: [Vec<u32>; 3],
     /// `rings` in slot-major batches of eight (derived).
     pub(crate) slot_batches: Vec<SlotBatch>,
     pub(crate) cell_type: Vec<CellType>,
@@ -246,9 +262,11 @@ impl Tissue {
             sides: [0; 8],
             slots: [[0; 8]; MAX_SIDES + 1],
         };
+        let n_vertices = positions.len();
         let mut tissue = Tissue {
             bbox,
             positions,
+            vertex_slots: [vec![0; n_vertices], vec![0; n_vertices], vec![0; n_vertices]],
             slot_batches: vec![empty; rings.len().div_ceil(8)],
             rings,
             vertex_cells,
@@ -264,22 +282,36 @@ impl Tissue {
         Ok(tissue)
     }
 
-    /// Copies cell `cell`'s ring into its slot batch.
+    /// Copies cell `cell`'s ring into its slot batch and records each of its vertices'
+    /// slot in `vertex_slots` (`vertex_cells` must already be up to date).
     pub(crate) fn refresh_slots(&mut self, cell: usize) {
+        self.refresh_slots_from(cell, 0);
+    }
+
+    /// As [`Self::refresh_slots`] after an edit of the ring that left slots before
+    /// `from` unchanged, and no vertex before `from` changed cells.
+    pub(crate) fn refresh_slots_from(&mut self, cell: usize, from: usize) {
         let ring = &self.rings[cell];
+        let n = ring.len();
+        for k in from..n {
+            let v = ring.padded(k) as usize;
+            let cells = self.vertex_cells[v];
+            let m = (cells[1] == cell as u32) as usize + 2 * (cells[2] == cell as u32) as usize;
+            self.vertex_slots[m][v] = slot_index(cell, k);
+        }
         let batch = &mut self.slot_batches[cell / 8];
         let lane = cell % 8;
         let old_len = batch.sides[lane] as usize;
-        batch.sides[lane] = ring.len() as u32;
+        batch.sides[lane] = n as u32;
         // Slots past both the old and the new length hold the first vertex already,
         // unless the first vertex itself changed.
-        let rows = if batch.slots[0][lane] == ring.padded(0) {
-            old_len.max(ring.len()) + 1
+        let (from, rows) = if batch.slots[0][lane] == ring.padded(0) {
+            (from, old_len.max(n) + 1)
         } else {
-            MAX_SIDES + 1
+            (0, MAX_SIDES + 1)
         };
-        for (k, row) in batch.slots.iter_mut().enumerate().take(rows) {
-            row[lane] = ring.padded(k);
+        for k in from..rows {
+            batch.slots[k][lane] = ring.padded(k);
         }
     }
 

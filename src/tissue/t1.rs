@@ -74,14 +74,24 @@ impl Tissue {
         let at_a = self.rings[cell_a as usize].position(a).ok_or(T1Refusal::Degenerate)?;
         let at_b = self.rings[cell_b as usize].position(b).ok_or(T1Refusal::Degenerate)?;
         let r1 = &mut self.rings[c1 as usize];
-        r1.remove_at((at1 + 1) % r1.len());
+        let at_b1 = (at1 + 1) % r1.len();
+        r1.remove_at(at_b1);
         self.rings[c2 as usize].remove_at(at2);
         self.rings[cell_a as usize].insert_at(at_a, b);
         self.rings[cell_b as usize].insert_at(at_b, a);
         replace(&mut self.vertex_cells[a as usize], c2, cell_b);
         replace(&mut self.vertex_cells[b as usize], c1, cell_a);
-        for c in [c1, c2, cell_a, cell_b] {
-            self.refresh_slots(c as usize);
+        // Each ring changed from its edit on. a and b changed cells, so their slots are
+        // re-derived too: in c1 a sits just before the removed b, in c2 b just before
+        // the removed a, and in cell_a and cell_b both are at or after the insertion.
+        let c1_from = if at_b1 == 0 { 0 } else { at1 };
+        for (c, from) in [
+            (c1, c1_from),
+            (c2, at2.saturating_sub(1)),
+            (cell_a, at_a),
+            (cell_b, at_b),
+        ] {
+            self.refresh_slots_from(c as usize, from);
         }
 
         // Geometry: a moves towards c1 (left of the old a → b), b towards c2.
@@ -101,12 +111,23 @@ impl Tissue {
     }
 }
 
+/// Replaces `old` by `new` in a vertex's cells, keeping them in increasing order.
 fn replace(cells: &mut [u32; 3], old: u32, new: u32) {
     let slot = cells
         .iter_mut()
         .find(|c| **c == old)
         .expect("vertex-cell table out of date");
     *slot = new;
+    // Sort three.
+    if cells[0] > cells[1] {
+        cells.swap(0, 1);
+    }
+    if cells[1] > cells[2] {
+        cells.swap(1, 2);
+    }
+    if cells[0] > cells[1] {
+        cells.swap(0, 1);
+    }
 }
 
 #[cfg(test)]

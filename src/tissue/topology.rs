@@ -48,8 +48,8 @@ pub(super) fn vertex_cells(n_vertices: usize, rings: &[Ring]) -> Result<Vec<[u32
 }
 
 impl Tissue {
-    /// Checks every mesh invariant: three cells per vertex (and the vertex→cell table
-    /// agrees with the rings), every junction shared by exactly two cells traversing it
+    /// Checks every mesh invariant: three cells per vertex (and the vertex→cell and
+    /// vertex→slot tables agree with the rings), every junction shared by exactly two cells traversing it
     /// in opposite directions, V − E + F = 0 (torus), every cell counter-clockwise with
     /// positive area, and the cell areas summing to the box area.
     pub fn check_topology(&self) -> Result<(), TopologyError> {
@@ -62,6 +62,20 @@ impl Tissue {
                 return Err(TopologyError::new(format!(
                     "vertex {v}: cell table {b:?} but rings say {a:?}"
                 )));
+            }
+        }
+        for v in 0..self.positions.len() {
+            let cells = self.vertex_cells[v];
+            if !(cells[0] < cells[1] && cells[1] < cells[2]) {
+                return Err(TopologyError::new(format!("vertex {v}: cells {cells:?} out of order")));
+            }
+            for (m, &c) in cells.iter().enumerate() {
+                let k = self.rings[c as usize].position(v as u32);
+                if k.map(|k| super::slot_index(c as usize, k)) != Some(self.vertex_slots[m][v]) {
+                    return Err(TopologyError::new(format!(
+                        "vertex {v}: slot table disagrees with cell {c}"
+                    )));
+                }
             }
         }
         let mut directed: HashMap<(u32, u32), usize> = HashMap::new();
