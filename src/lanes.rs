@@ -18,11 +18,8 @@ pub trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = S
     /// self · b + c with a single rounding (IEEE fused multiply-add: the same bits on
     /// every target, in hardware where there is FMA).
     fn mul_add(self, b: Self, c: Self) -> Self;
-    /// c − self · b with a single rounding (fused).
-    #[inline(always)]
-    fn neg_mul_add(self, b: Self, c: Self) -> Self {
-        (Self::splat(0.0) - self).mul_add(b, c)
-    }
+    /// c − self · b with a single rounding (fused), i.e. fma(−self, b, c).
+    fn neg_mul_add(self, b: Self, c: Self) -> Self;
     /// A first guess at 1/√x for x > 0 (relative error below 3.5 %), from the bits of x
     /// alone: `INV_SQRT_MAGIC − (bits(x) >> 1)`, read as an f64.
     fn inv_sqrt_seed(self) -> Self;
@@ -99,6 +96,10 @@ impl Lanes for f64 {
     #[inline(always)]
     fn mul_add(self, b: Self, c: Self) -> Self {
         f64::mul_add(self, b, c)
+    }
+    #[inline(always)]
+    fn neg_mul_add(self, b: Self, c: Self) -> Self {
+        f64::mul_add(-self, b, c)
     }
     #[inline(always)]
     fn inv_sqrt_seed(self) -> Self {
@@ -288,6 +289,10 @@ mod portable {
         #[inline(always)]
         fn mul_add(self, b: Self, c: Self) -> Self {
             F64x8(std::array::from_fn(|i| f64::mul_add(self.0[i], b.0[i], c.0[i])))
+        }
+        #[inline(always)]
+        fn neg_mul_add(self, b: Self, c: Self) -> Self {
+            F64x8(std::array::from_fn(|i| f64::mul_add(-self.0[i], b.0[i], c.0[i])))
         }
         #[inline(always)]
         fn inv_sqrt_seed(self) -> Self {

@@ -131,6 +131,8 @@ fn sum_vertex_slots<L: Lanes>(tissue: &Tissue, slot_x: &[f64], slot_y: &[f64], f
     let [s0, s1, s2] = &tissue.vertex_slots;
     let len = slot_buffer_len(tissue.n_cells());
     assert!(slot_x.len() >= len && slot_y.len() >= len && s0.len() == n && s1.len() == n && s2.len() == n);
+    // The AVX-512 gather reads its indices as i32.
+    assert!(len <= i32::MAX as usize, "tissue too large for the force pass");
     let full = n / L::WIDTH * L::WIDTH;
     for v in (0..full).step_by(L::WIDTH) {
         let (i0, i1, i2) = (
@@ -139,7 +141,8 @@ fn sum_vertex_slots<L: Lanes>(tissue: &Tissue, slot_x: &[f64], slot_y: &[f64], f
             L::load_index(&s2[v..]),
         );
         // SAFETY: every vertex slot is `slot_index(cell, k)` of a cell of the tissue
-        // and k < MAX_SIDES (the tissue's invariant), so below `len` (checked above).
+        // and k < MAX_SIDES (the tissue's invariant), so below `len`, which both
+        // buffers hold and which fits an i32 (checked above).
         let (x, y) = unsafe {
             let x = L::gather_values(slot_x, i0) + L::gather_values(slot_x, i1) + L::gather_values(slot_x, i2);
             let y = L::gather_values(slot_y, i0) + L::gather_values(slot_y, i1) + L::gather_values(slot_y, i2);

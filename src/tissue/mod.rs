@@ -176,7 +176,7 @@ pub(crate) struct SlotBatch {
 /// per batch). A buffer for n cells has [`slot_buffer_len`]`(n)` values.
 #[inline(always)]
 pub(crate) fn slot_index(cell: usize, k: usize) -> u32 {
-    (((cell / 8) * MAX_SIDES + k) * 8 + cell % 8) as u32
+    u32::try_from(((cell / 8) * MAX_SIDES + k) * 8 + cell % 8).expect("tissue too large for u32 slot indices")
 }
 
 /// The length of a per-slot buffer for `n_cells` cells.
