@@ -57,7 +57,8 @@ pub fn run(opts: BenchOptions) -> Result<f64> {
         times.push(start.elapsed().as_secs_f64());
     }
     let secs = times.iter().copied().fold(f64::INFINITY, f64::min);
-    let after_timed = sim.t1_stats();
+    let t1_after = sim.t1_stats();
+    let si = crate::measure::segregation_index(warm.tissue());
     sim = warm;
     // A second pass, timing each stage (the clock reads cost a little; the headline
     // number above is taken without them).
@@ -70,10 +71,8 @@ pub fn run(opts: BenchOptions) -> Result<f64> {
             last = now;
         });
     }
-    let t1_after = after_timed;
     let cells = sim.tissue().n_cells();
     let ns = secs * 1e9 / (opts.steps as f64 * cells as f64);
-    let si = crate::measure::segregation_index(sim.tissue());
     println!("{:<28} {}", "cells", cells);
     println!("{:<28} {}", "vertices", sim.tissue().n_vertices());
     println!(
