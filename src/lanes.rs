@@ -54,8 +54,8 @@ pub trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = S
     /// The k-th vertex of each cell's ring (rings are padded with their first vertex,
     /// so any k ≤ MAX_SIDES is valid; missing lanes read vertex 0).
     fn vertex_at(cells: Cells, k: usize) -> Self::Index;
-    /// Appends [from_i, to_i] for every lane i where `mask` holds and from_i < to_i.
-    fn push_ordered_pairs(out: &mut Vec<[u32; 2]>, mask: Self::Mask, from: Self::Index, to: Self::Index);
+    /// Bit i set where lane i of `mask` holds and from_i < to_i.
+    fn ordered_bits(mask: Self::Mask, from: Self::Index, to: Self::Index) -> u8;
     /// The most sides among the batch's cells. By default: a batch of eight.
     #[inline(always)]
     fn max_sides(cells: Cells) -> usize {
@@ -150,10 +150,8 @@ impl Lanes for f64 {
         cells.rings[0].padded(k)
     }
     #[inline(always)]
-    fn push_ordered_pairs(out: &mut Vec<[u32; 2]>, mask: bool, from: u32, to: u32) {
-        if mask && from < to {
-            out.push([from, to]);
-        }
+    fn ordered_bits(mask: bool, from: u32, to: u32) -> u8 {
+        (mask && from < to) as u8
     }
     #[inline(always)]
     fn max_sides(cells: Cells) -> usize {
@@ -339,12 +337,8 @@ mod portable {
             cells.slots.slots[k]
         }
         #[inline(always)]
-        fn push_ordered_pairs(out: &mut Vec<[u32; 2]>, mask: [bool; 8], from: [u32; 8], to: [u32; 8]) {
-            for i in 0..8 {
-                if mask[i] && from[i] < to[i] {
-                    out.push([from[i], to[i]]);
-                }
-            }
+        fn ordered_bits(mask: [bool; 8], from: [u32; 8], to: [u32; 8]) -> u8 {
+            (0..8).fold(0, |bits, i| bits | ((mask[i] && from[i] < to[i]) as u8) << i)
         }
         #[inline(always)]
         fn side_counts(cells: Cells) -> [u32; 8] {
@@ -488,22 +482,8 @@ mod avx512 {
             unsafe { _mm256_load_si256(cells.slots.slots[k].as_ptr() as *const __m256i) }
         }
         #[inline(always)]
-        fn push_ordered_pairs(out: &mut Vec<[u32; 2]>, mask: __mmask8, from: __m256i, to: __m256i) {
-            // Branch-free: compress the selected pairs (as u64 = to << 32 | from, i.e. the
-            // memory layout of [from, to]) straight into the vector's spare capacity.
-            out.reserve(8);
-            // SAFETY: `reserve(8)` leaves room for the at most eight pairs written, and
-            // `set_len` covers exactly the pairs the compress store wrote.
-            unsafe {
-                let m = mask & _mm256_cmplt_epu32_mask(from, to);
-                let pairs = _mm512_or_si512(
-                    _mm512_cvtepu32_epi64(from),
-                    _mm512_slli_epi64::<32>(_mm512_cvtepu32_epi64(to)),
-                );
-                let len = out.len();
-                _mm512_mask_compressstoreu_epi64(out.as_mut_ptr().add(len) as *mut i64, m, pairs);
-                out.set_len(len + m.count_ones() as usize);
-            }
+        fn ordered_bits(mask: __mmask8, from: __m256i, to: __m256i) -> u8 {
+            mask & unsafe { _mm256_cmplt_epu32_mask(from, to) }
         }
         #[inline(always)]
         fn side_counts(cells: Cells) -> __m256i {

@@ -7,6 +7,10 @@ use crate::tissue::{Tissue, Vec2};
 const CELLS_PER_VERTEX: f64 = 3.0;
 
 pub fn add_forces(tissue: &Tissue, forces: &mut [Vec2]) {
+    // Most tissues have no polar cells; a branch-free scan (vectorised) says so fast.
+    if !tissue.polar_activity.iter().fold(false, |any, &a| any | (a != 0.0)) {
+        return;
+    }
     for (cell, &alpha) in tissue.polar_activity.iter().enumerate() {
         if alpha == 0.0 {
             continue;

@@ -104,6 +104,8 @@ pub(crate) fn trace_cells<L: Lanes>(
     // vertex k relative to vertex 0
     let (mut rx, mut ry) = (zero, zero);
     let (mut twice_area, mut perimeter, mut sxx, mut sxy) = (zero, zero, zero, zero);
+    // Bit i of short_bits[k]: junction k of lane i is short.
+    let mut short_bits = [0u8; MAX_SIDES];
     for k in 0..sides {
         let to = L::vertex_at(cells, k + 1);
         let (nx, ny) = L::gather(positions, to);
@@ -126,9 +128,19 @@ pub(crate) fn trace_cells<L: Lanes>(
         junctions.dy[k] = dy;
         junctions.inv_length[k] = inv;
         // A padded junction has from = to, so the ordering test leaves it out.
-        L::push_ordered_pairs(short_out, L::lt(length, short), from, to);
+        short_bits[k] = L::ordered_bits(L::lt(length, short), from, to);
         from = to;
         (px, py) = (nx, ny);
+    }
+    // Short junctions are rare (about one per batch), so they are listed apart from the
+    // arithmetic.
+    for (k, &bits) in short_bits[..sides].iter().enumerate() {
+        let mut bits = bits;
+        while bits != 0 {
+            let ring = &cells.rings[bits.trailing_zeros() as usize];
+            bits &= bits - 1;
+            short_out.push([ring.padded(k), ring.padded(k + 1)]);
+        }
     }
     // The closing junction, n − 1 for a cell with n sides.
     let last = L::last_slots(cells);
