@@ -54,6 +54,8 @@ pub trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = S
     /// The k-th vertex of each cell's ring (rings are padded with their first vertex,
     /// so any k ≤ MAX_SIDES is valid; missing lanes read vertex 0).
     fn vertex_at(cells: Cells, k: usize) -> Self::Index;
+    /// The k-th vertex of the cell in lane `lane` (< WIDTH).
+    fn vertex_in_lane(cells: Cells, k: usize, lane: usize) -> u32;
     /// Bit i set where lane i of `mask` holds and from_i < to_i.
     fn ordered_bits(mask: Self::Mask, from: Self::Index, to: Self::Index) -> u8;
     /// The most sides among the batch's cells. By default: a batch of eight.
@@ -147,7 +149,11 @@ impl Lanes for f64 {
     }
     #[inline(always)]
     fn vertex_at(cells: Cells, k: usize) -> u32 {
-        cells.rings[0].padded(k)
+        cells.slots.slots[k][cells.lane]
+    }
+    #[inline(always)]
+    fn vertex_in_lane(cells: Cells, k: usize, _lane: usize) -> u32 {
+        cells.slots.slots[k][cells.lane]
     }
     #[inline(always)]
     fn ordered_bits(mask: bool, from: u32, to: u32) -> u8 {
@@ -155,11 +161,11 @@ impl Lanes for f64 {
     }
     #[inline(always)]
     fn max_sides(cells: Cells) -> usize {
-        cells.rings[0].len()
+        cells.slots.sides[cells.lane] as usize
     }
     #[inline(always)]
     fn side_counts(cells: Cells) -> u32 {
-        cells.rings[0].len() as u32
+        cells.slots.sides[cells.lane]
     }
     #[inline(always)]
     fn gather(positions: &[Vec2], index: u32) -> (Self, Self) {
@@ -168,7 +174,7 @@ impl Lanes for f64 {
     }
     #[inline(always)]
     fn last_slots(cells: Cells) -> u32 {
-        cells.rings[0].len().max(1) as u32 - 1
+        cells.slots.sides[cells.lane].max(1) - 1
     }
     #[inline(always)]
     fn pick(rows: &[Self; MAX_SIDES], index: u32) -> Self {
@@ -337,6 +343,10 @@ mod portable {
             cells.slots.slots[k]
         }
         #[inline(always)]
+        fn vertex_in_lane(cells: Cells, k: usize, lane: usize) -> u32 {
+            cells.slots.slots[k][lane]
+        }
+        #[inline(always)]
         fn ordered_bits(mask: [bool; 8], from: [u32; 8], to: [u32; 8]) -> u8 {
             (0..8).fold(0, |bits, i| bits | ((mask[i] && from[i] < to[i]) as u8) << i)
         }
@@ -480,6 +490,10 @@ mod avx512 {
         fn vertex_at(cells: Cells, k: usize) -> __m256i {
             // SAFETY: a slot row is eight u32, 32-byte aligned (SlotBatch is align(32)).
             unsafe { _mm256_load_si256(cells.slots.slots[k].as_ptr() as *const __m256i) }
+        }
+        #[inline(always)]
+        fn vertex_in_lane(cells: Cells, k: usize, lane: usize) -> u32 {
+            cells.slots.slots[k][lane]
         }
         #[inline(always)]
         fn ordered_bits(mask: __mmask8, from: __m256i, to: __m256i) -> u8 {

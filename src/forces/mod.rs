@@ -75,9 +75,7 @@ pub(crate) fn compute_forces_in<L: Lanes>(
     out.short_junctions.clear();
     let elastic = elastic::Elastic::from(params);
     let mut junctions = Junctions::<L>::new();
-    for (batch, rings) in tissue.rings.chunks(L::WIDTH).enumerate() {
-        let first = batch * L::WIDTH;
-        let cells = tissue.cells(first, rings.len());
+    for (first, cells) in tissue.batches::<L>() {
         let sides = L::max_sides(cells);
         let shapes = trace_cells(
             &tissue.bbox,
@@ -90,7 +88,7 @@ pub(crate) fn compute_forces_in<L: Lanes>(
         );
         let mut c = ShapeCoefficients::zero();
         elastic.add_coefficients(&shapes, &mut c);
-        nematic::add_coefficients(L::load(&tissue.activity[first..]), &shapes, &mut c);
+        nematic::add_coefficients(L::load(&cells.slots.activity[cells.lane..]), &shapes, &mut c);
         // Slot k of these cells is at `at + 8k`.
         let at = slot_index(first, 0) as usize;
         shape_forces(sides, &junctions, &c, &mut out.slot_x[at..], &mut out.slot_y[at..]);
@@ -210,5 +208,36 @@ mod tests {
         a.sort_unstable();
         b.sort_unstable();
         assert_eq!(a, b);
+    }
+
+    #[test]
+    fn grouping_of_cells_into_batches_does_not_change_the_forces() {
+        let mut t = rough_tissue(22);
+        for c in 0..t.n_cells() {
+            t.set_cell(c, CellType((c % 3) as u8), 0.1 * (c % 5) as f64 - 0.2);
+        }
+        for c in [2, 9, 17] {
+            let vs = t.cell_vertices(c).to_vec();
+            t.t1(vs[0], vs[1], 0.011).unwrap();
+        }
+        let params = ModelParams::default();
+        let bits = |t: &Tissue| {
+            let mut out = ForceBuffers::default();
+            compute_forces(t, &params, 0.5, &mut out);
+            let mut short = out.short_junctions.clone();
+            short.sort_unstable();
+            let f: Vec<_> = out.forces.iter().flat_map(|r| [r.x.to_bits(), r.y.to_bits()]).collect();
+            (f, short)
+        };
+        let before = bits(&t);
+        let places = t.place.clone();
+        // Group by an unrelated key instead of the side counts.
+        for (c, s) in t.recent_sides.iter_mut().enumerate() {
+            *s = ((c * 7) % 11) as u8;
+        }
+        t.regroup();
+        assert_ne!(t.place, places, "the grouping changed");
+        t.check_topology().unwrap();
+        assert_eq!(bits(&t), before);
     }
 }

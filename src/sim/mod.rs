@@ -20,6 +20,11 @@ const SLACK_PER_MOVE: f64 = 4.0;
 /// The smallest slack (a fraction of ℓ_T1).
 const MIN_SLACK: f64 = 0.01;
 
+/// Steps between regroupings of the cells into batches of similar side count (layout
+/// only; see `Tissue::regroup`). Side counts drift slowly, and a regrouping costs
+/// about as much as a few steps' T1s.
+const REGROUP_EVERY: u64 = 1000;
+
 /// The stages of a step, in order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Stage {
@@ -119,6 +124,9 @@ impl Simulation {
         self.resolve_t1s(2.0 * max_move <= slack);
         self.last_max_move = max_move;
         self.step += 1;
+        if self.step % REGROUP_EVERY == 0 {
+            self.tissue.regroup();
+        }
         mark(Stage::T1);
     }
 

@@ -137,9 +137,9 @@ pub(crate) fn trace_cells<L: Lanes>(
     for (k, &bits) in short_bits[..sides].iter().enumerate() {
         let mut bits = bits;
         while bits != 0 {
-            let ring = &cells.rings[bits.trailing_zeros() as usize];
+            let lane = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            short_out.push([ring.padded(k), ring.padded(k + 1)]);
+            short_out.push([L::vertex_in_lane(cells, k, lane), L::vertex_in_lane(cells, k + 1, lane)]);
         }
     }
     // The closing junction, n − 1 for a cell with n sides.
@@ -159,17 +159,14 @@ pub(crate) fn trace_cells<L: Lanes>(
 
 /// The shape of cell `cell`.
 pub fn cell_shape(tissue: &Tissue, cell: usize) -> CellShape {
-    let cells = Cells {
-        rings: std::slice::from_ref(&tissue.rings[cell]),
-        slots: &tissue.slot_batches[cell / 8],
-    };
+    let cells = tissue.one_cell(cell);
     let mut j = Junctions::<f64>::new();
     let mut out = [CellShape::default()];
     trace_cells(
         &tissue.bbox,
         &tissue.positions,
         cells,
-        cells.rings[0].len(),
+        tissue.rings[cell].len(),
         &mut j,
         0.0,
         &mut Vec::new(),

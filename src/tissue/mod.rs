@@ -18,6 +18,7 @@ pub use lattice::{hexagon_side, LatticeSpec};
 pub use t1::T1Refusal;
 pub use topology::TopologyError;
 
+use crate::lanes::Lanes;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
@@ -160,23 +161,40 @@ impl Ring {
     }
 }
 
-/// The rings of eight consecutive cells (8b … 8b+7) in slot-major order, for kernels
-/// that walk eight cells in step: `slots[k][l]` is slot k of cell 8b+l. Derived from the
-/// rings and kept in sync by every topology change. Lanes past the last cell have no
-/// sides and read vertex 0.
-#[derive(Debug, Clone, PartialEq, Eq)]
-#[repr(C, align(32))]
+/// The rings of eight cells in slot-major order, for kernels that walk eight cells in
+/// step: `slots[k][l]` is slot k of the cell in lane l. Which cells share a batch is a
+/// matter of layout only (see [`Tissue::regroup`]). Derived from the rings and kept in
+/// sync by every topology change. An empty lane has no sides and reads vertex 0.
+#[derive(Debug, Clone, PartialEq)]
+#[repr(C, align(64))]
 pub(crate) struct SlotBatch {
     pub sides: [u32; 8],
+    /// The cell in each lane ([`NO_CELL`] for an empty lane).
+    pub cells: [u32; 8],
+    /// ζ of each lane's cell (0 in an empty lane).
+    pub activity: [f64; 8],
     pub slots: [[u32; 8]; MAX_SIDES + 1],
 }
 
-/// Where slot k of cell `cell` lives in a per-slot buffer laid out like the slot
-/// batches: batch-major, then slot, then lane (eight lanes per slot, `MAX_SIDES` slots
-/// per batch). A buffer for n cells has [`slot_buffer_len`]`(n)` values.
+/// The cell id of an empty batch lane.
+pub(crate) const NO_CELL: u32 = u32::MAX;
+
+impl SlotBatch {
+    const EMPTY: SlotBatch = SlotBatch {
+        sides: [0; 8],
+        cells: [NO_CELL; 8],
+        activity: [0.0; 8],
+        slots: [[0; 8]; MAX_SIDES + 1],
+    };
+}
+
+/// Where slot k of the cell at batch place `place` (= 8 · batch + lane) lives in a
+/// per-slot buffer laid out like the slot batches: batch-major, then slot, then lane
+/// (eight lanes per slot, `MAX_SIDES` slots per batch). A buffer for n cells has
+/// [`slot_buffer_len`]`(n)` values.
 #[inline(always)]
-pub(crate) fn slot_index(cell: usize, k: usize) -> u32 {
-    u32::try_from(((cell / 8) * MAX_SIDES + k) * 8 + cell % 8).expect("tissue too large for u32 slot indices")
+pub(crate) fn slot_index(place: usize, k: usize) -> u32 {
+    u32::try_from(((place / 8) * MAX_SIDES + k) * 8 + place % 8).expect("tissue too large for u32 slot indices")
 }
 
 /// The length of a per-slot buffer for `n_cells` cells.
@@ -184,11 +202,12 @@ pub(crate) fn slot_buffer_len(n_cells: usize) -> usize {
     n_cells.div_ceil(8) * MAX_SIDES * 8
 }
 
-/// The cells a kernel works on at once: their rings, and their slot batch.
+/// The cells a kernel works on at once: a slot batch, and for a one-cell kernel the
+/// lane of its cell.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Cells<'a> {
-    pub rings: &'a [Ring],
     pub slots: &'a SlotBatch,
+    pub lane: usize,
 }
 
 /// A cell's label for measures (segregation index, clusters, per-type statistics).
@@ -219,6 +238,10 @@ pub struct Tissue {
     pub(crate) vertex_slots: [Vec<u32>; 3],
     /// `rings` in slot-major batches of eight (derived).
     pub(crate) slot_batches: Vec<SlotBatch>,
+    /// Each cell's place in the batches, 8 · batch + lane (derived).
+    pub(crate) place: Vec<u32>,
+    /// Each cell's most sides since the last [`Tissue::regroup`], which groups by it.
+    pub(crate) recent_sides: Vec<u8>,
     pub(crate) cell_type: Vec<CellType>,
     /// ζ_i: > 0 extensile, < 0 contractile, 0 passive.
     pub(crate) activity: Vec<f64>,
@@ -258,16 +281,14 @@ impl Tissue {
         }
         let rings: Vec<Ring> = cells.iter().map(|c| Ring::new(c)).collect();
         let vertex_cells = topology::vertex_cells(positions.len(), &rings)?;
-        let empty = SlotBatch {
-            sides: [0; 8],
-            slots: [[0; 8]; MAX_SIDES + 1],
-        };
         let n_vertices = positions.len();
         let mut tissue = Tissue {
             bbox,
             positions,
             vertex_slots: [vec![0; n_vertices], vec![0; n_vertices], vec![0; n_vertices]],
-            slot_batches: vec![empty; rings.len().div_ceil(8)],
+            slot_batches: vec![SlotBatch::EMPTY; n_cells.div_ceil(8)],
+            place: vec![0; n_cells],
+            recent_sides: rings.iter().map(|r| r.len() as u8).collect(),
             rings,
             vertex_cells,
             cell_type,
@@ -275,11 +296,29 @@ impl Tissue {
             polar_activity: vec![0.0; n_cells],
             polar_angle: vec![0.0; n_cells],
         };
-        for c in 0..n_cells {
-            tissue.refresh_slots(c);
-        }
+        tissue.regroup();
         tissue.check_topology()?;
         Ok(tissue)
+    }
+
+    /// Regroups the cells into batches of eight by their recent side counts, so that
+    /// the force pass, which walks each batch up to its most sides, wastes few lanes.
+    /// Layout only: the forces are bit-identical for every grouping (each lane's
+    /// arithmetic is its own, and every vertex sums its cells in cell order).
+    pub(crate) fn regroup(&mut self) {
+        let mut order: Vec<u32> = (0..self.n_cells() as u32).collect();
+        order.sort_unstable_by_key(|&c| (self.recent_sides[c as usize], c));
+        self.slot_batches.fill(SlotBatch::EMPTY);
+        for (place, &c) in order.iter().enumerate() {
+            self.place[c as usize] = place as u32;
+            let batch = &mut self.slot_batches[place / 8];
+            batch.cells[place % 8] = c;
+            batch.activity[place % 8] = self.activity[c as usize];
+        }
+        for c in 0..self.n_cells() {
+            self.refresh_slots(c);
+            self.recent_sides[c] = self.rings[c].len() as u8;
+        }
     }
 
     /// Copies cell `cell`'s ring into its slot batch and records each of its vertices'
@@ -293,14 +332,15 @@ impl Tissue {
     pub(crate) fn refresh_slots_from(&mut self, cell: usize, from: usize) {
         let ring = &self.rings[cell];
         let n = ring.len();
+        let place = self.place[cell] as usize;
         for k in from..n {
             let v = ring.padded(k) as usize;
             let cells = self.vertex_cells[v];
             let m = (cells[1] == cell as u32) as usize + 2 * (cells[2] == cell as u32) as usize;
-            self.vertex_slots[m][v] = slot_index(cell, k);
+            self.vertex_slots[m][v] = slot_index(place, k);
         }
-        let batch = &mut self.slot_batches[cell / 8];
-        let lane = cell % 8;
+        let batch = &mut self.slot_batches[place / 8];
+        let lane = place % 8;
         let old_len = batch.sides[lane] as usize;
         batch.sides[lane] = n as u32;
         // Slots past both the old and the new length hold the first vertex already,
@@ -315,11 +355,25 @@ impl Tissue {
         }
     }
 
-    /// The cells `first .. first + count` as a kernel batch (`first` a multiple of 8).
-    pub(crate) fn cells(&self, first: usize, count: usize) -> Cells<'_> {
+    /// The units of work of a kernel `L::WIDTH` lanes wide, each with the batch place of
+    /// its first lane: every batch for an eight-lane kernel, every occupied lane for a
+    /// one-lane kernel.
+    pub(crate) fn batches<L: Lanes>(&self) -> impl Iterator<Item = (usize, Cells<'_>)> {
+        assert!(L::WIDTH == 1 || L::WIDTH == 8, "kernels are one or eight lanes wide");
+        self.slot_batches.iter().enumerate().flat_map(|(b, slots)| {
+            (0..8)
+                .step_by(L::WIDTH)
+                .filter(move |&lane| L::WIDTH == 8 || slots.cells[lane] != NO_CELL)
+                .map(move |lane| (8 * b + lane, Cells { slots, lane }))
+        })
+    }
+
+    /// Cell `cell` alone, as a kernel batch of one.
+    pub(crate) fn one_cell(&self, cell: usize) -> Cells<'_> {
+        let place = self.place[cell] as usize;
         Cells {
-            rings: &self.rings[first..first + count],
-            slots: &self.slot_batches[first / 8],
+            slots: &self.slot_batches[place / 8],
+            lane: place % 8,
         }
     }
 
@@ -358,6 +412,8 @@ impl Tissue {
     pub fn set_cell(&mut self, cell: usize, kind: CellType, activity: f64) {
         self.cell_type[cell] = kind;
         self.activity[cell] = activity;
+        let place = self.place[cell] as usize;
+        self.slot_batches[place / 8].activity[place % 8] = activity;
     }
 
     /// Sets a cell's polar activity α and polarity angle θ.

@@ -79,6 +79,11 @@ impl Tissue {
         self.rings[c2 as usize].remove_at(at2);
         self.rings[cell_a as usize].insert_at(at_a, b);
         self.rings[cell_b as usize].insert_at(at_b, a);
+        for c in [cell_a, cell_b] {
+            let sides = self.rings[c as usize].len() as u8;
+            let recent = &mut self.recent_sides[c as usize];
+            *recent = (*recent).max(sides);
+        }
         replace(&mut self.vertex_cells[a as usize], c2, cell_b);
         replace(&mut self.vertex_cells[b as usize], c1, cell_a);
         // Each ring changed from its edit on. a and b changed cells, so their slots are

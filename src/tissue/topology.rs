@@ -48,8 +48,45 @@ pub(super) fn vertex_cells(n_vertices: usize, rings: &[Ring]) -> Result<Vec<[u32
 }
 
 impl Tissue {
+    /// The slot batches hold each cell once, at its place, with its ring (padded with
+    /// its first vertex) and its activity; empty lanes are empty.
+    fn check_batches(&self) -> Result<(), TopologyError> {
+        let mut seen = vec![false; self.n_cells()];
+        for (b, batch) in self.slot_batches.iter().enumerate() {
+            for lane in 0..8 {
+                let c = batch.cells[lane];
+                let column: Vec<u32> = batch.slots.iter().map(|row| row[lane]).collect();
+                if c == super::NO_CELL {
+                    if batch.sides[lane] != 0 || batch.activity[lane] != 0.0 || column.iter().any(|&v| v != 0) {
+                        return Err(TopologyError::new(format!(
+                            "batch {b} lane {lane}: empty lane not empty"
+                        )));
+                    }
+                    continue;
+                }
+                let ring = &self.rings[c as usize];
+                let padded: Vec<u32> = (0..=super::MAX_SIDES).map(|k| ring.padded(k)).collect();
+                let ok = (c as usize) < seen.len()
+                    && !std::mem::replace(&mut seen[c as usize], true)
+                    && self.place[c as usize] as usize == 8 * b + lane
+                    && batch.sides[lane] as usize == ring.len()
+                    && batch.activity[lane].to_bits() == self.activity[c as usize].to_bits()
+                    && column == padded;
+                if !ok {
+                    return Err(TopologyError::new(format!(
+                        "batch {b} lane {lane}: out of date for cell {c}"
+                    )));
+                }
+            }
+        }
+        if let Some(c) = seen.iter().position(|&s| !s) {
+            return Err(TopologyError::new(format!("cell {c} is in no batch")));
+        }
+        Ok(())
+    }
+
     /// Checks every mesh invariant: three cells per vertex (and the vertex→cell and
-    /// vertex→slot tables agree with the rings), every junction shared by exactly two cells traversing it
+    /// vertex→slot tables and the slot batches agree with the rings), every junction shared by exactly two cells traversing it
     /// in opposite directions, V − E + F = 0 (torus), every cell counter-clockwise with
     /// positive area, and the cell areas summing to the box area.
     pub fn check_topology(&self) -> Result<(), TopologyError> {
@@ -71,13 +108,15 @@ impl Tissue {
             }
             for (m, &c) in cells.iter().enumerate() {
                 let k = self.rings[c as usize].position(v as u32);
-                if k.map(|k| super::slot_index(c as usize, k)) != Some(self.vertex_slots[m][v]) {
+                let place = self.place[c as usize] as usize;
+                if k.map(|k| super::slot_index(place, k)) != Some(self.vertex_slots[m][v]) {
                     return Err(TopologyError::new(format!(
                         "vertex {v}: slot table disagrees with cell {c}"
                     )));
                 }
             }
         }
+        self.check_batches()?;
         let mut directed: HashMap<(u32, u32), usize> = HashMap::new();
         for (c, ring) in self.rings.iter().enumerate() {
             let vs = ring.as_slice();
