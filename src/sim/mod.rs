@@ -124,7 +124,7 @@ impl Simulation {
         self.resolve_t1s(2.0 * max_move <= slack);
         self.last_max_move = max_move;
         self.step += 1;
-        if self.step % REGROUP_EVERY == 0 {
+        if self.step.is_multiple_of(REGROUP_EVERY) {
             self.tissue.regroup();
         }
         mark(Stage::T1);

@@ -106,7 +106,7 @@ pub(crate) fn trace_cells<L: Lanes>(
     let (mut twice_area, mut perimeter, mut sxx, mut sxy) = (zero, zero, zero, zero);
     // Bit i of short_bits[k]: junction k of lane i is short.
     let mut short_bits = [0u8; MAX_SIDES];
-    for k in 0..sides {
+    for (k, short_bits) in short_bits.iter_mut().enumerate().take(sides) {
         let to = L::vertex_at(cells, k + 1);
         let (nx, ny) = L::gather(positions, to);
         // Past a cell's last side both ends are its first vertex: d = 0, so ℓ = 0 and
@@ -128,7 +128,7 @@ pub(crate) fn trace_cells<L: Lanes>(
         junctions.dy[k] = dy;
         junctions.inv_length[k] = inv;
         // A padded junction has from = to, so the ordering test leaves it out.
-        short_bits[k] = L::ordered_bits(L::lt(length, short), from, to);
+        *short_bits = L::ordered_bits(L::lt(length, short), from, to);
         from = to;
         (px, py) = (nx, ny);
     }
