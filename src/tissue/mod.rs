@@ -368,6 +368,16 @@ impl Tissue {
         })
     }
 
+    /// Where vertex `v` sits in the ring of `cell`, one of its three cells (read off
+    /// the slot table, no search).
+    #[inline(always)]
+    pub(crate) fn position_in(&self, cell: u32, v: u32) -> usize {
+        let cells = self.vertex_cells[v as usize];
+        let m = (cells[1] == cell) as usize + 2 * (cells[2] == cell) as usize;
+        debug_assert_eq!(cells[m], cell);
+        (self.vertex_slots[m][v as usize] as usize / 8) % MAX_SIDES
+    }
+
     /// Cell `cell` alone, as a kernel batch of one.
     pub(crate) fn one_cell(&self, cell: usize) -> Cells<'_> {
         let place = self.place[cell] as usize;

@@ -29,7 +29,7 @@ impl Tissue {
         let (mut c1, mut c2) = (None, None);
         for c in ca.into_iter().filter(|c| cb.contains(c)) {
             let ring = &self.rings[c as usize];
-            let at = ring.position(a).ok_or(T1Refusal::Degenerate)?;
+            let at = self.position_in(c, a);
             let n = ring.len();
             if ring.padded((at + 1) % n) == b && c1.is_none() {
                 c1 = Some((c, at));
@@ -71,8 +71,7 @@ impl Tissue {
         // cell_b and b to c2, cell_a, cell_b; cell_a reads a2, b, a, a1 and cell_b reads
         // b1, a, b, b2.
         // Every lookup happens before anything changes, so a refusal leaves no trace.
-        let at_a = self.rings[cell_a as usize].position(a).ok_or(T1Refusal::Degenerate)?;
-        let at_b = self.rings[cell_b as usize].position(b).ok_or(T1Refusal::Degenerate)?;
+        let (at_a, at_b) = (self.position_in(cell_a, a), self.position_in(cell_b, b));
         let r1 = &mut self.rings[c1 as usize];
         let at_b1 = (at1 + 1) % r1.len();
         r1.remove_at(at_b1);
