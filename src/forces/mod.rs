@@ -126,7 +126,8 @@ fn shape_forces<L: Lanes>(sides: usize, j: &Junctions<L>, c: &ShapeCoefficients<
 fn sum_vertex_slots<L: Lanes>(tissue: &Tissue, slot_x: &[f64], slot_y: &[f64], forces: &mut Vec<Vec2>) {
     let n = tissue.n_vertices();
     forces.resize(n, Vec2::zeros());
-    let [s0, s1, s2] = &tissue.vertex_slots;
+    let (s0, rest) = tissue.vertex_slots.split_at(n);
+    let (s1, s2) = rest.split_at(n);
     let len = slot_buffer_len(tissue.n_cells());
     assert!(slot_x.len() >= len && slot_y.len() >= len && s0.len() == n && s1.len() == n && s2.len() == n);
     // The AVX-512 gather reads its indices as i32.

@@ -233,9 +233,9 @@ pub struct Tissue {
     pub(crate) rings: Vec<Ring>,
     /// The three cells that share each vertex, in increasing order.
     pub(crate) vertex_cells: Vec<[u32; 3]>,
-    /// `vertex_slots[m][v]`: the slot (see [`slot_index`]) at which vertex v sits in
+    /// `vertex_slots[m · n_vertices + v]`: the slot (see [`slot_index`]) at which vertex v sits in
     /// its m-th cell `vertex_cells[v][m]` (derived, kept in sync with the rings).
-    pub(crate) vertex_slots: [Vec<u32>; 3],
+    pub(crate) vertex_slots: Vec<u32>,
     /// `rings` in slot-major batches of eight (derived).
     pub(crate) slot_batches: Vec<SlotBatch>,
     /// Each cell's place in the batches, 8 · batch + lane (derived).
@@ -285,7 +285,7 @@ impl Tissue {
         let mut tissue = Tissue {
             bbox,
             positions,
-            vertex_slots: [vec![0; n_vertices], vec![0; n_vertices], vec![0; n_vertices]],
+            vertex_slots: vec![0; 3 * n_vertices],
             slot_batches: vec![SlotBatch::EMPTY; n_cells.div_ceil(8)],
             place: vec![0; n_cells],
             recent_sides: rings.iter().map(|r| r.len() as u8).collect(),
@@ -333,11 +333,12 @@ impl Tissue {
         let ring = &self.rings[cell];
         let n = ring.len();
         let place = self.place[cell] as usize;
+        let n_vertices = self.positions.len();
         for k in from..n {
             let v = ring.padded(k) as usize;
             let cells = self.vertex_cells[v];
             let m = (cells[1] == cell as u32) as usize + 2 * (cells[2] == cell as u32) as usize;
-            self.vertex_slots[m][v] = slot_index(place, k);
+            self.vertex_slots[m * n_vertices + v] = slot_index(place, k);
         }
         let batch = &mut self.slot_batches[place / 8];
         let lane = place % 8;
@@ -375,7 +376,7 @@ impl Tissue {
         let cells = self.vertex_cells[v as usize];
         let m = (cells[1] == cell) as usize + 2 * (cells[2] == cell) as usize;
         debug_assert_eq!(cells[m], cell);
-        (self.vertex_slots[m][v as usize] as usize / 8) % MAX_SIDES
+        (self.vertex_slots[m * self.positions.len() + v as usize] as usize / 8) % MAX_SIDES
     }
 
     /// Cell `cell` alone, as a kernel batch of one.

@@ -109,7 +109,7 @@ impl Tissue {
             for (m, &c) in cells.iter().enumerate() {
                 let k = self.rings[c as usize].position(v as u32);
                 let place = self.place[c as usize] as usize;
-                if k.map(|k| super::slot_index(place, k)) != Some(self.vertex_slots[m][v]) {
+                if k.map(|k| super::slot_index(place, k)) != Some(self.vertex_slots[m * self.positions.len() + v]) {
                     return Err(TopologyError::new(format!(
                         "vertex {v}: slot table disagrees with cell {c}"
                     )));
