@@ -334,11 +334,10 @@ impl Tissue {
         let n = ring.len();
         let place = self.place[cell] as usize;
         let n_vertices = self.positions.len();
-        for k in from..n {
-            let v = ring.padded(k) as usize;
-            let cells = self.vertex_cells[v];
+        for (k, &v) in ring.as_slice().iter().enumerate().skip(from) {
+            let cells = self.vertex_cells[v as usize];
             let m = (cells[1] == cell as u32) as usize + 2 * (cells[2] == cell as u32) as usize;
-            self.vertex_slots[m * n_vertices + v] = slot_index(place, k);
+            self.vertex_slots[m * n_vertices + v as usize] = slot_index(place, k);
         }
         let batch = &mut self.slot_batches[place / 8];
         let lane = place % 8;
@@ -351,8 +350,8 @@ impl Tissue {
         } else {
             (0, MAX_SIDES + 1)
         };
-        for k in from..rows {
-            batch.slots[k][lane] = ring.padded(k);
+        for (row, &v) in batch.slots[from..rows].iter_mut().zip(&ring.vertices[from..rows]) {
+            row[lane] = v;
         }
     }
 
