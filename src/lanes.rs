@@ -56,6 +56,8 @@ pub trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = S
     fn vertex_at(cells: Cells, k: usize) -> Self::Index;
     /// The k-th vertex of the cell in lane `lane` (< WIDTH).
     fn vertex_in_lane(cells: Cells, k: usize, lane: usize) -> u32;
+    /// Bit i set where lane i of `mask` holds.
+    fn bits(mask: Self::Mask) -> u8;
     /// Bit i set where lane i of `mask` holds and from_i < to_i.
     fn ordered_bits(mask: Self::Mask, from: Self::Index, to: Self::Index) -> u8;
     /// The most sides among the batch's cells. By default: a batch of eight.
@@ -154,6 +156,10 @@ impl Lanes for f64 {
     #[inline(always)]
     fn vertex_in_lane(cells: Cells, k: usize, _lane: usize) -> u32 {
         cells.slots.slots[k][cells.lane]
+    }
+    #[inline(always)]
+    fn bits(mask: bool) -> u8 {
+        mask as u8
     }
     #[inline(always)]
     fn ordered_bits(mask: bool, from: u32, to: u32) -> u8 {
@@ -347,6 +353,10 @@ mod portable {
             cells.slots.slots[k][lane]
         }
         #[inline(always)]
+        fn bits(mask: [bool; 8]) -> u8 {
+            (0..8).fold(0, |bits, i| bits | (mask[i] as u8) << i)
+        }
+        #[inline(always)]
         fn ordered_bits(mask: [bool; 8], from: [u32; 8], to: [u32; 8]) -> u8 {
             (0..8).fold(0, |bits, i| bits | ((mask[i] && from[i] < to[i]) as u8) << i)
         }
@@ -494,6 +504,10 @@ mod avx512 {
         #[inline(always)]
         fn vertex_in_lane(cells: Cells, k: usize, lane: usize) -> u32 {
             cells.slots.slots[k][lane]
+        }
+        #[inline(always)]
+        fn bits(mask: __mmask8) -> u8 {
+            mask
         }
         #[inline(always)]
         fn ordered_bits(mask: __mmask8, from: __m256i, to: __m256i) -> u8 {

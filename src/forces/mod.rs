@@ -75,17 +75,35 @@ pub(crate) fn compute_forces_in<L: Lanes>(
     out.short_junctions.clear();
     let elastic = elastic::Elastic::from(params);
     let mut junctions = Junctions::<L>::new();
+    // A junction across the box edge has a raw length above half the box (less 10 %,
+    // far more than rounding needs).
+    let crossing_perimeter = L::splat(0.9 * 0.5 * tissue.bbox.lx.min(tissue.bbox.ly));
     for (first, cells) in tissue.batches::<L>() {
         let sides = L::max_sides(cells);
-        let shapes = trace_cells(
-            &tissue.bbox,
-            &tissue.positions,
-            cells,
-            sides,
-            &mut junctions,
-            candidate_length,
-            &mut out.short_junctions,
-        );
+        let listed = out.short_junctions.len();
+        let trace = |wrap: bool, junctions: &mut Junctions<L>, short: &mut Vec<[u32; 2]>| {
+            let trace = if wrap {
+                trace_cells::<L, true>
+            } else {
+                trace_cells::<L, false>
+            };
+            trace(
+                &tissue.bbox,
+                &tissue.positions,
+                cells,
+                sides,
+                junctions,
+                candidate_length,
+                short,
+            )
+        };
+        let mut shapes = trace(cells.slots.seam, &mut junctions, &mut out.short_junctions);
+        // Raw differences are exact unless a junction crosses the box edge; such a
+        // junction is longer than half the box, so the perimeter tells.
+        if !cells.slots.seam && L::bits(L::gt(shapes.perimeter, crossing_perimeter)) != 0 {
+            out.short_junctions.truncate(listed);
+            shapes = trace(true, &mut junctions, &mut out.short_junctions);
+        }
         let mut c = ShapeCoefficients::zero();
         elastic.add_coefficients(&shapes, &mut c);
         nematic::add_coefficients(L::load(&cells.slots.activity[cells.lane..]), &shapes, &mut c);

@@ -142,7 +142,6 @@ impl Simulation {
         self.check_sane()
     }
 
-    /// Returns the largest vertex displacement of the move.
     /// Returns a bound on the largest vertex displacement of the move (√2 times the
     /// largest displacement component).
     fn move_vertices(&mut self) -> f64 {
@@ -239,6 +238,55 @@ mod tests {
     use crate::tissue::LatticeSpec;
     use rand::SeedableRng;
     use rand_pcg::Pcg64;
+
+    #[test]
+    fn cells_away_from_the_box_edge_skip_the_minimum_image_with_the_same_bits() {
+        // An active mix, warmed up until T1s are common; then every cell pushed the same
+        // way, so that the tissue drifts through the box and vertices wrap all the time.
+        let mut rng = Pcg64::seed_from_u64(5);
+        let mut tissue = LatticeSpec {
+            perturbation: 0.2,
+            ..LatticeSpec::new(12, 12)
+        }
+        .build(&mut rng)
+        .unwrap();
+        for c in 0..tissue.n_cells() {
+            let (kind, zeta) = if c % 2 == 0 { (0, 0.2) } else { (1, -0.4) };
+            tissue.set_cell(c, crate::tissue::CellType(kind), zeta);
+        }
+        let params = ModelParams::default();
+        let mut sim = Simulation::new(tissue, params).unwrap();
+        sim.advance(20_000, 0).unwrap();
+        for c in 0..sim.tissue.n_cells() {
+            sim.tissue.set_polarity(c, 0.5, 0.3);
+        }
+        let t1s_before = sim.t1_stats().made;
+        let forces = |t: &Tissue| {
+            let mut out = ForceBuffers::default();
+            compute_forces(t, &params, 0.02, &mut out);
+            out.forces
+                .iter()
+                .flat_map(|f| [f.x.to_bits(), f.y.to_bits()])
+                .collect::<Vec<_>>()
+        };
+        let mut skipping = 0;
+        for step in 0..2 * REGROUP_EVERY + 500 {
+            sim.step();
+            if step % 25 == 0 {
+                sim.tissue().check_topology().unwrap();
+                let mut everywhere = sim.tissue().clone();
+                for batch in &mut everywhere.slot_batches {
+                    batch.seam = true;
+                }
+                assert_eq!(forces(sim.tissue()), forces(&everywhere), "step {step}");
+                skipping += sim.tissue().slot_batches.iter().filter(|b| !b.seam).count();
+            }
+        }
+        // The drift (speed α = 0.5 for 25 time units) carries every cell across an edge.
+        let t1s = sim.t1_stats().made - t1s_before;
+        assert!(t1s > 100, "only {t1s} T1s");
+        assert!(skipping > 0, "no batch ever skipped the minimum image");
+    }
 
     #[test]
     fn passive_tissue_relaxes_with_non_increasing_energy() {

@@ -82,9 +82,11 @@ impl<L: Lanes> Junctions<L> {
 
 /// Walks the rings of a batch of cells (`sides` = the most sides among them): fills
 /// `junctions`, appends each junction [from, to] with from < to that is shorter than
-/// `short` to `short_out`, and returns the shapes.
+/// `short` to `short_out`, and returns the shapes. With `WRAP` the junction vectors
+/// are minimum images; without, raw differences, which are the same bits for cells
+/// that do not cross the box edge.
 #[inline(always)]
-pub(crate) fn trace_cells<L: Lanes>(
+pub(crate) fn trace_cells<L: Lanes, const WRAP: bool>(
     bbox: &PeriodicBox,
     positions: &[Vec2],
     cells: Cells,
@@ -111,8 +113,11 @@ pub(crate) fn trace_cells<L: Lanes>(
         let (nx, ny) = L::gather(positions, to);
         // Past a cell's last side both ends are its first vertex: d = 0, so ℓ = 0 and
         // 1/ℓ is large but finite; every term below then adds exactly 0.
-        let dx = minimum_image(nx - px, lx, hx, mhx);
-        let dy = minimum_image(ny - py, ly, hy, mhy);
+        let (dx, dy) = if WRAP {
+            (minimum_image(nx - px, lx, hx, mhx), minimum_image(ny - py, ly, hy, mhy))
+        } else {
+            (nx - px, ny - py)
+        };
         let dxx = dx * dx;
         let squared = dy.mul_add(dy, dxx);
         let inv = squared.inv_sqrt();
@@ -162,7 +167,7 @@ pub fn cell_shape(tissue: &Tissue, cell: usize) -> CellShape {
     let cells = tissue.one_cell(cell);
     let mut j = Junctions::<f64>::new();
     let mut out = [CellShape::default()];
-    trace_cells(
+    trace_cells::<f64, true>(
         &tissue.bbox,
         &tissue.positions,
         cells,

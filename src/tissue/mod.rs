@@ -174,6 +174,11 @@ pub(crate) struct SlotBatch {
     /// ζ of each lane's cell (0 in an empty lane).
     pub activity: [f64; 8],
     pub slots: [[u32; 8]; MAX_SIDES + 1],
+    /// Some cell of the batch was near the box edge at the last regrouping: the force
+    /// pass takes minimum images. Other batches first try raw differences, which are
+    /// the same bits unless a junction crosses the edge (then they redo the batch).
+    /// A hint for speed only.
+    pub seam: bool,
 }
 
 /// The cell id of an empty batch lane.
@@ -185,8 +190,13 @@ impl SlotBatch {
         cells: [NO_CELL; 8],
         activity: [0.0; 8],
         slots: [[0; 8]; MAX_SIDES + 1],
+        seam: false,
     };
 }
+
+/// At a regrouping, a cell with a vertex this close to the box edge goes into a `seam`
+/// batch, so that few other cells reach the edge before the next regrouping.
+const SEAM_MARGIN: f64 = 1.0;
 
 /// Where slot k of the cell at batch place `place` (= 8 · batch + lane) lives in a
 /// per-slot buffer laid out like the slot batches: batch-major, then slot, then lane
@@ -305,20 +315,43 @@ impl Tissue {
     /// the force pass, which walks each batch up to its most sides, wastes few lanes.
     /// Layout only: the forces are bit-identical for every grouping (each lane's
     /// arithmetic is its own, and every vertex sums its cells in cell order).
+    /// Cells near the box edge are grouped apart, into batches marked `seam`.
     pub(crate) fn regroup(&mut self) {
+        let near: Vec<bool> = (0..self.n_cells()).map(|c| self.near_edge(c)).collect();
         let mut order: Vec<u32> = (0..self.n_cells() as u32).collect();
-        order.sort_unstable_by_key(|&c| (self.recent_sides[c as usize], c));
+        order.sort_unstable_by_key(|&c| (near[c as usize], self.recent_sides[c as usize], c));
         self.slot_batches.fill(SlotBatch::EMPTY);
         for (place, &c) in order.iter().enumerate() {
             self.place[c as usize] = place as u32;
             let batch = &mut self.slot_batches[place / 8];
             batch.cells[place % 8] = c;
             batch.activity[place % 8] = self.activity[c as usize];
+            batch.seam |= near[c as usize];
         }
         for c in 0..self.n_cells() {
             self.refresh_slots(c);
             self.recent_sides[c] = self.rings[c].len() as u8;
         }
+    }
+
+    /// Whether a cell has a junction across the box edge, or a vertex within
+    /// `SEAM_MARGIN` of it.
+    fn near_edge(&self, cell: usize) -> bool {
+        let b = self.bbox;
+        let vs = self.rings[cell].as_slice();
+        let near =
+            |r: &Vec2| r.x < SEAM_MARGIN || r.x > b.lx - SEAM_MARGIN || r.y < SEAM_MARGIN || r.y > b.ly - SEAM_MARGIN;
+        vs.iter().any(|&v| near(&self.positions[v as usize])) || self.crosses_edge(cell)
+    }
+
+    /// Whether some junction of the cell has a raw difference other than its minimum
+    /// image.
+    fn crosses_edge(&self, cell: usize) -> bool {
+        let vs = self.rings[cell].as_slice();
+        (0..vs.len()).any(|k| {
+            let d = self.positions[vs[(k + 1) % vs.len()] as usize] - self.positions[vs[k] as usize];
+            self.bbox.minimum_image(d) != d
+        })
     }
 
     /// Copies cell `cell`'s ring into its slot batch and records each of its vertices'

@@ -31,9 +31,9 @@ impl Tissue {
             let ring = &self.rings[c as usize];
             let at = self.position_in(c, a);
             let n = ring.len();
-            if ring.padded((at + 1) % n) == b && c1.is_none() {
+            if ring.padded(cyclic(at + 1, n)) == b && c1.is_none() {
                 c1 = Some((c, at));
-            } else if ring.padded((at + n - 1) % n) == b && c2.is_none() {
+            } else if ring.padded(cyclic(at + n - 1, n)) == b && c2.is_none() {
                 c2 = Some((c, at));
             } else {
                 return Err(T1Refusal::Degenerate);
@@ -73,7 +73,7 @@ impl Tissue {
         // Every lookup happens before anything changes, so a refusal leaves no trace.
         let (at_a, at_b) = (self.position_in(cell_a, a), self.position_in(cell_b, b));
         let r1 = &mut self.rings[c1 as usize];
-        let at_b1 = (at1 + 1) % r1.len();
+        let at_b1 = cyclic(at1 + 1, r1.len());
         r1.remove_at(at_b1);
         self.rings[c2 as usize].remove_at(at2);
         self.rings[cell_a as usize].insert_at(at_a, b);
@@ -112,6 +112,17 @@ impl Tissue {
         self.positions[a as usize] = self.bbox.wrap(mid + half);
         self.positions[b as usize] = self.bbox.wrap(mid - half);
         Ok(())
+    }
+}
+
+/// k mod n for k < 2n, without a division.
+#[inline(always)]
+fn cyclic(k: usize, n: usize) -> usize {
+    debug_assert!(k < 2 * n);
+    if k >= n {
+        k - n
+    } else {
+        k
     }
 }
 
