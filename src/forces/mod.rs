@@ -82,20 +82,12 @@ pub(crate) fn compute_forces_in<L: Lanes>(
         let sides = L::max_sides(cells);
         let listed = out.short_junctions.len();
         let trace = |wrap: bool, junctions: &mut Junctions<L>, short: &mut Vec<[u32; 2]>| {
-            let trace = if wrap {
-                trace_cells::<L, true>
+            let (bbox, positions) = (&tissue.bbox, &tissue.positions);
+            if wrap {
+                trace_cells::<L, true>(bbox, positions, cells, sides, junctions, candidate_length, short)
             } else {
-                trace_cells::<L, false>
-            };
-            trace(
-                &tissue.bbox,
-                &tissue.positions,
-                cells,
-                sides,
-                junctions,
-                candidate_length,
-                short,
-            )
+                trace_cells::<L, false>(bbox, positions, cells, sides, junctions, candidate_length, short)
+            }
         };
         let mut shapes = trace(cells.slots.seam, &mut junctions, &mut out.short_junctions);
         // Raw differences are exact unless a junction crosses the box edge; such a

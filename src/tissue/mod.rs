@@ -374,16 +374,9 @@ impl Tissue {
         }
         let batch = &mut self.slot_batches[place / 8];
         let lane = place % 8;
-        let old_len = batch.sides[lane] as usize;
         batch.sides[lane] = n as u32;
-        // Slots past both the old and the new length hold the first vertex already,
-        // unless the first vertex itself changed.
-        let (from, rows) = if batch.slots[0][lane] == ring.padded(0) {
-            (from, old_len.max(n) + 1)
-        } else {
-            (0, MAX_SIDES + 1)
-        };
-        for (row, &v) in batch.slots[from..rows].iter_mut().zip(&ring.vertices[from..rows]) {
+        // The whole padded column: a fixed number of stores, no branches.
+        for (row, &v) in batch.slots.iter_mut().zip(&ring.vertices) {
             row[lane] = v;
         }
     }

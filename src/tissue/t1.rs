@@ -126,23 +126,14 @@ fn cyclic(k: usize, n: usize) -> usize {
     }
 }
 
-/// Replaces `old` by `new` in a vertex's cells, keeping them in increasing order.
+/// Replaces `old` by `new` in a vertex's cells, keeping them in increasing order
+/// (branch-free: the three cells are distinct, so the middle one is what the smallest
+/// and the largest leave).
 fn replace(cells: &mut [u32; 3], old: u32, new: u32) {
-    let slot = cells
-        .iter_mut()
-        .find(|c| **c == old)
-        .expect("vertex-cell table out of date");
-    *slot = new;
-    // Sort three.
-    if cells[0] > cells[1] {
-        cells.swap(0, 1);
-    }
-    if cells[1] > cells[2] {
-        cells.swap(1, 2);
-    }
-    if cells[0] > cells[1] {
-        cells.swap(0, 1);
-    }
+    assert!(cells.contains(&old), "vertex-cell table out of date");
+    let [x, y, z] = cells.map(|c| if c == old { new } else { c });
+    let (lo, hi) = (x.min(y).min(z), x.max(y).max(z));
+    *cells = [lo, x ^ y ^ z ^ lo ^ hi, hi];
 }
 
 #[cfg(test)]
