@@ -24,34 +24,30 @@ impl Tissue {
     /// cells at its ends gain one each. Cell indices are unchanged.
     pub fn t1(&mut self, a: u32, b: u32, new_length: f64) -> Result<(), T1Refusal> {
         let (ca, cb) = (self.vertex_cells[a as usize], self.vertex_cells[b as usize]);
-        // The two cells that share the junction: c1 traverses a → b (it lies to the
-        // left of a → b), c2 traverses b → a. `at1`, `at2`: where a sits in each.
-        let (mut c1, mut c2) = (None, None);
-        for c in ca.into_iter().filter(|c| cb.contains(c)) {
-            let ring = &self.rings[c as usize];
-            let at = self.position_in(c, a);
-            let n = ring.len();
-            if ring.padded(cyclic(at + 1, n)) == b && c1.is_none() {
-                c1 = Some((c, at));
-            } else if ring.padded(cyclic(at + n - 1, n)) == b && c2.is_none() {
-                c2 = Some((c, at));
-            } else {
-                return Err(T1Refusal::Degenerate);
-            }
-        }
-        let (Some((c1, at1)), Some((c2, at2))) = (c1, c2) else {
+        // Two of a's cells also hold b (they share the junction); the third, cell_a,
+        // sits at a's end, and cell_b at b's. Found without data-dependent branches:
+        // T1s are frequent and their cells unpredictable.
+        let others = |of: [u32; 3], [x, y, z]: [u32; 3]| of.map(|c| c != x && c != y && c != z);
+        let (alone_a, alone_b) = (others(ca, cb), others(cb, ca));
+        if alone_a.iter().filter(|&&x| x).count() != 1 || alone_b.iter().filter(|&&x| x).count() != 1 {
             return Err(T1Refusal::Degenerate);
+        }
+        let index = |alone: [bool; 3]| alone[1] as usize + 2 * alone[2] as usize;
+        let (odd_a, odd_b) = (index(alone_a), index(alone_b));
+        let (cell_a, cell_b) = (ca[odd_a], cb[odd_b]);
+        let [p, q] = [[1, 2], [0, 2], [0, 1]][odd_a].map(|m| ca[m]);
+        // c1 traverses a → b (it lies to the left of a → b), c2 traverses b → a.
+        // `at1`, `at2`: where a sits in each.
+        let next_is_b = |c: u32| {
+            let (ring, at) = (&self.rings[c as usize], self.position_in(c, a));
+            ring.padded(cyclic(at + 1, ring.len())) == b
         };
-        let cell_a = ca
-            .iter()
-            .copied()
-            .find(|&c| c != c1 && c != c2)
-            .ok_or(T1Refusal::Degenerate)?;
-        let cell_b = cb
-            .iter()
-            .copied()
-            .find(|&c| c != c1 && c != c2)
-            .ok_or(T1Refusal::Degenerate)?;
+        let (c1, c2) = if next_is_b(p) { (p, q) } else { (q, p) };
+        let (at1, at2) = (self.position_in(c1, a), self.position_in(c2, a));
+        let r2 = &self.rings[c2 as usize];
+        if !next_is_b(c1) || r2.padded(cyclic(at2 + r2.len() - 1, r2.len())) != b {
+            return Err(T1Refusal::Degenerate);
+        }
         if cell_a == cell_b {
             return Err(T1Refusal::Degenerate);
         }
