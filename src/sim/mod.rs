@@ -168,8 +168,15 @@ impl Simulation {
         self.t1_queue.clear();
         self.t1.candidates += self.buffers.short_junctions.len() as u64;
         if complete {
-            self.t1_queue
-                .extend(self.buffers.short_junctions.iter().filter(|j| short_now(j)));
+            // Branch-free compaction: about one candidate in six is short.
+            let candidates = &self.buffers.short_junctions;
+            self.t1_queue.resize(candidates.len(), [0, 0]);
+            let mut kept = 0;
+            for j in candidates {
+                self.t1_queue[kept] = *j;
+                kept += short_now(j) as usize;
+            }
+            self.t1_queue.truncate(kept);
         } else {
             self.t1.full_scans += 1;
             for ring in &self.tissue.rings {
@@ -183,7 +190,8 @@ impl Simulation {
             }
         }
         // A canonical order, so that the T1s made do not depend on how they were found.
-        self.t1_queue.sort_unstable();
+        self.t1_queue
+            .sort_unstable_by_key(|&[a, b]| (a as u64) << 32 | b as u64);
         self.t1.short += self.t1_queue.len() as u64;
         let stamp = self.step + 1;
         for &[a, b] in &self.t1_queue {
