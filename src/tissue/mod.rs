@@ -196,7 +196,7 @@ impl SlotBatch {
 
 /// At a regrouping, a cell with a vertex this close to the box edge goes into a `seam`
 /// batch, so that few other cells reach the edge before the next regrouping.
-const SEAM_MARGIN: f64 = 1.0;
+const SEAM_MARGIN: f64 = 0.5;
 
 /// Where slot k of the cell at batch place `place` (= 8 · batch + lane) lives in a
 /// per-slot buffer laid out like the slot batches: batch-major, then slot, then lane
