@@ -253,12 +253,15 @@ pub fn euler_move<L: Lanes>(
     std::f64::consts::SQRT_2 * largest
 }
 
-#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+#[cfg(all(target_arch = "x86_64", target_feature = "avx512f", target_feature = "avx512vl"))]
 pub use avx512::F64x8;
-#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f", target_feature = "avx512vl")))]
 pub use portable::F64x8;
 
-#[cfg_attr(all(target_arch = "x86_64", target_feature = "avx512f"), allow(dead_code))]
+#[cfg_attr(
+    all(target_arch = "x86_64", target_feature = "avx512f", target_feature = "avx512vl"),
+    allow(dead_code)
+)]
 mod portable {
     use super::*;
 
@@ -400,9 +403,9 @@ mod portable {
 /// Eight f64 lanes in one AVX-512 register.
 ///
 /// SAFETY (for every `unsafe` block below that only does register arithmetic): this
-/// module is compiled only when the whole build targets avx512f, so the intrinsics'
-/// target feature is always present.
-#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+/// module is compiled only when the whole build targets avx512f and avx512vl, so the
+/// intrinsics' target features are always present.
+#[cfg(all(target_arch = "x86_64", target_feature = "avx512f", target_feature = "avx512vl"))]
 mod avx512 {
     use super::Lanes;
     use crate::tissue::{Cells, Vec2, MAX_SIDES};
@@ -498,7 +501,8 @@ mod avx512 {
         }
         #[inline(always)]
         fn vertex_at(cells: Cells, k: usize) -> __m256i {
-            // SAFETY: a slot row is eight u32, 32-byte aligned (SlotBatch is align(32)).
+            // SAFETY: a slot row is eight u32, 32-byte aligned (SlotBatch is align(64) and
+            // its rows start at a multiple of 32 bytes).
             unsafe { _mm256_load_si256(cells.slots.slots[k].as_ptr() as *const __m256i) }
         }
         #[inline(always)]

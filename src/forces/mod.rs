@@ -49,6 +49,19 @@ pub struct ForceBuffers {
     /// [`slot_index`] (slots past a cell's last vertex hold values nobody reads).
     slot_x: Vec<f64>,
     slot_y: Vec<f64>,
+    /// How the last pass took the junction vectors, batch by batch.
+    pub(crate) batches: BatchCounts,
+}
+
+/// Batches of a force pass by how they took their junction vectors.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub(crate) struct BatchCounts {
+    /// Minimum images (a `seam` batch).
+    pub minimum_image: usize,
+    /// Raw differences.
+    pub raw: usize,
+    /// Raw differences, then redone with minimum images (a junction crossed the edge).
+    pub redone: usize,
 }
 
 /// The batch width of the force pass.
@@ -75,9 +88,8 @@ pub(crate) fn compute_forces_in<L: Lanes>(
     out.short_junctions.clear();
     let elastic = elastic::Elastic::from(params);
     let mut junctions = Junctions::<L>::new();
-    // A junction across the box edge has a raw length above half the box (less 10 %,
-    // far more than rounding needs).
-    let crossing_perimeter = L::splat(0.9 * 0.5 * tissue.bbox.lx.min(tissue.bbox.ly));
+    let crossing_perimeter = L::splat(tissue.crossing_perimeter());
+    out.batches = BatchCounts::default();
     for (first, cells) in tissue.batches::<L>() {
         let sides = L::max_sides(cells);
         let listed = out.short_junctions.len();
@@ -92,9 +104,14 @@ pub(crate) fn compute_forces_in<L: Lanes>(
         let mut shapes = trace(cells.slots.seam, &mut junctions, &mut out.short_junctions);
         // Raw differences are exact unless a junction crosses the box edge; such a
         // junction is longer than half the box, so the perimeter tells.
-        if !cells.slots.seam && L::bits(L::gt(shapes.perimeter, crossing_perimeter)) != 0 {
+        if cells.slots.seam {
+            out.batches.minimum_image += 1;
+        } else if L::bits(L::gt(shapes.perimeter, crossing_perimeter)) != 0 {
             out.short_junctions.truncate(listed);
             shapes = trace(true, &mut junctions, &mut out.short_junctions);
+            out.batches.redone += 1;
+        } else {
+            out.batches.raw += 1;
         }
         let mut c = ShapeCoefficients::zero();
         elastic.add_coefficients(&shapes, &mut c);
@@ -149,8 +166,8 @@ fn sum_vertex_slots<L: Lanes>(tissue: &Tissue, slot_x: &[f64], slot_y: &[f64], f
             L::load_index(&s1[v..]),
             L::load_index(&s2[v..]),
         );
-        // SAFETY: every vertex slot is `slot_index(cell, k)` of a cell of the tissue
-        // and k < MAX_SIDES (the tissue's invariant), so below `len`, which both
+        // SAFETY: every vertex slot is `slot_index(place, k)` for the place of a cell of
+        // the tissue (< n_cells) and k < MAX_SIDES (the tissue's invariant), so below `len`, which both
         // buffers hold and which fits an i32 (checked above).
         let (x, y) = unsafe {
             let x = L::gather_values(slot_x, i0) + L::gather_values(slot_x, i1) + L::gather_values(slot_x, i2);

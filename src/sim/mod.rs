@@ -254,7 +254,7 @@ mod tests {
         let mut rng = Pcg64::seed_from_u64(5);
         let mut tissue = LatticeSpec {
             perturbation: 0.2,
-            ..LatticeSpec::new(12, 12)
+            ..LatticeSpec::new(24, 24)
         }
         .build(&mut rng)
         .unwrap();
@@ -272,12 +272,10 @@ mod tests {
         let forces = |t: &Tissue| {
             let mut out = ForceBuffers::default();
             compute_forces(t, &params, 0.02, &mut out);
-            out.forces
-                .iter()
-                .flat_map(|f| [f.x.to_bits(), f.y.to_bits()])
-                .collect::<Vec<_>>()
+            let bits = out.forces.iter().flat_map(|f| [f.x.to_bits(), f.y.to_bits()]);
+            (bits.collect::<Vec<_>>(), out.batches)
         };
-        let mut skipping = 0;
+        let (mut raw, mut redone) = (0, 0);
         for step in 0..2 * REGROUP_EVERY + 500 {
             sim.step();
             if step % 25 == 0 {
@@ -286,14 +284,16 @@ mod tests {
                 for batch in &mut everywhere.slot_batches {
                     batch.seam = true;
                 }
-                assert_eq!(forces(sim.tissue()), forces(&everywhere), "step {step}");
-                skipping += sim.tissue().slot_batches.iter().filter(|b| !b.seam).count();
+                let ((fast, batches), (reference, _)) = (forces(sim.tissue()), forces(&everywhere));
+                assert_eq!(fast, reference, "step {step}");
+                (raw, redone) = (raw + batches.raw, redone + batches.redone);
             }
         }
         // The drift (speed α = 0.5 for 25 time units) carries every cell across an edge.
         let t1s = sim.t1_stats().made - t1s_before;
         assert!(t1s > 100, "only {t1s} T1s");
-        assert!(skipping > 0, "no batch ever skipped the minimum image");
+        assert!(raw > 0, "no batch ever took raw differences");
+        assert!(redone > 0, "no batch ever had to be redone");
     }
 
     #[test]

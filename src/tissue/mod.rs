@@ -234,7 +234,8 @@ impl CellType {
 }
 
 /// The vertex model's state: geometry, topology and per-cell attributes.
-#[derive(Debug, Clone, PartialEq)]
+/// Equality compares the state, not the derived tables or their layout.
+#[derive(Debug, Clone)]
 pub struct Tissue {
     pub(crate) bbox: PeriodicBox,
     /// Vertex positions, always inside the box.
@@ -259,6 +260,18 @@ pub struct Tissue {
     pub(crate) polar_activity: Vec<f64>,
     /// θ_i, the fixed polarity angle.
     pub(crate) polar_angle: Vec<f64>,
+}
+
+impl PartialEq for Tissue {
+    fn eq(&self, other: &Self) -> bool {
+        self.bbox == other.bbox
+            && self.positions == other.positions
+            && self.rings == other.rings
+            && self.cell_type == other.cell_type
+            && self.activity == other.activity
+            && self.polar_activity == other.polar_activity
+            && self.polar_angle == other.polar_angle
+    }
 }
 
 impl Tissue {
@@ -334,10 +347,21 @@ impl Tissue {
         }
     }
 
-    /// Whether a cell has a junction across the box edge, or a vertex within
-    /// `SEAM_MARGIN` of it.
+    /// A lane of a batch that skips the minimum image is redone with it when its
+    /// perimeter exceeds this: a junction across the box edge has a raw length above
+    /// half the box (the 10 % less is far more than rounding needs).
+    pub(crate) fn crossing_perimeter(&self) -> f64 {
+        0.9 * 0.5 * self.bbox.lx.min(self.bbox.ly)
+    }
+
+    /// Whether a cell goes into a `seam` batch: it has a junction across the box edge,
+    /// or a vertex within `SEAM_MARGIN` of it, or a perimeter so large (in a small box)
+    /// that it would often be redone.
     fn near_edge(&self, cell: usize) -> bool {
         let b = self.bbox;
+        if cell_shape(self, cell).perimeter > 0.5 * self.crossing_perimeter() {
+            return true;
+        }
         let vs = self.rings[cell].as_slice();
         let near =
             |r: &Vec2| r.x < SEAM_MARGIN || r.x > b.lx - SEAM_MARGIN || r.y < SEAM_MARGIN || r.y > b.ly - SEAM_MARGIN;

@@ -25,8 +25,8 @@ impl Tissue {
     pub fn t1(&mut self, a: u32, b: u32, new_length: f64) -> Result<(), T1Refusal> {
         let (ca, cb) = (self.vertex_cells[a as usize], self.vertex_cells[b as usize]);
         // Two of a's cells also hold b (they share the junction); the third, cell_a,
-        // sits at a's end, and cell_b at b's. Found without data-dependent branches:
-        // T1s are frequent and their cells unpredictable.
+        // sits at a's end, and cell_b at b's. Found by arithmetic rather than searches
+        // (T1s are frequent and their cells unpredictable); only the checks branch.
         let others = |of: [u32; 3], [x, y, z]: [u32; 3]| of.map(|c| c != x && c != y && c != z);
         let (alone_a, alone_b) = (others(ca, cb), others(cb, ca));
         if alone_a.iter().filter(|&&x| x).count() != 1 || alone_b.iter().filter(|&&x| x).count() != 1 {
@@ -190,6 +190,7 @@ mod tests {
                 let err = t.t1(vs[0], vs[1], 0.011).unwrap_err();
                 assert_eq!(err, super::T1Refusal::TooFewSides { cell: c as u32 });
                 assert_eq!(t, before);
+                t.check_topology().unwrap();
                 refused = true;
                 break;
             }

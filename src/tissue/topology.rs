@@ -64,10 +64,12 @@ impl Tissue {
                     }
                     continue;
                 }
+                if c as usize >= seen.len() {
+                    return Err(TopologyError::new(format!("batch {b} lane {lane}: no cell {c}")));
+                }
                 let ring = &self.rings[c as usize];
                 let padded: Vec<u32> = (0..=super::MAX_SIDES).map(|k| ring.padded(k)).collect();
-                let ok = (c as usize) < seen.len()
-                    && !std::mem::replace(&mut seen[c as usize], true)
+                let ok = !std::mem::replace(&mut seen[c as usize], true)
                     && self.place[c as usize] as usize == 8 * b + lane
                     && batch.sides[lane] as usize == ring.len()
                     && batch.activity[lane].to_bits() == self.activity[c as usize].to_bits()
