@@ -21,8 +21,8 @@ const SLACK_PER_MOVE: f64 = 4.0;
 const MIN_SLACK: f64 = 0.01;
 
 /// Steps between regroupings of the cells into batches of similar side count (layout
-/// only; see `Tissue::regroup`). Side counts drift slowly, and a regrouping costs
-/// about as much as a few steps' T1s.
+/// only; see `Tissue::regroup`). Side counts drift slowly, and a regrouping (about
+/// 0.1 ms for 1024 cells) costs about as much as twenty steps' T1 passes.
 const REGROUP_EVERY: u64 = 1000;
 
 /// The stages of a step, in order.

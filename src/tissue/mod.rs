@@ -390,11 +390,9 @@ impl Tissue {
         let ring = &self.rings[cell];
         let n = ring.len();
         let place = self.place[cell] as usize;
-        let n_vertices = self.positions.len();
         for (k, &v) in ring.as_slice().iter().enumerate().skip(from) {
-            let cells = self.vertex_cells[v as usize];
-            let m = (cells[1] == cell as u32) as usize + 2 * (cells[2] == cell as u32) as usize;
-            self.vertex_slots[m * n_vertices + v as usize] = slot_index(place, k);
+            let entry = self.vertex_slot_entry(cell as u32, v);
+            self.vertex_slots[entry] = slot_index(place, k);
         }
         let batch = &mut self.slot_batches[place / 8];
         let lane = place % 8;
@@ -422,10 +420,16 @@ impl Tissue {
     /// the slot table, no search).
     #[inline(always)]
     pub(crate) fn position_in(&self, cell: u32, v: u32) -> usize {
+        (self.vertex_slots[self.vertex_slot_entry(cell, v)] as usize / 8) % MAX_SIDES
+    }
+
+    /// The index in `vertex_slots` of vertex `v`'s slot in `cell`, one of its cells.
+    #[inline(always)]
+    fn vertex_slot_entry(&self, cell: u32, v: u32) -> usize {
         let cells = self.vertex_cells[v as usize];
         let m = (cells[1] == cell) as usize + 2 * (cells[2] == cell) as usize;
         debug_assert_eq!(cells[m], cell);
-        (self.vertex_slots[m * self.positions.len() + v as usize] as usize / 8) % MAX_SIDES
+        m * self.positions.len() + v as usize
     }
 
     /// Cell `cell` alone, as a kernel batch of one.

@@ -42,10 +42,11 @@ impl Tissue {
             let (ring, at) = (&self.rings[c as usize], self.position_in(c, a));
             ring.padded(cyclic(at + 1, ring.len())) == b
         };
-        let (c1, c2) = if next_is_b(p) { (p, q) } else { (q, p) };
+        let p_first = next_is_b(p);
+        let (c1, c2) = if p_first { (p, q) } else { (q, p) };
         let (at1, at2) = (self.position_in(c1, a), self.position_in(c2, a));
         let r2 = &self.rings[c2 as usize];
-        if !next_is_b(c1) || r2.padded(cyclic(at2 + r2.len() - 1, r2.len())) != b {
+        if !(p_first || next_is_b(q)) || r2.padded(cyclic(at2 + r2.len() - 1, r2.len())) != b {
             return Err(T1Refusal::Degenerate);
         }
         if cell_a == cell_b {
