@@ -87,8 +87,13 @@ impl PeriodicBox {
 #[repr(C)]
 pub(crate) struct Ring {
     len: u32,
-    vertices: [u32; MAX_SIDES + 1],
+    /// Two AVX-512 registers' worth (at least `MAX_SIDES + 1`), so that an edit is two
+    /// permutes; every slot past the last vertex holds the first.
+    vertices: [u32; RING_CAPACITY],
 }
+
+const RING_CAPACITY: usize = 32;
+const _: () = assert!(RING_CAPACITY > MAX_SIDES);
 
 impl Ring {
     pub fn new(vertices: &[u32]) -> Self {
@@ -99,7 +104,7 @@ impl Ring {
         );
         let mut ring = Ring {
             len: vertices.len() as u32,
-            vertices: [0; MAX_SIDES + 1],
+            vertices: [0; RING_CAPACITY],
         };
         ring.vertices[..vertices.len()].copy_from_slice(vertices);
         ring.repad();
@@ -131,33 +136,112 @@ impl Ring {
         self.as_slice().iter().position(|&v| v == vertex)
     }
 
-    // T1s call these constantly; they shift a handful of slots by hand and re-pad only
-    // what changed (all the padding only when the first vertex changes).
+    // T1s call these constantly. Each slot k of the edited ring is some slot of the old
+    // one (or the new vertex), so with AVX-512 an edit is two permutes with no branches
+    // (a shift's length is unpredictable); elsewhere the tail is shifted by hand.
+
+    /// Removes the vertex at index `at` (< len, len > 1): the shifted tail, then the
+    /// first vertex as padding (the old second one when the first is removed).
+    #[inline(always)]
     pub(crate) fn remove_at(&mut self, at: usize) {
         let n = self.len();
-        for k in at..n - 1 {
-            self.vertices[k] = self.vertices[k + 1];
+        assert!(at < n && n > 1);
+        #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+        // SAFETY: register arithmetic and the ring's own 32 u32 (two vectors).
+        unsafe {
+            use std::arch::x86_64::*;
+            let (at, last, pad) = (at as i32, n as i32 - 1, (at == 0) as i32);
+            self.permute_avx512(
+                |k| {
+                    let one = _mm512_set1_epi32(1);
+                    let shifted = _mm512_mask_add_epi32(k, _mm512_cmpge_epi32_mask(k, _mm512_set1_epi32(at)), k, one);
+                    let source = _mm512_mask_blend_epi32(
+                        _mm512_cmpge_epi32_mask(k, _mm512_set1_epi32(last)),
+                        shifted,
+                        _mm512_set1_epi32(pad),
+                    );
+                    (source, 0)
+                },
+                0,
+            );
+        }
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+        {
+            for k in at..n - 1 {
+                self.vertices[k] = self.vertices[k + 1];
+            }
+            let first = self.vertices[0];
+            self.vertices[n - 1..].fill(first);
         }
         self.len -= 1;
-        if at == 0 {
-            self.repad();
-        } else {
-            self.vertices[n - 1] = self.vertices[0];
-        }
     }
 
-    /// Inserts `vertex` so that it sits at index `at` (shifting the rest).
+    /// Inserts `vertex` so that it sits at index `at` (≤ len), shifting the rest; it is
+    /// also the padding when it becomes the first.
+    #[inline(always)]
     pub(crate) fn insert_at(&mut self, at: usize, vertex: u32) {
         let n = self.len();
-        assert!(n < MAX_SIDES);
-        for k in (at..n).rev() {
-            self.vertices[k + 1] = self.vertices[k];
+        assert!(n < MAX_SIDES && at <= n);
+        #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+        // SAFETY: register arithmetic and the ring's own 32 u32 (two vectors).
+        unsafe {
+            use std::arch::x86_64::*;
+            let (at, n) = (at as i32, n as i32);
+            self.permute_avx512(
+                |k| {
+                    let (at_v, n_v) = (_mm512_set1_epi32(at), _mm512_set1_epi32(n));
+                    let past = _mm512_cmpgt_epi32_mask(k, n_v);
+                    let shifted = _mm512_mask_sub_epi32(k, _mm512_cmpgt_epi32_mask(k, at_v), k, _mm512_set1_epi32(1));
+                    let source = _mm512_mask_blend_epi32(past, shifted, _mm512_setzero_si512());
+                    let new = _mm512_cmpeq_epi32_mask(k, at_v) | if at == 0 { past } else { 0 };
+                    (source, new)
+                },
+                vertex,
+            );
         }
-        self.vertices[at] = vertex;
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+        {
+            for k in (at..n).rev() {
+                self.vertices[k + 1] = self.vertices[k];
+            }
+            self.vertices[at] = vertex;
+            if at == 0 {
+                self.vertices[n + 1..].fill(vertex);
+            }
+        }
         self.len += 1;
-        if at == 0 {
-            self.repad();
-        }
+    }
+}
+
+#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+impl Ring {
+    /// vertices[k] ← old vertices[source_k], or `extra` where the mask says, for the
+    /// slots k of each half; `rule(k)` gives (source, mask) for the vector of slots k.
+    ///
+    /// # Safety
+    /// The build targets avx512f (the cfg above); the rule's sources must be below 32.
+    #[inline(always)]
+    unsafe fn permute_avx512(
+        &mut self,
+        rule: impl Fn(std::arch::x86_64::__m512i) -> (std::arch::x86_64::__m512i, u16),
+        extra: u32,
+    ) {
+        use std::arch::x86_64::*;
+        const _: () = assert!(RING_CAPACITY == 32);
+        let v = self.vertices.as_mut_ptr() as *mut __m512i;
+        let (lo, hi) = (
+            _mm512_loadu_si512(v as *const _),
+            _mm512_loadu_si512(v.add(1) as *const _),
+        );
+        let iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+        let extra = _mm512_set1_epi32(extra as i32);
+        let half = |k: __m512i| {
+            let (source, new) = rule(k);
+            _mm512_mask_blend_epi32(new, _mm512_permutex2var_epi32(lo, source, hi), extra)
+        };
+        let (new_lo, new_hi) = (half(iota), half(_mm512_add_epi32(iota, _mm512_set1_epi32(16))));
+        _mm512_storeu_si512(v as *mut _, new_lo);
+        _mm512_storeu_si512(v.add(1) as *mut _, new_hi);
     }
 }
 
@@ -531,5 +615,48 @@ impl Tissue {
             }
         }
         u32::MAX
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A ring's slots as they should be: its vertices, then the first one as padding.
+    fn padded(vertices: &[u32]) -> Vec<u32> {
+        (0..RING_CAPACITY)
+            .map(|k| *vertices.get(k).unwrap_or(&vertices[0]))
+            .collect()
+    }
+
+    #[test]
+    fn ring_edits_match_vec_insert_and_remove_with_padding() {
+        for n in 2..MAX_SIDES {
+            let vertices: Vec<u32> = (0..n as u32).map(|k| 100 + 7 * k).collect();
+            for at in 0..n {
+                let mut ring = Ring::new(&vertices);
+                ring.remove_at(at);
+                let mut expected = vertices.clone();
+                expected.remove(at);
+                assert_eq!(ring.as_slice(), &expected[..], "remove {at} of {n}");
+                assert_eq!(
+                    ring.vertices.to_vec(),
+                    padded(&expected),
+                    "padding after remove {at} of {n}"
+                );
+            }
+            for at in 0..=n {
+                let mut ring = Ring::new(&vertices);
+                ring.insert_at(at, 9);
+                let mut expected = vertices.clone();
+                expected.insert(at, 9);
+                assert_eq!(ring.as_slice(), &expected[..], "insert at {at} of {n}");
+                assert_eq!(
+                    ring.vertices.to_vec(),
+                    padded(&expected),
+                    "padding after insert at {at} of {n}"
+                );
+            }
+        }
     }
 }
