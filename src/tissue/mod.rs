@@ -83,14 +83,28 @@ impl PeriodicBox {
 /// force loop walks contiguous memory. The slots after the last vertex repeat the first
 /// one, so that a kernel walking several cells in step can read slot k of any cell: a
 /// padded junction has zero length and contributes nothing.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy)]
 #[repr(C)]
 pub(crate) struct Ring {
     len: u32,
     /// Two AVX-512 registers' worth (at least `MAX_SIDES + 1`), so that an edit is two
     /// permutes; every slot past the last vertex holds the first.
     vertices: [u32; RING_CAPACITY],
+    /// ranks[k]: this cell's place (0, 1, 2) among vertex k's three cells in increasing
+    /// order, which says where vertex k keeps its slot of this cell (`vertex_slots`).
+    /// Derived from the vertex→cell table and kept in step by the tissue; moves with
+    /// the vertices in an edit (slots past the last vertex hold nothing useful).
+    ranks: [u32; RING_CAPACITY],
 }
+
+/// Rings are equal when their vertices are (the ranks are derived).
+impl PartialEq for Ring {
+    fn eq(&self, other: &Self) -> bool {
+        self.len == other.len && self.vertices == other.vertices
+    }
+}
+
+impl Eq for Ring {}
 
 const RING_CAPACITY: usize = 32;
 const _: () = assert!(RING_CAPACITY > MAX_SIDES);
@@ -105,6 +119,7 @@ impl Ring {
         let mut ring = Ring {
             len: vertices.len() as u32,
             vertices: [0; RING_CAPACITY],
+            ranks: [0; RING_CAPACITY],
         };
         ring.vertices[..vertices.len()].copy_from_slice(vertices);
         ring.repad();
@@ -130,6 +145,17 @@ impl Ring {
     #[inline(always)]
     pub fn padded(&self, k: usize) -> u32 {
         self.vertices[k]
+    }
+
+    /// The rank of vertex k (< len): see `ranks`.
+    #[inline(always)]
+    pub fn rank(&self, k: usize) -> u32 {
+        self.ranks[k]
+    }
+
+    #[inline(always)]
+    pub fn set_rank(&mut self, k: usize, rank: u32) {
+        self.ranks[k] = rank;
     }
 
     pub fn position(&self, vertex: u32) -> Option<usize> {
@@ -162,13 +188,14 @@ impl Ring {
                     );
                     (source, 0)
                 },
-                0,
+                [0, 0],
             );
         }
         #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
         {
             for k in at..n - 1 {
                 self.vertices[k] = self.vertices[k + 1];
+                self.ranks[k] = self.ranks[k + 1];
             }
             let first = self.vertices[0];
             self.vertices[n - 1..].fill(first);
@@ -176,10 +203,10 @@ impl Ring {
         self.len -= 1;
     }
 
-    /// Inserts `vertex` so that it sits at index `at` (≤ len), shifting the rest; it is
-    /// also the padding when it becomes the first.
+    /// Inserts `vertex` (with its rank) so that it sits at index `at` (≤ len), shifting
+    /// the rest; it is also the padding when it becomes the first.
     #[inline(always)]
-    pub(crate) fn insert_at(&mut self, at: usize, vertex: u32) {
+    pub(crate) fn insert_at(&mut self, at: usize, vertex: u32, rank: u32) {
         let n = self.len();
         assert!(n < MAX_SIDES && at <= n);
         #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
@@ -196,15 +223,17 @@ impl Ring {
                     let new = _mm512_cmpeq_epi32_mask(k, at_v) | if at == 0 { past } else { 0 };
                     (source, new)
                 },
-                vertex,
+                [vertex, rank],
             );
         }
         #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
         {
             for k in (at..n).rev() {
                 self.vertices[k + 1] = self.vertices[k];
+                self.ranks[k + 1] = self.ranks[k];
             }
             self.vertices[at] = vertex;
+            self.ranks[at] = rank;
             if at == 0 {
                 self.vertices[n + 1..].fill(vertex);
             }
@@ -215,8 +244,9 @@ impl Ring {
 
 #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
 impl Ring {
-    /// vertices[k] ← old vertices[source_k], or `extra` where the mask says, for the
-    /// slots k of each half; `rule(k)` gives (source, mask) for the vector of slots k.
+    /// slot k ← old slot source_k, or `extra` where the mask says, of the vertices and
+    /// the ranks (extra = [vertex, rank]); `rule(k)` gives (source, mask) for a vector
+    /// of slots k.
     ///
     /// # Safety
     /// The build targets avx512f (the cfg above); the rule's sources must be below 32.
@@ -224,24 +254,26 @@ impl Ring {
     unsafe fn permute_avx512(
         &mut self,
         rule: impl Fn(std::arch::x86_64::__m512i) -> (std::arch::x86_64::__m512i, u16),
-        extra: u32,
+        extra: [u32; 2],
     ) {
         use std::arch::x86_64::*;
         const _: () = assert!(RING_CAPACITY == 32);
-        let v = self.vertices.as_mut_ptr() as *mut __m512i;
-        let (lo, hi) = (
-            _mm512_loadu_si512(v as *const _),
-            _mm512_loadu_si512(v.add(1) as *const _),
-        );
         let iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-        let extra = _mm512_set1_epi32(extra as i32);
-        let half = |k: __m512i| {
-            let (source, new) = rule(k);
-            _mm512_mask_blend_epi32(new, _mm512_permutex2var_epi32(lo, source, hi), extra)
-        };
-        let (new_lo, new_hi) = (half(iota), half(_mm512_add_epi32(iota, _mm512_set1_epi32(16))));
-        _mm512_storeu_si512(v as *mut _, new_lo);
-        _mm512_storeu_si512(v.add(1) as *mut _, new_hi);
+        let (rule_lo, rule_hi) = (rule(iota), rule(_mm512_add_epi32(iota, _mm512_set1_epi32(16))));
+        for (values, extra) in [&mut self.vertices, &mut self.ranks].into_iter().zip(extra) {
+            let v = values.as_mut_ptr() as *mut __m512i;
+            let (lo, hi) = (
+                _mm512_loadu_si512(v as *const _),
+                _mm512_loadu_si512(v.add(1) as *const _),
+            );
+            let extra = _mm512_set1_epi32(extra as i32);
+            let half = |(source, new): (__m512i, u16)| {
+                _mm512_mask_blend_epi32(new, _mm512_permutex2var_epi32(lo, source, hi), extra)
+            };
+            let (new_lo, new_hi) = (half(rule_lo), half(rule_hi));
+            _mm512_storeu_si512(v as *mut _, new_lo);
+            _mm512_storeu_si512(v.add(1) as *mut _, new_hi);
+        }
     }
 }
 
@@ -403,6 +435,12 @@ impl Tissue {
             polar_activity: vec![0.0; n_cells],
             polar_angle: vec![0.0; n_cells],
         };
+        for c in 0..n_cells {
+            for k in 0..tissue.rings[c].len() {
+                let rank = tissue.rank_of(c as u32, tissue.rings[c].padded(k));
+                tissue.rings[c].set_rank(k, rank);
+            }
+        }
         tissue.regroup();
         tissue.check_topology()?;
         Ok(tissue)
@@ -463,7 +501,7 @@ impl Tissue {
     }
 
     /// Copies cell `cell`'s ring into its slot batch and records each of its vertices'
-    /// slot in `vertex_slots` (`vertex_cells` must already be up to date).
+    /// slot in `vertex_slots` (the ring's ranks must be up to date).
     pub(crate) fn refresh_slots(&mut self, cell: usize) {
         self.refresh_slots_from(cell, 0);
     }
@@ -474,8 +512,39 @@ impl Tissue {
         let ring = &self.rings[cell];
         let n = ring.len();
         let place = self.place[cell] as usize;
+        let n_vertices = self.positions.len();
+        // With AVX-512, one masked scatter per sixteen slots, with no branches (the
+        // tail's length is unpredictable).
+        #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+        {
+            let base = slot_index(place, 0);
+            assert!(self.vertex_slots.len() == 3 * n_vertices && n_vertices <= i32::MAX as usize / 3);
+            for half in [0, 16] {
+                if half >= n {
+                    break;
+                }
+                // SAFETY: every rank is below 3 and every vertex below n_vertices (the
+                // tissue's invariants), so each entry is inside vertex_slots and fits an
+                // i32 (checked above); the ring holds 32 slots.
+                unsafe {
+                    use std::arch::x86_64::*;
+                    let k = _mm512_add_epi32(
+                        _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
+                        _mm512_set1_epi32(half as i32),
+                    );
+                    let tail = _mm512_cmpge_epi32_mask(k, _mm512_set1_epi32(from as i32))
+                        & _mm512_cmplt_epi32_mask(k, _mm512_set1_epi32(n as i32));
+                    let v = _mm512_loadu_si512(ring.vertices[half..].as_ptr() as *const _);
+                    let r = _mm512_loadu_si512(ring.ranks[half..].as_ptr() as *const _);
+                    let entry = _mm512_add_epi32(_mm512_mullo_epi32(r, _mm512_set1_epi32(n_vertices as i32)), v);
+                    let slot = _mm512_add_epi32(_mm512_set1_epi32(base as i32), _mm512_slli_epi32::<3>(k));
+                    _mm512_mask_i32scatter_epi32::<4>(self.vertex_slots.as_mut_ptr() as *mut _, tail, entry, slot);
+                }
+            }
+        }
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
         for (k, &v) in ring.as_slice().iter().enumerate().skip(from) {
-            let entry = self.vertex_slot_entry(cell as u32, v);
+            let entry = ring.rank(k) as usize * n_vertices + v as usize;
             self.vertex_slots[entry] = slot_index(place, k);
         }
         let batch = &mut self.slot_batches[place / 8];
@@ -510,10 +579,17 @@ impl Tissue {
     /// The index in `vertex_slots` of vertex `v`'s slot in `cell`, one of its cells.
     #[inline(always)]
     fn vertex_slot_entry(&self, cell: u32, v: u32) -> usize {
+        self.rank_of(cell, v) as usize * self.positions.len() + v as usize
+    }
+
+    /// The place (0, 1, 2) of `cell` among vertex `v`'s three cells, in increasing order
+    /// (`cell` must be one of them).
+    #[inline(always)]
+    pub(crate) fn rank_of(&self, cell: u32, v: u32) -> u32 {
         let cells = self.vertex_cells[v as usize];
-        let m = (cells[1] == cell) as usize + 2 * (cells[2] == cell) as usize;
-        debug_assert_eq!(cells[m], cell);
-        m * self.positions.len() + v as usize
+        let m = (cells[1] == cell) as u32 + 2 * (cells[2] == cell) as u32;
+        debug_assert_eq!(cells[m as usize], cell);
+        m
     }
 
     /// Cell `cell` alone, as a kernel batch of one.
@@ -630,32 +706,45 @@ mod tests {
     }
 
     #[test]
-    fn ring_edits_match_vec_insert_and_remove_with_padding() {
+    fn ring_edits_match_vec_insert_and_remove_with_padding_and_ranks() {
         for n in 2..MAX_SIDES {
             let vertices: Vec<u32> = (0..n as u32).map(|k| 100 + 7 * k).collect();
-            for at in 0..n {
+            let ranks: Vec<u32> = (0..n as u32).map(|k| k % 3).collect();
+            let ring = || {
                 let mut ring = Ring::new(&vertices);
+                for (k, &r) in ranks.iter().enumerate() {
+                    ring.set_rank(k, r);
+                }
+                ring
+            };
+            let ranks_of = |ring: &Ring| (0..ring.len()).map(|k| ring.rank(k)).collect::<Vec<_>>();
+            for at in 0..n {
+                let mut ring = ring();
                 ring.remove_at(at);
-                let mut expected = vertices.clone();
+                let (mut expected, mut expected_ranks) = (vertices.clone(), ranks.clone());
                 expected.remove(at);
+                expected_ranks.remove(at);
                 assert_eq!(ring.as_slice(), &expected[..], "remove {at} of {n}");
                 assert_eq!(
                     ring.vertices.to_vec(),
                     padded(&expected),
                     "padding after remove {at} of {n}"
                 );
+                assert_eq!(ranks_of(&ring), expected_ranks, "ranks after remove {at} of {n}");
             }
             for at in 0..=n {
-                let mut ring = Ring::new(&vertices);
-                ring.insert_at(at, 9);
-                let mut expected = vertices.clone();
+                let mut ring = ring();
+                ring.insert_at(at, 9, 2);
+                let (mut expected, mut expected_ranks) = (vertices.clone(), ranks.clone());
                 expected.insert(at, 9);
+                expected_ranks.insert(at, 2);
                 assert_eq!(ring.as_slice(), &expected[..], "insert at {at} of {n}");
                 assert_eq!(
                     ring.vertices.to_vec(),
                     padded(&expected),
                     "padding after insert at {at} of {n}"
                 );
+                assert_eq!(ranks_of(&ring), expected_ranks, "ranks after insert at {at} of {n}");
             }
         }
     }

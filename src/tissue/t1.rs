@@ -69,12 +69,15 @@ impl Tissue {
         // b1, a, b, b2.
         // Every lookup happens before anything changes, so a refusal leaves no trace.
         let (at_a, at_b) = (self.position_in(cell_a, a), self.position_in(cell_b, b));
+        let n2 = self.rings[c2 as usize].len();
+        let at_b2 = cyclic(at2 + n2 - 1, n2);
         let r1 = &mut self.rings[c1 as usize];
         let at_b1 = cyclic(at1 + 1, r1.len());
         r1.remove_at(at_b1);
         self.rings[c2 as usize].remove_at(at2);
-        self.rings[cell_a as usize].insert_at(at_a, b);
-        self.rings[cell_b as usize].insert_at(at_b, a);
+        // The ranks of a and b are set below, once their cells are known.
+        self.rings[cell_a as usize].insert_at(at_a, b, 0);
+        self.rings[cell_b as usize].insert_at(at_b, a, 0);
         for c in [cell_a, cell_b] {
             let sides = self.rings[c as usize].len() as u8;
             let recent = &mut self.recent_sides[c as usize];
@@ -82,6 +85,21 @@ impl Tissue {
         }
         replace(&mut self.vertex_cells[a as usize], c2, cell_b);
         replace(&mut self.vertex_cells[b as usize], c1, cell_a);
+        // a and b changed cells, so their ranks in their rings may have changed. Where
+        // they sit now: in c1 a is where it was, less one if b was before it; in c2 b
+        // likewise; cell_a reads b, a and cell_b a, b from the insertion on.
+        for (cell, v, at) in [
+            (c1, a, at1 - (at1 > at_b1) as usize),
+            (c2, b, at_b2 - (at_b2 > at2) as usize),
+            (cell_a, b, at_a),
+            (cell_a, a, at_a + 1),
+            (cell_b, a, at_b),
+            (cell_b, b, at_b + 1),
+        ] {
+            debug_assert_eq!(self.rings[cell as usize].padded(at), v);
+            let rank = self.rank_of(cell, v);
+            self.rings[cell as usize].set_rank(at, rank);
+        }
         // Each ring changed from its edit on. a and b changed cells, so their slots are
         // re-derived too: in c1 a sits just before the removed b, in c2 b just before
         // the removed a, and in cell_a and cell_b both are at or after the insertion.
@@ -174,6 +192,39 @@ mod tests {
             .periodic_box()
             .minimum_image(t.positions()[b as usize] - t.positions()[a as usize]);
         assert!((d.norm() - 0.011).abs() < 1e-12, "new junction has length ℓ'_T1");
+    }
+
+    #[test]
+    fn a_cell_grown_past_sixteen_sides_keeps_its_tables() {
+        // Flipping the junctions that radiate from a cell's vertices gives it a side
+        // each time; its ring then spans both halves of the vectorised table updates.
+        let mut rng = Pcg64::seed_from_u64(5);
+        let mut t = LatticeSpec::new(8, 8).build(&mut rng).unwrap();
+        let cell = 27;
+        let mut k = 0;
+        while t.cell_vertices(cell).len() < 20 {
+            let ring = t.cell_vertices(cell).to_vec();
+            let a = ring[k % ring.len()];
+            k += 1;
+            // The other end of the junction at a that is not a side of the cell.
+            let b = t
+                .vertex_cells(a as usize)
+                .iter()
+                .filter(|&&c| c as usize != cell)
+                .flat_map(|&c| {
+                    let vs = t.cell_vertices(c as usize);
+                    let at = vs.iter().position(|&v| v == a).unwrap();
+                    [vs[(at + 1) % vs.len()], vs[(at + vs.len() - 1) % vs.len()]]
+                })
+                .find(|v| !ring.contains(v))
+                .unwrap();
+            let sides = ring.len();
+            if t.t1(a, b, 0.011).is_ok() {
+                assert_eq!(t.cell_vertices(cell).len(), sides + 1);
+            }
+            t.check_tables().unwrap();
+            assert!(k < 200, "the cell stopped growing at {sides} sides");
+        }
     }
 
     #[test]

@@ -73,7 +73,11 @@ impl Tissue {
                     && self.place[c as usize] as usize == 8 * b + lane
                     && batch.sides[lane] as usize == ring.len()
                     && batch.activity[lane].to_bits() == self.activity[c as usize].to_bits()
-                    && column == padded;
+                    && column == padded
+                    && (0..ring.len()).all(|k| {
+                        let v = ring.padded(k) as usize;
+                        self.vertex_cells[v].get(ring.rank(k) as usize) == Some(&c)
+                    });
                 if !ok {
                     return Err(TopologyError::new(format!(
                         "batch {b} lane {lane}: out of date for cell {c}"
@@ -92,6 +96,13 @@ impl Tissue {
     /// in opposite directions, V − E + F = 0 (torus), every cell counter-clockwise with
     /// positive area, and the cell areas summing to the box area.
     pub fn check_topology(&self) -> Result<(), TopologyError> {
+        self.check_tables()?;
+        self.check_mesh()
+    }
+
+    /// The derived tables agree with the rings: the vertex→cell table (three cells per
+    /// vertex, in order), the vertex→slot table, and the slot batches.
+    pub(crate) fn check_tables(&self) -> Result<(), TopologyError> {
         let fresh = vertex_cells(self.positions.len(), &self.rings)?;
         for (v, (a, b)) in fresh.iter().zip(&self.vertex_cells).enumerate() {
             let (mut a, mut b) = (*a, *b);
@@ -118,7 +129,12 @@ impl Tissue {
                 }
             }
         }
-        self.check_batches()?;
+        self.check_batches()
+    }
+
+    /// Every junction shared by two cells in opposite directions, V − E + F = 0, every
+    /// cell counter-clockwise with positive area, and the areas summing to the box's.
+    fn check_mesh(&self) -> Result<(), TopologyError> {
         let mut directed: HashMap<(u32, u32), usize> = HashMap::new();
         for (c, ring) in self.rings.iter().enumerate() {
             let vs = ring.as_slice();
