@@ -38,15 +38,17 @@ impl Tissue {
         let [p, q] = [[1, 2], [0, 2], [0, 1]][odd_a].map(|m| ca[m]);
         // c1 traverses a → b (it lies to the left of a → b), c2 traverses b → a.
         // `at1`, `at2`: where a sits in each.
-        let next_is_b = |c: u32| {
-            let (ring, at) = (&self.rings[c as usize], self.position_in(c, a));
+        // Both are looked up and the tests combined without short cuts: which of the two
+        // comes first is a coin toss, so a branch on it would mispredict.
+        let (at_p, at_q) = (self.position_in(p, a), self.position_in(q, a));
+        let b_follows = |c: u32, at: usize| {
+            let ring = &self.rings[c as usize];
             ring.padded(cyclic(at + 1, ring.len())) == b
         };
-        let p_first = next_is_b(p);
-        let (c1, c2) = if p_first { (p, q) } else { (q, p) };
-        let (at1, at2) = (self.position_in(c1, a), self.position_in(c2, a));
+        let (p_first, q_first) = (b_follows(p, at_p), b_follows(q, at_q));
+        let (c1, c2, at1, at2) = if p_first { (p, q, at_p, at_q) } else { (q, p, at_q, at_p) };
         let r2 = &self.rings[c2 as usize];
-        if !(p_first || next_is_b(q)) || r2.padded(cyclic(at2 + r2.len() - 1, r2.len())) != b {
+        if (p_first == q_first) | (r2.padded(cyclic(at2 + r2.len() - 1, r2.len())) != b) {
             return Err(T1Refusal::Degenerate);
         }
         if cell_a == cell_b {
