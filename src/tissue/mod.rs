@@ -155,6 +155,7 @@ impl Ring {
 
     #[inline(always)]
     pub fn set_rank(&mut self, k: usize, rank: u32) {
+        debug_assert!(rank < 3);
         self.ranks[k] = rank;
     }
 
@@ -163,8 +164,9 @@ impl Ring {
     }
 
     // T1s call these constantly. Each slot k of the edited ring is some slot of the old
-    // one (or the new vertex), so with AVX-512 an edit is two permutes with no branches
-    // (a shift's length is unpredictable); elsewhere the tail is shifted by hand.
+    // one (or the new vertex), so with AVX-512 an edit is two permutes, with no branch
+    // on the shift's length (which is unpredictable); elsewhere the tail is shifted by
+    // hand.
 
     /// Removes the vertex at index `at` (< len, len > 1): the shifted tail, then the
     /// first vertex as padding (the old second one when the first is removed).
@@ -513,8 +515,8 @@ impl Tissue {
         let n = ring.len();
         let place = self.place[cell] as usize;
         let n_vertices = self.positions.len();
-        // With AVX-512, one masked scatter per sixteen slots, with no branches (the
-        // tail's length is unpredictable).
+        // With AVX-512, one masked scatter per sixteen slots (one in all for a cell of
+        // up to 16 sides), with no branch on the tail's length (which is unpredictable).
         #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
         {
             let base = slot_index(place, 0);
@@ -537,6 +539,8 @@ impl Tissue {
                     let v = _mm512_loadu_si512(ring.vertices[half..].as_ptr() as *const _);
                     let r = _mm512_loadu_si512(ring.ranks[half..].as_ptr() as *const _);
                     let entry = _mm512_add_epi32(_mm512_mullo_epi32(r, _mm512_set1_epi32(n_vertices as i32)), v);
+                    // Inside the table whatever the ranks (one instruction of insurance).
+                    let tail = tail & _mm512_cmplt_epu32_mask(entry, _mm512_set1_epi32(3 * n_vertices as i32));
                     let slot = _mm512_add_epi32(_mm512_set1_epi32(base as i32), _mm512_slli_epi32::<3>(k));
                     _mm512_mask_i32scatter_epi32::<4>(self.vertex_slots.as_mut_ptr() as *mut _, tail, entry, slot);
                 }
@@ -706,8 +710,34 @@ mod tests {
     }
 
     #[test]
+    fn a_state_listing_a_vertex_twice_in_one_cell_is_refused() {
+        // Vertex v still appears three times, but twice in cell x: the vertex→cell
+        // table would hold x twice, and the ranks (where the slots go) be wrong.
+        use rand::SeedableRng;
+        let t = LatticeSpec::new(6, 6)
+            .build(&mut rand_pcg::Pcg64::seed_from_u64(1))
+            .unwrap();
+        let mut cells: Vec<Vec<u32>> = (0..t.n_cells()).map(|c| t.cell_vertices(c).to_vec()).collect();
+        let v = cells[0][0];
+        let [x, _, z] = t.vertex_cells(v as usize);
+        cells[z as usize].retain(|&u| u != v);
+        let at = cells[x as usize].iter().position(|&u| u == v).unwrap();
+        cells[x as usize].insert(at, v);
+        let err = Tissue::from_parts(
+            t.periodic_box(),
+            t.positions().to_vec(),
+            cells,
+            t.cell_types().to_vec(),
+            t.activities().to_vec(),
+        )
+        .unwrap_err();
+        assert!(err.to_string().contains("more than once"), "{err}");
+    }
+
+    #[test]
     fn ring_edits_match_vec_insert_and_remove_with_padding_and_ranks() {
-        for n in 2..MAX_SIDES {
+        // Removal from a full ring too; insertion only below MAX_SIDES.
+        for n in 2..=MAX_SIDES {
             let vertices: Vec<u32> = (0..n as u32).map(|k| 100 + 7 * k).collect();
             let ranks: Vec<u32> = (0..n as u32).map(|k| k % 3).collect();
             let ring = || {
@@ -732,7 +762,7 @@ mod tests {
                 );
                 assert_eq!(ranks_of(&ring), expected_ranks, "ranks after remove {at} of {n}");
             }
-            for at in 0..=n {
+            for at in (0..=n).filter(|_| n < MAX_SIDES) {
                 let mut ring = ring();
                 ring.insert_at(at, 9, 2);
                 let (mut expected, mut expected_ranks) = (vertices.clone(), ranks.clone());

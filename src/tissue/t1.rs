@@ -46,7 +46,11 @@ impl Tissue {
             ring.padded(cyclic(at + 1, ring.len())) == b
         };
         let (p_first, q_first) = (b_follows(p, at_p), b_follows(q, at_q));
-        let (c1, c2, at1, at2) = if p_first { (p, q, at_p, at_q) } else { (q, p, at_q, at_p) };
+        let (c1, c2, at1, at2) = if p_first {
+            (p, q, at_p, at_q)
+        } else {
+            (q, p, at_q, at_p)
+        };
         let r2 = &self.rings[c2 as usize];
         if (p_first == q_first) | (r2.padded(cyclic(at2 + r2.len() - 1, r2.len())) != b) {
             return Err(T1Refusal::Degenerate);
@@ -194,6 +198,46 @@ mod tests {
             .periodic_box()
             .minimum_image(t.positions()[b as usize] - t.positions()[a as usize]);
         assert!((d.norm() - 0.011).abs() < 1e-12, "new junction has length ℓ'_T1");
+    }
+
+    #[test]
+    fn t1_keeps_the_tables_wherever_the_junction_sits_in_the_rings() {
+        // Where a and b sit in the four rings decides which slots a T1 shifts and where
+        // the ranks go (the wrap-around cases included): every rotation of each ring.
+        let mut rng = Pcg64::seed_from_u64(3);
+        let t0 = LatticeSpec::new(6, 6).build(&mut rng).unwrap();
+        let (a, b) = (t0.cell_vertices(7)[0], t0.cell_vertices(7)[1]);
+        let mut four: Vec<u32> = t0
+            .vertex_cells(a as usize)
+            .into_iter()
+            .chain(t0.vertex_cells(b as usize))
+            .collect();
+        four.sort_unstable();
+        four.dedup();
+        assert_eq!(four.len(), 4);
+        let base: Vec<Vec<u32>> = (0..t0.n_cells()).map(|c| t0.cell_vertices(c).to_vec()).collect();
+        let sides: Vec<usize> = four.iter().map(|&c| base[c as usize].len()).collect();
+        let mut after = None;
+        for r in 0..sides.iter().product::<usize>() {
+            let (mut rotated, mut rest) = (base.clone(), r);
+            for (&c, &n) in four.iter().zip(&sides) {
+                rotated[c as usize].rotate_left(rest % n);
+                rest /= n;
+            }
+            let mut t = crate::tissue::Tissue::from_parts(
+                t0.periodic_box(),
+                t0.positions().to_vec(),
+                rotated,
+                t0.cell_types().to_vec(),
+                t0.activities().to_vec(),
+            )
+            .unwrap();
+            t.t1(a, b, 0.011).unwrap();
+            t.check_topology().unwrap();
+            // The same flip whatever the rotation: the same neighbours and positions.
+            let state = (neighbour_sets(&t), t.positions().to_vec());
+            assert_eq!(after.get_or_insert_with(|| state.clone()), &state, "rotation {r}");
+        }
     }
 
     #[test]

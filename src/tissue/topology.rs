@@ -44,6 +44,13 @@ pub(super) fn vertex_cells(n_vertices: usize, rings: &[Ring]) -> Result<Vec<[u32
             count[v]
         )));
     }
+    // Cells were taken in increasing order, so a repeat is next to itself.
+    if let Some(v) = out.iter().position(|c| c[0] == c[1] || c[1] == c[2]) {
+        return Err(TopologyError::new(format!(
+            "vertex {v} appears more than once in one cell (cells {:?})",
+            out[v]
+        )));
+    }
     Ok(out)
 }
 
@@ -92,16 +99,17 @@ impl Tissue {
     }
 
     /// Checks every mesh invariant: three cells per vertex (and the vertex→cell and
-    /// vertex→slot tables and the slot batches agree with the rings), every junction shared by exactly two cells traversing it
-    /// in opposite directions, V − E + F = 0 (torus), every cell counter-clockwise with
-    /// positive area, and the cell areas summing to the box area.
+    /// vertex→slot tables, the rings' ranks and the slot batches agree with the rings),
+    /// every junction shared by exactly two cells traversing it in opposite directions,
+    /// V − E + F = 0 (torus), every cell counter-clockwise with positive area, and the
+    /// cell areas summing to the box area.
     pub fn check_topology(&self) -> Result<(), TopologyError> {
         self.check_tables()?;
         self.check_mesh()
     }
 
     /// The derived tables agree with the rings: the vertex→cell table (three cells per
-    /// vertex, in order), the vertex→slot table, and the slot batches.
+    /// vertex, in order), the vertex→slot table, the rings' ranks and the slot batches.
     pub(crate) fn check_tables(&self) -> Result<(), TopologyError> {
         let fresh = vertex_cells(self.positions.len(), &self.rings)?;
         for (v, (a, b)) in fresh.iter().zip(&self.vertex_cells).enumerate() {
