@@ -79,10 +79,11 @@ impl PeriodicBox {
     }
 }
 
-/// A cell's vertices in counter-clockwise order, stored inline (no heap) so that the
-/// force loop walks contiguous memory. The slots after the last vertex repeat the first
-/// one, so that a kernel walking several cells in step can read slot k of any cell: a
-/// padded junction has zero length and contributes nothing.
+/// A cell's vertices in counter-clockwise order, stored inline (no heap), two AVX-512
+/// registers wide so that a T1's edit is a pair of permutes. The force pass reads the
+/// slot-major copy in the cell's [`SlotBatch`], not the ring. The slots after the last
+/// vertex repeat the first one, so that a kernel walking several cells in step can read
+/// slot k of any cell: a padded junction has zero length and contributes nothing.
 #[derive(Debug, Clone, Copy)]
 #[repr(C)]
 pub(crate) struct Ring {
