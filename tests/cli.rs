@@ -122,3 +122,32 @@ fn bad_input_is_named_and_exits_non_zero_without_a_backtrace() {
     let o = cellsort(&["bench", "--repeats", "0"]);
     assert!(!o.status.success() && stderr(&o).contains("--repeats"));
 }
+
+#[test]
+fn verify_accepts_a_figure_of_this_code_and_names_what_is_wrong_otherwise() {
+    let dir = scratch("verify");
+    let (figs, cache) = (dir.join("figures"), dir.join("cache"));
+    let (figs, cache) = (figs.to_str().unwrap(), cache.to_str().unwrap());
+    let o = cellsort(&["figure", "fig1d", "--scale", "smoke", "--out", figs, "--cache", cache]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = cellsort(&["verify", "fig1d", "--scale", "smoke", "--figures", figs]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("bit for bit"), "{}", stderr(&o));
+    // Verifying smoke-scale files as the reduced scale's: refused, with the reason.
+    let o = cellsort(&["verify", "fig1d", "--figures", figs]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("made at scale smoke"), "{}", stderr(&o));
+    for (args, needle) in [
+        (vec!["verify", "nosuch"], "unknown experiment `nosuch`"),
+        (vec!["verify", "fig1d", "--figures", "/no/such/dir"], "/no/such/dir"),
+        (vec!["figure", "nosuch"], "unknown experiment `nosuch`"),
+        (vec!["figure", "fig1d", "--seeds", "0"], "--seeds"),
+        (vec!["verify", "--jobs", "0"], "--jobs"),
+    ] {
+        let o = cellsort(&args);
+        assert!(!o.status.success(), "{args:?} was accepted");
+        let err = stderr(&o);
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}

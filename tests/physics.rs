@@ -116,24 +116,33 @@ fn same_seed_is_bit_identical_and_another_seed_is_not() {
     });
 }
 
-/// SI of a 16 × 16 mixture at t = 2×10⁴.
-fn si_at_2e4(zeta_e: f64, zeta_c: f64) -> f64 {
+/// SI of a 16 × 16 mixture (seed 1) at t = 0 and at t = 2×10⁴.
+fn si_from_start_to_2e4(zeta_e: f64, zeta_c: f64) -> (f64, f64) {
     let mut sim = mixture(16, 16, zeta_e, zeta_c, 1);
+    let start = segregation_index(sim.tissue());
     sim.advance(2_000_000, 100_000).unwrap();
-    segregation_index(sim.tissue())
+    (start, segregation_index(sim.tissue()))
 }
+
+// The margins below are several seed-to-seed standard deviations wide (measured over the
+// fig1 replicates, 16 × 16 at t = 2×10⁴): a random mixture's SI is 0.50 with a spread of
+// about 0.02, and at (ζe, ζc) = (0.1, −0.4) SI reaches about 0.71 with a spread of about
+// 0.03. So each test fails only if the physics changes, not with the trajectory.
 
 #[test]
 fn extensile_contractile_mixture_sorts() {
-    let si = si_at_2e4(0.1, -0.4);
-    assert!(si > 0.7, "SI = {si} at t = 2e4 (ζe = 0.1, ζc = −0.4): expected > 0.7");
+    let (start, end) = si_from_start_to_2e4(0.1, -0.4);
+    assert!(
+        end > 0.6 && end - start > 0.1,
+        "SI {start:.3} → {end:.3} by t = 2e4 (ζe = 0.1, ζc = −0.4): expected a rise of more than 0.1, to above 0.6"
+    );
 }
 
 #[test]
 fn without_extensile_activity_there_is_no_sorting() {
-    let si = si_at_2e4(0.0, -0.4);
+    let (start, end) = si_from_start_to_2e4(0.0, -0.4);
     assert!(
-        (si - 0.5).abs() < 0.06,
-        "SI = {si} at t = 2e4 (ζe = 0, ζc = −0.4): expected ≈ 0.5"
+        (end - start).abs() < 0.03,
+        "SI {start:.3} → {end:.3} by t = 2e4 (ζe = 0, ζc = −0.4): expected no change beyond 0.03"
     );
 }

@@ -45,6 +45,24 @@ enum Command {
         #[arg(long)]
         update: bool,
     },
+    /// Judge the committed figures (figures/NAME.csv) and prove they come from this code:
+    /// their runs are the ones the experiments ask for, their claims are what their
+    /// tables give, and a sample of their runs, simulated afresh, gives the same rows and
+    /// final states bit for bit. What CI runs.
+    Verify {
+        /// Experiment name (see `cellsort list`), or `all`.
+        #[arg(default_value = "all")]
+        name: String,
+        /// The scale the committed figures were made at.
+        #[arg(long, value_enum, default_value_t = Scale::Reduced)]
+        scale: Scale,
+        /// Where the committed figures are.
+        #[arg(long, default_value = "figures")]
+        figures: PathBuf,
+        /// Simulations run in parallel [default: the number of cores].
+        #[arg(long)]
+        jobs: Option<usize>,
+    },
     /// Run one simulation from a TOML config; writes timeseries.csv, final_state.json, run.json.
     Simulate {
         /// The run config (TOML). Every key has a default; omit to run the paper's baseline.
@@ -96,11 +114,7 @@ struct FigureArgs {
 
 impl FigureArgs {
     fn resolve(self) -> Result<FigureOptions> {
-        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-        let jobs = self.jobs.unwrap_or(cores);
-        if jobs == 0 {
-            return Err(Error::invalid("--jobs", "must be at least 1"));
-        }
+        let jobs = jobs_or_cores(self.jobs)?;
         if self.seeds == Some(0) {
             return Err(Error::invalid("--seeds", "must be at least 1"));
         }
@@ -140,6 +154,12 @@ fn dispatch(cli: Cli) -> Result<()> {
         Command::Figure { name, opts } => figure(&name, opts.resolve()?),
         Command::Validate { opts, expected, update } => validate(opts.resolve()?, expected, update),
         Command::Simulate { config, out } => simulate(config, out),
+        Command::Verify {
+            name,
+            scale,
+            figures,
+            jobs,
+        } => verify(&name, scale, &figures, jobs),
         Command::Bench {
             side,
             warmup,
@@ -172,11 +192,7 @@ fn dispatch(cli: Cli) -> Result<()> {
 }
 
 fn figure(name: &str, opts: FigureOptions) -> Result<()> {
-    let chosen = if name == "all" {
-        experiments::registry()
-    } else {
-        vec![experiments::find(name)?]
-    };
+    let chosen = chosen(name)?;
     let start = Instant::now();
     let files = experiments::make_figures(&chosen, &opts)?;
     print!("{}", experiments::claims_table(&files));
@@ -217,6 +233,37 @@ fn validate(opts: FigureOptions, expected: Option<PathBuf>, update: bool) -> Res
         path,
         message: "claim verdicts differ from the committed snapshot (- committed, + now)".into(),
     })
+}
+
+fn chosen(name: &str) -> Result<Vec<&'static dyn experiments::Experiment>> {
+    Ok(if name == "all" {
+        experiments::registry()
+    } else {
+        vec![experiments::find(name)?]
+    })
+}
+
+fn jobs_or_cores(jobs: Option<usize>) -> Result<usize> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    match jobs {
+        Some(0) => Err(Error::invalid("--jobs", "must be at least 1")),
+        Some(j) => Ok(j),
+        None => Ok(cores),
+    }
+}
+
+fn verify(name: &str, scale: Scale, figures: &std::path::Path, jobs: Option<usize>) -> Result<()> {
+    let chosen = chosen(name)?;
+    let start = Instant::now();
+    let (files, rerun) = experiments::verify_committed(&chosen, scale, figures, jobs_or_cores(jobs)?, true)?;
+    print!("{}", experiments::claims_table(&files));
+    eprintln!(
+        "verified {} experiment(s) in {}: runs and claims are the current code's, and {rerun} runs re-simulated gave the committed rows and final states bit for bit ({:.1} s)",
+        files.len(),
+        figures.display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
 }
 
 fn simulate(config: Option<PathBuf>, out: PathBuf) -> Result<()> {

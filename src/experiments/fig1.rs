@@ -1,66 +1,75 @@
-//! Reproduces Fig. 1: a random 50:50 mixture of extensile (ζ_e) and contractile (ζ_c)
+//! Reproduces Fig. 1: a random 50:50 mixture of extensile (ζe) and contractile (ζc)
 //! cells sorts. (a) initial condition, (b) the same run at t_end, (c) its SI(t);
-//! (d) SI at t_end vs ζ_c, one curve per ζ_e; (e) SI at t_end vs ζ_e, one curve per ζ_c.
+//! (d) SI at t_end vs ζc, one curve per ζe; (e) SI at t_end vs ζe, one curve per ζc.
 //!
-//! Runs: one (ζ_e, ζ_c) grid of random mixtures (SPEC §3 gives the grid); panels a–c use
-//! its (0.1, −0.4) point, so all five panels share one set of runs.
+//! Runs: one (ζe, ζc) grid of random mixtures (SPEC §3 gives the grid) with independent
+//! replicates at every point (seeds from `sweep::replicate_seed`, family `fig1`: distinct
+//! seeds, distinct starting tissues). Panels a–b are replicate 0 of the (0.1, −0.4)
+//! point, and panel c shows that run over its point's other replicates: all five panels
+//! share one set of runs.
 //!
-//! Scales (all parameters in `Fig1Scale` below; nothing else is scale-dependent):
-//! - full: 32 × 32 cells, t_end = 6×10⁵ (the paper's), one run per grid point;
-//! - reduced: 16 × 16 cells, t_end = 2×10⁴, one run per point: 256-cell tissues sort
-//!   about as far by 2×10⁴ as 1024-cell ones by ~10⁵; the whole grid takes minutes;
+//! Scales (every scale-dependent number is in `Fig1Scale` below):
+//! - full: 32 × 32 cells, t_end = 6×10⁵ (the paper's sizes and times), with the reduced
+//!   scale's replicates (the paper does not state its count for this panel);
+//! - reduced: 16 × 16 cells, t_end = REDUCED_T_END, REDUCED_REPLICATES replicates per point;
 //! - smoke: 6 × 6 cells, t_end = 50, a 2 × 2 grid: plumbing only.
 //!
-//! "SI at t_end" is the mean of SI over the final fifth of the run, and its noise σ the
-//! standard deviation of SI about a straight-line fit over that window, so that a rise
-//! still under way is not counted as noise (pooled with the seed-to-seed spread when
-//! there are repeats, see `stats::combine`). Claim rules:
-//! - claim 1 (fig1c): SI(0) within 0.05 of 0.5, and SI_end − 2σ ≥ 0.5 + 0.15 ("well
-//!   above": at least 30 % of the way to full separation);
-//! - claim 2 (fig1d): for every ζ_e > 0, going to the next larger |ζ_c| never lowers SI
-//!   by more than 2·sqrt(σ₁² + σ₂²);
-//! - claim 3 (fig1e): at the strongest contractility of the grid, the largest SI over ζ_e
-//!   is at an interior ζ_e and stands above both ends by more than 2·sqrt(σ₁² + σ₂²); and
-//!   at ζ_e = 0, |SI − 0.5| ≤ 0.05 + 2σ for every ζ_c.
+//! "SI at t_end" of a run is its mean SI over the final fifth of the run; a point's value
+//! is the mean of that over its replicates, its uncertainty their standard error. Claim
+//! rules (`stats` gives the tests):
+//! - claim 1 (fig1c): over the replicates of (0.1, −0.4), SI(0) is ≈ 0.5 (95 % interval
+//!   within 0.5 ± 0.05) and SI at t_end is well above it (95 % interval above 0.65: at
+//!   least 30 % of the way to full separation);
+//! - claim 2 (fig1d): for every ζe > 0, SI is monotone in |ζc| (`stats::rising`:
+//!   rises over the whole curve, no significant reversal between any two points);
+//! - claim 3 (fig1e): at the strongest contractility of the grid, SI vs ζe has an interior
+//!   maximum (`stats::interior_maximum`); and at ζe = 0, SI ≈ 0.5 (95 % interval within
+//!   0.5 ± 0.05) for every ζc.
 
-use super::stats::{combine, diff_sigma, final_window, Noisy};
-use super::{Claim, Experiment, Scale, Verdict};
+use super::stats::{at_least, final_window, interior_maximum, rising, within, Point};
+use super::sweep::{curve, distinct, replicate_index, MixtureRow, MixtureSweep, FINAL_WINDOW};
+use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::{Error, Result};
-use crate::jobs::{write_atomic, RunData};
+use crate::jobs::RunData;
 use crate::measure::segregation_index;
 use crate::plot::{line_plot, tissue_snapshot, LinePlot, Series};
 use crate::run::RunConfig;
-use crate::tissue::{cell_shape, Tissue};
+use crate::tissue::{cell_centre, cell_shape, Tissue};
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// Everything that differs between scales.
-struct Fig1Scale {
-    lattice: [usize; 2],
-    t_end: f64,
-    sample_every: f64,
-    seeds: usize,
-    zeta_extensile: &'static [f64],
-    zeta_contractile: &'static [f64],
+pub(super) struct Fig1Scale {
+    pub lattice: [usize; 2],
+    pub t_end: f64,
+    pub sample_every: f64,
+    pub replicates: usize,
+    pub zeta_extensile: &'static [f64],
+    pub zeta_contractile: &'static [f64],
 }
 
-const PAPER_ZETA_E: &[f64] = &[0.0, 0.05, 0.1, 0.2, 0.4, 0.8];
-const PAPER_ZETA_C: &[f64] = &[0.0, -0.1, -0.2, -0.4, -0.8];
+pub(super) const PAPER_ZETA_E: &[f64] = &[0.0, 0.05, 0.1, 0.2, 0.4, 0.8];
+pub(super) const PAPER_ZETA_C: &[f64] = &[0.0, -0.1, -0.2, -0.4, -0.8];
 
-fn scale(scale: Scale) -> Fig1Scale {
+/// The reduced scale's time and replicates (the scale study, `fig1_scale`, measures why).
+pub(super) const REDUCED_T_END: f64 = 3e4;
+pub(super) const REDUCED_REPLICATES: usize = 5;
+
+pub(super) fn scale(scale: Scale) -> Fig1Scale {
     match scale {
         Scale::Full => Fig1Scale {
             lattice: [32, 32],
             t_end: 6e5,
             sample_every: 2000.0,
-            seeds: 1,
+            replicates: REDUCED_REPLICATES,
             zeta_extensile: PAPER_ZETA_E,
             zeta_contractile: PAPER_ZETA_C,
         },
         Scale::Reduced => Fig1Scale {
             lattice: [16, 16],
-            t_end: 2e4,
+            t_end: REDUCED_T_END,
             sample_every: 250.0,
-            seeds: 1,
+            replicates: REDUCED_REPLICATES,
             zeta_extensile: PAPER_ZETA_E,
             zeta_contractile: PAPER_ZETA_C,
         },
@@ -68,75 +77,72 @@ fn scale(scale: Scale) -> Fig1Scale {
             lattice: [6, 6],
             t_end: 50.0,
             sample_every: 10.0,
-            seeds: 1,
+            replicates: 3,
             zeta_extensile: &[0.0, 0.1],
             zeta_contractile: &[0.0, -0.4],
         },
     }
 }
 
-/// The (ζ_e, ζ_c) of panels a–c.
-const SHOWCASE: (f64, f64) = (0.1, -0.4);
-/// SI at t_end is averaged over this final fraction of the run.
-const FINAL_WINDOW: f64 = 0.2;
+/// The seed family of Fig. 1's runs (shared by every experiment that reuses them).
+pub(super) const FAMILY: &str = "fig1";
+
+/// A Fig. 1 sweep at a scale over the given points (`seeds` overrides the replicates).
+pub(super) fn sweep_over(s: Scale, seeds: Option<usize>, points: Vec<(f64, f64)>) -> MixtureSweep {
+    let p = scale(s);
+    MixtureSweep {
+        family: FAMILY,
+        base: RunConfig {
+            lattice: p.lattice,
+            t_end: p.t_end,
+            sample_every: p.sample_every,
+            ..RunConfig::default()
+        },
+        points,
+        replicates: seeds.unwrap_or(p.replicates),
+    }
+}
+
+/// The Fig. 1 grid at a scale.
+fn sweep(s: Scale, seeds: Option<usize>) -> MixtureSweep {
+    let p = scale(s);
+    sweep_over(s, seeds, MixtureSweep::grid(p.zeta_extensile, p.zeta_contractile))
+}
+
+/// The (ζe, ζc) of panels a–c.
+pub(super) const SHOWCASE: (f64, f64) = (0.1, -0.4);
 /// "≈ 0.5": a random mixture's SI lies within this of 0.5.
 const MIXED_BAND: f64 = 0.05;
 /// "Well above 0.5": at least this far above.
 const WELL_ABOVE: f64 = 0.15;
-/// Differences count when they exceed this many σ.
-const SIGMAS: f64 = 2.0;
+
+/// The showcase point at a scale (the smoke grid has no (0.1, −0.4): its (0.1, −0.4)
+/// stand-in is its first active point).
+fn showcase_point(s: Scale) -> (f64, f64) {
+    let p = scale(s);
+    if p.zeta_extensile.contains(&SHOWCASE.0) && p.zeta_contractile.contains(&SHOWCASE.1) {
+        SHOWCASE
+    } else {
+        (p.zeta_extensile[1], p.zeta_contractile[1])
+    }
+}
 
 fn note(s: Scale) -> String {
     let p = scale(s);
     let cells = p.lattice[0] * p.lattice[1];
     format!(
-        "{} cells, t_end = {}, {} × {} (ζe, ζc) grid, {} seed(s){}",
+        "{} cells, t_end = {}, {} × {} (ζe, ζc) grid, {} replicates per point{}",
         cells,
         p.t_end,
         p.zeta_extensile.len(),
         p.zeta_contractile.len(),
-        p.seeds,
+        p.replicates,
         match s {
-            Scale::Full => " — the paper's",
-            Scale::Reduced => " — 1/4 the cells, 1/30 the time",
+            Scale::Full => " — the paper's sizes and times",
+            Scale::Reduced => " — 1/4 the cells, 1/20 the time; fig1-scale measures that it judges claims 1–3 as longer and larger runs do",
             Scale::Smoke => " — plumbing only",
         }
     )
-}
-
-fn grid(s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-    let p = scale(s);
-    let mut runs = Vec::new();
-    for &ze in p.zeta_extensile {
-        for &zc in p.zeta_contractile {
-            for seed in 1..=seeds.unwrap_or(p.seeds) as u64 {
-                runs.push(RunConfig {
-                    lattice: p.lattice,
-                    t_end: p.t_end,
-                    sample_every: p.sample_every,
-                    seed,
-                    zeta_extensile: ze,
-                    zeta_contractile: zc,
-                    ..RunConfig::default()
-                });
-            }
-        }
-    }
-    runs
-}
-
-/// The first seed's run of the showcase point.
-fn showcase(s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-    let all = grid(s, seeds);
-    let p = scale(s);
-    let (ze, zc) = if p.zeta_extensile.contains(&SHOWCASE.0) {
-        SHOWCASE
-    } else {
-        (p.zeta_extensile[1], p.zeta_contractile[1])
-    };
-    all.into_iter()
-        .filter(|c| c.zeta_extensile == ze && c.zeta_contractile == zc && c.seed == 1)
-        .collect()
 }
 
 fn tissue_of(run: &RunData, state: &crate::run::TissueState) -> Result<Tissue> {
@@ -146,47 +152,36 @@ fn tissue_of(run: &RunData, state: &crate::run::TissueState) -> Result<Tissue> {
     })
 }
 
-/// Writes one row per cell of a snapshot.
-fn snapshot_csv(path: &Path, tissue: &Tissue, t: f64) -> Result<()> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record([
-        "t",
-        "cell",
-        "type",
-        "zeta",
-        "centre_x",
-        "centre_y",
-        "area",
-        "perimeter",
-        "director_angle",
-        "q_magnitude",
-    ])
-    .map_err(|e| Error::io(path, e.into()))?;
-    for c in 0..tissue.n_cells() {
-        let s = cell_shape(tissue, c);
-        let centre = crate::tissue::cell_centre(tissue, c);
-        let row = [
-            t,
-            c as f64,
-            tissue.cell_types()[c].0 as f64,
-            tissue.activities()[c],
-            centre.x.rem_euclid(tissue.periodic_box().lx),
-            centre.y.rem_euclid(tissue.periodic_box().ly),
-            s.area,
-            s.perimeter,
-            s.director_angle(),
-            s.q_magnitude(),
-        ];
-        w.write_record(row.iter().map(|v| v.to_string()))
-            .map_err(|e| Error::io(path, e.into()))?;
-    }
-    write_atomic(path, &w.into_inner().expect("in memory"))
+/// One cell of a snapshot.
+#[derive(Debug, Serialize, Deserialize)]
+struct CellRow {
+    t: f64,
+    cell: usize,
+    #[serde(rename = "type")]
+    kind: u8,
+    zeta: f64,
+    centre_x: f64,
+    centre_y: f64,
+    area: f64,
+    perimeter: f64,
+    director_angle: f64,
+    q_magnitude: f64,
 }
 
 struct Snapshot {
     name: &'static str,
     caption: &'static str,
     at_end: bool,
+}
+
+impl Snapshot {
+    fn state<'a>(&self, run: &'a RunData) -> &'a crate::run::TissueState {
+        if self.at_end {
+            &run.final_state
+        } else {
+            &run.initial_state
+        }
+    }
 }
 
 impl Experiment for Snapshot {
@@ -199,33 +194,78 @@ impl Experiment for Snapshot {
     fn scale_note(&self, s: Scale) -> String {
         let p = scale(s);
         format!(
-            "the (ζe, ζc) = (0.1, −0.4) run of fig1d: {} cells, t_end = {}",
+            "replicate 0 of the (ζe, ζc) = (0.1, −0.4) point of fig1d: {} cells, t_end = {}",
             p.lattice[0] * p.lattice[1],
             p.t_end
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-        showcase(s, seeds)
+        vec![sweep(s, seeds).run(showcase_point(s), 0)]
     }
-    fn render(&self, _: Scale, runs: &[RunData], out: &Path) -> Result<Vec<Claim>> {
+    fn rows(&self, _: Scale, _: &[RunConfig], _: usize, run: &RunData) -> Result<Table> {
+        let state = self.state(run);
+        let tissue = tissue_of(run, state)?;
+        let b = tissue.periodic_box();
+        let rows: Vec<CellRow> = (0..tissue.n_cells())
+            .map(|c| {
+                let s = cell_shape(&tissue, c);
+                let centre = cell_centre(&tissue, c);
+                CellRow {
+                    t: state.time,
+                    cell: c,
+                    kind: tissue.cell_types()[c].0,
+                    zeta: tissue.activities()[c],
+                    centre_x: centre.x.rem_euclid(b.lx),
+                    centre_y: centre.y.rem_euclid(b.ly),
+                    area: s.area,
+                    perimeter: s.perimeter,
+                    director_angle: s.director_angle(),
+                    q_magnitude: s.q_magnitude(),
+                }
+            })
+            .collect();
+        Ok(Table::of(&rows))
+    }
+    fn plot(&self, runs: &[RunData], _: &Table, out: &Path) -> Result<()> {
         let run = &runs[0];
-        let state = if self.at_end {
-            &run.final_state
-        } else {
-            &run.initial_state
-        };
-        let (tissue, t) = (tissue_of(run, state)?, state.time);
+        let state = self.state(run);
+        let tissue = tissue_of(run, state)?;
         let c = run.config();
         let title = format!(
-            "ζe = {}, ζc = {}, t = {t}, SI = {:.3}",
+            "ζe = {}, ζc = {}, t = {}, SI = {:.3}",
             c.zeta_extensile,
             c.zeta_contractile,
+            state.time,
             segregation_index(&tissue)
         );
-        tissue_snapshot(&out.join(format!("{}.svg", self.name)), &tissue, &title)?;
-        snapshot_csv(&out.join(format!("{}.csv", self.name)), &tissue, t)?;
+        tissue_snapshot(&out.join(format!("{}.svg", self.name)), &tissue, &title)
+    }
+    fn judge(&self, _: &Table, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![])
     }
+}
+
+/// One sample of SI(t) of one replicate.
+#[derive(Debug, Serialize, Deserialize)]
+struct TraceRow {
+    zeta_extensile: f64,
+    zeta_contractile: f64,
+    replicate: usize,
+    seed: u64,
+    t: f64,
+    si: f64,
+}
+
+/// The rows of a table grouped by replicate, in order.
+fn by_replicate(rows: &[TraceRow]) -> Vec<Vec<&TraceRow>> {
+    let mut groups: Vec<Vec<&TraceRow>> = Vec::new();
+    for r in rows {
+        match groups.iter_mut().find(|g| g[0].replicate == r.replicate) {
+            Some(g) => g.push(r),
+            None => groups.push(vec![r]),
+        }
+    }
+    groups
 }
 
 struct SiTrace;
@@ -235,153 +275,143 @@ impl Experiment for SiTrace {
         "fig1c"
     }
     fn caption(&self) -> &'static str {
-        "SI(t) of the fig1a/b run (ζe = 0.1, ζc = −0.4)"
+        "SI(t) of the fig1a/b run (ζe = 0.1, ζc = −0.4), over its point's other replicates"
     }
     fn scale_note(&self, s: Scale) -> String {
-        Snapshot {
-            name: "",
-            caption: "",
-            at_end: false,
-        }
-        .scale_note(s)
+        let p = scale(s);
+        format!(
+            "the {} replicates of the (ζe, ζc) = (0.1, −0.4) point of fig1d ({} cells, t_end = {}); replicate 0 is the fig1a/b run",
+            p.replicates,
+            p.lattice[0] * p.lattice[1],
+            p.t_end
+        )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-        showcase(s, seeds)
+        let sw = sweep(s, seeds);
+        (0..sw.replicates).map(|r| sw.run(showcase_point(s), r)).collect()
     }
-    fn render(&self, _: Scale, runs: &[RunData], out: &Path) -> Result<Vec<Claim>> {
-        let run = &runs[0];
+    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
-        let mut w = csv::Writer::from_writer(Vec::new());
-        let csv_path = out.join("fig1c.csv");
-        w.write_record(["t", "si", "zeta_extensile", "zeta_contractile", "seed"])
-            .map_err(|e| Error::io(&csv_path, e.into()))?;
-        for s in &run.samples {
-            w.write_record([
-                s.t.to_string(),
-                s.si.to_string(),
-                c.zeta_extensile.to_string(),
-                c.zeta_contractile.to_string(),
-                c.seed.to_string(),
-            ])
-            .map_err(|e| Error::io(&csv_path, e.into()))?;
-        }
-        write_atomic(&csv_path, &w.into_inner().expect("in memory"))?;
+        let replicate = replicate_index(plan, index);
+        let rows: Vec<TraceRow> = run
+            .samples
+            .iter()
+            .map(|s| TraceRow {
+                zeta_extensile: c.zeta_extensile,
+                zeta_contractile: c.zeta_contractile,
+                replicate,
+                seed: c.seed,
+                t: s.t,
+                si: s.si,
+            })
+            .collect();
+        Ok(Table::of(&rows))
+    }
+    fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
+        let rows: Vec<TraceRow> = table.records(&out.join("fig1c.csv"))?;
+        let groups = by_replicate(&rows);
+        // The other replicates faint, then the fig1a/b run (replicate 0) on top.
+        let mut series: Vec<Series> = groups
+            .iter()
+            .skip(1)
+            .map(|g| Series {
+                points: g.iter().map(|r| (r.t, r.si)).collect(),
+                faint: true,
+                ..Series::default()
+            })
+            .collect();
+        series.push(Series {
+            label: format!("replicate 0 (fig1a/b); pale: replicates 1–{}", groups.len() - 1),
+            points: groups[0].iter().map(|r| (r.t, r.si)).collect(),
+            ..Series::default()
+        });
         line_plot(
             &out.join("fig1c.svg"),
             &LinePlot {
-                title: format!("SI(t), ζe = {}, ζc = {}", c.zeta_extensile, c.zeta_contractile),
+                title: format!(
+                    "SI(t), ζe = {}, ζc = {}",
+                    rows[0].zeta_extensile, rows[0].zeta_contractile
+                ),
                 x_label: "t".into(),
                 y_label: "SI".into(),
-                series: vec![Series {
-                    label: String::new(),
-                    points: run.samples.iter().map(|s| (s.t, s.si)).collect(),
-                }],
+                series,
                 dotted_y: vec![0.5],
                 y_range: Some((0.4, 1.0)),
             },
-        )?;
-        let start = run.samples[0].si;
-        let end = final_window(&run.samples, FINAL_WINDOW, |s| s.si);
-        let ok = (start - 0.5).abs() <= MIXED_BAND && end.value - SIGMAS * end.sigma >= 0.5 + WELL_ABOVE;
-        Ok(vec![Claim {
-            id: "1".into(),
-            statement: "a 50:50 mix with ζe = 0.1, ζc = −0.4 sorts: SI rises from ≈ 0.5 well above it".into(),
-            rule: format!(
-                "|SI(0) − 0.5| ≤ {MIXED_BAND} and SI_end − {SIGMAS}σ ≥ {}",
-                0.5 + WELL_ABOVE
-            ),
-            verdict: Verdict::from_bool(ok),
-            numbers: format!(
-                "SI(0) = {start:.3}; SI_end = {:.3} ± {:.3} (mean ± σ over t ≥ {}); need SI_end − 2σ ≥ {:.2}",
-                end.value,
-                end.sigma,
-                (1.0 - FINAL_WINDOW) * c.t_end,
-                0.5 + WELL_ABOVE
-            ),
-        }])
+        )
+    }
+    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
+        let rows: Vec<TraceRow> = table.records(source)?;
+        let groups = by_replicate(&rows);
+        let start = Point {
+            x: 0.0,
+            values: groups.iter().map(|g| g[0].si).collect(),
+        };
+        let end = Point {
+            x: 0.0,
+            values: groups
+                .iter()
+                .map(|g| {
+                    let (t, si): (Vec<f64>, Vec<f64>) = g.iter().map(|r| (r.t, r.si)).unzip();
+                    final_window(&t, &si, FINAL_WINDOW).value
+                })
+                .collect(),
+        };
+        Ok(vec![sorts(&start, &end)])
     }
 }
 
-/// SI at t_end of every grid point (repeats combined).
-struct GridPoint {
-    zeta_e: f64,
-    zeta_c: f64,
-    si: Noisy,
+/// Claim 1 from the replicates' SI(0) and SI at t_end at the showcase point.
+pub(super) fn sorts(start: &Point, end: &Point) -> Claim {
+    Claim::from_parts(
+        "1",
+        "a 50:50 mix with ζe = 0.1, ζc = −0.4 sorts: SI rises from ≈ 0.5 well above it",
+        format!(
+            "over the point's replicates: the 95 % interval of SI(0) lies within 0.5 ± {MIXED_BAND}, and that of SI at t_end (mean over the final fifth of each run) above {}",
+            0.5 + WELL_ABOVE
+        ),
+        vec![
+            ClaimPart::of("SI(0)", within(start, 0.5, MIXED_BAND)),
+            ClaimPart::of("SI at t_end", at_least(end, 0.5 + WELL_ABOVE)),
+        ],
+    )
 }
 
-fn grid_points(runs: &[RunData]) -> Vec<GridPoint> {
-    let mut points: Vec<GridPoint> = Vec::new();
-    let mut seen: Vec<(f64, f64)> = Vec::new();
-    for r in runs {
-        let key = (r.config().zeta_extensile, r.config().zeta_contractile);
-        if seen.contains(&key) {
-            continue;
-        }
-        seen.push(key);
-        let repeats: Vec<Noisy> = runs
-            .iter()
-            .filter(|q| (q.config().zeta_extensile, q.config().zeta_contractile) == key)
-            .map(|q| final_window(&q.samples, FINAL_WINDOW, |s| s.si))
-            .collect();
-        points.push(GridPoint {
-            zeta_e: key.0,
-            zeta_c: key.1,
-            si: combine(&repeats),
-        });
-    }
-    points
-}
-
-fn grid_csv(path: &Path, runs: &[RunData]) -> Result<()> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let io = |e: csv::Error| Error::io(path, e.into());
-    w.write_record([
-        "zeta_extensile",
-        "zeta_contractile",
-        "seed",
-        "n_cells",
-        "t_end",
-        "si_start",
-        "si_end",
-        "si_end_std",
-    ])
-    .map_err(io)?;
-    for r in runs {
-        let c = r.config();
-        let end = final_window(&r.samples, FINAL_WINDOW, |s| s.si);
-        w.write_record([
-            c.zeta_extensile.to_string(),
-            c.zeta_contractile.to_string(),
-            c.seed.to_string(),
-            (c.lattice[0] * c.lattice[1]).to_string(),
-            c.t_end.to_string(),
-            r.samples[0].si.to_string(),
-            end.value.to_string(),
-            end.sigma.to_string(),
-        ])
-        .map_err(io)?;
-    }
-    write_atomic(path, &w.into_inner().expect("in memory"))
-}
-
-fn sorted_unique(v: impl Iterator<Item = f64>) -> Vec<f64> {
-    let mut v: Vec<f64> = v.collect();
-    v.sort_by(f64::total_cmp);
-    v.dedup();
-    v
-}
-
-fn point(points: &[GridPoint], ze: f64, zc: f64) -> Noisy {
-    points
-        .iter()
-        .find(|p| p.zeta_e == ze && p.zeta_c == zc)
-        .expect("grid point")
-        .si
-}
-
-/// fig1d (SI vs ζ_c per ζ_e) or fig1e (SI vs ζ_e per ζ_c).
+/// fig1d (SI vs ζc per ζe) or fig1e (SI vs ζe per ζc).
 struct SiGrid {
     versus_contractile: bool,
+}
+
+/// The curves of a Fig. 1 grid: SI vs ζc (x = ζc) for each ζe, or SI vs ζe for each ζc.
+pub(super) fn grid_series(rows: &[MixtureRow], versus_contractile: bool) -> Vec<Series> {
+    let series = |label: String, points: Vec<Point>| Series {
+        label,
+        points: points.iter().map(|p| (p.x, p.mean())).collect(),
+        errors: points.iter().map(Point::se).collect(),
+        ..Series::default()
+    };
+    if versus_contractile {
+        distinct(rows, |r| r.zeta_extensile)
+            .into_iter()
+            .map(|ze| {
+                series(
+                    format!("ζe = {ze}"),
+                    curve(rows, |r| r.zeta_extensile == ze, |r| r.zeta_contractile),
+                )
+            })
+            .collect()
+    } else {
+        distinct(rows, |r| r.zeta_contractile)
+            .into_iter()
+            .rev()
+            .map(|zc| {
+                series(
+                    format!("ζc = {zc}"),
+                    curve(rows, |r| r.zeta_contractile == zc, |r| r.zeta_extensile),
+                )
+            })
+            .collect()
+    }
 }
 
 impl Experiment for SiGrid {
@@ -394,133 +424,103 @@ impl Experiment for SiGrid {
     }
     fn caption(&self) -> &'static str {
         if self.versus_contractile {
-            "SI at t_end vs ζc, one curve per ζe"
+            "SI at t_end vs ζc, one curve per ζe (mean ± standard error over replicates)"
         } else {
-            "SI at t_end vs ζe, one curve per ζc"
+            "SI at t_end vs ζe, one curve per ζc (mean ± standard error over replicates)"
         }
     }
     fn scale_note(&self, s: Scale) -> String {
         note(s)
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-        grid(s, seeds)
+        sweep(s, seeds).runs()
     }
-    fn render(&self, _: Scale, runs: &[RunData], out: &Path) -> Result<Vec<Claim>> {
+    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+        Ok(Table::of(&[MixtureRow::of(
+            FAMILY,
+            run,
+            replicate_index(plan, index),
+            run.config().t_end,
+        )]))
+    }
+    fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let name = self.name();
-        grid_csv(&out.join(format!("{name}.csv")), runs)?;
-        let points = grid_points(runs);
-        let zes = sorted_unique(points.iter().map(|p| p.zeta_e));
-        let zcs = sorted_unique(points.iter().map(|p| p.zeta_c)); // most contractile first
-        let series = if self.versus_contractile {
-            zes.iter()
-                .map(|&ze| Series {
-                    label: format!("ζe = {ze}"),
-                    points: zcs.iter().map(|&zc| (zc, point(&points, ze, zc).value)).collect(),
-                })
-                .collect()
-        } else {
-            zcs.iter()
-                .map(|&zc| Series {
-                    label: format!("ζc = {zc}"),
-                    points: zes.iter().map(|&ze| (ze, point(&points, ze, zc).value)).collect(),
-                })
-                .collect()
-        };
+        let rows: Vec<MixtureRow> = table.records(&out.join(format!("{name}.csv")))?;
+        let n = distinct(&rows, |r| r.replicate as f64).len();
         line_plot(
             &out.join(format!("{name}.svg")),
             &LinePlot {
-                title: format!("SI at t_end = {}", runs[0].config().t_end),
+                title: format!(
+                    "SI at t_end = {} ({} cells; mean ± s.e. of {n} replicates)",
+                    runs[0].config().t_end,
+                    rows[0].n_cells
+                ),
                 x_label: if self.versus_contractile {
                     "ζc".into()
                 } else {
                     "ζe".into()
                 },
                 y_label: "SI".into(),
-                series,
+                series: grid_series(&rows, self.versus_contractile),
                 dotted_y: vec![0.5],
                 y_range: Some((0.4, 1.0)),
             },
-        )?;
+        )
+    }
+    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
+        let rows: Vec<MixtureRow> = table.records(source)?;
         Ok(vec![if self.versus_contractile {
-            monotonic_in_contractility(&points, &zes, &zcs)
+            monotonic_in_contractility(&rows)
         } else {
-            interior_maximum(&points, &zes, &zcs)
+            interior_maximum_in_extensility(&rows)
         }])
     }
 }
 
-fn monotonic_in_contractility(points: &[GridPoint], zes: &[f64], zcs: &[f64]) -> Claim {
-    // |ζc| ascending
-    let by_strength: Vec<f64> = zcs.iter().rev().copied().collect();
-    let mut worst = f64::INFINITY;
-    let mut worst_at = String::new();
-    for &ze in zes.iter().filter(|&&z| z > 0.0) {
-        for pair in by_strength.windows(2) {
-            let (a, b) = (point(points, ze, pair[0]), point(points, ze, pair[1]));
-            let margin = SIGMAS * diff_sigma(a, b) - (a.value - b.value);
-            if margin < worst {
-                worst = margin;
-                worst_at = format!(
-                    "ζe = {ze}: SI {:.3} ± {:.3} at ζc = {} → {:.3} ± {:.3} at ζc = {}",
-                    a.value, a.sigma, pair[0], b.value, b.sigma, pair[1]
-                );
-            }
-        }
-    }
-    Claim {
-        id: "2".into(),
-        statement: "at each ζe > 0, SI at t_end does not decrease as |ζc| grows (within noise)".into(),
-        rule: format!("every step to larger |ζc| lowers SI by at most {SIGMAS}·sqrt(σ₁² + σ₂²)"),
-        verdict: Verdict::from_bool(worst >= 0.0),
-        numbers: format!("smallest margin {worst:.3} ({worst_at})"),
-    }
+/// Claim 2 on a grid's rows, one part per ζe > 0.
+pub(super) fn monotonic_in_contractility(rows: &[MixtureRow]) -> Claim {
+    let parts = distinct(rows, |r| r.zeta_extensile)
+        .into_iter()
+        .filter(|&ze| ze > 0.0)
+        .map(|ze| {
+            let c = curve(rows, |r| r.zeta_extensile == ze, |r| r.zeta_contractile.abs());
+            ClaimPart::of(format!("ζe = {ze}"), rising(&c, "|ζc|"))
+        })
+        .collect();
+    Claim::from_parts(
+        "2",
+        "at each ζe > 0, SI at t_end does not decrease as |ζc| grows (within noise)",
+        "per ζe > 0: SI rises with |ζc| over the whole curve (95 % interval of the least-squares trend against the rank of |ζc| above 0) and no point is significantly below one at smaller |ζc| (one-sided Welch t tests over all pairs, Holm at 2.5 %)".into(),
+        parts,
+    )
 }
 
-fn interior_maximum(points: &[GridPoint], zes: &[f64], zcs: &[f64]) -> Claim {
+/// Claim 3 on a grid's rows: the interior maximum at the strongest ζc, and no sorting at
+/// ζe = 0 (one part per ζc).
+pub(super) fn interior_maximum_in_extensility(rows: &[MixtureRow]) -> Claim {
+    let zcs = distinct(rows, |r| r.zeta_contractile);
     let strongest = zcs[0];
-    let curve: Vec<Noisy> = zes.iter().map(|&ze| point(points, ze, strongest)).collect();
-    let (peak, best) = curve.iter().enumerate().fold(
-        (0, curve[0]),
-        |acc, (i, &p)| if p.value > acc.1.value { (i, p) } else { acc },
-    );
-    let (first, last) = (curve[0], curve[curve.len() - 1]);
-    let interior = peak != 0 && peak != curve.len() - 1;
-    let above = |end: Noisy| best.value - end.value - SIGMAS * diff_sigma(best, end);
-    let (above_first, above_last) = (above(first), above(last));
-    let peak_ok = interior && above_first > 0.0 && above_last > 0.0;
-    let no_sorting: Vec<(f64, Noisy)> = zcs.iter().map(|&zc| (zc, point(points, 0.0, zc))).collect();
-    let worst_zero = no_sorting
-        .iter()
-        .map(|(zc, p)| (*zc, (p.value - 0.5).abs() - (MIXED_BAND + SIGMAS * p.sigma), p.value))
-        .fold(
-            (0.0, f64::NEG_INFINITY, 0.0),
-            |acc, x| if x.1 > acc.1 { x } else { acc },
-        );
-    let zero_ok = worst_zero.1 <= 0.0;
-    Claim {
-        id: "3".into(),
-        statement: "at strong contractility SI vs ζe has an interior maximum; with ζe = 0 there is no sorting".into(),
-        rule: format!(
-            "at the strongest ζc the peak over ζe is interior and exceeds both ends by > {SIGMAS}·sqrt(σ₁² + σ₂²); at ζe = 0, |SI − 0.5| ≤ {MIXED_BAND} + {SIGMAS}σ for every ζc"
-        ),
-        verdict: Verdict::from_bool(peak_ok && zero_ok),
-        numbers: format!(
-            "ζc = {strongest}: peak SI {:.3} ± {:.3} at ζe = {} ({}); ends {:.3} (ζe = {}) and {:.3} (ζe = {}); margins {:.3}, {:.3}. ζe = 0: worst SI {:.3} at ζc = {} (margin {:.3})",
-            best.value,
-            best.sigma,
-            zes[peak],
-            if interior { "interior" } else { "at an end" },
-            first.value,
-            zes[0],
-            last.value,
-            zes[zes.len() - 1],
-            above_first,
-            above_last,
-            worst_zero.2,
-            worst_zero.0,
-            -worst_zero.1
-        ),
+    let peak = curve(rows, |r| r.zeta_contractile == strongest, |r| r.zeta_extensile);
+    let mut parts = vec![ClaimPart::of(
+        format!("peak at ζc = {strongest}"),
+        interior_maximum(&peak, "ζe"),
+    )];
+    let passive = curve(rows, |r| r.zeta_extensile == 0.0, |r| r.zeta_contractile);
+    for point in passive.iter().rev() {
+        let zc = point.x;
+        parts.push(ClaimPart::of(
+            format!("ζe = 0, ζc = {zc}"),
+            within(point, 0.5, MIXED_BAND),
+        ));
     }
+    Claim::from_parts(
+        "3",
+        "at strong contractility SI vs ζe has an interior maximum; with ζe = 0 there is no sorting",
+        format!(
+            "at the strongest ζc some interior ζe stands above both ends (one-sided Welch t tests at 2.5 %, Bonferroni over the interior points); at ζe = 0 the 95 % interval of SI lies within 0.5 ± {MIXED_BAND} for every ζc"
+        ),
+        parts,
+    )
 }
 
 static FIG1A: Snapshot = Snapshot {

@@ -6,13 +6,18 @@
 //! **Invariant:** an experiment module never computes forces or steps a tissue.
 
 mod fig1;
+mod fig1_map;
+mod fig1_scale;
 mod stats;
+mod sweep;
+mod table;
 
 use crate::error::{Error, Result};
 use crate::jobs::{write_atomic, Cache, RunData};
 use crate::run::RunConfig;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+pub use table::Table;
 
 /// How big a run is (SPEC §2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
@@ -73,29 +78,108 @@ pub struct Claim {
     pub statement: String,
     /// The rule applied, with its tolerances, in words.
     pub rule: String,
+    /// PASS only if every part passes.
     pub verdict: Verdict,
-    /// The numbers behind the verdict, in one line.
+    /// Where it holds and where it fails, with the deciding numbers, in one line.
+    pub numbers: String,
+    /// Each curve's (or condition's) own result.
+    pub parts: Vec<ClaimPart>,
+}
+
+/// The result of a claim on one curve (or one of its conditions).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ClaimPart {
+    /// Which curve or condition, e.g. `ζe = 0.8`.
+    pub scope: String,
+    pub verdict: Verdict,
     pub numbers: String,
 }
 
+impl ClaimPart {
+    /// A part from a rule's finding (undecided counts as FAIL, and says why).
+    pub fn of(scope: impl Into<String>, finding: stats::Finding) -> ClaimPart {
+        ClaimPart {
+            scope: scope.into(),
+            verdict: Verdict::from_bool(finding.holds()),
+            numbers: finding.numbers,
+        }
+    }
+}
+
+impl Claim {
+    /// A claim judged part by part: PASS if every part passes; the summary says where it
+    /// holds and gives the numbers of every part that fails.
+    pub fn from_parts(id: &str, statement: &str, rule: String, parts: Vec<ClaimPart>) -> Claim {
+        let scopes = |v: Verdict| -> Vec<&str> {
+            parts
+                .iter()
+                .filter(|p| p.verdict == v)
+                .map(|p| p.scope.as_str())
+                .collect()
+        };
+        let (holds, fails) = (scopes(Verdict::Pass), scopes(Verdict::Fail));
+        let numbers = if fails.is_empty() {
+            format!("holds for {}", holds.join("; "))
+        } else {
+            let failing: Vec<String> = parts
+                .iter()
+                .filter(|p| p.verdict == Verdict::Fail)
+                .map(|p| format!("at {}: {}", p.scope, p.numbers))
+                .collect();
+            let held = if holds.is_empty() {
+                "holds nowhere".to_string()
+            } else {
+                format!("holds for {}", holds.join("; "))
+            };
+            format!("{held}; fails {}", failing.join("; "))
+        };
+        Claim {
+            id: id.into(),
+            statement: statement.into(),
+            rule,
+            verdict: Verdict::from_bool(fails.is_empty()),
+            numbers,
+            parts,
+        }
+    }
+}
+
 /// A figure panel of the paper as a named, runnable description.
+///
+/// Every experiment has a table (`NAME.csv`): rows that each come from one run, holding the
+/// plotted data and everything its claims are judged on, so that its claims can be judged
+/// from the committed table alone and a re-simulated run checked against its rows.
 pub trait Experiment: Sync {
     /// The experiment's name (e.g. `fig1d`).
     fn name(&self) -> &'static str;
     /// The panel's caption in a line.
     fn caption(&self) -> &'static str;
-    /// What a scale runs, and how it is reduced from the paper.
+    /// What a scale runs, how it is reduced from the paper, and why it can judge the claims.
     fn scale_note(&self, scale: Scale) -> String;
-    /// The runs at a scale; `seeds` overrides the number of repeats.
+    /// The runs at a scale; `seeds` overrides the number of replicates per point.
     fn runs(&self, scale: Scale, seeds: Option<usize>) -> Vec<RunConfig>;
-    /// From finished runs (in the order of `runs`), writes `NAME.svg` and `NAME.csv` into
-    /// `out` and checks the claims.
-    fn render(&self, scale: Scale, runs: &[RunData], out: &Path) -> Result<Vec<Claim>>;
+    /// The table rows (without the `run` column) of run `index` of `plan` (what `runs`
+    /// gave), from that finished run alone.
+    fn rows(&self, scale: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table>;
+    /// Draws `NAME.svg` into `out` from the finished runs (in the order of `runs`) and the table.
+    fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()>;
+    /// The claims, judged from the table alone (`source` names it in errors).
+    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>>;
+    /// The runs (indices into `plan`) that `verify` simulates afresh to show that a
+    /// committed table comes from the current code: by default the first and the last.
+    fn spot_checks(&self, _scale: Scale, plan: &[RunConfig]) -> Vec<usize> {
+        let mut v = vec![0, plan.len().saturating_sub(1)];
+        v.dedup();
+        v
+    }
 }
 
 /// Every experiment, in the paper's order.
 pub fn registry() -> Vec<&'static dyn Experiment> {
-    fig1::experiments()
+    let mut all = fig1::experiments();
+    all.push(&fig1_scale::ScaleStudy);
+    all.push(&fig1_map::SiMap);
+    all
 }
 
 /// The experiment of that name, or an error listing the known names.
@@ -120,20 +204,42 @@ pub struct FigureOptions {
     pub progress: bool,
 }
 
+/// One run behind a figure.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunRef {
+    /// Its cache key (changes with the code version).
+    pub key: String,
+    /// sha256 of its resolved config (independent of the code version).
+    pub config_sha256: String,
+    /// sha256 of its final state's exact bits.
+    pub final_state_sha256: String,
+}
+
 /// The claims file written beside a figure.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ClaimsFile {
     pub experiment: String,
     pub caption: String,
     pub scale: Scale,
+    /// The replicate override (`--seeds`), if any.
+    pub seeds: Option<usize>,
     pub scale_note: String,
     pub claims: Vec<Claim>,
-    /// Cache keys of the runs behind the figure.
-    pub runs: Vec<String>,
+    /// The runs behind the figure, in the order of the table's `run` column.
+    pub runs: Vec<RunRef>,
+}
+
+/// An experiment's table from its finished runs (in the order of `plan`).
+pub fn table_of(exp: &dyn Experiment, scale: Scale, plan: &[RunConfig], runs: &[RunData]) -> Result<Table> {
+    let mut table = Table::default();
+    for (i, run) in runs.iter().enumerate() {
+        table.push_run(i, exp.rows(scale, plan, i, run)?)?;
+    }
+    Ok(table)
 }
 
 /// Runs (or reuses) what the experiments need — all their runs at once, in parallel —
-/// then renders each one. Returns each experiment's claims file.
+/// then writes each one's table, plot and claims. Returns each experiment's claims file.
 pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Result<Vec<ClaimsFile>> {
     if opts.seeds == Some(0) {
         return Err(Error::invalid("--seeds", "must be at least 1"));
@@ -148,14 +254,25 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
     for (exp, plan) in experiments.iter().zip(&plans) {
         let runs = &data[offset..offset + plan.len()];
         offset += plan.len();
-        let claims = exp.render(opts.scale, runs, &opts.out)?;
+        let table = table_of(*exp, opts.scale, plan, runs)?;
+        let csv_path = opts.out.join(format!("{}.csv", exp.name()));
+        write_atomic(&csv_path, &table.to_csv())?;
+        exp.plot(runs, &table, &opts.out)?;
         let file = ClaimsFile {
             experiment: exp.name().into(),
             caption: exp.caption().into(),
             scale: opts.scale,
+            seeds: opts.seeds,
             scale_note: exp.scale_note(opts.scale),
-            claims,
-            runs: runs.iter().map(|r| r.key.clone()).collect(),
+            claims: exp.judge(&table, &csv_path)?,
+            runs: runs
+                .iter()
+                .map(|r| RunRef {
+                    key: r.key.clone(),
+                    config_sha256: r.record.config_sha256.clone(),
+                    final_state_sha256: r.record.final_state_sha256.clone(),
+                })
+                .collect(),
         };
         let path = opts.out.join(format!("{}.claims.json", exp.name()));
         write_atomic(
@@ -167,16 +284,18 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
     Ok(files)
 }
 
-/// The claims as a table, for the terminal.
+/// The claims as a table, for the terminal: each claim's verdict, then each part's.
 pub fn claims_table(files: &[ClaimsFile]) -> String {
     let mut s = String::new();
     for f in files.iter().filter(|f| !f.claims.is_empty()) {
         for c in &f.claims {
             s += &format!(
-                "{:<7} claim {:<3} {:<5} {}\n",
+                "{:<10} claim {:<3} {:<5} {}\n",
                 f.experiment, c.id, c.verdict, c.statement
             );
-            s += &format!("{:<19}{}\n", "", c.numbers);
+            for p in &c.parts {
+                s += &format!("{:<22}{:<5} {}: {}\n", "", p.verdict, p.scope, p.numbers);
+            }
         }
     }
     if s.is_empty() {
@@ -200,16 +319,18 @@ pub fn list() -> String {
     s
 }
 
-/// Verdicts as `experiment/claim → verdict` lines, sorted: what `validate` compares.
+/// Verdicts as `experiment claim N: VERDICT` lines, then one per part
+/// (`experiment claim N [scope]: VERDICT`), sorted: what `validate` compares.
 pub fn verdict_lines(files: &[ClaimsFile]) -> Vec<String> {
-    let mut v: Vec<String> = files
-        .iter()
-        .flat_map(|f| {
-            f.claims
-                .iter()
-                .map(move |c| format!("{} claim {}: {}", f.experiment, c.id, c.verdict))
-        })
-        .collect();
+    let mut v: Vec<String> = Vec::new();
+    for f in files {
+        for c in &f.claims {
+            v.push(format!("{} claim {}: {}", f.experiment, c.id, c.verdict));
+            for p in &c.parts {
+                v.push(format!("{} claim {} [{}]: {}", f.experiment, c.id, p.scope, p.verdict));
+            }
+        }
+    }
     v.sort();
     v
 }
@@ -233,4 +354,165 @@ pub fn parse_verdict_snapshot(text: &str) -> Vec<String> {
         .filter(|l| !l.is_empty())
         .map(String::from)
         .collect()
+}
+
+/// The committed files of one experiment, read back.
+struct Committed {
+    claims_path: PathBuf,
+    csv_path: PathBuf,
+    file: ClaimsFile,
+    table: Table,
+    plan: Vec<RunConfig>,
+}
+
+fn mismatch(path: &Path, name: &str, message: String) -> Error {
+    Error::BadData {
+        path: path.into(),
+        message: format!("{message}; remake it with `cellsort figure {name}` and commit the result"),
+    }
+}
+
+/// Reads an experiment's committed `NAME.claims.json` and `NAME.csv` from `dir` and checks,
+/// without simulating, that they are the current code's description of `scale`: the
+/// claims file is at that scale without a replicate override, lists exactly the runs the
+/// experiment asks for (by config sha256, in order), the table has rows of each of them,
+/// and its claims are what the table gives.
+fn read_committed(exp: &dyn Experiment, scale: Scale, dir: &Path) -> Result<Committed> {
+    let name = exp.name();
+    let claims_path = dir.join(format!("{name}.claims.json"));
+    let csv_path = dir.join(format!("{name}.csv"));
+    let text = std::fs::read_to_string(&claims_path).map_err(|e| Error::io(&claims_path, e))?;
+    let file: ClaimsFile = serde_json::from_str(&text).map_err(|e| Error::BadData {
+        path: claims_path.clone(),
+        message: format!("not a claims file: {e}"),
+    })?;
+    if file.scale != scale || file.seeds.is_some() {
+        return Err(mismatch(
+            &claims_path,
+            name,
+            format!(
+                "made at scale {}{}, not at scale {} with its default replicates",
+                file.scale.name(),
+                file.seeds.map_or(String::new(), |k| format!(" with --seeds {k}")),
+                scale.name()
+            ),
+        ));
+    }
+    let plan = exp.runs(scale, None);
+    if file.runs.len() != plan.len() {
+        return Err(mismatch(
+            &claims_path,
+            name,
+            format!(
+                "lists {} runs; the current code's {name} has {}",
+                file.runs.len(),
+                plan.len()
+            ),
+        ));
+    }
+    if let Some(i) = (0..plan.len())
+        .find(|&i| file.runs[i].config_sha256 != crate::run::sha256_hex(plan[i].canonical_json().as_bytes()))
+    {
+        return Err(mismatch(
+            &claims_path,
+            name,
+            format!(
+                "run {i} has another config than the current code's run {i} of {name} (seed {})",
+                plan[i].seed
+            ),
+        ));
+    }
+    let table = Table::read(&csv_path)?;
+    let runs = table.runs(&csv_path)?;
+    if runs != (0..plan.len()).collect::<Vec<_>>() {
+        return Err(mismatch(
+            &csv_path,
+            name,
+            format!(
+                "holds rows of {} distinct runs, not of each of the {} runs",
+                runs.len(),
+                plan.len()
+            ),
+        ));
+    }
+    let claims = exp.judge(&table, &csv_path)?;
+    if claims != file.claims {
+        return Err(mismatch(
+            &claims_path,
+            name,
+            "its claims are not what its table gives under the current rules".into(),
+        ));
+    }
+    Ok(Committed {
+        claims_path,
+        csv_path,
+        file,
+        table,
+        plan,
+    })
+}
+
+/// Judges experiments from their committed files in `dir` (made at `scale`) and proves
+/// that those files come from the current code: [`read_committed`]'s checks, then every
+/// experiment's spot-check runs are simulated afresh (in a temporary cache, all at once,
+/// on `jobs` threads) and must give the committed table rows and final state bit for bit.
+/// Returns the committed claims files and the number of runs re-simulated.
+pub fn verify_committed(
+    experiments: &[&dyn Experiment],
+    scale: Scale,
+    dir: &Path,
+    jobs: usize,
+    progress: bool,
+) -> Result<(Vec<ClaimsFile>, usize)> {
+    let committed: Vec<Committed> = experiments
+        .iter()
+        .map(|e| read_committed(*e, scale, dir))
+        .collect::<Result<_>>()?;
+    let checks: Vec<(usize, usize)> = experiments
+        .iter()
+        .enumerate()
+        .flat_map(|(k, e)| {
+            e.spot_checks(scale, &committed[k].plan)
+                .into_iter()
+                .map(move |i| (k, i))
+        })
+        .collect();
+    let configs: Vec<RunConfig> = checks.iter().map(|&(k, i)| committed[k].plan[i].clone()).collect();
+    let stamp = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos());
+    let scratch = std::env::temp_dir().join(format!("cellsort-verify-{}-{stamp}", std::process::id()));
+    let fresh = Cache::new(&scratch).ensure(&configs, jobs, progress);
+    let _ = std::fs::remove_dir_all(&scratch);
+    let fresh = fresh?;
+    for (&(k, i), run) in checks.iter().zip(&fresh) {
+        let c = &committed[k];
+        let name = experiments[k].name();
+        let what = format!(
+            "run {i} of {name} (ζe = {}, ζc = {}, seed {})",
+            run.config().zeta_extensile,
+            run.config().zeta_contractile,
+            run.config().seed
+        );
+        if run.record.final_state_sha256 != c.file.runs[i].final_state_sha256 {
+            return Err(mismatch(
+                &c.claims_path,
+                name,
+                format!(
+                    "{what} re-simulated ends in another state (sha256 {} , committed {})",
+                    run.record.final_state_sha256, c.file.runs[i].final_state_sha256
+                ),
+            ));
+        }
+        let rows = experiments[k].rows(scale, &c.plan, i, run)?;
+        if rows != c.table.run_rows(i) {
+            return Err(mismatch(
+                &c.csv_path,
+                name,
+                format!("{what} re-simulated gives other rows than the committed ones"),
+            ));
+        }
+    }
+    let unique: std::collections::HashSet<String> = fresh.iter().map(|r| r.key.clone()).collect();
+    Ok((committed.into_iter().map(|c| c.file).collect(), unique.len()))
 }

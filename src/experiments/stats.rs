@@ -1,35 +1,61 @@
-//! Small statistics shared by the figure modules' claim rules.
+//! The statistics every claim is judged with. A curve is a list of [`Point`]s, each with
+//! the values of its independent replicates (distinct seeds, distinct starting tissues);
+//! a point's value is the mean of its replicates and its uncertainty the standard error
+//! over them. Within-run scatter is never an error bar here.
+//!
+//! The rules (all at 95 % confidence; one-sided tests at 2.5 %):
+//! - [`rising`]: the whole-curve trend (least-squares slope of the replicate values
+//!   against the points' rank, with a Welch–Satterthwaite t interval) lies above zero,
+//!   and no pair of points is significantly reversed (one-sided Welch t tests over all
+//!   pairs, Holm-corrected over the curve).
+//! - [`interior_maximum`]: some interior point stands significantly above both ends
+//!   (Bonferroni-corrected over the interior points it could have been).
+//! - [`within`]: a point's 95 % interval lies inside target ± tolerance.
+//! - [`at_least`]: a point's 95 % interval lies above a threshold.
+//!
+//! Each rule first checks that every point has at least [`MIN_REPLICATES`] replicates and
+//! otherwise answers [`Outcome::Undecided`], saying so, rather than guessing.
 
-use crate::run::Sample;
+/// Fewer replicates than this give no usable estimate of the seed-to-seed spread.
+pub const MIN_REPLICATES: usize = 3;
+/// Confidence of every interval.
+pub const CONFIDENCE: f64 = 0.95;
+/// Level of every one-sided test, (1 − CONFIDENCE) / 2.
+const ONE_SIDED: f64 = (1.0 - CONFIDENCE) / 2.0;
 
 pub fn mean(v: &[f64]) -> f64 {
     v.iter().sum::<f64>() / v.len() as f64
 }
 
-/// Population standard deviation (0 for fewer than two values).
-pub fn std(v: &[f64]) -> f64 {
+/// Sample standard deviation (n − 1 in the denominator; 0 for fewer than two values).
+pub fn sample_std(v: &[f64]) -> f64 {
     if v.len() < 2 {
         return 0.0;
     }
     let m = mean(v);
-    (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
+    (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
 }
 
-/// A value with its noise.
+/// A value with its within-run scatter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Noisy {
     pub value: f64,
     pub sigma: f64,
 }
 
-/// The end-of-run value of a sampled quantity over the samples in the final `fraction`
-/// of the run (t ≥ (1 − fraction) t_end): their mean, and as its noise the standard
-/// deviation of the samples about a straight-line fit in t, so that a drift still under
-/// way does not count as noise.
-pub fn final_window(samples: &[Sample], fraction: f64, value: impl Fn(&Sample) -> f64) -> Noisy {
-    let t_end = samples.last().map_or(0.0, |s| s.t);
+/// The end-of-run value of a sampled quantity `v(t)` over the samples in the final
+/// `fraction` of the run (t ≥ (1 − fraction) t_end): their mean, and as `sigma` the
+/// standard deviation of the samples about a straight-line fit in t (within-run scatter,
+/// for reporting only: successive samples are correlated).
+pub fn final_window(t: &[f64], v: &[f64], fraction: f64) -> Noisy {
+    let t_end = t.last().copied().unwrap_or(0.0);
     let from = (1.0 - fraction) * t_end;
-    let (t, v): (Vec<f64>, Vec<f64>) = samples.iter().filter(|s| s.t >= from).map(|s| (s.t, value(s))).unzip();
+    let (t, v): (Vec<f64>, Vec<f64>) = t
+        .iter()
+        .zip(v)
+        .filter(|(t, _)| **t >= from)
+        .map(|(t, v)| (*t, *v))
+        .unzip();
     Noisy {
         value: mean(&v),
         sigma: detrended_std(&t, &v),
@@ -50,30 +76,624 @@ pub fn detrended_std(t: &[f64], v: &[f64]) -> f64 {
     (residuals.iter().map(|r| r * r).sum::<f64>() / residuals.len() as f64).sqrt()
 }
 
-/// Combines repeats of one point: the mean of their values, with noise
-/// σ² = mean(σ_i²) + var(values)/n (within-run fluctuation plus seed-to-seed spread of
-/// the mean).
-pub fn combine(points: &[Noisy]) -> Noisy {
-    let values: Vec<f64> = points.iter().map(|p| p.value).collect();
-    let within = mean(&points.iter().map(|p| p.sigma * p.sigma).collect::<Vec<_>>());
-    let between = std(&values).powi(2) / points.len() as f64;
-    Noisy {
-        value: mean(&values),
-        sigma: (within + between).sqrt(),
+/// One point of a curve: its abscissa and the values of its independent replicates.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Point {
+    pub x: f64,
+    pub values: Vec<f64>,
+}
+
+impl Point {
+    pub fn n(&self) -> usize {
+        self.values.len()
+    }
+    pub fn mean(&self) -> f64 {
+        mean(&self.values)
+    }
+    /// Standard error of the mean over the replicates.
+    pub fn se(&self) -> f64 {
+        sample_std(&self.values) / (self.n() as f64).sqrt()
+    }
+    /// The 95 % interval of the mean (Student t, n − 1 degrees of freedom).
+    pub fn interval(&self) -> (f64, f64) {
+        let half = t_quantile(1.0 - ONE_SIDED, (self.n() - 1) as f64) * self.se();
+        (self.mean() - half, self.mean() + half)
+    }
+    /// "0.712 ± 0.008 (n = 5)": mean ± standard error.
+    pub fn describe(&self) -> String {
+        format!("{:.3} ± {:.3} (n = {})", self.mean(), self.se(), self.n())
     }
 }
 
-/// The noise of a difference of two noisy values: sqrt(σ_a² + σ_b²).
-pub fn diff_sigma(a: Noisy, b: Noisy) -> f64 {
-    a.sigma.hypot(b.sigma)
+/// A linear combination Σ c_k · mean_k of independent point means, with its standard
+/// error and Welch–Satterthwaite degrees of freedom.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Contrast {
+    pub estimate: f64,
+    pub se: f64,
+    pub df: f64,
+}
+
+impl Contrast {
+    pub fn of(points: &[&Point], coefficients: &[f64]) -> Contrast {
+        let terms: Vec<(f64, f64)> = points
+            .iter()
+            .zip(coefficients)
+            .map(|(p, c)| (c * c * p.se().powi(2), (p.n() - 1) as f64))
+            .collect();
+        let var: f64 = terms.iter().map(|t| t.0).sum();
+        let denominator: f64 = terms.iter().map(|(v, df)| v * v / df).sum();
+        Contrast {
+            estimate: points.iter().zip(coefficients).map(|(p, c)| c * p.mean()).sum(),
+            se: var.sqrt(),
+            // No spread at all: the estimate is exact.
+            df: if denominator > 0.0 {
+                var * var / denominator
+            } else {
+                f64::INFINITY
+            },
+        }
+    }
+
+    /// b − a.
+    pub fn difference(a: &Point, b: &Point) -> Contrast {
+        Contrast::of(&[a, b], &[-1.0, 1.0])
+    }
+
+    /// The 95 % interval.
+    pub fn interval(&self) -> (f64, f64) {
+        let half = t_quantile(1.0 - ONE_SIDED, self.df) * self.se;
+        (self.estimate - half, self.estimate + half)
+    }
+
+    /// P(estimate this low or lower | true value 0): the one-sided p of "it is negative".
+    pub fn p_below_zero(&self) -> f64 {
+        if self.se == 0.0 {
+            return if self.estimate < 0.0 { 0.0 } else { 1.0 };
+        }
+        t_cdf(self.estimate / self.se, self.df)
+    }
+}
+
+/// What a rule concluded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outcome {
+    Holds,
+    Fails,
+    /// The data cannot decide (too few replicates); a claim reports this as FAIL.
+    Undecided,
+}
+
+/// A rule's outcome with the numbers behind it, in one line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Finding {
+    pub outcome: Outcome,
+    pub numbers: String,
+}
+
+impl Finding {
+    fn new(holds: bool, numbers: String) -> Finding {
+        Finding {
+            outcome: if holds { Outcome::Holds } else { Outcome::Fails },
+            numbers,
+        }
+    }
+    pub fn holds(&self) -> bool {
+        self.outcome == Outcome::Holds
+    }
+}
+
+/// Undecided when some point has too few replicates (or the curve too few points).
+fn too_few(points: &[&Point], min_points: usize) -> Option<Finding> {
+    if points.len() < min_points {
+        return Some(Finding {
+            outcome: Outcome::Undecided,
+            numbers: format!(
+                "undecided: {} point(s), the rule needs at least {min_points}",
+                points.len()
+            ),
+        });
+    }
+    let short: Vec<String> = points
+        .iter()
+        .filter(|p| p.n() < MIN_REPLICATES)
+        .map(|p| format!("n = {} at {}", p.n(), p.x))
+        .collect();
+    (!short.is_empty()).then(|| Finding {
+        outcome: Outcome::Undecided,
+        numbers: format!(
+            "undecided: too few replicates ({}); need at least {MIN_REPLICATES} per point",
+            short.join(", ")
+        ),
+    })
+}
+
+/// The whole-curve trend: the least-squares slope of every replicate value against its
+/// point's rank (0, 1, …, so that the grid's spacing does not weigh the points), i.e.
+/// the average change per step of the curve, as a contrast of the point means.
+pub fn trend(curve: &[Point]) -> Contrast {
+    let n: Vec<f64> = curve.iter().map(|p| p.n() as f64).collect();
+    let total: f64 = n.iter().sum();
+    let mean_rank = n.iter().enumerate().map(|(k, w)| k as f64 * w).sum::<f64>() / total;
+    let sxx: f64 = n
+        .iter()
+        .enumerate()
+        .map(|(k, w)| w * (k as f64 - mean_rank).powi(2))
+        .sum();
+    let c: Vec<f64> = n
+        .iter()
+        .enumerate()
+        .map(|(k, w)| w * (k as f64 - mean_rank) / sxx)
+        .collect();
+    Contrast::of(&curve.iter().collect::<Vec<_>>(), &c)
+}
+
+/// A pair of points whose order goes against the claimed direction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reversal {
+    /// The earlier point (in the claimed direction) and the later one.
+    pub from: usize,
+    pub to: usize,
+    /// later − earlier, signed so that a reversal is negative.
+    pub change: Contrast,
+    /// One-sided p of "the later point is lower".
+    pub p: f64,
+}
+
+/// Every pair (i < j) of the curve with its change from i to j (negative = reversed
+/// against a rising claim), most reversed first.
+pub fn pairs(curve: &[Point]) -> Vec<Reversal> {
+    let mut all = Vec::new();
+    for i in 0..curve.len() {
+        for j in i + 1..curve.len() {
+            let d = Contrast::difference(&curve[i], &curve[j]);
+            all.push(Reversal {
+                from: i,
+                to: j,
+                change: d,
+                p: d.p_below_zero(),
+            });
+        }
+    }
+    all.sort_by(|a, b| a.p.total_cmp(&b.p));
+    all
+}
+
+/// The reversals significant at familywise level 2.5 % (one-sided), by Holm's step-down
+/// procedure over all pairs of the curve. `pairs` must be sorted by p (as [`pairs`] gives).
+pub fn significant_reversals(pairs: &[Reversal]) -> Vec<&Reversal> {
+    let m = pairs.len();
+    pairs
+        .iter()
+        .enumerate()
+        .take_while(|(rank, r)| r.p <= ONE_SIDED / (m - rank) as f64)
+        .map(|(_, r)| r)
+        .collect()
+}
+
+/// "The curve rises over its whole length and never significantly falls back": the
+/// trend's 95 % interval lies above zero, and no pair of points is significantly
+/// reversed (Holm over all pairs). A flat curve is not monotone. (A claim that a curve
+/// falls is this rule on the negated values.)
+pub fn rising(curve: &[Point], x_name: &str) -> Finding {
+    let refs: Vec<&Point> = curve.iter().collect();
+    if let Some(f) = too_few(&refs, 3) {
+        return f;
+    }
+    let t = trend(curve);
+    let (lo, hi) = t.interval();
+    let rises = lo > 0.0;
+    let pairs = pairs(curve);
+    let reversed = significant_reversals(&pairs);
+    let worst = &pairs[0];
+    let describe = |r: &Reversal| {
+        format!(
+            "{} ({x_name} = {}) → {} ({x_name} = {}), one-sided p = {:.3}",
+            curve[r.from].describe(),
+            curve[r.from].x,
+            curve[r.to].describe(),
+            curve[r.to].x,
+            r.p
+        )
+    };
+    let trend_text = format!("trend {:+.4} per step [{lo:+.4}, {hi:+.4}]", t.estimate);
+    let pair_text = if reversed.is_empty() {
+        format!(
+            "no significant reversal (closest: {}; Holm threshold {:.4})",
+            describe(worst),
+            ONE_SIDED / pairs.len() as f64
+        )
+    } else {
+        format!(
+            "{} significant reversal(s), worst {}",
+            reversed.len(),
+            describe(reversed[0])
+        )
+    };
+    Finding::new(rises && reversed.is_empty(), format!("{trend_text}; {pair_text}"))
+}
+
+/// "The curve has an interior maximum": some interior point stands above both ends, each
+/// difference's one-sided test at 2.5 % / (number of interior points) (Bonferroni over
+/// which interior point it is). Reports the interior point with the largest mean.
+pub fn interior_maximum(curve: &[Point], x_name: &str) -> Finding {
+    let refs: Vec<&Point> = curve.iter().collect();
+    if let Some(f) = too_few(&refs, 3) {
+        return f;
+    }
+    let (first, last) = (&curve[0], &curve[curve.len() - 1]);
+    let interior = &curve[1..curve.len() - 1];
+    let level = ONE_SIDED / interior.len() as f64;
+    // Lower one-sided bound of (peak − end) at the corrected level.
+    let lower = |peak: &Point, end: &Point| {
+        let d = Contrast::difference(end, peak);
+        (d, d.estimate - t_quantile(1.0 - level, d.df) * d.se)
+    };
+    let best = interior
+        .iter()
+        .max_by(|a, b| a.mean().total_cmp(&b.mean()))
+        .expect("at least one interior point");
+    let significant = interior
+        .iter()
+        .any(|p| lower(p, first).1 > 0.0 && lower(p, last).1 > 0.0);
+    let top = curve
+        .iter()
+        .max_by(|a, b| a.mean().total_cmp(&b.mean()))
+        .expect("points");
+    let (d_first, lo_first) = lower(best, first);
+    let (d_last, lo_last) = lower(best, last);
+    Finding::new(
+        significant,
+        format!(
+            "highest mean at {x_name} = {} ({}); interior peak {} at {x_name} = {}: above {x_name} = {} ({}) by {:+.3} (lower bound {:+.3}), above {x_name} = {} ({}) by {:+.3} (lower bound {:+.3})",
+            top.x,
+            if std::ptr::eq(top, first) || std::ptr::eq(top, last) { "an end" } else { "interior" },
+            best.describe(),
+            best.x,
+            first.x,
+            first.describe(),
+            d_first.estimate,
+            lo_first,
+            last.x,
+            last.describe(),
+            d_last.estimate,
+            lo_last
+        ),
+    )
+}
+
+/// "≈ target": the point's 95 % interval lies inside target ± tolerance.
+pub fn within(point: &Point, target: f64, tolerance: f64) -> Finding {
+    if let Some(f) = too_few(&[point], 1) {
+        return f;
+    }
+    let (lo, hi) = point.interval();
+    Finding::new(
+        lo >= target - tolerance && hi <= target + tolerance,
+        format!(
+            "{}, 95 % interval [{lo:.3}, {hi:.3}] vs {target} ± {tolerance}",
+            point.describe()
+        ),
+    )
+}
+
+/// "≥ threshold": the point's 95 % interval lies above the threshold.
+pub fn at_least(point: &Point, threshold: f64) -> Finding {
+    if let Some(f) = too_few(&[point], 1) {
+        return f;
+    }
+    let (lo, hi) = point.interval();
+    Finding::new(
+        lo >= threshold,
+        format!(
+            "{}, 95 % interval [{lo:.3}, {hi:.3}] vs ≥ {threshold}",
+            point.describe()
+        ),
+    )
+}
+
+/// Kendall's rank correlation τ-a of two equally long lists (1: same order, −1: reversed).
+pub fn kendall_tau(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len();
+    let mut score = 0.0;
+    for i in 0..n {
+        for j in i + 1..n {
+            score += ((a[i] - a[j]) * (b[i] - b[j])).signum();
+        }
+    }
+    score / (n * (n - 1) / 2).max(1) as f64
+}
+
+// ---- Student's t distribution ----
+
+/// ln Γ(x) for x > 0 (Lanczos, g = 7, n = 9; relative error below 1e-13).
+fn ln_gamma(x: f64) -> f64 {
+    const G: [f64; 9] = [
+        0.999_999_999_999_809_9,
+        676.520_368_121_885_1,
+        -1_259.139_216_722_402_8,
+        771.323_428_777_653_1,
+        -176.615_029_162_140_6,
+        12.507_343_278_686_905,
+        -0.138_571_095_265_720_12,
+        9.984_369_578_019_572e-6,
+        1.505_632_735_149_311_6e-7,
+    ];
+    if x < 0.5 {
+        // Reflection: Γ(x) Γ(1 − x) = π / sin(πx).
+        return (std::f64::consts::PI / (std::f64::consts::PI * x).sin()).ln() - ln_gamma(1.0 - x);
+    }
+    let x = x - 1.0;
+    let t = x + 7.5;
+    let sum = G[1..]
+        .iter()
+        .enumerate()
+        .fold(G[0], |s, (i, g)| s + g / (x + i as f64 + 1.0));
+    0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + sum.ln()
+}
+
+/// The continued fraction of the incomplete beta function (modified Lentz).
+fn beta_fraction(a: f64, b: f64, x: f64) -> f64 {
+    const TINY: f64 = 1e-300;
+    let (qab, qap, qam) = (a + b, a + 1.0, a - 1.0);
+    let mut c = 1.0;
+    let mut d = 1.0 - qab * x / qap;
+    d = 1.0 / if d.abs() < TINY { TINY } else { d };
+    let mut h = d;
+    for m in 1..=500 {
+        let m = m as f64;
+        for aa in [
+            m * (b - m) * x / ((qam + 2.0 * m) * (a + 2.0 * m)),
+            -(a + m) * (qab + m) * x / ((a + 2.0 * m) * (qap + 2.0 * m)),
+        ] {
+            d = 1.0 + aa * d;
+            d = 1.0 / if d.abs() < TINY { TINY } else { d };
+            c = 1.0 + aa / c;
+            c = if c.abs() < TINY { TINY } else { c };
+            h *= d * c;
+        }
+        if (d * c - 1.0).abs() < 1e-15 {
+            break;
+        }
+    }
+    h
+}
+
+/// The regularised incomplete beta function I_x(a, b).
+fn incomplete_beta(a: f64, b: f64, x: f64) -> f64 {
+    if x <= 0.0 {
+        return 0.0;
+    }
+    if x >= 1.0 {
+        return 1.0;
+    }
+    let front = (ln_gamma(a + b) - ln_gamma(a) - ln_gamma(b) + a * x.ln() + b * (1.0 - x).ln()).exp();
+    if x < (a + 1.0) / (a + b + 2.0) {
+        front * beta_fraction(a, b, x) / a
+    } else {
+        1.0 - front * beta_fraction(b, a, 1.0 - x) / b
+    }
+}
+
+/// The standard normal CDF (erfc by its Chebyshev fit, relative error below 1.2e-7).
+fn normal_cdf(z: f64) -> f64 {
+    let x = z.abs() / std::f64::consts::SQRT_2;
+    let t = 1.0 / (1.0 + 0.5 * x);
+    let poly = -x * x - 1.265_512_23
+        + t * (1.000_023_68
+            + t * (0.374_091_96
+                + t * (0.096_784_18
+                    + t * (-0.186_288_06
+                        + t * (0.278_868_07
+                            + t * (-1.135_203_98 + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
+    let erfc = t * poly.exp();
+    if z >= 0.0 {
+        1.0 - 0.5 * erfc
+    } else {
+        0.5 * erfc
+    }
+}
+
+/// P(T ≤ t) for Student's t with `df` degrees of freedom (the normal for df = ∞).
+pub fn t_cdf(t: f64, df: f64) -> f64 {
+    if df.is_infinite() || df > 1e7 {
+        return normal_cdf(t);
+    }
+    let tail = 0.5 * incomplete_beta(df / 2.0, 0.5, df / (df + t * t));
+    if t >= 0.0 {
+        1.0 - tail
+    } else {
+        tail
+    }
+}
+
+/// The p-quantile of Student's t with `df` degrees of freedom (bisection on the CDF).
+pub fn t_quantile(p: f64, df: f64) -> f64 {
+    assert!(p > 0.0 && p < 1.0 && df > 0.0, "t_quantile({p}, {df})");
+    let (mut lo, mut hi) = (-1e3, 1e3);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if t_cdf(mid, df) < p {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_pcg::Pcg64;
 
     #[test]
-    fn a_pure_trend_has_no_noise_and_noise_about_it_is_measured() {
+    fn t_quantiles_match_the_tables() {
+        // Two-sided 95 % critical values, from any table of Student's t.
+        for (df, value) in [
+            (1.0, 12.706),
+            (2.0, 4.303),
+            (3.0, 3.182),
+            (4.0, 2.776),
+            (10.0, 2.228),
+            (30.0, 2.042),
+            (f64::INFINITY, 1.960),
+        ] {
+            let q = t_quantile(0.975, df);
+            assert!((q - value).abs() < 1e-3, "df = {df}: {q} vs {value}");
+        }
+        assert!((t_quantile(0.995, 8.0) - 3.355).abs() < 1e-3);
+        // Fractional df (Welch) lies between its neighbours.
+        let q = t_quantile(0.975, 2.5);
+        assert!(q < 4.303 && q > 3.182, "{q}");
+        assert!((t_cdf(0.0, 5.0) - 0.5).abs() < 1e-12);
+        assert!((t_cdf(-2.015, 5.0) - 0.05).abs() < 1e-4);
+    }
+
+    /// A curve of `n` replicates per point: mean `f(k)` at point k, Gaussian noise `sd`.
+    fn curve(means: &[f64], n: usize, sd: f64, seed: u64) -> Vec<Point> {
+        let mut rng = Pcg64::seed_from_u64(seed);
+        means
+            .iter()
+            .enumerate()
+            .map(|(k, &m)| Point {
+                x: k as f64 / 10.0,
+                values: (0..n)
+                    .map(|_| {
+                        // Box–Muller.
+                        let (u, v): (f64, f64) = (rng.random(), rng.random());
+                        m + sd * (-2.0 * (1.0 - u).ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+                    })
+                    .collect(),
+            })
+            .collect()
+    }
+
+    /// How often `rule` holds over 200 synthetic curves.
+    fn holds_rate(rule: impl Fn(&[Point]) -> Finding, means: &[f64], n: usize, sd: f64) -> f64 {
+        (0..200).filter(|&s| rule(&curve(means, n, sd, s)).holds()).count() as f64 / 200.0
+    }
+
+    fn rises(c: &[Point]) -> Finding {
+        rising(c, "x")
+    }
+
+    #[test]
+    fn a_flat_noisy_curve_is_not_called_monotone() {
+        let rate = holds_rate(rises, &[0.6; 5], 5, 0.03);
+        // A one-sided 2.5 % trend test: about 2.5 % false calls.
+        assert!(
+            rate < 0.06,
+            "flat curve called rising in {:.0} % of cases",
+            100.0 * rate
+        );
+    }
+
+    #[test]
+    fn a_clear_rise_is_monotone_and_a_clear_decline_or_a_reversal_is_not() {
+        let rise = [0.5, 0.55, 0.6, 0.65, 0.7];
+        assert!(holds_rate(rises, &rise, 5, 0.02) > 0.95);
+        let decline = [0.7, 0.65, 0.6, 0.55, 0.5];
+        assert_eq!(holds_rate(rises, &decline, 5, 0.02), 0.0);
+        // A steady fall of 0.02 per step, neighbours within noise: the whole curve fails.
+        let slow = [0.68, 0.66, 0.64, 0.62, 0.60];
+        assert!(holds_rate(rises, &slow, 5, 0.01) < 0.01);
+        // Rising overall, but the last point drops far below the one before it.
+        let dip = [0.5, 0.6, 0.7, 0.8, 0.55];
+        let c = curve(&dip, 5, 0.01, 1);
+        let f = rises(&c);
+        assert_eq!(f.outcome, Outcome::Fails);
+        assert!(f.numbers.contains("significant reversal"), "{}", f.numbers);
+        // A rise that saturates (flat tail within noise) is still monotone.
+        let saturating = [0.5, 0.65, 0.7, 0.7, 0.7];
+        assert!(holds_rate(rises, &saturating, 5, 0.02) > 0.9);
+    }
+
+    #[test]
+    fn a_peaked_curve_has_an_interior_maximum_and_a_monotone_one_does_not() {
+        let peak = |c: &[Point]| interior_maximum(c, "x");
+        assert!(holds_rate(peak, &[0.5, 0.7, 0.8, 0.7, 0.55], 3, 0.03) > 0.95);
+        assert!(holds_rate(peak, &[0.5, 0.55, 0.6, 0.65, 0.7], 5, 0.02) < 0.01);
+        assert!(holds_rate(peak, &[0.6; 5], 5, 0.03) < 0.03);
+        // A peak that rises above only one end is not an interior maximum.
+        assert!(holds_rate(peak, &[0.5, 0.7, 0.75, 0.78, 0.8], 5, 0.02) < 0.03);
+    }
+
+    #[test]
+    fn a_rule_with_too_few_replicates_says_so() {
+        let c = curve(&[0.5, 0.6, 0.7], 2, 0.01, 3);
+        for f in [rises(&c), interior_maximum(&c, "x"), within(&c[0], 0.5, 0.05)] {
+            assert_eq!(f.outcome, Outcome::Undecided);
+            assert!(f.numbers.contains("too few replicates"), "{}", f.numbers);
+        }
+        let short = curve(&[0.5, 0.6], 5, 0.01, 3);
+        assert_eq!(rises(&short).outcome, Outcome::Undecided);
+    }
+
+    #[test]
+    fn within_and_at_least_use_the_interval_not_the_mean() {
+        let tight = curve(&[0.51], 5, 0.005, 4);
+        assert!(within(&tight[0], 0.5, 0.05).holds());
+        // Mean inside the band, but too noisy to say it is.
+        let loose = Point {
+            x: 0.0,
+            values: vec![0.40, 0.60, 0.52],
+        };
+        assert!(!within(&loose, 0.5, 0.05).holds());
+        assert!(at_least(&curve(&[0.72], 5, 0.01, 5)[0], 0.65).holds());
+        assert!(!at_least(&loose, 0.45).holds());
+    }
+
+    #[test]
+    fn kendall_tau_counts_concordant_pairs() {
+        assert_eq!(kendall_tau(&[1.0, 2.0, 3.0], &[10.0, 20.0, 30.0]), 1.0);
+        assert_eq!(kendall_tau(&[1.0, 2.0, 3.0], &[3.0, 2.0, 1.0]), -1.0);
+        // One swapped neighbour pair of four: (6 − 2·1) / 6.
+        assert!((kendall_tau(&[1.0, 2.0, 3.0, 4.0], &[1.0, 3.0, 2.0, 4.0]) - 4.0 / 6.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn holm_and_the_contrast_arithmetic() {
+        // A difference of two points: estimate b − a, se = sqrt(se_a² + se_b²).
+        let a = Point {
+            x: 0.0,
+            values: vec![1.0, 2.0, 3.0],
+        };
+        let b = Point {
+            x: 1.0,
+            values: vec![2.0, 4.0, 6.0],
+        };
+        let d = Contrast::difference(&a, &b);
+        assert!((d.estimate - 2.0).abs() < 1e-12);
+        assert!((d.se - (1.0f64 / 3.0 + 4.0 / 3.0).sqrt()).abs() < 1e-12);
+        // Welch–Satterthwaite: (1/3 + 4/3)² / ((1/3)²/2 + (4/3)²/2).
+        let df = (5.0f64 / 3.0).powi(2) / ((1.0f64 / 9.0 + 16.0 / 9.0) / 2.0);
+        assert!((d.df - df).abs() < 1e-12);
+        // The trend of an exact line is its slope per step, with no spread.
+        let line: Vec<Point> = (0..4)
+            .map(|k| Point {
+                x: k as f64,
+                values: vec![0.1 * k as f64; 3],
+            })
+            .collect();
+        let t = trend(&line);
+        assert!((t.estimate - 0.1).abs() < 1e-12 && t.se < 1e-12);
+        // Holm stops at the first p above its threshold.
+        let mk = |p: f64| Reversal {
+            from: 0,
+            to: 1,
+            change: d,
+            p,
+        };
+        let ps = [mk(0.001), mk(0.013), mk(0.02)];
+        assert_eq!(significant_reversals(&ps).len(), 1); // 0.001 ≤ 0.025/3; 0.013 > 0.025/2
+        let ps = [mk(0.001), mk(0.012), mk(0.02)];
+        assert_eq!(significant_reversals(&ps).len(), 3); // 0.012 ≤ 0.025/2, 0.02 ≤ 0.025/1
+    }
+
+    #[test]
+    fn a_pure_trend_has_no_within_run_scatter_and_scatter_about_it_is_measured() {
         let t: Vec<f64> = (0..10).map(f64::from).collect();
         let line: Vec<f64> = t.iter().map(|x| 0.5 + 0.01 * x).collect();
         assert!(detrended_std(&t, &line) < 1e-15);

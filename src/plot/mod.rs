@@ -26,10 +26,15 @@ const PALETTE: [RGBColor; 10] = [
 ];
 
 /// One curve of a line plot.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct Series {
     pub label: String,
     pub points: Vec<(f64, f64)>,
+    /// Half-lengths of vertical error bars, one per point (empty: none).
+    pub errors: Vec<f64>,
+    /// Drawn thin and pale, without markers or a legend entry (e.g. single replicates
+    /// behind their mean); takes the colour of the next full series.
+    pub faint: bool,
 }
 
 /// A line plot: curves with markers, optional dotted horizontal reference lines.
@@ -75,9 +80,24 @@ fn tick(v: f64) -> String {
 
 /// Draws a line plot into an SVG file.
 pub fn line_plot(path: &Path, plot: &LinePlot) -> Result<()> {
-    let err = |e: &dyn std::fmt::Display| plot_error(path, e);
-    let root = SVGBackend::new(path, (720, 520)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
+    line_plots(path, std::slice::from_ref(plot))
+}
+
+/// Draws line plots side by side into one SVG file.
+pub fn line_plots(path: &Path, plots: &[LinePlot]) -> Result<()> {
+    let root = SVGBackend::new(path, (720 * plots.len() as u32, 520)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
+    for (area, plot) in root.split_evenly((1, plots.len())).iter().zip(plots) {
+        draw_line_plot(area, plot).map_err(|e| plot_error(path, e))?;
+    }
+    root.present().map_err(|e| plot_error(path, e))
+}
+
+fn draw_line_plot<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    plot: &LinePlot,
+) -> std::result::Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| e.to_string();
     let xs = plot.series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
     let (x0, x1) = range_of(xs);
     let (y0, y1) = plot.y_range.unwrap_or_else(|| {
@@ -88,7 +108,7 @@ pub fn line_plot(path: &Path, plot: &LinePlot) -> Result<()> {
                 .chain(plot.dotted_y.iter().copied()),
         )
     });
-    let mut chart = ChartBuilder::on(&root)
+    let mut chart = ChartBuilder::on(root)
         .caption(&plot.title, ("sans-serif", 20))
         .margin(16)
         .x_label_area_size(48)
@@ -115,26 +135,44 @@ pub fn line_plot(path: &Path, plot: &LinePlot) -> Result<()> {
             ))
             .map_err(|e| err(&e))?;
     }
-    for (i, s) in plot.series.iter().enumerate() {
-        let color = PALETTE[i % PALETTE.len()];
+    let mut colour_index = 0;
+    for s in &plot.series {
+        let color = PALETTE[colour_index % PALETTE.len()];
         let finite: Vec<(f64, f64)> = s
             .points
             .iter()
             .copied()
             .filter(|p| p.0.is_finite() && p.1.is_finite())
             .collect();
-        chart
+        if s.faint {
+            chart
+                .draw_series(LineSeries::new(finite, color.mix(0.35).stroke_width(1)))
+                .map_err(|e| err(&e))?;
+            continue;
+        }
+        colour_index += 1;
+        let drawn = chart
             .draw_series(LineSeries::new(finite.clone(), color.stroke_width(2)))
-            .map_err(|e| err(&e))?
-            .label(s.label.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+            .map_err(|e| err(&e))?;
+        if !s.label.is_empty() {
+            drawn
+                .label(s.label.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+        }
         if finite.len() <= 60 {
             chart
                 .draw_series(finite.iter().map(|&p| Circle::new(p, 3, color.filled())))
                 .map_err(|e| err(&e))?;
         }
+        let bars = s
+            .points
+            .iter()
+            .zip(&s.errors)
+            .filter(|((x, y), e)| x.is_finite() && y.is_finite() && e.is_finite())
+            .map(|(&(x, y), &e)| ErrorBar::new_vertical(x, y - e, y, y + e, color.stroke_width(1), 6));
+        chart.draw_series(bars).map_err(|e| err(&e))?;
     }
-    if plot.series.len() > 1 || plot.series.iter().any(|s| !s.label.is_empty()) {
+    if plot.series.iter().any(|s| !s.faint && !s.label.is_empty()) {
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.85))
@@ -144,7 +182,7 @@ pub fn line_plot(path: &Path, plot: &LinePlot) -> Result<()> {
             .draw()
             .map_err(|e| err(&e))?;
     }
-    root.present().map_err(|e| err(&e))
+    Ok(())
 }
 
 /// Clips a polygon to the rectangle [0, lx] × [0, ly] (Sutherland–Hodgman).
@@ -251,6 +289,151 @@ pub fn tissue_snapshot(path: &Path, tissue: &Tissue, title: &str) -> Result<()> 
     let outline = vec![(0.0, 0.0), (b.lx, 0.0), (b.lx, b.ly), (0.0, b.ly), (0.0, 0.0)];
     chart
         .draw_series(std::iter::once(PathElement::new(outline, BLACK.stroke_width(2))))
+        .map_err(|e| err(&e))?;
+    root.present().map_err(|e| err(&e))
+}
+
+/// A heat map over a grid of two parameters, with a colour bar.
+#[derive(Debug, Clone)]
+pub struct HeatMap {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    /// Column and row values (cell labels), in drawing order (left to right, bottom to top).
+    pub xs: Vec<f64>,
+    pub ys: Vec<f64>,
+    /// values[row][column]; NaN draws grey.
+    pub values: Vec<Vec<f64>>,
+    /// The colour scale's ends.
+    pub range: (f64, f64),
+    pub colour_label: String,
+    /// Cells (column, row) ringed in black and joined by a dashed line, in order.
+    pub marks: Vec<(usize, usize)>,
+    /// The marks' legend entry.
+    pub marks_label: String,
+}
+
+/// Viridis, by eight anchors (matplotlib's values at 0, 1/7, …, 1), linearly interpolated.
+fn viridis(f: f64) -> RGBColor {
+    const ANCHORS: [(u8, u8, u8); 8] = [
+        (68, 1, 84),
+        (70, 50, 126),
+        (54, 92, 141),
+        (39, 127, 142),
+        (31, 161, 135),
+        (74, 193, 109),
+        (160, 218, 57),
+        (253, 231, 37),
+    ];
+    let f = if f.is_finite() { f.clamp(0.0, 1.0) } else { 0.0 };
+    let x = f * (ANCHORS.len() - 1) as f64;
+    let i = (x.floor() as usize).min(ANCHORS.len() - 2);
+    let t = x - i as f64;
+    let mix = |a: u8, b: u8| (a as f64 + t * (b as f64 - a as f64)).round() as u8;
+    let (a, b) = (ANCHORS[i], ANCHORS[i + 1]);
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// Draws a heat map into an SVG file: one square per grid cell, labelled by its
+/// parameter values, a colour bar on the right.
+pub fn heat_map(path: &Path, map: &HeatMap) -> Result<()> {
+    let err = |e: &dyn std::fmt::Display| plot_error(path, e);
+    let root = SVGBackend::new(path, (820, 640)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let (main, bar) = root.split_horizontally(700);
+    let (nx, ny) = (map.xs.len() as u32, map.ys.len() as u32);
+    let mut chart = ChartBuilder::on(&main)
+        .caption(&map.title, ("sans-serif", 18))
+        .margin(16)
+        .x_label_area_size(48)
+        .y_label_area_size(60)
+        .build_cartesian_2d((0..nx).into_segmented(), (0..ny).into_segmented())
+        .map_err(|e| err(&e))?;
+    let label = |values: &[f64], v: &SegmentValue<u32>| match v {
+        SegmentValue::CenterOf(i) => values.get(*i as usize).map_or(String::new(), |x| tick(*x)),
+        _ => String::new(),
+    };
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(map.x_label.as_str())
+        .y_desc(map.y_label.as_str())
+        .axis_desc_style(("sans-serif", 18))
+        .x_labels(nx as usize)
+        .y_labels(ny as usize)
+        .x_label_formatter(&|v| label(&map.xs, v))
+        .y_label_formatter(&|v| label(&map.ys, v))
+        .draw()
+        .map_err(|e| err(&e))?;
+    let (lo, hi) = map.range;
+    let fraction = |v: f64| (v - lo) / (hi - lo);
+    let cells = map.values.iter().enumerate().flat_map(|(row, line)| {
+        line.iter().enumerate().map(move |(col, &v)| {
+            let colour = if v.is_finite() {
+                viridis(fraction(v))
+            } else {
+                RGBColor(190, 190, 190)
+            };
+            Rectangle::new(
+                [
+                    (SegmentValue::Exact(col as u32), SegmentValue::Exact(row as u32)),
+                    (SegmentValue::Exact(col as u32 + 1), SegmentValue::Exact(row as u32 + 1)),
+                ],
+                colour.filled(),
+            )
+        })
+    });
+    chart.draw_series(cells).map_err(|e| err(&e))?;
+    let centre = |&(c, r): &(usize, usize)| (SegmentValue::CenterOf(c as u32), SegmentValue::CenterOf(r as u32));
+    if map.marks.len() > 1 {
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                map.marks.iter().map(centre).collect::<Vec<_>>(),
+                BLACK.stroke_width(2),
+            )))
+            .map_err(|e| err(&e))?;
+    }
+    chart
+        .draw_series(
+            map.marks
+                .iter()
+                .map(|m| Circle::new(centre(m), 9, BLACK.stroke_width(3))),
+        )
+        .map_err(|e| err(&e))?
+        .label(map.marks_label.as_str())
+        .legend(|(x, y)| Circle::new((x + 10, y), 6, BLACK.stroke_width(2)));
+    if !map.marks.is_empty() {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 14))
+            .position(SeriesLabelPosition::LowerRight)
+            .draw()
+            .map_err(|e| err(&e))?;
+    }
+    // The colour bar: 100 bands from lo to hi.
+    let mut scale = ChartBuilder::on(&bar)
+        .margin_top(50)
+        .margin_bottom(64)
+        .margin_right(8)
+        .y_label_area_size(50)
+        .caption(&map.colour_label, ("sans-serif", 15))
+        .build_cartesian_2d(0.0..1.0, lo..hi)
+        .map_err(|e| err(&e))?;
+    scale
+        .configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_label_formatter(&|y| tick(*y))
+        .draw()
+        .map_err(|e| err(&e))?;
+    let step = (hi - lo) / 100.0;
+    scale
+        .draw_series((0..100).map(|k| {
+            let y = lo + k as f64 * step;
+            Rectangle::new([(0.0, y), (1.0, y + step)], viridis(k as f64 / 99.0).filled())
+        }))
         .map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))
 }

@@ -1,0 +1,126 @@
+//! An SI map beyond the paper: where claim 2 stops holding. SI at t_end over a finer
+//! (ζe, ζc) grid than Fig. 1's — both in steps of 0.1 up to 0.8 and down to −0.8 — at
+//! Fig. 1's scale (16 × 16 cells to the reduced t_end at the reduced scale), with
+//! MAP_REPLICATES independent replicates per point. It reuses Fig. 1's runs: its seeds
+//! are the `fig1` family's, so where it shares a point with the fig1 grid its replicates
+//! are that point's first ones.
+//!
+//! The map marks, on each ζe row, the |ζc| of the highest mean SI: where that is not the
+//! strongest |ζc|, SI stops rising with |ζc| there, which is where claim 2 fails. It
+//! carries no claim of the paper (the CSV holds every run for judging it by other rules).
+
+use super::fig1::{self, FAMILY};
+use super::stats::mean;
+use super::sweep::{distinct, replicate_index, MixtureRow, MixtureSweep};
+use super::{Claim, Experiment, Scale, Table};
+use crate::error::Result;
+use crate::jobs::RunData;
+use crate::plot::{heat_map, HeatMap};
+use crate::run::RunConfig;
+use std::path::Path;
+
+const MAP_ZETA_E: &[f64] = &[0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8];
+const MAP_ZETA_C: &[f64] = &[0.0, -0.1, -0.2, -0.3, -0.4, -0.5, -0.6, -0.7, -0.8];
+/// Replicates per point (fewer than Fig. 1's: the map locates a boundary, it judges no claim).
+const MAP_REPLICATES: usize = 3;
+
+fn sweep(s: Scale, seeds: Option<usize>) -> MixtureSweep {
+    let (zes, zcs) = match s {
+        Scale::Smoke => (&MAP_ZETA_E[..2], &MAP_ZETA_C[..3]),
+        _ => (MAP_ZETA_E, MAP_ZETA_C),
+    };
+    fig1::sweep_over(s, Some(seeds.unwrap_or(MAP_REPLICATES)), MixtureSweep::grid(zes, zcs))
+}
+
+pub struct SiMap;
+
+impl Experiment for SiMap {
+    fn name(&self) -> &'static str {
+        "fig1-map"
+    }
+    fn caption(&self) -> &'static str {
+        "SI at t_end over a finer (ζe, ζc) grid, with where SI stops rising with |ζc| (beyond the paper)"
+    }
+    fn scale_note(&self, s: Scale) -> String {
+        let sw = sweep(s, None);
+        format!(
+            "{} cells, t_end = {}, {} (ζe, ζc) points, {} replicates each (Fig. 1's scale and seeds)",
+            sw.base.lattice[0] * sw.base.lattice[1],
+            sw.base.t_end,
+            sw.points.len(),
+            sw.replicates
+        )
+    }
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+        sweep(s, seeds).runs()
+    }
+    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+        Ok(Table::of(&[MixtureRow::of(
+            FAMILY,
+            run,
+            replicate_index(plan, index),
+            run.config().t_end,
+        )]))
+    }
+    fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
+        let rows: Vec<MixtureRow> = table.records(&out.join("fig1-map.csv"))?;
+        let zes = distinct(&rows, |r| r.zeta_extensile);
+        // Columns by |ζc| ascending.
+        let strengths = distinct(&rows, |r| r.zeta_contractile.abs());
+        let values: Vec<Vec<f64>> = zes
+            .iter()
+            .map(|&ze| {
+                strengths
+                    .iter()
+                    .map(|&zc| {
+                        let v: Vec<f64> = rows
+                            .iter()
+                            .filter(|r| r.zeta_extensile == ze && r.zeta_contractile.abs() == zc)
+                            .map(|r| r.si_end)
+                            .collect();
+                        if v.is_empty() {
+                            f64::NAN
+                        } else {
+                            mean(&v)
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        // Each active row's highest mean SI.
+        let marks: Vec<(usize, usize)> = values
+            .iter()
+            .enumerate()
+            .filter(|(row, _)| zes[*row] > 0.0)
+            .map(|(row, line)| {
+                let col = (0..line.len())
+                    .max_by(|&a, &b| line[a].total_cmp(&line[b]))
+                    .expect("columns");
+                (col, row)
+            })
+            .collect();
+        let n = distinct(&rows, |r| r.replicate as f64).len();
+        heat_map(
+            &out.join("fig1-map.svg"),
+            &HeatMap {
+                title: format!(
+                    "SI at t_end = {} ({} cells, mean of {n} replicates)",
+                    runs[0].config().t_end,
+                    rows[0].n_cells
+                ),
+                x_label: "|ζc|".into(),
+                y_label: "ζe".into(),
+                xs: strengths,
+                ys: zes,
+                values,
+                range: (0.45, 0.95),
+                colour_label: "SI".into(),
+                marks,
+                marks_label: "highest SI of the row: beyond it SI stops rising with |ζc|".into(),
+            },
+        )
+    }
+    fn judge(&self, _: &Table, _: &Path) -> Result<Vec<Claim>> {
+        Ok(vec![])
+    }
+}
