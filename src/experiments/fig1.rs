@@ -23,11 +23,13 @@
 //! - claim 2 (fig1d): for every ζe > 0, SI is monotone in |ζc| (`stats::rising`:
 //!   rises over the whole curve, no significant reversal between any two points);
 //! - claim 3 (fig1e): at the strongest contractility of the grid, SI vs ζe has an interior
-//!   maximum (`stats::interior_maximum`); and at ζe = 0, SI ≈ 0.5 (95 % interval within
-//!   0.5 ± 0.05) for every ζc.
+//!   maximum (`stats::interior_maximum`); and at ζe = 0 there is no sorting: for every
+//!   ζc, SI does not rise from each run's own random start (95 % interval of
+//!   SI_end − SI(0) within ±0.05; a paired measure, so the seed-to-seed spread of the
+//!   random start, ≈ 0.025, does not blur it).
 
 use super::stats::{at_least, final_window, interior_maximum, rising, within, Point};
-use super::sweep::{curve, distinct, replicate_index, MixtureRow, MixtureSweep, FINAL_WINDOW};
+use super::sweep::{curve, distinct, mixture_rows, replicate_index, MixtureRow, MixtureSweep, FINAL_WINDOW};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::{Error, Result};
 use crate::jobs::RunData;
@@ -44,6 +46,8 @@ pub(super) struct Fig1Scale {
     pub t_end: f64,
     pub sample_every: f64,
     pub replicates: usize,
+    /// Replicates of the showcase point for fig1c (its first `replicates` are the grid's).
+    pub showcase_replicates: usize,
     pub zeta_extensile: &'static [f64],
     pub zeta_contractile: &'static [f64],
 }
@@ -54,6 +58,10 @@ pub(super) const PAPER_ZETA_C: &[f64] = &[0.0, -0.1, -0.2, -0.4, -0.8];
 /// The reduced scale's time and replicates (the scale study, `fig1_scale`, measures why).
 pub(super) const REDUCED_T_END: f64 = 3e4;
 pub(super) const REDUCED_REPLICATES: usize = 5;
+/// Claim 1 is judged on one point, so it affords more replicates: SI(0) of a random
+/// 256-cell mixture varies by about 0.025 from seed to seed, and with 10 replicates the
+/// 95 % interval of its mean is about ±0.018 wide, well inside "≈ 0.5" (±0.05).
+pub(super) const SHOWCASE_REPLICATES: usize = 10;
 
 pub(super) fn scale(scale: Scale) -> Fig1Scale {
     match scale {
@@ -62,6 +70,7 @@ pub(super) fn scale(scale: Scale) -> Fig1Scale {
             t_end: 6e5,
             sample_every: 2000.0,
             replicates: REDUCED_REPLICATES,
+            showcase_replicates: SHOWCASE_REPLICATES,
             zeta_extensile: PAPER_ZETA_E,
             zeta_contractile: PAPER_ZETA_C,
         },
@@ -70,6 +79,7 @@ pub(super) fn scale(scale: Scale) -> Fig1Scale {
             t_end: REDUCED_T_END,
             sample_every: 250.0,
             replicates: REDUCED_REPLICATES,
+            showcase_replicates: SHOWCASE_REPLICATES,
             zeta_extensile: PAPER_ZETA_E,
             zeta_contractile: PAPER_ZETA_C,
         },
@@ -78,6 +88,7 @@ pub(super) fn scale(scale: Scale) -> Fig1Scale {
             t_end: 50.0,
             sample_every: 10.0,
             replicates: 3,
+            showcase_replicates: 3,
             zeta_extensile: &[0.0, 0.1],
             zeta_contractile: &[0.0, -0.4],
         },
@@ -280,15 +291,17 @@ impl Experiment for SiTrace {
     fn scale_note(&self, s: Scale) -> String {
         let p = scale(s);
         format!(
-            "the {} replicates of the (ζe, ζc) = (0.1, −0.4) point of fig1d ({} cells, t_end = {}); replicate 0 is the fig1a/b run",
-            p.replicates,
+            "{} replicates of the (ζe, ζc) = (0.1, −0.4) point of fig1d ({} cells, t_end = {}; the first {} are the grid's); replicate 0 is the fig1a/b run",
+            p.showcase_replicates,
             p.lattice[0] * p.lattice[1],
-            p.t_end
+            p.t_end,
+            p.replicates
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
         let sw = sweep(s, seeds);
-        (0..sw.replicates).map(|r| sw.run(showcase_point(s), r)).collect()
+        let n = seeds.unwrap_or(scale(s).showcase_replicates);
+        (0..n).map(|r| sw.run(showcase_point(s), r)).collect()
     }
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
@@ -361,20 +374,24 @@ impl Experiment for SiTrace {
     }
 }
 
+pub(super) const CLAIM_1: &str = "a 50:50 mix with ζe = 0.1, ζc = −0.4 sorts: SI rises from ≈ 0.5 well above it";
+
 /// Claim 1 from the replicates' SI(0) and SI at t_end at the showcase point.
 pub(super) fn sorts(start: &Point, end: &Point) -> Claim {
     Claim::from_parts(
         "1",
-        "a 50:50 mix with ζe = 0.1, ζc = −0.4 sorts: SI rises from ≈ 0.5 well above it",
+        CLAIM_1,
         format!(
             "over the point's replicates: the 95 % interval of SI(0) lies within 0.5 ± {MIXED_BAND}, and that of SI at t_end (mean over the final fifth of each run) above {}",
             0.5 + WELL_ABOVE
         ),
-        vec![
-            ClaimPart::of("SI(0)", within(start, 0.5, MIXED_BAND)),
-            ClaimPart::of("SI at t_end", at_least(end, 0.5 + WELL_ABOVE)),
-        ],
+        vec![ClaimPart::of("SI(0)", within(start, 0.5, MIXED_BAND)), sorted_well(end)],
     )
+}
+
+/// Claim 1's second half: SI at t_end well above 0.5.
+pub(super) fn sorted_well(end: &Point) -> ClaimPart {
+    ClaimPart::of("SI at t_end", at_least(end, 0.5 + WELL_ABOVE))
 }
 
 /// fig1d (SI vs ζc per ζe) or fig1e (SI vs ζe per ζc).
@@ -436,12 +453,7 @@ impl Experiment for SiGrid {
         sweep(s, seeds).runs()
     }
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
-        Ok(Table::of(&[MixtureRow::of(
-            FAMILY,
-            run,
-            replicate_index(plan, index),
-            run.config().t_end,
-        )]))
+        Ok(mixture_rows(FAMILY, plan, index, run))
     }
     fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let name = self.name();
@@ -505,19 +517,26 @@ pub(super) fn interior_maximum_in_extensility(rows: &[MixtureRow]) -> Claim {
         format!("peak at ζc = {strongest}"),
         interior_maximum(&peak, "ζe"),
     )];
-    let passive = curve(rows, |r| r.zeta_extensile == 0.0, |r| r.zeta_contractile);
-    for point in passive.iter().rev() {
-        let zc = point.x;
+    // Without extensile activity: SI does not rise from each run's own start.
+    for zc in distinct(rows, |r| r.zeta_contractile).into_iter().rev() {
+        let rise: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.zeta_extensile == 0.0 && r.zeta_contractile == zc)
+            .map(|r| r.si_end - r.si_start)
+            .collect();
+        if rise.is_empty() {
+            continue;
+        }
         parts.push(ClaimPart::of(
             format!("ζe = 0, ζc = {zc}"),
-            within(point, 0.5, MIXED_BAND),
+            within(&Point { x: zc, values: rise }, 0.0, MIXED_BAND),
         ));
     }
     Claim::from_parts(
         "3",
         "at strong contractility SI vs ζe has an interior maximum; with ζe = 0 there is no sorting",
         format!(
-            "at the strongest ζc some interior ζe stands above both ends (one-sided Welch t tests at 2.5 %, Bonferroni over the interior points); at ζe = 0 the 95 % interval of SI lies within 0.5 ± {MIXED_BAND} for every ζc"
+            "at the strongest ζc some interior ζe stands above both ends (one-sided Welch t tests at 2.5 %, Bonferroni over the interior points); at ζe = 0, for every ζc, the 95 % interval of the rise SI_end − SI(0) (each run from its own random start) lies within 0 ± {MIXED_BAND}"
         ),
         parts,
     )

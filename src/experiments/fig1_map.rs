@@ -11,7 +11,7 @@
 
 use super::fig1::{self, FAMILY};
 use super::stats::mean;
-use super::sweep::{distinct, replicate_index, MixtureRow, MixtureSweep};
+use super::sweep::{distinct, mixture_rows, MixtureRow, MixtureSweep};
 use super::{Claim, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
@@ -55,12 +55,7 @@ impl Experiment for SiMap {
         sweep(s, seeds).runs()
     }
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
-        Ok(Table::of(&[MixtureRow::of(
-            FAMILY,
-            run,
-            replicate_index(plan, index),
-            run.config().t_end,
-        )]))
+        Ok(mixture_rows(FAMILY, plan, index, run))
     }
     fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<MixtureRow> = table.records(&out.join("fig1-map.csv"))?;

@@ -15,8 +15,8 @@
 //! This is how the reduced t_end was picked (see the README's table): the ranking and
 //! the verdicts of the longer runs read at horizon h stop changing from h = REDUCED_T_END on.
 
-use super::fig1::{self, interior_maximum_in_extensility, monotonic_in_contractility, sorts, SHOWCASE};
-use super::stats::{kendall_tau, mean, Point};
+use super::fig1::{self, interior_maximum_in_extensility, monotonic_in_contractility, sorted_well, SHOWCASE};
+use super::stats::{kendall_tau, Contrast, Point};
 use super::sweep::{curve, distinct, mixture_point, replicate_index, replicate_seed, MixtureRow, MixtureSweep};
 use super::{Claim, ClaimPart, Experiment, Scale, Table, Verdict};
 use crate::error::Result;
@@ -147,6 +147,8 @@ fn setups(rows: &[MixtureRow]) -> Vec<(String, Vec<MixtureRow>)> {
 }
 
 /// Claims 1–3 on one setup's rows, each on the curves the setup covers completely.
+/// Claim 1 only by its second half (SI at t_end): its first, SI(0), is the initial
+/// tissue, the same construction in every setup (fig1c judges it on 10 replicates).
 fn claims_of(rows: &[MixtureRow], full_e: &[f64], full_c: &[f64]) -> Vec<Claim> {
     let mut claims = Vec::new();
     let at = |ze: f64, zc: f64| {
@@ -154,10 +156,15 @@ fn claims_of(rows: &[MixtureRow], full_e: &[f64], full_c: &[f64]) -> Vec<Claim> 
             .filter(move |r| r.zeta_extensile == ze && r.zeta_contractile == zc)
     };
     if at(SHOWCASE.0, SHOWCASE.1).next().is_some() {
-        let point = |v: Vec<f64>| Point { x: 0.0, values: v };
-        claims.push(sorts(
-            &point(at(SHOWCASE.0, SHOWCASE.1).map(|r| r.si_start).collect()),
-            &point(at(SHOWCASE.0, SHOWCASE.1).map(|r| r.si_end).collect()),
+        let end = Point {
+            x: 0.0,
+            values: at(SHOWCASE.0, SHOWCASE.1).map(|r| r.si_end).collect(),
+        };
+        claims.push(Claim::from_parts(
+            "1",
+            fig1::CLAIM_1,
+            format!("SI at t_end as in fig1c ({})", fig1::sorts(&end, &end).rule),
+            vec![sorted_well(&end)],
         ));
     }
     let complete = |ze: f64| full_c.iter().all(|&zc| at(ze, zc).next().is_some());
@@ -172,34 +179,54 @@ fn claims_of(rows: &[MixtureRow], full_e: &[f64], full_c: &[f64]) -> Vec<Claim> 
     claims
 }
 
-/// Every (claim, part) verdict of a setup.
-fn verdicts(claims: &[Claim]) -> Vec<(String, Verdict, String)> {
-    claims
-        .iter()
-        .flat_map(|c| {
-            c.parts
+/// The replicates of each (ζe, ζc) point of a setup.
+fn points(rows: &[MixtureRow]) -> Vec<((f64, f64), Point)> {
+    let mut keys: Vec<(f64, f64)> = rows.iter().map(|r| (r.zeta_extensile, r.zeta_contractile)).collect();
+    keys.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    keys.dedup();
+    keys.into_iter()
+        .map(|k| {
+            let values = rows
                 .iter()
-                .map(move |p| (format!("claim {}, {}", c.id, p.scope), p.verdict, p.numbers.clone()))
+                .filter(|r| (r.zeta_extensile, r.zeta_contractile) == k)
+                .map(|r| r.si_end)
+                .collect();
+            (k, Point { x: 0.0, values })
         })
         .collect()
 }
 
-/// Mean SI per (ζe, ζc) point of a setup.
-fn point_means(rows: &[MixtureRow]) -> Vec<((f64, f64), f64)> {
-    let mut points: Vec<(f64, f64)> = rows.iter().map(|r| (r.zeta_extensile, r.zeta_contractile)).collect();
-    points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    points.dedup();
-    points
-        .into_iter()
-        .map(|p| {
-            let v: Vec<f64> = rows
-                .iter()
-                .filter(|r| (r.zeta_extensile, r.zeta_contractile) == p)
-                .map(|r| r.si_end)
-                .collect();
-            (p, mean(&v))
-        })
-        .collect()
+/// "The setup keeps the reference's ranking of the points": no pair of common points is
+/// significantly ordered one way in the reference and significantly the other way in the
+/// setup (each a 95 % Welch interval of the difference excluding zero). Reports Kendall's
+/// τ of the point means too.
+fn same_ranking(label: &str, reference: &[((f64, f64), Point)], here: &[((f64, f64), Point)]) -> ClaimPart {
+    let common: Vec<(&Point, &Point)> = reference
+        .iter()
+        .filter_map(|(k, a)| here.iter().find(|(q, _)| q == k).map(|(_, b)| (a, b)))
+        .collect();
+    let sign = |a: &Point, b: &Point| {
+        let (lo, hi) = Contrast::difference(a, b).interval();
+        (lo > 0.0) as i32 - (hi < 0.0) as i32
+    };
+    let (mut ordered, mut reversed) = (0, 0);
+    for i in 0..common.len() {
+        for j in i + 1..common.len() {
+            let (r, h) = (sign(common[i].0, common[j].0), sign(common[i].1, common[j].1));
+            ordered += (r != 0) as usize;
+            reversed += (r != 0 && h == -r) as usize;
+        }
+    }
+    let (a, b): (Vec<f64>, Vec<f64>) = common.iter().map(|(a, b)| (a.mean(), b.mean())).unzip();
+    ClaimPart {
+        scope: label.into(),
+        verdict: Verdict::from_bool(ordered > 0 && reversed == 0),
+        numbers: format!(
+            "Kendall τ of the mean SI of {} common points {:.2}; of {ordered} pairs significantly ordered at the reduced scale, {reversed} significantly reversed here",
+            common.len(),
+            kendall_tau(&a, &b)
+        ),
+    }
 }
 
 impl Experiment for ScaleStudy {
@@ -318,48 +345,45 @@ impl Experiment for ScaleStudy {
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
         let rows: Vec<MixtureRow> = table.records(source)?;
         let all = setups(&rows);
-        let Some((reference_label, reference_rows)) = all.first() else {
+        let Some((_, reference)) = all.first() else {
             return Ok(vec![]);
         };
         let (full_e, full_c) = (
-            distinct(reference_rows, |r| r.zeta_extensile),
-            distinct(reference_rows, |r| r.zeta_contractile),
+            distinct(reference, |r| r.zeta_extensile),
+            distinct(reference, |r| r.zeta_contractile),
         );
-        let reference = verdicts(&claims_of(reference_rows, &full_e, &full_c));
-        let reference_means = point_means(reference_rows);
+        // Claims 1–3, one part per (setup, curve); the setups' claims side by side.
+        let per_setup: Vec<(&String, Vec<Claim>)> = all
+            .iter()
+            .map(|(label, rows)| (label, claims_of(rows, &full_e, &full_c)))
+            .collect();
         let mut claims = Vec::new();
-        for (label, rows) in all.iter().skip(1) {
-            let here = verdicts(&claims_of(rows, &full_e, &full_c));
-            let parts: Vec<ClaimPart> = here
-                .iter()
-                .filter_map(|(scope, verdict, numbers)| {
-                    let (_, ref_verdict, _) = reference.iter().find(|(s, _, _)| s == scope)?;
-                    Some(ClaimPart {
-                        scope: scope.clone(),
-                        verdict: Verdict::from_bool(verdict == ref_verdict),
-                        numbers: format!("reduced {ref_verdict}, here {verdict}: {numbers}"),
-                    })
-                })
-                .collect();
-            let means = point_means(rows);
-            let (a, b): (Vec<f64>, Vec<f64>) = means
-                .iter()
-                .filter_map(|(p, m)| reference_means.iter().find(|(q, _)| q == p).map(|(_, r)| (*r, *m)))
-                .unzip();
-            let mut claim = Claim::from_parts(
-                "scale",
-                &format!("{label} judges claims 1–3 as the {reference_label} does"),
-                "every part of claims 1–3 judged at both gets the same verdict at both (fig1's rules)".into(),
-                parts,
-            );
-            claim.numbers = format!(
-                "Kendall τ of the {} common points' mean SI against the reduced scale: {:.2}; {}",
-                a.len(),
-                kendall_tau(&a, &b),
-                claim.numbers
-            );
-            claims.push(claim);
+        for id in ["1", "2", "3"] {
+            let mut first: Option<&Claim> = None;
+            let mut parts = Vec::new();
+            for (label, setup_claims) in &per_setup {
+                for c in setup_claims.iter().filter(|c| c.id == id) {
+                    first.get_or_insert(c);
+                    parts.extend(c.parts.iter().map(|p| ClaimPart {
+                        scope: format!("{label} — {}", p.scope),
+                        ..p.clone()
+                    }));
+                }
+            }
+            if let Some(c) = first {
+                claims.push(Claim::from_parts(id, &c.statement, c.rule.clone(), parts));
+            }
         }
+        let reference_points = points(reference);
+        claims.push(Claim::from_parts(
+            "ranking",
+            "the longer and larger runs keep the reduced scale's ranking of the grid points by SI at t_end",
+            "no pair of common points significantly ordered (95 % Welch interval of the difference) at the reduced scale is significantly ordered the other way in the setup".into(),
+            all.iter()
+                .skip(1)
+                .map(|(label, rows)| same_ranking(label, &reference_points, &points(rows)))
+                .collect(),
+        ));
         Ok(claims)
     }
 }

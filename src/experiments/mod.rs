@@ -118,7 +118,9 @@ impl Claim {
                 .collect()
         };
         let (holds, fails) = (scopes(Verdict::Pass), scopes(Verdict::Fail));
-        let numbers = if fails.is_empty() {
+        let numbers = if parts.is_empty() {
+            "nothing to judge: no curve of the claim is in the data".to_string()
+        } else if fails.is_empty() {
             format!("holds for {}", holds.join("; "))
         } else {
             let failing: Vec<String> = parts
@@ -137,7 +139,7 @@ impl Claim {
             id: id.into(),
             statement: statement.into(),
             rule,
-            verdict: Verdict::from_bool(fails.is_empty()),
+            verdict: Verdict::from_bool(!parts.is_empty() && fails.is_empty()),
             numbers,
             parts,
         }
@@ -515,4 +517,35 @@ pub fn verify_committed(
     }
     let unique: std::collections::HashSet<String> = fresh.iter().map(|r| r.key.clone()).collect();
     Ok((committed.into_iter().map(|c| c.file).collect(), unique.len()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn part(scope: &str, verdict: Verdict) -> ClaimPart {
+        ClaimPart {
+            scope: scope.into(),
+            verdict,
+            numbers: format!("numbers of {scope}"),
+        }
+    }
+
+    #[test]
+    fn a_claim_passes_only_if_every_part_does_and_says_where_it_fails() {
+        let c = Claim::from_parts(
+            "2",
+            "s",
+            "r".into(),
+            vec![part("ζe = 0.1", Verdict::Pass), part("ζe = 0.8", Verdict::Fail)],
+        );
+        assert_eq!(c.verdict, Verdict::Fail);
+        assert_eq!(c.numbers, "holds for ζe = 0.1; fails at ζe = 0.8: numbers of ζe = 0.8");
+        let c = Claim::from_parts("2", "s", "r".into(), vec![part("ζe = 0.1", Verdict::Pass)]);
+        assert_eq!(c.verdict, Verdict::Pass);
+        // Nothing judged is not a pass.
+        let c = Claim::from_parts("2", "s", "r".into(), vec![]);
+        assert_eq!(c.verdict, Verdict::Fail);
+        assert!(c.numbers.contains("nothing to judge"));
+    }
 }

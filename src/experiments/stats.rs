@@ -6,8 +6,8 @@
 //! The rules (all at 95 % confidence; one-sided tests at 2.5 %):
 //! - [`rising`]: the whole-curve trend (least-squares slope of the replicate values
 //!   against the points' rank, with a Welch–Satterthwaite t interval) lies above zero,
-//!   and no pair of points is significantly reversed (one-sided Welch t tests over all
-//!   pairs, Holm-corrected over the curve).
+//!   and no step from one point to the next is significantly reversed (one-sided Welch
+//!   t tests, Holm-corrected over the curve's steps).
 //! - [`interior_maximum`]: some interior point stands significantly above both ends
 //!   (Bonferroni-corrected over the interior points it could have been).
 //! - [`within`]: a point's 95 % interval lies inside target ± tolerance.
@@ -96,11 +96,15 @@ impl Point {
     }
     /// The 95 % interval of the mean (Student t, n − 1 degrees of freedom).
     pub fn interval(&self) -> (f64, f64) {
-        let half = t_quantile(1.0 - ONE_SIDED, (self.n() - 1) as f64) * self.se();
+        let half = t_quantile(1.0 - ONE_SIDED, self.n().saturating_sub(1) as f64) * self.se();
         (self.mean() - half, self.mean() + half)
     }
     /// "0.712 ± 0.008 (n = 5)": mean ± standard error.
     pub fn describe(&self) -> String {
+        if self.n() > 1 && self.se() == 0.0 {
+            // Frozen runs (no T1s) give exactly equal replicates: no spread to estimate.
+            return format!("{:.3} in all {} replicates", self.mean(), self.n());
+        }
         format!("{:.3} ± {:.3} (n = {})", self.mean(), self.se(), self.n())
     }
 }
@@ -119,17 +123,21 @@ impl Contrast {
         let terms: Vec<(f64, f64)> = points
             .iter()
             .zip(coefficients)
-            .map(|(p, c)| (c * c * p.se().powi(2), (p.n() - 1) as f64))
+            .map(|(p, c)| (c * c * p.se().powi(2), p.n().saturating_sub(1) as f64))
             .collect();
+        let too_few = terms.iter().any(|t| t.1 < 1.0);
         let var: f64 = terms.iter().map(|t| t.0).sum();
         let denominator: f64 = terms.iter().map(|(v, df)| v * v / df).sum();
         Contrast {
             estimate: points.iter().zip(coefficients).map(|(p, c)| c * p.mean()).sum(),
             se: var.sqrt(),
-            // No spread at all: the estimate is exact.
-            df: if denominator > 0.0 {
+            df: if too_few {
+                // A point of one replicate has no spread to estimate.
+                f64::NAN
+            } else if denominator > 0.0 {
                 var * var / denominator
             } else {
+                // No spread at all (every replicate equal): the estimate is exact.
                 f64::INFINITY
             },
         }
@@ -194,6 +202,12 @@ fn too_few(points: &[&Point], min_points: usize) -> Option<Finding> {
             ),
         });
     }
+    if let Some(p) = points.iter().find(|p| p.values.iter().any(|v| !v.is_finite())) {
+        return Some(Finding {
+            outcome: Outcome::Undecided,
+            numbers: format!("undecided: a non-finite value at {}", p.x),
+        });
+    }
     let short: Vec<String> = points
         .iter()
         .filter(|p| p.n() < MIN_REPLICATES)
@@ -240,30 +254,30 @@ pub struct Reversal {
     pub p: f64,
 }
 
-/// Every pair (i < j) of the curve with its change from i to j (negative = reversed
-/// against a rising claim), most reversed first.
-pub fn pairs(curve: &[Point]) -> Vec<Reversal> {
-    let mut all = Vec::new();
-    for i in 0..curve.len() {
-        for j in i + 1..curve.len() {
-            let d = Contrast::difference(&curve[i], &curve[j]);
-            all.push(Reversal {
-                from: i,
+/// Every step of the curve (each point to the next) with its change (negative =
+/// reversed against a rising claim), most reversed first. A fall spread over several
+/// steps shows in the trend; a fall at one step shows here.
+pub fn steps(curve: &[Point]) -> Vec<Reversal> {
+    let mut all: Vec<Reversal> = (1..curve.len())
+        .map(|j| {
+            let d = Contrast::difference(&curve[j - 1], &curve[j]);
+            Reversal {
+                from: j - 1,
                 to: j,
                 change: d,
                 p: d.p_below_zero(),
-            });
-        }
-    }
+            }
+        })
+        .collect();
     all.sort_by(|a, b| a.p.total_cmp(&b.p));
     all
 }
 
 /// The reversals significant at familywise level 2.5 % (one-sided), by Holm's step-down
-/// procedure over all pairs of the curve. `pairs` must be sorted by p (as [`pairs`] gives).
-pub fn significant_reversals(pairs: &[Reversal]) -> Vec<&Reversal> {
-    let m = pairs.len();
-    pairs
+/// procedure over all the steps. `steps` must be sorted by p (as [`steps`] gives).
+pub fn significant_reversals(steps: &[Reversal]) -> Vec<&Reversal> {
+    let m = steps.len();
+    steps
         .iter()
         .enumerate()
         .take_while(|(rank, r)| r.p <= ONE_SIDED / (m - rank) as f64)
@@ -272,9 +286,9 @@ pub fn significant_reversals(pairs: &[Reversal]) -> Vec<&Reversal> {
 }
 
 /// "The curve rises over its whole length and never significantly falls back": the
-/// trend's 95 % interval lies above zero, and no pair of points is significantly
-/// reversed (Holm over all pairs). A flat curve is not monotone. (A claim that a curve
-/// falls is this rule on the negated values.)
+/// trend's 95 % interval lies above zero, and no step from a point to the next falls
+/// significantly (Holm over the steps). A flat curve is not monotone. (A claim that a
+/// curve falls is this rule on the negated values.)
 pub fn rising(curve: &[Point], x_name: &str) -> Finding {
     let refs: Vec<&Point> = curve.iter().collect();
     if let Some(f) = too_few(&refs, 3) {
@@ -283,9 +297,9 @@ pub fn rising(curve: &[Point], x_name: &str) -> Finding {
     let t = trend(curve);
     let (lo, hi) = t.interval();
     let rises = lo > 0.0;
-    let pairs = pairs(curve);
-    let reversed = significant_reversals(&pairs);
-    let worst = &pairs[0];
+    let steps = steps(curve);
+    let reversed = significant_reversals(&steps);
+    let worst = &steps[0];
     let describe = |r: &Reversal| {
         format!(
             "{} ({x_name} = {}) → {} ({x_name} = {}), one-sided p = {:.3}",
@@ -301,7 +315,7 @@ pub fn rising(curve: &[Point], x_name: &str) -> Finding {
         format!(
             "no significant reversal (closest: {}; Holm threshold {:.4})",
             describe(worst),
-            ONE_SIDED / pairs.len() as f64
+            ONE_SIDED / steps.len() as f64
         )
     } else {
         format!(
@@ -315,7 +329,8 @@ pub fn rising(curve: &[Point], x_name: &str) -> Finding {
 
 /// "The curve has an interior maximum": some interior point stands above both ends, each
 /// difference's one-sided test at 2.5 % / (number of interior points) (Bonferroni over
-/// which interior point it is). Reports the interior point with the largest mean.
+/// which interior point it is). Reports the interior point that comes closest to (or
+/// best) passing: the largest of the smaller of its two lower bounds.
 pub fn interior_maximum(curve: &[Point], x_name: &str) -> Finding {
     let refs: Vec<&Point> = curve.iter().collect();
     if let Some(f) = too_few(&refs, 3) {
@@ -329,13 +344,14 @@ pub fn interior_maximum(curve: &[Point], x_name: &str) -> Finding {
         let d = Contrast::difference(end, peak);
         (d, d.estimate - t_quantile(1.0 - level, d.df) * d.se)
     };
+    // The interior point whose worse margin over the two ends is largest: the one that
+    // decides the verdict.
+    let margin = |p: &Point| lower(p, first).1.min(lower(p, last).1);
     let best = interior
         .iter()
-        .max_by(|a, b| a.mean().total_cmp(&b.mean()))
+        .max_by(|a, b| margin(a).total_cmp(&margin(b)))
         .expect("at least one interior point");
-    let significant = interior
-        .iter()
-        .any(|p| lower(p, first).1 > 0.0 && lower(p, last).1 > 0.0);
+    let significant = margin(best) > 0.0;
     let top = curve
         .iter()
         .max_by(|a, b| a.mean().total_cmp(&b.mean()))
@@ -345,7 +361,7 @@ pub fn interior_maximum(curve: &[Point], x_name: &str) -> Finding {
     Finding::new(
         significant,
         format!(
-            "highest mean at {x_name} = {} ({}); interior peak {} at {x_name} = {}: above {x_name} = {} ({}) by {:+.3} (lower bound {:+.3}), above {x_name} = {} ({}) by {:+.3} (lower bound {:+.3})",
+            "highest mean at {x_name} = {} ({}); best interior point {} at {x_name} = {}: above {x_name} = {} ({}) by {:+.3} (lower bound {:+.3}), above {x_name} = {} ({}) by {:+.3} (lower bound {:+.3})",
             top.x,
             if std::ptr::eq(top, first) || std::ptr::eq(top, last) { "an end" } else { "interior" },
             best.describe(),
@@ -393,15 +409,20 @@ pub fn at_least(point: &Point, threshold: f64) -> Finding {
 }
 
 /// Kendall's rank correlation τ-a of two equally long lists (1: same order, −1: reversed).
+/// Ties count 0; NaN for fewer than two entries.
 pub fn kendall_tau(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len();
-    let mut score = 0.0;
+    let sign = |x: f64| (x > 0.0) as i32 - (x < 0.0) as i32;
+    let mut score = 0;
     for i in 0..n {
         for j in i + 1..n {
-            score += ((a[i] - a[j]) * (b[i] - b[j])).signum();
+            score += sign(a[i] - a[j]) * sign(b[i] - b[j]);
         }
     }
-    score / (n * (n - 1) / 2).max(1) as f64
+    if n < 2 {
+        return f64::NAN;
+    }
+    score as f64 / (n * (n - 1) / 2) as f64
 }
 
 // ---- Student's t distribution ----
@@ -507,9 +528,13 @@ pub fn t_cdf(t: f64, df: f64) -> f64 {
     }
 }
 
-/// The p-quantile of Student's t with `df` degrees of freedom (bisection on the CDF).
+/// The p-quantile of Student's t with `df` degrees of freedom (bisection on the CDF);
+/// NaN unless 0 < p < 1 and df ≥ 1 (every rule needs at least three replicates, so
+/// df ≥ 2 there).
 pub fn t_quantile(p: f64, df: f64) -> f64 {
-    assert!(p > 0.0 && p < 1.0 && df > 0.0, "t_quantile({p}, {df})");
+    if !(p > 0.0 && p < 1.0 && df >= 1.0) {
+        return f64::NAN;
+    }
     let (mut lo, mut hi) = (-1e3, 1e3);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
@@ -544,9 +569,10 @@ mod tests {
             assert!((q - value).abs() < 1e-3, "df = {df}: {q} vs {value}");
         }
         assert!((t_quantile(0.995, 8.0) - 3.355).abs() < 1e-3);
-        // Fractional df (Welch) lies between its neighbours.
-        let q = t_quantile(0.975, 2.5);
-        assert!(q < 4.303 && q > 3.182, "{q}");
+        // Fractional df (Welch), against high-precision values.
+        assert!((t_quantile(0.975, 2.5) - 3.5747).abs() < 1e-3);
+        assert!((t_quantile(1.0 - 0.025 / 4.0, 2.0) - 8.8602).abs() < 1e-3);
+        assert!(t_quantile(0.975, 0.5).is_nan() && t_quantile(0.975, f64::NAN).is_nan());
         assert!((t_cdf(0.0, 5.0) - 0.5).abs() < 1e-12);
         assert!((t_cdf(-2.015, 5.0) - 0.05).abs() < 1e-4);
     }
@@ -632,6 +658,24 @@ mod tests {
     }
 
     #[test]
+    fn non_finite_values_and_frozen_replicates_are_named() {
+        let nan = Point {
+            x: 0.2,
+            values: vec![0.5, f64::NAN, 0.6],
+        };
+        let f = within(&nan, 0.5, 0.05);
+        assert_eq!(f.outcome, Outcome::Undecided);
+        assert!(f.numbers.contains("non-finite value at 0.2"), "{}", f.numbers);
+        // Runs without T1s never change SI: their rise is exactly 0 in every replicate.
+        let frozen = Point {
+            x: 0.0,
+            values: vec![0.0; 5],
+        };
+        let f = within(&frozen, 0.0, 0.05);
+        assert!(f.holds() && f.numbers.contains("in all 5 replicates"), "{}", f.numbers);
+    }
+
+    #[test]
     fn within_and_at_least_use_the_interval_not_the_mean() {
         let tight = curve(&[0.51], 5, 0.005, 4);
         assert!(within(&tight[0], 0.5, 0.05).holds());
@@ -651,6 +695,9 @@ mod tests {
         assert_eq!(kendall_tau(&[1.0, 2.0, 3.0], &[3.0, 2.0, 1.0]), -1.0);
         // One swapped neighbour pair of four: (6 − 2·1) / 6.
         assert!((kendall_tau(&[1.0, 2.0, 3.0, 4.0], &[1.0, 3.0, 2.0, 4.0]) - 4.0 / 6.0).abs() < 1e-12);
+        // A tie counts neither way.
+        assert_eq!(kendall_tau(&[1.0, 1.0, 2.0], &[1.0, 2.0, 3.0]), 2.0 / 3.0);
+        assert!(kendall_tau(&[1.0], &[1.0]).is_nan());
     }
 
     #[test]

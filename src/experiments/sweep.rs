@@ -4,6 +4,7 @@
 //! makes and the per-run record those experiments tabulate; it never steps a tissue.
 
 use super::stats::{final_window, Point};
+use super::Table;
 use crate::jobs::RunData;
 use crate::run::RunConfig;
 use serde::{Deserialize, Serialize};
@@ -121,6 +122,16 @@ impl MixtureRow {
             final_state_sha256: run.record.final_state_sha256.clone(),
         }
     }
+}
+
+/// The table rows of run `index` of a sweep's plan: its one row at its t_end.
+pub fn mixture_rows(family: &str, plan: &[RunConfig], index: usize, run: &RunData) -> Table {
+    Table::of(&[MixtureRow::of(
+        family,
+        run,
+        replicate_index(plan, index),
+        run.config().t_end,
+    )])
 }
 
 /// The replicate index of run `index` of a plan: how many runs before it have the same
