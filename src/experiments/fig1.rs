@@ -5,14 +5,33 @@
 //! Runs: one (ζe, ζc) grid of random mixtures (SPEC §3 gives the grid) with independent
 //! replicates at every point (seeds from `sweep::replicate_seed`, family `fig1`: distinct
 //! seeds, distinct starting tissues). Panels a–b are replicate 0 of the (0.1, −0.4)
-//! point, and panel c shows that run over its point's other replicates: all five panels
-//! share one set of runs.
+//! point; panel c shows that run over more replicates of its point (the first of them
+//! the grid's): all five panels share one set of runs.
 //!
 //! Scales (every scale-dependent number is in `Fig1Scale` below):
 //! - full: 32 × 32 cells, t_end = 6×10⁵ (the paper's sizes and times), with the reduced
 //!   scale's replicates (the paper does not state its count for this panel);
-//! - reduced: 16 × 16 cells, t_end = REDUCED_T_END, REDUCED_REPLICATES replicates per point;
+//! - reduced: 16 × 16 cells, t_end = 3×10⁴, 5 replicates per point (10 for fig1c);
 //! - smoke: 6 × 6 cells, t_end = 50, a 2 × 2 grid: plumbing only.
+//!
+//! Why the reduced scale judges what longer runs would (measured by the scale study,
+//! `fig1_scale`, on 3 independent replicates of every grid point run to 5×10⁴ and read at
+//! 1, 2, 3, 4 and 5×10⁴): no pair of points significantly ordered at 5×10⁴ is
+//! significantly reversed at any horizon from 2×10⁴ on, and at 3×10⁴ only 9 of those
+//! 186 pairs are not yet significantly ordered (20 at 2×10⁴; Kendall τ of the point means
+//! against 5×10⁴: 0.89 at 2×10⁴, 0.92 at 3×10⁴, 0.97 at 4×10⁴). So t_end = 3×10⁴ ranks
+//! where the points end rather than how fast they get there (at 2×10⁴ the strongly
+//! contractile, strongly extensile points still lag: SI at (0.4, −0.8) is 0.69 at 2×10⁴
+//! and 0.80 at 5×10⁴). The study's table of verdicts per horizon is in the README.
+//!
+//! Why 5 replicates: SI at t_end varies from seed to seed by about 0.025 (pooled standard
+//! deviation over the active grid points, 3 replicates each, at every horizon); the
+//! differences claim 2 is about — one step of |ζc| along a rising curve — are 0.03–0.1,
+//! and with 5 replicates the standard error of such a difference is 0.025·√(2/5) ≈ 0.016,
+//! so a rise of one step is resolved at 2–6 standard errors while the whole-curve trend
+//! (all 25 runs of a curve) is resolved far better. Claim 1 is judged on one point and
+//! gets 10: SI(0) of a random 256-cell mixture varies by about 0.025, and "≈ 0.5" (±0.05)
+//! needs the 95 % interval of its mean (±0.018 at n = 10, ±0.031 at n = 5) well inside.
 //!
 //! "SI at t_end" of a run is its mean SI over the final fifth of the run; a point's value
 //! is the mean of that over its replicates, its uncertainty their standard error. Claim
@@ -20,8 +39,10 @@
 //! - claim 1 (fig1c): over the replicates of (0.1, −0.4), SI(0) is ≈ 0.5 (95 % interval
 //!   within 0.5 ± 0.05) and SI at t_end is well above it (95 % interval above 0.65: at
 //!   least 30 % of the way to full separation);
-//! - claim 2 (fig1d): for every ζe > 0, SI is monotone in |ζc| (`stats::rising`:
-//!   rises over the whole curve, no significant reversal between any two points);
+//! - claim 2 (fig1d): for every ζe > 0, SI rises with |ζc| (`stats::rising`: the trend
+//!   over the whole curve is positive, and no step to the next larger |ζc| falls
+//!   significantly). A flat curve does not pass: the paper's claim is that sorting is
+//!   monotonic in |ζc|, and a flat curve is evidence of no effect, not of that;
 //! - claim 3 (fig1e): at the strongest contractility of the grid, SI vs ζe has an interior
 //!   maximum (`stats::interior_maximum`); and at ζe = 0 there is no sorting: for every
 //!   ζc, SI does not rise from each run's own random start (95 % interval of
@@ -502,7 +523,7 @@ pub(super) fn monotonic_in_contractility(rows: &[MixtureRow]) -> Claim {
     Claim::from_parts(
         "2",
         "at each ζe > 0, SI at t_end does not decrease as |ζc| grows (within noise)",
-        "per ζe > 0: SI rises with |ζc| over the whole curve (95 % interval of the least-squares trend against the rank of |ζc| above 0) and no point is significantly below one at smaller |ζc| (one-sided Welch t tests over all pairs, Holm at 2.5 %)".into(),
+        "per ζe > 0, SI rises with |ζc|: the 95 % interval of the least-squares trend of the replicate values against the rank of |ζc| lies above 0, and no step to the next larger |ζc| falls significantly (one-sided Welch t tests, Holm over the curve's steps at 2.5 %); a flat curve does not pass".into(),
         parts,
     )
 }

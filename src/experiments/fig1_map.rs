@@ -1,5 +1,6 @@
 //! An SI map beyond the paper: where claim 2 stops holding. SI at t_end over a finer
-//! (ζe, ζc) grid than Fig. 1's — both in steps of 0.1 up to 0.8 and down to −0.8 — at
+//! (ζe, ζc) grid than Fig. 1's — ζe in steps of 0.1 up to 0.8, ζc in Fig. 1's steps and
+//! their midpoints −0.3 and −0.6 — at
 //! Fig. 1's scale (16 × 16 cells to the reduced t_end at the reduced scale), with
 //! MAP_REPLICATES independent replicates per point. It reuses Fig. 1's runs: its seeds
 //! are the `fig1` family's, so where it shares a point with the fig1 grid its replicates
@@ -20,7 +21,8 @@ use crate::run::RunConfig;
 use std::path::Path;
 
 const MAP_ZETA_E: &[f64] = &[0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8];
-const MAP_ZETA_C: &[f64] = &[0.0, -0.1, -0.2, -0.3, -0.4, -0.5, -0.6, -0.7, -0.8];
+/// Fig. 1's ζc and the midpoints of its wider gaps.
+const MAP_ZETA_C: &[f64] = &[0.0, -0.1, -0.2, -0.3, -0.4, -0.6, -0.8];
 /// Replicates per point (fewer than Fig. 1's: the map locates a boundary, it judges no claim).
 const MAP_REPLICATES: usize = 3;
 

@@ -49,7 +49,7 @@ fn scale(s: Scale) -> StudyScale {
             longer_t_end: 5e4,
             horizons: &[1e4, 2e4, 3e4, 4e4, 5e4],
             larger_lattice: [32, 32],
-            larger_t_end: 2e4,
+            larger_t_end: fig1::REDUCED_T_END,
         },
         Scale::Smoke => StudyScale {
             replicates: 3,
@@ -93,8 +93,8 @@ fn longer(s: Scale) -> MixtureSweep {
     study_sweep(s, p.longer_lattice, p.longer_t_end, reduced(s).points)
 }
 
-/// The larger runs' points: the largest ζe's curve (claim 2), the strongest ζc's curve
-/// (claim 3), and the showcase point (claim 1).
+/// The larger runs' points: the largest ζe's curve (claim 2) and the strongest ζc's
+/// curve (claim 3).
 fn larger(s: Scale) -> MixtureSweep {
     let p = scale(s);
     let grid = fig1::scale(s_or_reduced(s));
@@ -103,13 +103,9 @@ fn larger(s: Scale) -> MixtureSweep {
         *grid.zeta_contractile.last().expect("a grid"),
     );
     let mut points: Vec<(f64, f64)> = grid.zeta_contractile.iter().map(|&zc| (top_e, zc)).collect();
-    let mut more: Vec<(f64, f64)> = grid.zeta_extensile.iter().map(|&ze| (ze, top_c)).collect();
-    if grid.zeta_extensile.contains(&SHOWCASE.0) {
-        more.push(SHOWCASE);
-    }
-    for p in more {
-        if !points.contains(&p) {
-            points.push(p);
+    for ze in grid.zeta_extensile {
+        if !points.contains(&(*ze, top_c)) {
+            points.push((*ze, top_c));
         }
     }
     study_sweep(s, p.larger_lattice, p.larger_t_end, points)
@@ -285,14 +281,12 @@ impl Experiment for ScaleStudy {
             .collect();
         Ok(Table::of(&rows))
     }
-    /// One run of each of the study's own setups: claim 1's point among the longer runs,
-    /// and the larger runs' ζe = 0 point (no T1s: the cheapest).
+    /// One of the study's own runs: claim 1's point among the longer runs. (A larger run
+    /// costs four times as much; any change to the physics changes every trajectory, and
+    /// the larger runs' configs are checked by their sha256 like every other run's.)
     fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {
-        let strongest = *fig1::scale(s_or_reduced(s)).zeta_contractile.last().expect("a grid");
-        [longer(s).run(SHOWCASE, 0), larger(s).run((0.0, strongest), 0)]
-            .iter()
-            .filter_map(|c| plan.iter().position(|p| p == c))
-            .collect()
+        let probe = longer(s).run(SHOWCASE, 0);
+        plan.iter().position(|c| *c == probe).into_iter().collect()
     }
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<MixtureRow> = table.records(&out.join("fig1-scale.csv"))?;
