@@ -345,9 +345,11 @@ pub fn heat_map(path: &Path, map: &HeatMap) -> Result<()> {
     let mut chart = ChartBuilder::on(&main)
         .caption(&map.title, ("sans-serif", 18))
         .margin(16)
+        .margin_bottom(30)
         .x_label_area_size(48)
         .y_label_area_size(60)
-        .build_cartesian_2d((0..nx).into_segmented(), (0..ny).into_segmented())
+        // A range 0..n segments into n + 1 cells: the last index is n − 1.
+        .build_cartesian_2d((0..nx - 1).into_segmented(), (0..ny - 1).into_segmented())
         .map_err(|e| err(&e))?;
     let label = |values: &[f64], v: &SegmentValue<u32>| match v {
         SegmentValue::CenterOf(i) => values.get(*i as usize).map_or(String::new(), |x| tick(*x)),
@@ -361,6 +363,7 @@ pub fn heat_map(path: &Path, map: &HeatMap) -> Result<()> {
         .axis_desc_style(("sans-serif", 18))
         .x_labels(nx as usize)
         .y_labels(ny as usize)
+        .label_style(("sans-serif", 14))
         .x_label_formatter(&|v| label(&map.xs, v))
         .y_label_formatter(&|v| label(&map.ys, v))
         .draw()
@@ -399,18 +402,18 @@ pub fn heat_map(path: &Path, map: &HeatMap) -> Result<()> {
                 .iter()
                 .map(|m| Circle::new(centre(m), 9, BLACK.stroke_width(3))),
         )
-        .map_err(|e| err(&e))?
-        .label(map.marks_label.as_str())
-        .legend(|(x, y)| Circle::new((x + 10, y), 6, BLACK.stroke_width(2)));
+        .map_err(|e| err(&e))?;
     if !map.marks.is_empty() {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 14))
-            .position(SeriesLabelPosition::LowerRight)
-            .draw()
+        // The marks' key, under the axis (a legend box would hide cells).
+        let (_, h) = main.dim_in_pixel();
+        main.draw(&Circle::new((24, h as i32 - 14), 6, BLACK.stroke_width(2)))
             .map_err(|e| err(&e))?;
+        main.draw(&Text::new(
+            map.marks_label.clone(),
+            (36, h as i32 - 21),
+            ("sans-serif", 14).into_font(),
+        ))
+        .map_err(|e| err(&e))?;
     }
     // The colour bar: 100 bands from lo to hi.
     let mut scale = ChartBuilder::on(&bar)
@@ -426,6 +429,7 @@ pub fn heat_map(path: &Path, map: &HeatMap) -> Result<()> {
         .disable_mesh()
         .disable_x_axis()
         .y_label_formatter(&|y| tick(*y))
+        .label_style(("sans-serif", 13))
         .draw()
         .map_err(|e| err(&e))?;
     let step = (hi - lo) / 100.0;
