@@ -171,7 +171,7 @@ fn note(s: Scale) -> String {
         p.replicates,
         match s {
             Scale::Full => " — the paper's sizes and times",
-            Scale::Reduced => " — 1/4 the cells, 1/20 the time; fig1-scale measures that it judges claims 1–3 as longer and larger runs do",
+            Scale::Reduced => " — 1/4 the cells, 1/20 the time; the scale study fig1-scale shows the ranking of the points has settled by then",
             Scale::Smoke => " — plumbing only",
         }
     )
@@ -307,7 +307,7 @@ impl Experiment for SiTrace {
         "fig1c"
     }
     fn caption(&self) -> &'static str {
-        "SI(t) of the fig1a/b run (ζe = 0.1, ζc = −0.4), over its point's other replicates"
+        "SI(t) of the fig1a/b run (ζe = 0.1, ζc = −0.4), with more replicates of its point (pale)"
     }
     fn scale_note(&self, s: Scale) -> String {
         let p = scale(s);

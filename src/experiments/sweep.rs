@@ -212,5 +212,24 @@ mod tests {
         let seeds: std::collections::HashSet<u64> = runs.iter().map(|c| c.seed).collect();
         assert_eq!(seeds.len(), 12);
         assert_eq!(runs[4], sweep.run((0.0, -0.4), 1));
+        // The replicate index is recovered from the plan, also when sweeps of other
+        // configs are joined to it.
+        let mut plan = runs.clone();
+        let longer = RunConfig {
+            t_end: 2.0 * sweep.base.t_end,
+            ..sweep.base.clone()
+        };
+        plan.extend(
+            MixtureSweep {
+                replicates: 2,
+                base: longer,
+                ..sweep.clone()
+            }
+            .runs(),
+        );
+        assert_eq!(replicate_index(&plan, 4), 1);
+        assert_eq!(replicate_index(&plan, 5), 2);
+        assert_eq!(replicate_index(&plan, 12), 0);
+        assert_eq!(replicate_index(&plan, 13), 1);
     }
 }
