@@ -101,11 +101,13 @@ impl Point {
     }
     /// "0.712 ± 0.008 (n = 5)": mean ± standard error.
     pub fn describe(&self) -> String {
-        if self.n() > 1 && self.se() == 0.0 {
-            // Frozen runs (no T1s) give exactly equal replicates: no spread to estimate.
-            return format!("{:.3} in all {} replicates", self.mean(), self.n());
+        // "-0.000" is a rounding residue of zero.
+        let m = if self.mean().abs() < 5e-4 { 0.0 } else { self.mean() };
+        if self.n() > 1 && self.se() <= 1e-12 {
+            // Frozen runs (no T1s) give equal replicates, up to rounding: no spread.
+            return format!("{m:.3} in all {} replicates", self.n());
         }
-        format!("{:.3} ± {:.3} (n = {})", self.mean(), self.se(), self.n())
+        format!("{m:.3} ± {:.3} (n = {})", self.se(), self.n())
     }
 }
 
@@ -313,7 +315,7 @@ pub fn rising(curve: &[Point], x_name: &str) -> Finding {
     let trend_text = format!("trend {:+.4} per step [{lo:+.4}, {hi:+.4}]", t.estimate);
     let pair_text = if reversed.is_empty() {
         format!(
-            "no significant reversal (closest: {}; Holm threshold {:.4})",
+            "no significant reversal (weakest step: {}; Holm threshold {:.4})",
             describe(worst),
             ONE_SIDED / steps.len() as f64
         )
