@@ -85,15 +85,38 @@ fn verify_catches_tables_claims_and_runs_that_are_not_the_codes() {
         std::fs::write(&csv, &csv_text).unwrap();
         std::fs::write(&claims, &claims_text).unwrap();
     };
-    // A changed value in a spot-checked run's row (run 0, the table's first data row).
-    let mut lines: Vec<String> = csv_text.lines().map(String::from).collect();
-    let mut fields: Vec<String> = lines[1].split(',').map(String::from).collect();
-    let si_end = lines[0].split(',').position(|c| c == "si_end").unwrap();
-    fields[si_end] = "0.123".into();
-    lines[1] = fields.join(",");
-    std::fs::write(&csv, lines.join("\n") + "\n").unwrap();
+    let edit_cell = |text: &str, run: usize, column: &str, value: &str| -> String {
+        let mut lines: Vec<String> = text.lines().map(String::from).collect();
+        let k = lines[0].split(',').position(|c| c == column).unwrap();
+        let row = lines.iter().position(|l| l.starts_with(&format!("{run},"))).unwrap();
+        let mut fields: Vec<String> = lines[row].split(',').map(String::from).collect();
+        fields[k] = value.into();
+        lines[row] = fields.join(",");
+        lines.join("\n") + "\n"
+    };
+    // A value the claims do not read, in a spot-checked run's row (the middle run):
+    // only re-simulating it shows.
+    std::fs::write(&csv, edit_cell(&csv_text, 6, "si_end_within_std", "0.5")).unwrap();
     let e = verify_error(fig, &opts.out);
-    assert!(e.contains("fig1d.c"), "{e}");
+    assert!(e.contains("re-simulated gives other rows"), "{e}");
+    restore();
+    // A row naming another seed or final state than its run's: shows without simulating.
+    std::fs::write(&csv, edit_cell(&csv_text, 2, "seed", "12345")).unwrap();
+    assert!(verify_error(fig, &opts.out).contains("`seed` is not that of run 2"));
+    restore();
+    // A final state edited in the claims file: the run's rows disagree with it.
+    let sha = {
+        let j: serde_json::Value = serde_json::from_str(&claims_text).unwrap();
+        j["runs"][3]["final_state_sha256"].as_str().unwrap().to_string()
+    };
+    std::fs::write(&claims, claims_text.replacen(&sha, &"0".repeat(64), 1)).unwrap();
+    assert!(verify_error(fig, &opts.out).contains("`final_state_sha256` is not that of run 3"));
+    restore();
+    // Rows out of run order.
+    let mut lines: Vec<&str> = csv_text.lines().collect();
+    lines.swap(1, 2);
+    std::fs::write(&csv, lines.join("\n") + "\n").unwrap();
+    assert!(verify_error(fig, &opts.out).contains("out of order"));
     restore();
     // A verdict edited by hand.
     std::fs::write(&claims, claims_text.replacen("\"FAIL\"", "\"PASS\"", 1)).unwrap();
@@ -102,7 +125,7 @@ fn verify_catches_tables_claims_and_runs_that_are_not_the_codes() {
     // A run missing from the table.
     let without_last: Vec<&str> = csv_text.lines().filter(|l| !l.starts_with("11,")).collect();
     std::fs::write(&csv, without_last.join("\n") + "\n").unwrap();
-    assert!(verify_error(fig, &opts.out).contains("distinct runs"));
+    assert!(verify_error(fig, &opts.out).contains("holds rows of 11 runs"));
     restore();
     // Files made with another replicate count than the experiment's.
     let more = FigureOptions {

@@ -124,10 +124,12 @@ fn si_from_start_to_2e4(zeta_e: f64, zeta_c: f64) -> (f64, f64) {
     (start, segregation_index(sim.tissue()))
 }
 
-// The margins below are several seed-to-seed standard deviations wide (measured over the
-// fig1 replicates, 16 × 16 at t = 2×10⁴): a random mixture's SI is 0.50 with a spread of
-// about 0.02, and at (ζe, ζc) = (0.1, −0.4) SI reaches about 0.71 with a spread of about
-// 0.03. So each test fails only if the physics changes, not with the trajectory.
+// The margins below come from the fig1 replicates (16 × 16 at t = 2×10⁴, in the scale
+// study's runs): at (ζe, ζc) = (0.1, −0.4) SI rises from 0.50 (seed-to-seed spread 0.025)
+// to 0.74 (spread 0.01–0.03), so "a rise of more than 0.1, to above 0.6" is several
+// spreads from both the measured value and no sorting. Without extensile activity no T1
+// happens at all (0 in every ζe = 0 run), so SI does not change; 0.03 is a margin for
+// a future model with rare passive T1s, not for noise.
 
 #[test]
 fn extensile_contractile_mixture_sorts() {

@@ -56,9 +56,9 @@ enum Command {
         /// The scale the committed figures were made at.
         #[arg(long, value_enum, default_value_t = Scale::Reduced)]
         scale: Scale,
-        /// Where the committed figures are.
-        #[arg(long, default_value = "figures")]
-        figures: PathBuf,
+        /// Where the committed figures are [default: where `figure` writes at that scale].
+        #[arg(long)]
+        figures: Option<PathBuf>,
         /// Simulations run in parallel [default: the number of cores].
         #[arg(long)]
         jobs: Option<usize>,
@@ -104,9 +104,10 @@ struct FigureArgs {
     /// Simulations run in parallel [default: the number of cores].
     #[arg(long)]
     jobs: Option<usize>,
-    /// Where the figure files go.
-    #[arg(long, default_value = "figures")]
-    out: PathBuf,
+    /// Where the figure files go [default: figures/ at the reduced scale, the committed
+    /// record; figures/smoke/ or figures/full/ at the others, so they never replace it].
+    #[arg(long)]
+    out: Option<PathBuf>,
     /// The run cache [default: $CELLSORT_CACHE, else ./cache].
     #[arg(long)]
     cache: Option<PathBuf>,
@@ -115,14 +116,11 @@ struct FigureArgs {
 impl FigureArgs {
     fn resolve(self) -> Result<FigureOptions> {
         let jobs = jobs_or_cores(self.jobs)?;
-        if self.seeds == Some(0) {
-            return Err(Error::invalid("--seeds", "must be at least 1"));
-        }
         Ok(FigureOptions {
             scale: self.scale,
             seeds: self.seeds,
             jobs,
-            out: self.out,
+            out: self.out.unwrap_or_else(|| default_figures(self.scale)),
             cache: self.cache.unwrap_or_else(crate::jobs::default_cache_dir),
             progress: true,
         })
@@ -159,7 +157,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             scale,
             figures,
             jobs,
-        } => verify(&name, scale, &figures, jobs),
+        } => verify(&name, scale, &figures.unwrap_or_else(|| default_figures(scale)), jobs),
         Command::Bench {
             side,
             warmup,
@@ -233,6 +231,15 @@ fn validate(opts: FigureOptions, expected: Option<PathBuf>, update: bool) -> Res
         path,
         message: "claim verdicts differ from the committed snapshot (- committed, + now)".into(),
     })
+}
+
+/// Where figures go by default: `figures/` at the reduced scale (the committed record),
+/// `figures/SCALE/` at the others, so that they never replace it.
+fn default_figures(scale: Scale) -> PathBuf {
+    match scale {
+        Scale::Reduced => PathBuf::from("figures"),
+        other => PathBuf::from("figures").join(other.name()),
+    }
 }
 
 fn chosen(name: &str) -> Result<Vec<&'static dyn experiments::Experiment>> {

@@ -148,17 +148,6 @@ const MIXED_BAND: f64 = 0.05;
 /// "Well above 0.5": at least this far above.
 const WELL_ABOVE: f64 = 0.15;
 
-/// The showcase point at a scale (the smoke grid has no (0.1, −0.4): its (0.1, −0.4)
-/// stand-in is its first active point).
-fn showcase_point(s: Scale) -> (f64, f64) {
-    let p = scale(s);
-    if p.zeta_extensile.contains(&SHOWCASE.0) && p.zeta_contractile.contains(&SHOWCASE.1) {
-        SHOWCASE
-    } else {
-        (p.zeta_extensile[1], p.zeta_contractile[1])
-    }
-}
-
 fn note(s: Scale) -> String {
     let p = scale(s);
     let cells = p.lattice[0] * p.lattice[1];
@@ -232,7 +221,7 @@ impl Experiment for Snapshot {
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-        vec![sweep(s, seeds).run(showcase_point(s), 0)]
+        vec![sweep(s, seeds).run(SHOWCASE, 0)]
     }
     fn rows(&self, _: Scale, _: &[RunConfig], _: usize, run: &RunData) -> Result<Table> {
         let state = self.state(run);
@@ -322,7 +311,7 @@ impl Experiment for SiTrace {
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
         let sw = sweep(s, seeds);
         let n = seeds.unwrap_or(scale(s).showcase_replicates);
-        (0..n).map(|r| sw.run(showcase_point(s), r)).collect()
+        (0..n).map(|r| sw.run(SHOWCASE, r)).collect()
     }
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
@@ -355,7 +344,10 @@ impl Experiment for SiTrace {
             })
             .collect();
         series.push(Series {
-            label: format!("replicate 0 (fig1a/b); pale: replicates 1–{}", groups.len() - 1),
+            label: match groups.len() {
+                1 => "replicate 0 (fig1a/b)".into(),
+                n => format!("replicate 0 (fig1a/b); pale: replicates 1–{}", n - 1),
+            },
             points: groups[0].iter().map(|r| (r.t, r.si)).collect(),
             ..Series::default()
         });
@@ -403,10 +395,18 @@ pub(super) fn sorts(start: &Point, end: &Point) -> Claim {
         "1",
         CLAIM_1,
         format!(
-            "over the point's replicates: the 95 % interval of SI(0) lies within 0.5 ± {MIXED_BAND}, and that of SI at t_end (mean over the final fifth of each run) above {}",
-            0.5 + WELL_ABOVE
+            "over the point's replicates: the 95 % interval of SI(0) lies within 0.5 ± {MIXED_BAND}, and {}",
+            sorted_well_rule()
         ),
         vec![ClaimPart::of("SI(0)", within(start, 0.5, MIXED_BAND)), sorted_well(end)],
+    )
+}
+
+/// The rule of claim 1's second half.
+pub(super) fn sorted_well_rule() -> String {
+    format!(
+        "the 95 % interval of SI at t_end (mean over the final fifth of each run) lies above {}",
+        0.5 + WELL_ABOVE
     )
 }
 
@@ -420,14 +420,19 @@ struct SiGrid {
     versus_contractile: bool,
 }
 
-/// The curves of a Fig. 1 grid: SI vs ζc (x = ζc) for each ζe, or SI vs ζe for each ζc.
-pub(super) fn grid_series(rows: &[MixtureRow], versus_contractile: bool) -> Vec<Series> {
-    let series = |label: String, points: Vec<Point>| Series {
+/// A curve drawn as its points' means with standard-error bars.
+pub(super) fn mean_and_error(label: String, points: Vec<Point>) -> Series {
+    Series {
         label,
         points: points.iter().map(|p| (p.x, p.mean())).collect(),
         errors: points.iter().map(Point::se).collect(),
         ..Series::default()
-    };
+    }
+}
+
+/// The curves of a Fig. 1 grid: SI vs ζc (x = ζc) for each ζe, or SI vs ζe for each ζc.
+pub(super) fn grid_series(rows: &[MixtureRow], versus_contractile: bool) -> Vec<Series> {
+    let series = mean_and_error;
     if versus_contractile {
         distinct(rows, |r| r.zeta_extensile)
             .into_iter()
@@ -476,7 +481,7 @@ impl Experiment for SiGrid {
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         Ok(mixture_rows(FAMILY, plan, index, run))
     }
-    fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
+    fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let name = self.name();
         let rows: Vec<MixtureRow> = table.records(&out.join(format!("{name}.csv")))?;
         let n = distinct(&rows, |r| r.replicate as f64).len();
@@ -485,8 +490,7 @@ impl Experiment for SiGrid {
             &LinePlot {
                 title: format!(
                     "SI at t_end = {} ({} cells; mean ± s.e. of {n} replicates)",
-                    runs[0].config().t_end,
-                    rows[0].n_cells
+                    rows[0].t_end, rows[0].n_cells
                 ),
                 x_label: if self.versus_contractile {
                     "ζc".into()

@@ -6,7 +6,7 @@
 //! are the `fig1` family's, so where it shares a point with the fig1 grid its replicates
 //! are that point's first ones.
 //!
-//! The map marks, on each ζe row, the |ζc| of the highest mean SI: where that is not the
+//! The map marks, on each row of ζe > 0, the |ζc| of the highest mean SI: where that is not the
 //! strongest |ζc|, SI stops rising with |ζc| there, which is where claim 2 fails. It
 //! carries no claim of the paper (the CSV holds every run for judging it by other rules).
 
@@ -59,7 +59,7 @@ impl Experiment for SiMap {
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         Ok(mixture_rows(FAMILY, plan, index, run))
     }
-    fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
+    fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<MixtureRow> = table.records(&out.join("fig1-map.csv"))?;
         let zes = distinct(&rows, |r| r.zeta_extensile);
         // Columns by |ζc| ascending.
@@ -102,8 +102,7 @@ impl Experiment for SiMap {
             &HeatMap {
                 title: format!(
                     "SI at t_end = {} ({} cells, mean of {n} replicates)",
-                    runs[0].config().t_end,
-                    rows[0].n_cells
+                    rows[0].t_end, rows[0].n_cells
                 ),
                 x_label: "|ζc|".into(),
                 y_label: "ζe".into(),
@@ -116,6 +115,16 @@ impl Experiment for SiMap {
                 marks_label: "highest SI of the row: beyond it SI stops rising with |ζc|".into(),
             },
         )
+    }
+    /// A point of the map's own (not on the fig1 grid, whose runs fig1d's spot checks
+    /// cover), with both activities on.
+    fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {
+        let own = sweep(s, None).points.into_iter().find(|&(ze, zc)| {
+            ze > 0.0 && zc < 0.0 && !(fig1::PAPER_ZETA_E.contains(&ze) && fig1::PAPER_ZETA_C.contains(&zc))
+        });
+        own.and_then(|p| plan.iter().position(|c| (c.zeta_extensile, c.zeta_contractile) == p))
+            .into_iter()
+            .collect()
     }
     fn judge(&self, _: &Table, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![])

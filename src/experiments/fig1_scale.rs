@@ -1,19 +1,21 @@
 //! The Fig. 1 scale study (beyond the paper): does the reduced scale judge claims 1–3 as
-//! longer and larger runs do? It runs, with independent replicates (seed family
+//! longer and larger runs do? It runs, with 3 independent replicates (seed family
 //! `fig1-scale`, so none shares a tissue with the reduced runs):
-//! - **longer**: the reduced tissue (16 × 16) on the whole grid to t = 10⁵ (five times
-//!   the reduced t_end), each run also read at the earlier horizons of `HORIZONS` — a run
+//! - **longer**: the reduced tissue (16 × 16) on the whole grid to t = 5×10⁴ (5/3 of the
+//!   reduced t_end), each run also read at the earlier horizons of `horizons` — a run
 //!   read at horizon h is exactly the run that would have stopped at h;
-//! - **larger**: the paper's tissue (32 × 32) at the claims' critical points (the ζe = 0.8
-//!   curve of claim 2, the ζc = −0.8 curve of claim 3, and claim 1's point);
+//! - **larger**: the paper's tissue (32 × 32) to the reduced t_end at the claims'
+//!   critical points: the largest ζe's curve (claim 2) and the strongest ζc's (claim 3);
 //!
-//! and judges claims 1–3 on each (setup, horizon) with the rules of `fig1`, next to the
-//! reduced scale itself. Its verdict per setup: every part of claims 1–3 that both judge
-//! gets the same verdict there as at the reduced scale; its numbers give the Kendall τ of
-//! the grid points' ranking (by mean SI) against the reduced scale's.
+//! and judges claims 1 (its SI at t_end), 2 and 3 on each (setup, horizon) with the
+//! rules of `fig1`, next to the reduced scale itself, one claim part per (setup, curve).
+//! A last claim, `ranking`, asks per setup whether any pair of grid points that the
+//! reduced scale orders significantly is ordered significantly the other way there, and
+//! gives Kendall's τ of the point means against the reduced scale's.
 //!
-//! This is how the reduced t_end was picked (see the README's table): the ranking and
-//! the verdicts of the longer runs read at horizon h stop changing from h = REDUCED_T_END on.
+//! This is how the reduced t_end was picked (fig1.rs and the README give the numbers):
+//! read at t ≥ 2×10⁴ the longer runs reverse no significantly ordered pair, and from
+//! 3×10⁴ on hardly any pair is left unresolved.
 
 use super::fig1::{self, interior_maximum_in_extensility, monotonic_in_contractility, sorted_well, SHOWCASE};
 use super::stats::{kendall_tau, Contrast, Point};
@@ -21,7 +23,7 @@ use super::sweep::{curve, distinct, mixture_point, replicate_index, replicate_se
 use super::{Claim, ClaimPart, Experiment, Scale, Table, Verdict};
 use crate::error::Result;
 use crate::jobs::RunData;
-use crate::plot::{line_plots, LinePlot, Series};
+use crate::plot::{line_plots, LinePlot};
 use crate::run::RunConfig;
 use std::path::Path;
 
@@ -98,10 +100,8 @@ fn longer(s: Scale) -> MixtureSweep {
 fn larger(s: Scale) -> MixtureSweep {
     let p = scale(s);
     let grid = fig1::scale(s_or_reduced(s));
-    let (top_e, top_c) = (
-        *grid.zeta_extensile.last().expect("a grid"),
-        *grid.zeta_contractile.last().expect("a grid"),
-    );
+    let top_e = grid.zeta_extensile.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let top_c = grid.zeta_contractile.iter().copied().fold(f64::INFINITY, f64::min);
     let mut points: Vec<(f64, f64)> = grid.zeta_contractile.iter().map(|&zc| (top_e, zc)).collect();
     for ze in grid.zeta_extensile {
         if !points.contains(&(*ze, top_c)) {
@@ -159,7 +159,7 @@ fn claims_of(rows: &[MixtureRow], full_e: &[f64], full_c: &[f64]) -> Vec<Claim> 
         claims.push(Claim::from_parts(
             "1",
             fig1::CLAIM_1,
-            format!("SI at t_end as in fig1c ({})", fig1::sorts(&end, &end).rule),
+            format!("the second half of fig1c's rule: {}", fig1::sorted_well_rule()),
             vec![sorted_well(&end)],
         ));
     }
@@ -252,13 +252,11 @@ impl Experiment for ScaleStudy {
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-        let mut own = [longer(s), larger(s)];
+        let mut arms = [reduced(s), longer(s), larger(s)];
         if let Some(k) = seeds {
-            own.iter_mut().for_each(|sw| sw.replicates = k);
+            arms.iter_mut().for_each(|sw| sw.replicates = k);
         }
-        let mut runs = reduced(s).runs();
-        runs.extend(own.iter().flat_map(MixtureSweep::runs));
-        runs
+        arms.iter().flat_map(MixtureSweep::runs).collect()
     }
     fn rows(&self, s: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
@@ -298,15 +296,7 @@ impl Experiment for ScaleStudy {
             |title: String, x_label: &str, fixed: &dyn Fn(&MixtureRow) -> bool, x: &dyn Fn(&MixtureRow) -> f64| {
                 let series = setups(&rows)
                     .into_iter()
-                    .map(|(label, rows)| {
-                        let points = curve(&rows, fixed, x);
-                        Series {
-                            label,
-                            points: points.iter().map(|p| (p.x, p.mean())).collect(),
-                            errors: points.iter().map(Point::se).collect(),
-                            ..Series::default()
-                        }
-                    })
+                    .map(|(label, rows)| fig1::mean_and_error(label, curve(&rows, fixed, x)))
                     .filter(|s| s.points.len() > 1)
                     .collect();
                 LinePlot {
@@ -339,8 +329,11 @@ impl Experiment for ScaleStudy {
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
         let rows: Vec<MixtureRow> = table.records(source)?;
         let all = setups(&rows);
-        let Some((_, reference)) = all.first() else {
-            return Ok(vec![]);
+        let Some((_, reference)) = all.first().filter(|(label, _)| label.starts_with("reduced")) else {
+            return Err(crate::error::Error::BadData {
+                path: source.into(),
+                message: "no rows of the reduced scale (family fig1) to compare with".into(),
+            });
         };
         let (full_e, full_c) = (
             distinct(reference, |r| r.zeta_extensile),

@@ -168,10 +168,12 @@ pub trait Experiment: Sync {
     /// The claims, judged from the table alone (`source` names it in errors).
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>>;
     /// The runs (indices into `plan`) that `verify` simulates afresh to show that a
-    /// committed table comes from the current code: by default the first and the last.
+    /// committed table comes from the current code: by default the middle one and the
+    /// last (in a sweep the first is usually a passive point, which tests little).
     fn spot_checks(&self, _scale: Scale, plan: &[RunConfig]) -> Vec<usize> {
-        let mut v = vec![0, plan.len().saturating_sub(1)];
+        let mut v = vec![plan.len() / 2, plan.len().saturating_sub(1)];
         v.dedup();
+        v.retain(|&i| i < plan.len());
         v
     }
 }
@@ -367,31 +369,56 @@ struct Committed {
     plan: Vec<RunConfig>,
 }
 
-fn mismatch(path: &Path, name: &str, message: String) -> Error {
+fn mismatch(path: &Path, name: &str, scale: Scale, message: String) -> Error {
     Error::BadData {
         path: path.into(),
-        message: format!("{message}; remake it with `cellsort figure {name}` and commit the result"),
+        message: format!(
+            "{message}; remake it with `cellsort figure {name} --scale {}` and commit the result",
+            scale.name()
+        ),
     }
+}
+
+/// The columns a table row may carry that follow from its run's config or record alone:
+/// checked for every row of every run, without simulating.
+const IDENTITY_COLUMNS: [&str; 5] = [
+    "seed",
+    "zeta_extensile",
+    "zeta_contractile",
+    "n_cells",
+    "final_state_sha256",
+];
+
+fn identity_columns(config: &RunConfig, run: &RunRef) -> [(&'static str, String); 5] {
+    [
+        ("seed", config.seed.to_string()),
+        ("zeta_extensile", Table::cell(config.zeta_extensile)),
+        ("zeta_contractile", Table::cell(config.zeta_contractile)),
+        ("n_cells", (config.lattice[0] * config.lattice[1]).to_string()),
+        ("final_state_sha256", run.final_state_sha256.clone()),
+    ]
 }
 
 /// Reads an experiment's committed `NAME.claims.json` and `NAME.csv` from `dir` and checks,
 /// without simulating, that they are the current code's description of `scale`: the
-/// claims file is at that scale without a replicate override, lists exactly the runs the
-/// experiment asks for (by config sha256, in order), the table has rows of each of them,
-/// and its claims are what the table gives.
+/// claims file names this experiment at that scale, without a replicate override, with
+/// its current caption and scale note; it lists exactly the runs the experiment asks
+/// for (by config sha256, in order); the table has rows of each of them, in run order,
+/// whose seed, activities, size and final-state sha256 (where the table has them) are
+/// those runs'; and its claims are what the table gives.
 fn read_committed(exp: &dyn Experiment, scale: Scale, dir: &Path) -> Result<Committed> {
     let name = exp.name();
     let claims_path = dir.join(format!("{name}.claims.json"));
     let csv_path = dir.join(format!("{name}.csv"));
+    let stale = |path: &Path, message: String| mismatch(path, name, scale, message);
     let text = std::fs::read_to_string(&claims_path).map_err(|e| Error::io(&claims_path, e))?;
     let file: ClaimsFile = serde_json::from_str(&text).map_err(|e| Error::BadData {
         path: claims_path.clone(),
         message: format!("not a claims file: {e}"),
     })?;
     if file.scale != scale || file.seeds.is_some() {
-        return Err(mismatch(
+        return Err(stale(
             &claims_path,
-            name,
             format!(
                 "made at scale {}{}, not at scale {} with its default replicates",
                 file.scale.name(),
@@ -400,11 +427,16 @@ fn read_committed(exp: &dyn Experiment, scale: Scale, dir: &Path) -> Result<Comm
             ),
         ));
     }
+    if file.experiment != name || file.caption != exp.caption() || file.scale_note != exp.scale_note(scale) {
+        return Err(stale(
+            &claims_path,
+            "its experiment name, caption or scale note is not the current code's".into(),
+        ));
+    }
     let plan = exp.runs(scale, None);
     if file.runs.len() != plan.len() {
-        return Err(mismatch(
+        return Err(stale(
             &claims_path,
-            name,
             format!(
                 "lists {} runs; the current code's {name} has {}",
                 file.runs.len(),
@@ -415,9 +447,8 @@ fn read_committed(exp: &dyn Experiment, scale: Scale, dir: &Path) -> Result<Comm
     if let Some(i) = (0..plan.len())
         .find(|&i| file.runs[i].config_sha256 != crate::run::sha256_hex(plan[i].canonical_json().as_bytes()))
     {
-        return Err(mismatch(
+        return Err(stale(
             &claims_path,
-            name,
             format!(
                 "run {i} has another config than the current code's run {i} of {name} (seed {})",
                 plan[i].seed
@@ -425,23 +456,44 @@ fn read_committed(exp: &dyn Experiment, scale: Scale, dir: &Path) -> Result<Comm
         ));
     }
     let table = Table::read(&csv_path)?;
-    let runs = table.runs(&csv_path)?;
-    if runs != (0..plan.len()).collect::<Vec<_>>() {
-        return Err(mismatch(
+    let runs = table.run_column(&csv_path)?;
+    // Rows come run by run, in order: each row's run is the previous row's or the next.
+    let mut previous: Option<usize> = None;
+    for (row, &run) in runs.iter().enumerate() {
+        let next = previous.map_or(0, |p| p + 1);
+        if Some(run) != previous && run != next {
+            return Err(stale(
+                &csv_path,
+                format!("row {}: run {run} out of order (expected run {next})", row + 2),
+            ));
+        }
+        previous = Some(run);
+    }
+    let count = previous.map_or(0, |p| p + 1);
+    if count != plan.len() {
+        return Err(stale(
             &csv_path,
-            name,
-            format!(
-                "holds rows of {} distinct runs, not of each of the {} runs",
-                runs.len(),
-                plan.len()
-            ),
+            format!("holds rows of {count} runs, not of each of the {} runs", plan.len()),
         ));
+    }
+    for column in IDENTITY_COLUMNS {
+        let Some(values) = table.column(column) else { continue };
+        if let Some(row) = (0..values.len()).find(|&k| {
+            let run = runs[k];
+            identity_columns(&plan[run], &file.runs[run])
+                .iter()
+                .any(|(c, v)| *c == column && v != values[k])
+        }) {
+            return Err(stale(
+                &csv_path,
+                format!("row {}: its `{column}` is not that of run {}", row + 2, runs[row]),
+            ));
+        }
     }
     let claims = exp.judge(&table, &csv_path)?;
     if claims != file.claims {
-        return Err(mismatch(
+        return Err(stale(
             &claims_path,
-            name,
             "its claims are not what its table gives under the current rules".into(),
         ));
     }
@@ -490,6 +542,7 @@ pub fn verify_committed(
     for (&(k, i), run) in checks.iter().zip(&fresh) {
         let c = &committed[k];
         let name = experiments[k].name();
+        let stale = |path: &Path, message: String| mismatch(path, name, scale, message);
         let what = format!(
             "run {i} of {name} (ζe = {}, ζc = {}, seed {})",
             run.config().zeta_extensile,
@@ -497,20 +550,18 @@ pub fn verify_committed(
             run.config().seed
         );
         if run.record.final_state_sha256 != c.file.runs[i].final_state_sha256 {
-            return Err(mismatch(
+            return Err(stale(
                 &c.claims_path,
-                name,
                 format!(
-                    "{what} re-simulated ends in another state (sha256 {} , committed {})",
+                    "{what} re-simulated ends in another state (sha256 {}, committed {})",
                     run.record.final_state_sha256, c.file.runs[i].final_state_sha256
                 ),
             ));
         }
         let rows = experiments[k].rows(scale, &c.plan, i, run)?;
         if rows != c.table.run_rows(i) {
-            return Err(mismatch(
+            return Err(stale(
                 &c.csv_path,
-                name,
                 format!("{what} re-simulated gives other rows than the committed ones"),
             ));
         }

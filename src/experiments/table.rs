@@ -2,7 +2,8 @@
 //! claims are judged on. Its first column, `run`, is the index of the run (in the
 //! experiment's run list) each row comes from; every row comes from exactly one run, so a
 //! committed table can be checked run by run against re-simulated runs. Values are
-//! written in their shortest exact form, so equal text means equal bits.
+//! written in their shortest exact form, so equal text means equal bits (NaN payloads
+//! aside).
 
 use crate::error::{Error, Result};
 use serde::de::DeserializeOwned;
@@ -111,23 +112,33 @@ impl Table {
         }
     }
 
-    /// The distinct run indices, ascending; an error names a row whose `run` is not an index.
-    pub fn runs(&self, source: &Path) -> Result<Vec<usize>> {
+    /// Each row's run index; an error names a row whose `run` is not an index.
+    pub fn run_column(&self, source: &Path) -> Result<Vec<usize>> {
         if self.header.first().map(String::as_str) != Some("run") {
             return Err(bad(source, "the first column is not `run`"));
         }
-        let mut runs = self
-            .rows
+        self.rows
             .iter()
             .enumerate()
             .map(|(i, r)| {
                 r[0].parse::<usize>()
                     .map_err(|_| bad(source, format!("row {}: run `{}` is not an index", i + 2, r[0])))
             })
-            .collect::<Result<Vec<usize>>>()?;
-        runs.sort_unstable();
-        runs.dedup();
-        Ok(runs)
+            .collect()
+    }
+
+    /// A column's values, by name.
+    pub fn column(&self, name: &str) -> Option<Vec<&str>> {
+        let k = self.header.iter().position(|h| h == name)?;
+        Some(self.rows.iter().map(|r| r[k].as_str()).collect())
+    }
+
+    /// A number as a table writes it (shortest exact form).
+    pub fn cell(value: f64) -> String {
+        let mut w = csv::WriterBuilder::new().has_headers(false).from_writer(Vec::new());
+        w.serialize([value]).expect("in memory");
+        let text = String::from_utf8(w.into_inner().expect("in memory")).expect("CSV is UTF-8");
+        text.trim_end().to_string()
     }
 
     /// The rows as typed records (columns by name; extra columns such as `run` ignored).
@@ -179,7 +190,11 @@ mod tests {
         assert!(text.starts_with("run,x,name\n0,0.30000000000000004,a\n"), "{text}");
         let back = Table::parse(&text, Path::new("t.csv")).unwrap();
         assert_eq!(back, t);
-        assert_eq!(back.runs(Path::new("t.csv")).unwrap(), vec![0, 1]);
+        assert_eq!(back.run_column(Path::new("t.csv")).unwrap(), vec![0, 1, 1]);
+        assert_eq!(back.column("name").unwrap(), vec!["a", "b, with comma", "c"]);
+        assert_eq!(back.column("x").unwrap()[0], Table::cell(0.1 + 0.2));
+        assert_eq!(Table::cell(0.0), "0.0");
+        assert_eq!(Table::cell(-0.4), "-0.4");
         assert_eq!(back.run_rows(1), Table::of(&b));
         let rows: Vec<Row> = back.records(Path::new("t.csv")).unwrap();
         assert_eq!(rows[0], a[0]);

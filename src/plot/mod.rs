@@ -307,7 +307,7 @@ pub struct HeatMap {
     /// The colour scale's ends.
     pub range: (f64, f64),
     pub colour_label: String,
-    /// Cells (column, row) ringed in black and joined by a dashed line, in order.
+    /// Cells (column, row) ringed in black and joined by a line, in order.
     pub marks: Vec<(usize, usize)>,
     /// The marks' legend entry.
     pub marks_label: String,
