@@ -16,13 +16,14 @@
 //!
 //! Why the reduced scale judges what longer runs would (measured by the scale study,
 //! `fig1_scale`, on 3 independent replicates of every grid point run to 5×10⁴ and read at
-//! 1, 2, 3, 4 and 5×10⁴): no pair of points significantly ordered at 5×10⁴ is
-//! significantly reversed at any horizon from 2×10⁴ on, and at 3×10⁴ only 9 of those
-//! 186 pairs are not yet significantly ordered (20 at 2×10⁴; Kendall τ of the point means
-//! against 5×10⁴: 0.89 at 2×10⁴, 0.92 at 3×10⁴, 0.97 at 4×10⁴). So t_end = 3×10⁴ ranks
-//! where the points end rather than how fast they get there (at 2×10⁴ the strongly
+//! 1, 2, 3, 4 and 5×10⁴): of the 324 pairs of points significantly ordered at 5×10⁴, none
+//! is significantly reversed at any time from 2×10⁴ on, and the pairs not yet
+//! significantly ordered fall from 84 (10⁴) and 43 (2×10⁴) to 15 (3×10⁴) and 10 (4×10⁴);
+//! Kendall τ of the point means against 5×10⁴ is 0.78, 0.90, 0.93, 0.99. So t_end = 3×10⁴
+//! ranks where the points end rather than how fast they get there (at 2×10⁴ the strongly
 //! contractile, strongly extensile points still lag: SI at (0.4, −0.8) is 0.69 at 2×10⁴
-//! and 0.80 at 5×10⁴). The study's table of verdicts per horizon is in the README.
+//! and 0.80 at 5×10⁴). Every claim verdict, curve by curve, is the same at the reduced
+//! scale as in the longer runs at every time from 2×10⁴ to 5×10⁴ (README: the table).
 //!
 //! Why 5 replicates: SI at t_end varies from seed to seed by about 0.025 (pooled standard
 //! deviation over the active grid points, 3 replicates each, at every horizon); the

@@ -163,7 +163,12 @@ fn points(rows: &[MixtureRow]) -> Vec<((f64, f64), Point)> {
 /// significantly ordered one way in the reference and significantly the other way in the
 /// setup (each a 95 % Welch interval of the difference excluding zero). Reports Kendall's
 /// τ of the point means too.
-fn same_ranking(label: &str, reference: &[((f64, f64), Point)], here: &[((f64, f64), Point)]) -> ClaimPart {
+fn same_ranking(
+    label: &str,
+    reference_name: &str,
+    reference: &[((f64, f64), Point)],
+    here: &[((f64, f64), Point)],
+) -> ClaimPart {
     let common: Vec<(&Point, &Point)> = reference
         .iter()
         .filter_map(|(k, a)| here.iter().find(|(q, _)| q == k).map(|(_, b)| (a, b)))
@@ -172,12 +177,13 @@ fn same_ranking(label: &str, reference: &[((f64, f64), Point)], here: &[((f64, f
         let (lo, hi) = Contrast::difference(a, b).interval();
         (lo > 0.0) as i32 - (hi < 0.0) as i32
     };
-    let (mut ordered, mut reversed) = (0, 0);
+    let (mut ordered, mut reversed, mut unresolved) = (0, 0, 0);
     for i in 0..common.len() {
         for j in i + 1..common.len() {
             let (r, h) = (sign(common[i].0, common[j].0), sign(common[i].1, common[j].1));
             ordered += (r != 0) as usize;
             reversed += (r != 0 && h == -r) as usize;
+            unresolved += (r != 0 && h == 0) as usize;
         }
     }
     let (a, b): (Vec<f64>, Vec<f64>) = common.iter().map(|(a, b)| (a.mean(), b.mean())).unzip();
@@ -185,7 +191,7 @@ fn same_ranking(label: &str, reference: &[((f64, f64), Point)], here: &[((f64, f
         scope: label.into(),
         verdict: Verdict::from_bool(ordered > 0 && reversed == 0),
         numbers: format!(
-            "Kendall τ of the mean SI of {} common points {:.2}; of {ordered} pairs significantly ordered at the reduced scale, {reversed} significantly reversed here",
+            "Kendall τ of the mean SI of {} common points {:.2}; of {ordered} pairs significantly ordered {reference_name}, {reversed} significantly reversed here, {unresolved} not significantly ordered here",
             common.len(),
             kendall_tau(&a, &b)
         ),
@@ -330,9 +336,23 @@ impl Experiment for ScaleStudy {
             "no pair of common points significantly ordered (95 % Welch interval of the difference) at the reduced scale is significantly ordered the other way in the setup".into(),
             all.iter()
                 .skip(1)
-                .map(|(label, rows)| same_ranking(label, &reference_points, &points(rows)))
+                .map(|(label, rows)| same_ranking(label, "at the reduced scale", &reference_points, &points(rows)))
                 .collect(),
         ));
+        // How the ranking settles with time: each horizon of the longer runs against their
+        // last (the same runs, so a pair ordered there and not yet here is still sorting).
+        if let Some(((last_label, last_rows), earlier)) = all[1..].split_last() {
+            let last_points = points(last_rows);
+            claims.push(Claim::from_parts(
+                "settled",
+                &format!("the ranking of the grid points at each earlier horizon is the one at {last_label}"),
+                format!("no pair of points significantly ordered (95 % Welch interval) at {last_label} is significantly ordered the other way at the earlier horizon; the pairs not yet ordered show how far the ranking has settled"),
+                earlier
+                    .iter()
+                    .map(|(label, rows)| same_ranking(label, &format!("at {last_label}"), &last_points, &points(rows)))
+                    .collect(),
+            ));
+        }
         Ok(claims)
     }
 }
