@@ -7,13 +7,15 @@
 //! are that point's first ones.
 //!
 //! The map marks, on each row of ζe > 0, the |ζc| of the highest mean SI: where that is not the
-//! strongest |ζc|, SI stops rising with |ζc| there, which is where claim 2 fails. It
-//! carries no claim of the paper (the CSV holds every run for judging it by other rules).
+//! strongest |ζc|, SI stops rising with |ζc| there. It judges claim 2's rule on every
+//! row (the paper's claim, on a finer grid than the paper's), so the verdicts say where
+//! the claim stops holding; with 3 replicates a row's highest mean is only as sharp as
+//! their error (the CSV holds every run for judging it by other rules).
 
 use super::fig1::{self, FAMILY};
 use super::stats::mean;
 use super::sweep::{distinct, mixture_rows, MixtureRow, MixtureSweep};
-use super::{Claim, Experiment, Scale, Table};
+use super::{Claim, Experiment, Scale, Table, Verdict};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{heat_map, HeatMap};
@@ -97,6 +99,20 @@ impl Experiment for SiMap {
             })
             .collect();
         let n = distinct(&rows, |r| r.replicate as f64).len();
+        let failing: Vec<String> = fig1::monotonic_in_contractility(&rows)
+            .parts
+            .iter()
+            .filter(|p| p.verdict != Verdict::Pass)
+            .map(|p| p.scope.trim_start_matches("ζe = ").to_string())
+            .collect();
+        let verdict = if failing.is_empty() {
+            "claim 2's rule (SI rises with |ζc|) holds on every row".to_string()
+        } else {
+            format!(
+                "claim 2's rule (SI rises with |ζc|) fails at ζe = {}",
+                failing.join(", ")
+            )
+        };
         heat_map(
             &out.join("fig1-map.svg"),
             &HeatMap {
@@ -112,7 +128,7 @@ impl Experiment for SiMap {
                 range: (0.45, 0.95),
                 colour_label: "SI".into(),
                 marks,
-                marks_label: "highest SI of the row: beyond it SI stops rising with |ζc|".into(),
+                marks_label: format!("highest mean SI of the row: beyond it SI stops rising with |ζc|; {verdict}"),
             },
         )
     }
@@ -126,7 +142,9 @@ impl Experiment for SiMap {
             .into_iter()
             .collect()
     }
-    fn judge(&self, _: &Table, _: &Path) -> Result<Vec<Claim>> {
-        Ok(vec![])
+    /// Claim 2's rule on every row of the map (beyond the paper's grid): where it holds.
+    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
+        let rows: Vec<MixtureRow> = table.records(source)?;
+        Ok(vec![fig1::monotonic_in_contractility(&rows)])
     }
 }

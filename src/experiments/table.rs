@@ -206,7 +206,7 @@ mod tests {
     fn bad_tables_are_named_errors() {
         let wrong = Table::parse("run,x,name\nzero,1,a\n", Path::new("t.csv")).unwrap();
         assert!(wrong
-            .runs(Path::new("t.csv"))
+            .run_column(Path::new("t.csv"))
             .unwrap_err()
             .to_string()
             .contains("row 2"));
