@@ -1,11 +1,14 @@
 //! The Fig. 1 scale study (beyond the paper): does the reduced scale judge claims 1–3 as
-//! longer runs do? It runs the reduced tissue (16 × 16) on the whole grid, with 3
-//! independent replicates per point (seed family `fig1-scale`, so none shares a tissue
-//! with the reduced runs), to t = 5×10⁴ (5/3 of the reduced t_end), and reads each run
-//! at the horizons of `horizons` too — a run read at horizon h is exactly the run that
-//! would have stopped at h. It judges claims 1 (its SI at t_end), 2 and 3 on each
-//! horizon with the rules of `fig1`, next to the reduced scale itself, one claim part
-//! per (setup, curve).
+//! longer and larger runs do? It runs, with 3 independent replicates (seed family
+//! `fig1-scale`, so none shares a tissue with the reduced runs):
+//! - **longer**: the reduced tissue (16 × 16) on the whole grid to t = 5×10⁴ (5/3 of the
+//!   reduced t_end), each run also read at the earlier horizons of `horizons` — a run
+//!   read at horizon h is exactly the run that would have stopped at h;
+//! - **larger**: the paper's tissue (32 × 32) to the reduced t_end at the claims'
+//!   critical points: the largest ζe's curve (claim 2) and the strongest ζc's (claim 3);
+//!
+//! and judges claims 1 (its SI at t_end), 2 and 3 on each (setup, horizon) with the
+//! rules of `fig1`, next to the reduced scale itself, one claim part per (setup, curve).
 //! A last claim, `ranking`, asks per setup whether any pair of grid points that the
 //! reduced scale orders significantly is ordered significantly the other way there, and
 //! gives Kendall's τ of the point means against the reduced scale's.
@@ -34,6 +37,9 @@ struct StudyScale {
     longer_lattice: [usize; 2],
     longer_t_end: f64,
     horizons: &'static [f64],
+    /// The larger runs: lattice and t_end.
+    larger_lattice: [usize; 2],
+    larger_t_end: f64,
 }
 
 fn scale(s: Scale) -> StudyScale {
@@ -44,12 +50,16 @@ fn scale(s: Scale) -> StudyScale {
             longer_lattice: [16, 16],
             longer_t_end: 5e4,
             horizons: &[1e4, 2e4, 3e4, 4e4, 5e4],
+            larger_lattice: [32, 32],
+            larger_t_end: fig1::REDUCED_T_END,
         },
         Scale::Smoke => StudyScale {
             replicates: 3,
             longer_lattice: [6, 6],
             longer_t_end: 100.0,
             horizons: &[50.0, 100.0],
+            larger_lattice: [8, 8],
+            larger_t_end: 50.0,
         },
     }
 }
@@ -85,12 +95,35 @@ fn longer(s: Scale) -> MixtureSweep {
     study_sweep(s, p.longer_lattice, p.longer_t_end, reduced(s).points)
 }
 
+/// The larger runs' points: the largest ζe's curve (claim 2) and the strongest ζc's
+/// curve (claim 3).
+fn larger(s: Scale) -> MixtureSweep {
+    let p = scale(s);
+    let grid = fig1::scale(s_or_reduced(s));
+    let top_e = grid.zeta_extensile.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let top_c = grid.zeta_contractile.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut points: Vec<(f64, f64)> = grid.zeta_contractile.iter().map(|&zc| (top_e, zc)).collect();
+    for ze in grid.zeta_extensile {
+        if !points.contains(&(*ze, top_c)) {
+            points.push((*ze, top_c));
+        }
+    }
+    study_sweep(s, p.larger_lattice, p.larger_t_end, points)
+}
+
 pub struct ScaleStudy;
 
-/// The rows of each setup (the reduced scale, then the longer runs at each horizon).
+/// The rows of each setup (reduced; longer at each horizon; larger), the reduced scale first.
 fn setups(rows: &[MixtureRow]) -> Vec<(String, Vec<MixtureRow>)> {
+    let reduced_cells = rows.iter().find(|r| r.family == fig1::FAMILY).map(|r| r.n_cells);
     let label = |r: &MixtureRow| {
-        let which = if r.family == fig1::FAMILY { "reduced" } else { "longer" };
+        let which = if r.family == fig1::FAMILY {
+            "reduced"
+        } else if Some(r.n_cells) == reduced_cells {
+            "longer"
+        } else {
+            "larger"
+        };
         format!("{which}: {} cells, t = {}", r.n_cells, r.t_end)
     };
     let mut out: Vec<(String, Vec<MixtureRow>)> = Vec::new();
@@ -203,17 +236,20 @@ impl Experiment for ScaleStudy {
         "fig1-scale"
     }
     fn caption(&self) -> &'static str {
-        "scale study: claims 1–3 judged on longer runs than the reduced scale's, read at several times (beyond the paper)"
+        "scale study: claims 1–3 judged on longer and larger runs than the reduced scale's (beyond the paper)"
     }
     fn scale_note(&self, s: Scale) -> String {
         let p = scale(s);
         let n = |l: [usize; 2]| l[0] * l[1];
         format!(
-            "the reduced fig1 grid, against {} more replicates of it with seeds of their own: {} cells to t = {} (read at t = {}){}",
+            "the reduced fig1 grid, against {} replicates of: {} cells to t = {} on the whole grid (read at t = {}), and {} cells to t = {} at {} points{}",
             p.replicates,
             n(p.longer_lattice),
             p.longer_t_end,
             p.horizons.iter().map(f64::to_string).collect::<Vec<_>>().join(", "),
+            n(p.larger_lattice),
+            p.larger_t_end,
+            larger(s).points.len(),
             if s == Scale::Full {
                 " (defined against the reduced scale: the same at full scale)"
             } else {
@@ -222,7 +258,7 @@ impl Experiment for ScaleStudy {
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-        let mut arms = [reduced(s), longer(s)];
+        let mut arms = [reduced(s), longer(s), larger(s)];
         if let Some(k) = seeds {
             arms.iter_mut().for_each(|sw| sw.replicates = k);
         }
@@ -249,7 +285,9 @@ impl Experiment for ScaleStudy {
             .collect();
         Ok(Table::of(&rows))
     }
-    /// One of the study's own runs: claim 1's point among the longer runs.
+    /// One of the study's own runs: claim 1's point among the longer runs. (A larger run
+    /// costs four times as much; any change to the physics changes every trajectory, and
+    /// the larger runs' configs are checked by their sha256 like every other run's.)
     fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {
         let probe = longer(s).run(SHOWCASE, 0);
         plan.iter().position(|c| *c == probe).into_iter().collect()
@@ -332,7 +370,7 @@ impl Experiment for ScaleStudy {
         let reference_points = points(reference);
         claims.push(Claim::from_parts(
             "ranking",
-            "the longer runs keep the reduced scale's ranking of the grid points by SI at t_end, at every horizon",
+            "the longer and larger runs keep the reduced scale's ranking of the grid points by SI at t_end",
             "no pair of common points significantly ordered (95 % Welch interval of the difference) at the reduced scale is significantly ordered the other way in the setup".into(),
             all.iter()
                 .skip(1)
@@ -341,7 +379,9 @@ impl Experiment for ScaleStudy {
         ));
         // How the ranking settles with time: each horizon of the longer runs against their
         // last (the same runs, so a pair ordered there and not yet here is still sorting).
-        if let Some(((last_label, last_rows), earlier)) = all[1..].split_last() {
+        let longer: Vec<&(String, Vec<MixtureRow>)> =
+            all.iter().filter(|(label, _)| label.starts_with("longer")).collect();
+        if let Some(((last_label, last_rows), earlier)) = longer.split_last().map(|(l, e)| (*l, e)) {
             let last_points = points(last_rows);
             claims.push(Claim::from_parts(
                 "settled",
