@@ -24,6 +24,11 @@
 //! contractile, strongly extensile points still lag: SI at (0.4, −0.8) is 0.69 at 2×10⁴
 //! and 0.80 at 5×10⁴). Every claim verdict, curve by curve, is the same at the reduced
 //! scale as in the longer runs at every time from 2×10⁴ to 5×10⁴ (README: the table).
+//! Why 16 × 16 cells: the study's larger arm (32 × 32, the paper's tissue, to the reduced
+//! t_end, 3 replicates at the 10 points of the ζe = 0.8 and ζc = −0.8 curves) gives the
+//! same verdicts on those curves (claim 2 fails at ζe = 0.8, trend −0.019 per step;
+//! claim 3's peak at ζe = 0.2) and the same ranking (τ = 0.96; none of the 38 pairs the
+//! reduced scale orders significantly reversed or unresolved).
 //!
 //! Why 5 replicates: SI at t_end varies from seed to seed by about 0.025 (pooled standard
 //! deviation over the active grid points, 3 replicates each, at every horizon); the
