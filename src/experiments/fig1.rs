@@ -438,12 +438,11 @@ pub(super) fn mean_and_error(label: String, points: Vec<Point>) -> Series {
 
 /// The curves of a Fig. 1 grid: SI vs ζc (x = ζc) for each ζe, or SI vs ζe for each ζc.
 pub(super) fn grid_series(rows: &[MixtureRow], versus_contractile: bool) -> Vec<Series> {
-    let series = mean_and_error;
     if versus_contractile {
         distinct(rows, |r| r.zeta_extensile)
             .into_iter()
             .map(|ze| {
-                series(
+                mean_and_error(
                     format!("ζe = {ze}"),
                     curve(rows, |r| r.zeta_extensile == ze, |r| r.zeta_contractile),
                 )
@@ -454,7 +453,7 @@ pub(super) fn grid_series(rows: &[MixtureRow], versus_contractile: bool) -> Vec<
             .into_iter()
             .rev()
             .map(|zc| {
-                series(
+                mean_and_error(
                     format!("ζc = {zc}"),
                     curve(rows, |r| r.zeta_contractile == zc, |r| r.zeta_extensile),
                 )

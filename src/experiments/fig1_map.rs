@@ -99,19 +99,17 @@ impl Experiment for SiMap {
             })
             .collect();
         let n = distinct(&rows, |r| r.replicate as f64).len();
-        let failing: Vec<String> = fig1::monotonic_in_contractility(&rows)
+        let claim = fig1::monotonic_in_contractility(&rows);
+        let failing: Vec<&str> = claim
             .parts
             .iter()
             .filter(|p| p.verdict != Verdict::Pass)
-            .map(|p| p.scope.trim_start_matches("ζe = ").to_string())
+            .map(|p| p.scope.as_str())
             .collect();
         let verdict = if failing.is_empty() {
             "claim 2's rule (SI rises with |ζc|) holds on every row".to_string()
         } else {
-            format!(
-                "claim 2's rule (SI rises with |ζc|) fails at ζe = {}",
-                failing.join(", ")
-            )
+            format!("claim 2's rule (SI rises with |ζc|) fails at {}", failing.join(", "))
         };
         heat_map(
             &out.join("fig1-map.svg"),

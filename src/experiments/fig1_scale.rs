@@ -381,7 +381,7 @@ impl Experiment for ScaleStudy {
         // last (the same runs, so a pair ordered there and not yet here is still sorting).
         let longer: Vec<&(String, Vec<MixtureRow>)> =
             all.iter().filter(|(label, _)| label.starts_with("longer")).collect();
-        if let Some(((last_label, last_rows), earlier)) = longer.split_last().map(|(l, e)| (*l, e)) {
+        if let Some(((last_label, last_rows), earlier)) = longer.split_last() {
             let last_points = points(last_rows);
             claims.push(Claim::from_parts(
                 "settled",

@@ -381,14 +381,6 @@ fn mismatch(path: &Path, name: &str, scale: Scale, message: String) -> Error {
 
 /// The columns a table row may carry that follow from its run's config or record alone:
 /// checked for every row of every run, without simulating.
-const IDENTITY_COLUMNS: [&str; 5] = [
-    "seed",
-    "zeta_extensile",
-    "zeta_contractile",
-    "n_cells",
-    "final_state_sha256",
-];
-
 fn identity_columns(config: &RunConfig, run: &RunRef) -> [(&'static str, String); 5] {
     [
         ("seed", config.seed.to_string()),
@@ -476,18 +468,14 @@ fn read_committed(exp: &dyn Experiment, scale: Scale, dir: &Path) -> Result<Comm
             format!("holds rows of {count} runs, not of each of the {} runs", plan.len()),
         ));
     }
-    for column in IDENTITY_COLUMNS {
-        let Some(values) = table.column(column) else { continue };
-        if let Some(row) = (0..values.len()).find(|&k| {
-            let run = runs[k];
-            identity_columns(&plan[run], &file.runs[run])
-                .iter()
-                .any(|(c, v)| *c == column && v != values[k])
-        }) {
-            return Err(stale(
-                &csv_path,
-                format!("row {}: its `{column}` is not that of run {}", row + 2, runs[row]),
-            ));
+    for (row, &run) in runs.iter().enumerate() {
+        for (column, value) in identity_columns(&plan[run], &file.runs[run]) {
+            if table.value(row, column).is_some_and(|v| v != value) {
+                return Err(stale(
+                    &csv_path,
+                    format!("row {}: its `{column}` is not that of run {run}", row + 2),
+                ));
+            }
         }
     }
     let claims = exp.judge(&table, &csv_path)?;

@@ -127,10 +127,11 @@ impl Table {
             .collect()
     }
 
-    /// A column's values, by name.
-    pub fn column(&self, name: &str) -> Option<Vec<&str>> {
+    /// The value of a row (0 = the first after the header) in the column `name`, if
+    /// the table has that column.
+    pub fn value(&self, row: usize, name: &str) -> Option<&str> {
         let k = self.header.iter().position(|h| h == name)?;
-        Some(self.rows.iter().map(|r| r[k].as_str()).collect())
+        Some(self.rows[row][k].as_str())
     }
 
     /// A number as a table writes it (shortest exact form).
@@ -191,8 +192,9 @@ mod tests {
         let back = Table::parse(&text, Path::new("t.csv")).unwrap();
         assert_eq!(back, t);
         assert_eq!(back.run_column(Path::new("t.csv")).unwrap(), vec![0, 1, 1]);
-        assert_eq!(back.column("name").unwrap(), vec!["a", "b, with comma", "c"]);
-        assert_eq!(back.column("x").unwrap()[0], Table::cell(0.1 + 0.2));
+        assert_eq!(back.value(1, "name"), Some("b, with comma"));
+        assert_eq!(back.value(0, "x").unwrap(), Table::cell(0.1 + 0.2));
+        assert_eq!(back.value(0, "y"), None);
         assert_eq!(Table::cell(0.0), "0.0");
         assert_eq!(Table::cell(-0.4), "-0.4");
         assert_eq!(back.run_rows(1), Table::of(&b));
