@@ -24,6 +24,9 @@ pub enum Error {
     WouldOverwrite { path: PathBuf },
     /// A file that should hold cellsort data does not.
     BadData { path: PathBuf, message: String },
+    /// This build may not do what was asked (its results differ from its model
+    /// version's).
+    Refused { message: String },
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;
@@ -67,6 +70,7 @@ impl fmt::Display for Error {
                 path.display()
             ),
             Error::BadData { path, message } => write!(f, "{}: {message}", path.display()),
+            Error::Refused { message } => write!(f, "{message}"),
         }
     }
 }

@@ -27,8 +27,9 @@ pub use jobs::{run_key, Cache, RunData};
 pub use measure::{area_stats, directors, largest_cluster, neighbour_sets, segregation_index, CentreTracker};
 pub use params::ModelParams;
 pub use run::{
-    code_version, execute, random_mixture, sha256_hex, tissue_digest, write_outputs, RunConfig, RunOutput, Sample,
-    TissueState, MODEL_VERSION,
+    check_model_version, code_version, default_checkpoint_every, execute, guard_digest, random_mixture, run_in_dir,
+    sha256_hex, start, tissue_digest, Checkpoint, RunConfig, RunOptions, RunOutput, RunState, Sample, TissueState,
+    MODEL_VERSION,
 };
 pub use sim::{Simulation, Stage, T1Stats};
 pub use tissue::{

@@ -20,6 +20,7 @@ fn options(scale: Scale, dir: &Path) -> FigureOptions {
         out: dir.join("figures"),
         cache: dir.join("cache"),
         progress: false,
+        checkpoint_every: None,
     }
 }
 

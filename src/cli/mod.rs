@@ -68,9 +68,13 @@ enum Command {
         /// The run config (TOML). Every key has a default; omit to run the paper's baseline.
         #[arg(long)]
         config: Option<PathBuf>,
-        /// Output directory (must not already hold a finished run).
+        /// Output directory. It must not hold a finished run; if it holds an unfinished
+        /// run of the same config, the run continues from its last checkpoint.
         #[arg(long)]
         out: PathBuf,
+        /// Steps between checkpoints [default: a hundredth of the run, at least 10⁴].
+        #[arg(long)]
+        checkpoint_every: Option<u64>,
     },
     /// Measure the simulator's speed in ns per cell-step (single thread).
     Bench {
@@ -111,11 +115,18 @@ struct FigureArgs {
     /// The run cache [default: $CELLSORT_CACHE, else ./cache].
     #[arg(long)]
     cache: Option<PathBuf>,
+    /// Steps between the checkpoints of each run [default: a hundredth of the run, at
+    /// least 10⁴].
+    #[arg(long)]
+    checkpoint_every: Option<u64>,
 }
 
 impl FigureArgs {
     fn resolve(self) -> Result<FigureOptions> {
         let jobs = jobs_or_cores(self.jobs)?;
+        if self.checkpoint_every == Some(0) {
+            return Err(Error::invalid("--checkpoint-every", "must be at least 1 step"));
+        }
         Ok(FigureOptions {
             scale: self.scale,
             seeds: self.seeds,
@@ -123,6 +134,7 @@ impl FigureArgs {
             out: self.out.unwrap_or_else(|| default_figures(self.scale)),
             cache: self.cache.unwrap_or_else(crate::jobs::default_cache_dir),
             progress: true,
+            checkpoint_every: self.checkpoint_every,
         })
     }
 }
@@ -151,7 +163,11 @@ fn dispatch(cli: Cli) -> Result<()> {
         }
         Command::Figure { name, opts } => figure(&name, opts.resolve()?),
         Command::Validate { opts, expected, update } => validate(opts.resolve()?, expected, update),
-        Command::Simulate { config, out } => simulate(config, out),
+        Command::Simulate {
+            config,
+            out,
+            checkpoint_every,
+        } => simulate(config, out, checkpoint_every),
         Command::Verify {
             name,
             scale,
@@ -273,26 +289,27 @@ fn verify(name: &str, scale: Scale, figures: &std::path::Path, jobs: Option<usiz
     Ok(())
 }
 
-fn simulate(config: Option<PathBuf>, out: PathBuf) -> Result<()> {
+fn simulate(config: Option<PathBuf>, out: PathBuf, checkpoint_every: Option<u64>) -> Result<()> {
     let config = match config {
         Some(path) => RunConfig::load(&path)?,
         None => RunConfig::default(),
     };
     config.validate()?;
+    if checkpoint_every == Some(0) {
+        return Err(Error::invalid("--checkpoint-every", "must be at least 1 step"));
+    }
     run::ensure_fresh(&out)?;
-    let start = Instant::now();
     let bar = run::progress_bar(config.total_steps());
-    let output = run::execute(&config, &bar)?;
+    let record = run::run_in_dir(&out, &config, run::RunOptions { checkpoint_every }, &bar)?;
     bar.finish_and_clear();
-    let secs = start.elapsed().as_secs_f64();
-    run::write_outputs(&out, &config, &output, secs)?;
-    let last = output.samples.last().expect("at least the initial sample");
+    let samples = run::read_samples(&out.join("timeseries.csv"))?;
+    let last = samples.last().expect("at least the initial sample");
     eprintln!(
         "done: t = {}, SI = {:.3}, T1s = {}, {:.1} s; wrote {}",
         last.t,
         last.si,
         last.t1_count,
-        secs,
+        record.wall_seconds,
         out.display()
     );
     Ok(())

@@ -206,6 +206,8 @@ pub struct FigureOptions {
     pub out: PathBuf,
     pub cache: PathBuf,
     pub progress: bool,
+    /// Steps between the checkpoints of each run [default: a hundredth of the run].
+    pub checkpoint_every: Option<u64>,
 }
 
 /// One run behind a figure.
@@ -250,7 +252,9 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
     }
     let plans: Vec<Vec<RunConfig>> = experiments.iter().map(|e| e.runs(opts.scale, opts.seeds)).collect();
     let all: Vec<RunConfig> = plans.iter().flatten().cloned().collect();
-    let cache = Cache::new(&opts.cache);
+    let cache = Cache::new(&opts.cache).with_options(crate::run::RunOptions {
+        checkpoint_every: opts.checkpoint_every,
+    });
     let data = cache.ensure(&all, opts.jobs, opts.progress)?;
     std::fs::create_dir_all(&opts.out).map_err(|e| Error::io(&opts.out, e))?;
     let mut offset = 0;

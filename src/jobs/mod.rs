@@ -1,22 +1,25 @@
 //! Running many simulations: a content-addressed cache of finished runs and a parallel
-//! executor. A run's key is the sha256 of the model version, a build-time fingerprint
-//! of the simulation sources (build.rs) and its resolved config (which includes the
-//! seed), so a second request for the same run is a cache hit, a changed parameter or
-//! simulator edit re-runs only what changed, and an interrupted sweep resumes where it
-//! stopped. This module owns the cache directory; it never touches figure outputs.
+//! executor. A run's key is the sha256 of the model version and its resolved config
+//! (which includes the seed), so a second request for the same run is a cache hit and
+//! a changed parameter re-runs only what changed. An edit that alters results bumps the
+//! model version, which the determinism guard enforces (`run::check_model_version`,
+//! checked before the cache is used). A run in progress lives in `partial/<key>/`,
+//! checkpointed, so an interrupted sweep resumes each run where it stopped. This module
+//! owns the cache directory; it never touches figure outputs.
 //!
 //! **Invariant:** an entry is used only if its run.json names the same config and its
 //! data files match the sha256 recorded there; otherwise it is set aside and re-run.
+//! **Invariant:** a partial run is computed by one process at a time (a lock file
+//! beside it, released by the OS when its holder dies).
 
 use crate::error::{Error, Result};
 use crate::run::{
-    self, read_samples, RunConfig, RunRecord, Sample, TissueState, DATA_FILES, MODEL_VERSION, SOURCE_FINGERPRINT,
+    self, read_samples, RunConfig, RunOptions, RunRecord, Sample, TissueState, DATA_FILES, MODEL_VERSION,
 };
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 /// A finished run, read back from the cache.
 #[derive(Debug, Clone)]
@@ -34,20 +37,30 @@ impl RunData {
     }
 }
 
-/// The cache key of a run: the model version, the fingerprint of the simulation
-/// sources, and the resolved config.
+/// The cache key of a run: the model version and the resolved config.
 pub fn run_key(config: &RunConfig) -> String {
-    let text = format!(
-        "model {MODEL_VERSION}\nsources {SOURCE_FINGERPRINT}\n{}",
-        config.canonical_json()
-    );
-    run::sha256_hex(text.as_bytes())
+    key_for(MODEL_VERSION, config)
+}
+
+fn key_for(model_version: u32, config: &RunConfig) -> String {
+    run::sha256_hex(format!("model {model_version}\n{}", config.canonical_json()).as_bytes())
+}
+
+/// Runs the determinism guard once per process: a build whose results differ from
+/// its model version's must not read or write the cache.
+fn guard() -> Result<()> {
+    static CHECKED: std::sync::OnceLock<std::result::Result<(), String>> = std::sync::OnceLock::new();
+    CHECKED
+        .get_or_init(|| run::check_model_version().map_err(|e| e.to_string()))
+        .clone()
+        .map_err(|message| Error::Refused { message })
 }
 
 /// The cache of finished runs, one directory per key.
 #[derive(Debug, Clone)]
 pub struct Cache {
     root: PathBuf,
+    options: RunOptions,
 }
 
 /// Why a cache entry was not used.
@@ -58,7 +71,15 @@ enum Miss {
 
 impl Cache {
     pub fn new(root: impl Into<PathBuf>) -> Self {
-        Cache { root: root.into() }
+        Cache {
+            root: root.into(),
+            options: RunOptions::default(),
+        }
+    }
+
+    /// How the runs it computes checkpoint (results do not depend on it).
+    pub fn with_options(self, options: RunOptions) -> Self {
+        Cache { options, ..self }
     }
 
     pub fn entry(&self, key: &str) -> PathBuf {
@@ -117,29 +138,38 @@ impl Cache {
         Ok(to)
     }
 
-    /// Runs one config and stores it under its key: written into a fresh temporary
-    /// directory, then renamed into place, so an interrupted run leaves no entry.
+    /// Runs one config and stores it under its key. The run lives in `partial/<key>/`
+    /// (checkpointed: a run interrupted earlier continues from its last checkpoint)
+    /// and is renamed into place when finished, so an entry is always complete.
     fn compute(&self, key: &str, config: &RunConfig, progress: &ProgressBar) -> Result<()> {
-        let start = Instant::now();
-        let out = run::execute(config, progress)?;
-        let tmp = self.root.join("tmp").join(format!("{key}-{}", std::process::id()));
-        if tmp.exists() {
-            std::fs::remove_dir_all(&tmp).map_err(|e| Error::io(&tmp, e))?;
+        let partial = self.root.join("partial");
+        std::fs::create_dir_all(&partial).map_err(|e| Error::io(&partial, e))?;
+        let lock_path = partial.join(format!("{key}.lock"));
+        let lock = std::fs::File::create(&lock_path).map_err(|e| Error::io(&lock_path, e))?;
+        // Another process computing the same run: wait for it, then use its entry.
+        lock.lock().map_err(|e| Error::io(&lock_path, e))?;
+        if self.load(key, config).is_ok() {
+            return Ok(());
         }
-        run::write_outputs(&tmp, config, &out, start.elapsed().as_secs_f64())?;
+        let work = partial.join(key);
+        // A run finished but not yet moved into place (killed in between) is moved now.
+        if !work.join("run.json").exists() {
+            run::run_in_dir(&work, config, self.options, progress)?;
+        }
         let dest = self.entry(key);
         std::fs::create_dir_all(dest.parent().unwrap()).map_err(|e| Error::io(&dest, e))?;
-        match std::fs::rename(&tmp, &dest) {
-            Ok(()) => Ok(()),
-            // Another process finished the same run first: keep its entry if it is valid.
-            Err(_) if self.load(key, config).is_ok() => std::fs::remove_dir_all(&tmp).map_err(|e| Error::io(&tmp, e)),
-            Err(e) => Err(Error::io(&dest, e)),
+        if dest.exists() {
+            self.set_aside(key)?;
         }
+        std::fs::rename(&work, &dest).map_err(|e| Error::io(&dest, e))?;
+        // Safe while holding the lock: a process waiting on it finds the entry.
+        std::fs::remove_file(&lock_path).map_err(|e| Error::io(&lock_path, e))
     }
 
     /// Makes sure every config has a valid entry (running the missing ones on `jobs`
     /// threads with progress on stderr) and returns them all, in the given order.
     pub fn ensure(&self, configs: &[RunConfig], jobs: usize, show_progress: bool) -> Result<Vec<RunData>> {
+        guard()?;
         let keys: Vec<String> = configs.iter().map(run_key).collect();
         // Each distinct key is loaded (and hash-checked) once, however many experiments
         // share it.

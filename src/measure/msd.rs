@@ -47,6 +47,23 @@ impl CentreTracker {
         &self.unwrapped
     }
 
+    /// The tracker's whole state (for checkpoints): last seen centres, unwrapped
+    /// centres, and the t0 reference if set.
+    pub fn parts(&self) -> (&[Vec2], &[Vec2], Option<&[Vec2]>) {
+        (&self.last, &self.unwrapped, self.origin.as_deref())
+    }
+
+    /// A tracker from the parts [`CentreTracker::parts`] gave; `None` if their lengths
+    /// differ.
+    pub fn from_parts(last: Vec<Vec2>, unwrapped: Vec<Vec2>, origin: Option<Vec<Vec2>>) -> Option<Self> {
+        let n = last.len();
+        (unwrapped.len() == n && origin.as_ref().is_none_or(|o| o.len() == n)).then_some(CentreTracker {
+            last,
+            unwrapped,
+            origin,
+        })
+    }
+
     /// MSD(t) = (1/N) Σ_i |r_i(t) − r_i(t0)|² over the cells selected (all if `kind` is
     /// None); NaN before t0 or if no cell is selected.
     pub fn msd(&self, tissue: &Tissue, kind: Option<CellType>) -> f64 {

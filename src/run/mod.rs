@@ -3,16 +3,23 @@
 //! CLI) that touches the file system for a run.
 //!
 //! Files written to the output directory:
-//! - `timeseries.csv`: one row per sample (columns: see [`Sample`]);
+//! - `timeseries.csv`: one row per sample (columns: see [`Sample`]), appended and
+//!   flushed as each sample is taken, so a run in progress can be plotted;
+//! - `checkpoint.json`, `checkpoint.prev.json` while the run is unfinished (see
+//!   [`checkpoint`]): running again in the same directory continues from them;
 //! - `initial_state.json`, `final_state.json`: the tissue at t = 0 and at t_end
 //!   ([`TissueState`]);
 //! - `run.json`: resolved config, seed, sha256 of the config, code version, digest of
 //!   the final state, T1 counters. Written last: its presence marks a finished run.
 
+mod checkpoint;
 mod config;
+mod guard;
 mod state;
 
+pub use checkpoint::{Checkpoint, RunState};
 pub use config::RunConfig;
+pub use guard::{check_model_version, guard_digest};
 pub use state::{sha256_hex, tissue_digest, TissueState};
 
 use crate::error::{Error, Result};
@@ -26,20 +33,20 @@ use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
-/// The version of the physics: bump when a change alters any run's results.
+/// The version of the model's results: part of every run's cache key. Bump it with any
+/// change that alters a run's results (its trajectory, samples or saved states), and
+/// record the new guard digest in expected/model-history.csv; the guard
+/// ([`check_model_version`]) refuses a build whose results differ from its version's.
 /// 2: fused multiply-adds, 1/ℓ by Newton steps, per-slot force sums (rounding only).
 pub const MODEL_VERSION: u32 = 2;
-
-/// A fingerprint (sha256 prefix) of every source file a run's results depend on,
-/// taken at build time (see build.rs).
-pub const SOURCE_FINGERPRINT: &str = env!("CELLSORT_SOURCE_FINGERPRINT");
 
 /// The code version recorded with every output.
 pub fn code_version() -> String {
     format!(
-        "cellsort {} (model {MODEL_VERSION}, simulation sources {SOURCE_FINGERPRINT}, git {})",
+        "cellsort {} (model {MODEL_VERSION}, git {})",
         env!("CARGO_PKG_VERSION"),
         option_env!("CELLSORT_GIT_COMMIT").unwrap_or("unknown")
     )
@@ -85,6 +92,20 @@ pub fn random_mixture(config: &RunConfig, rng: &mut Pcg64) -> Result<Tissue> {
     Ok(tissue)
 }
 
+/// Starts a run from its config's initial condition.
+pub fn start(config: &RunConfig) -> Result<RunState> {
+    config.validate()?;
+    let mut rng = Pcg64::seed_from_u64(config.seed);
+    let tissue = random_mixture(config, &mut rng)?;
+    let sim = Simulation::new(tissue, config.model())?;
+    let tracker = CentreTracker::new(sim.tissue());
+    Ok(RunState {
+        sim,
+        tracker,
+        since_check: 0,
+    })
+}
+
 /// The result of a run, in memory.
 #[derive(Debug, Clone)]
 pub struct RunOutput {
@@ -118,61 +139,287 @@ fn sample(sim: &Simulation, tracker: &CentreTracker, elastic: &Elastic) -> Sampl
 /// between two looks.
 const TRACK_EVERY_STEPS: u64 = 1000;
 
-/// Runs a config from its initial condition to t_end. `progress` (may be hidden, may be
-/// shared by several runs) is advanced by the steps taken.
-pub fn execute(config: &RunConfig, progress: &ProgressBar) -> Result<RunOutput> {
-    config.validate()?;
-    let mut rng = Pcg64::seed_from_u64(config.seed);
-    let tissue = random_mixture(config, &mut rng)?;
-    execute_from(config, Simulation::new(tissue, config.model())?, progress)
+/// What a run does with what it observes.
+trait Recorder {
+    fn sample(&mut self, sample: &Sample) -> Result<()>;
+    /// Called at a checkpoint step, before the observers look at it, with a state that
+    /// has just been checked sane.
+    fn checkpoint(&mut self, state: &RunState) -> Result<()>;
 }
 
-/// Runs an already built simulation to the config's t_end, sampling on its schedule.
-pub fn execute_from(config: &RunConfig, mut sim: Simulation, progress: &ProgressBar) -> Result<RunOutput> {
-    let elastic = Elastic::from(sim.params());
+/// Steps a run from its current step to the config's t_end, sampling on the config's
+/// schedule and checkpointing every `checkpoint_every` steps. The samples and the
+/// trajectory do not depend on where the checkpoints fall: the centre tracker is
+/// updated at the same steps either way (multiples of TRACK_EVERY_STEPS and of the
+/// sampling interval, t0 and t_end), so its sums are rounded alike.
+fn drive(
+    config: &RunConfig,
+    state: &mut RunState,
+    checkpoint_every: Option<u64>,
+    recorder: &mut impl Recorder,
+    progress: &ProgressBar,
+) -> Result<()> {
+    let elastic = Elastic::from(state.sim.params());
     let total = config.total_steps();
     let sample_steps = config.sample_steps();
     let t0_step = (config.msd_t0 / config.dt).round() as u64;
-    let mut tracker = CentreTracker::new(sim.tissue());
-    let initial_state = TissueState::of(&sim);
-    let mut samples = Vec::new();
-    let mut since_check = 0;
+    let first = state.sim.step_count();
+    let next_multiple = |step: u64, k: u64| (step / k + 1) * k;
     loop {
-        let step = sim.step_count();
-        if step >= t0_step && !tracker.has_origin() {
-            tracker.set_origin();
+        let step = state.sim.step_count();
+        if let Some(k) = checkpoint_every {
+            if step != first && step.is_multiple_of(k) && step < total {
+                state.sim.check_sane()?;
+                recorder.checkpoint(state)?;
+            }
+        }
+        if step >= t0_step && !state.tracker.has_origin() {
+            state.tracker.set_origin();
         }
         if step.is_multiple_of(sample_steps) || step == total {
-            samples.push(sample(&sim, &tracker, &elastic));
+            recorder.sample(&sample(&state.sim, &state.tracker, &elastic))?;
         }
         if step >= total {
             break;
         }
-        // Advance to the next event: a sample, a tracker update, t0 or the end.
-        let next_multiple = |k: u64| (step / k + 1) * k;
-        let mut next = next_multiple(TRACK_EVERY_STEPS)
-            .min(next_multiple(sample_steps))
+        // Advance to the next event: a tracker update (a sample, t0, the end, or the
+        // regular one), or a checkpoint.
+        let mut tracked = next_multiple(step, TRACK_EVERY_STEPS)
+            .min(next_multiple(step, sample_steps))
             .min(total);
         if step < t0_step {
-            next = next.min(t0_step);
+            tracked = tracked.min(t0_step);
         }
+        let next = checkpoint_every.map_or(tracked, |k| tracked.min(next_multiple(step, k)));
         for _ in step..next {
-            sim.step();
+            state.sim.step();
         }
-        since_check += next - step;
-        if since_check >= config.check_every {
-            sim.check_sane()?;
-            since_check = 0;
+        state.since_check += next - step;
+        if state.since_check >= config.check_every {
+            state.sim.check_sane()?;
+            state.since_check = 0;
         }
-        tracker.update(sim.tissue());
+        if next == tracked {
+            state.tracker.update(state.sim.tissue());
+        }
         progress.inc(next - step);
     }
-    sim.check_sane()?;
+    state.sim.check_sane()
+}
+
+/// Keeps the samples in memory.
+struct Memory(Vec<Sample>);
+
+impl Recorder for Memory {
+    fn sample(&mut self, sample: &Sample) -> Result<()> {
+        self.0.push(sample.clone());
+        Ok(())
+    }
+    fn checkpoint(&mut self, _: &RunState) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// Runs a config from its initial condition to t_end in memory (no files, no
+/// checkpoints). `progress` (may be hidden, may be shared by several runs) is advanced
+/// by the steps taken.
+pub fn execute(config: &RunConfig, progress: &ProgressBar) -> Result<RunOutput> {
+    let mut state = start(config)?;
+    let initial_state = TissueState::of(&state.sim);
+    let mut memory = Memory(Vec::new());
+    drive(config, &mut state, None, &mut memory, progress)?;
     Ok(RunOutput {
-        samples,
+        samples: memory.0,
         initial_state,
-        simulation: sim,
+        simulation: state.sim,
     })
+}
+
+/// How a run in a directory saves its progress.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RunOptions {
+    /// Steps between checkpoints [default: [`default_checkpoint_every`]].
+    pub checkpoint_every: Option<u64>,
+}
+
+/// The default checkpoint interval: a hundredth of the run, so that a kill loses at
+/// most about 1 % of it, but at least [`MIN_CHECKPOINT_EVERY`] steps, so that short
+/// runs are not slowed by writing them.
+pub fn default_checkpoint_every(config: &RunConfig) -> u64 {
+    config.total_steps().div_ceil(100).max(MIN_CHECKPOINT_EVERY)
+}
+
+/// The fewest steps between default checkpoints (about 0.1 s for 256 cells).
+pub const MIN_CHECKPOINT_EVERY: u64 = 10_000;
+
+/// Streams rows to timeseries.csv and saves checkpoints in the run's directory.
+struct Directory<'a> {
+    dir: &'a Path,
+    config_sha256: String,
+    rows: csv::Writer<std::fs::File>,
+    started: Instant,
+    wall_before: f64,
+}
+
+impl Directory<'_> {
+    fn timeseries(&self) -> PathBuf {
+        self.dir.join("timeseries.csv")
+    }
+
+    fn sync_rows(&mut self) -> Result<()> {
+        let ts = self.timeseries();
+        self.rows.flush().map_err(|e| Error::io(&ts, e))?;
+        self.rows.get_ref().sync_data().map_err(|e| Error::io(&ts, e))
+    }
+
+    fn wall_seconds(&self) -> f64 {
+        self.wall_before + self.started.elapsed().as_secs_f64()
+    }
+}
+
+impl Recorder for Directory<'_> {
+    fn sample(&mut self, sample: &Sample) -> Result<()> {
+        let ts = self.timeseries();
+        self.rows.serialize(sample).map_err(|e| Error::io(&ts, e.into()))?;
+        self.rows.flush().map_err(|e| Error::io(&ts, e))
+    }
+
+    fn checkpoint(&mut self, state: &RunState) -> Result<()> {
+        self.sync_rows()?;
+        let ts = self.timeseries();
+        let rows = std::fs::read(&ts).map_err(|e| Error::io(&ts, e))?;
+        Checkpoint::of(state, &self.config_sha256, &rows, self.wall_seconds()).save(self.dir)
+    }
+}
+
+/// Where a run in a directory starts: its last usable checkpoint, or t = 0. Says on
+/// stderr (through `progress`) what it found.
+fn resume_point(
+    dir: &Path,
+    config: &RunConfig,
+    config_sha256: &str,
+    progress: &ProgressBar,
+) -> Result<Option<(RunState, f64)>> {
+    let say = |m: String| progress.suspend(|| eprintln!("{}: {m}", dir.display()));
+    let found = checkpoint::candidates(dir);
+    for path in &found {
+        let name = path
+            .file_name()
+            .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+        let cp = match Checkpoint::load(path) {
+            Ok(cp) => cp,
+            Err(why) => {
+                say(format!("checkpoint {name} is unusable: {why}"));
+                continue;
+            }
+        };
+        if cp.config_sha256 != config_sha256 || cp.model_version != MODEL_VERSION {
+            return Err(Error::BadData {
+                path: path.clone(),
+                message: format!(
+                    "a checkpoint of another run (config sha256 {}…, model {}; this run's is {}…, model {MODEL_VERSION}); use another --out",
+                    &cp.config_sha256[..cp.config_sha256.len().min(12)],
+                    cp.model_version,
+                    &config_sha256[..12]
+                ),
+            });
+        }
+        let ts = dir.join("timeseries.csv");
+        let rows = std::fs::read(&ts).unwrap_or_default();
+        let n = cp.timeseries_bytes as usize;
+        if rows.len() < n || sha256_hex(&rows[..n]) != cp.timeseries_sha256 {
+            say(format!(
+                "checkpoint {name} is unusable: timeseries.csv no longer holds the rows it was taken after"
+            ));
+            continue;
+        }
+        match cp.restore(config.model()) {
+            Ok(state) => {
+                let file = std::fs::OpenOptions::new()
+                    .write(true)
+                    .open(&ts)
+                    .map_err(|e| Error::io(&ts, e))?;
+                file.set_len(n as u64).map_err(|e| Error::io(&ts, e))?;
+                say(format!(
+                    "resuming from checkpoint {name} at step {} (t = {})",
+                    state.sim.step_count(),
+                    state.sim.time()
+                ));
+                return Ok(Some((state, cp.wall_seconds)));
+            }
+            Err(why) => say(format!("checkpoint {name} is unusable: {why}")),
+        }
+    }
+    if !found.is_empty() {
+        say("no usable checkpoint: starting again from t = 0".into());
+    } else if dir.join("timeseries.csv").exists() {
+        say("an unfinished run with no checkpoint yet: starting again from t = 0".into());
+    }
+    Ok(None)
+}
+
+/// Runs a config in `dir`, writing its files as it goes: timeseries.csv row by row,
+/// checkpoints on the options' schedule, and at the end final_state.json and, last,
+/// run.json. If `dir` holds an unfinished run of the same config, continues from its
+/// last usable checkpoint; the result is bit-identical to a run never interrupted. A
+/// directory holding a finished run is refused.
+pub fn run_in_dir(dir: &Path, config: &RunConfig, options: RunOptions, progress: &ProgressBar) -> Result<RunRecord> {
+    config.validate()?;
+    ensure_fresh(dir)?;
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let config_sha256 = sha256_hex(config.canonical_json().as_bytes());
+    let ts = dir.join("timeseries.csv");
+    let (mut state, wall_before) = match resume_point(dir, config, &config_sha256, progress)? {
+        Some(resumed) => resumed,
+        None => {
+            let state = start(config)?;
+            write_json(&dir.join("initial_state.json"), &TissueState::of(&state.sim))?;
+            std::fs::File::create(&ts).map_err(|e| Error::io(&ts, e))?;
+            (state, 0.0)
+        }
+    };
+    progress.inc(state.sim.step_count());
+    if !dir.join("initial_state.json").exists() {
+        write_json(&dir.join("initial_state.json"), &TissueState::of(&start(config)?.sim))?;
+    }
+    let file = std::fs::OpenOptions::new()
+        .append(true)
+        .open(&ts)
+        .map_err(|e| Error::io(&ts, e))?;
+    let fresh = file.metadata().map_err(|e| Error::io(&ts, e))?.len() == 0;
+    let mut recorder = Directory {
+        dir,
+        config_sha256: config_sha256.clone(),
+        rows: csv::WriterBuilder::new().has_headers(fresh).from_writer(file),
+        started: Instant::now(),
+        wall_before,
+    };
+    let every = options
+        .checkpoint_every
+        .unwrap_or_else(|| default_checkpoint_every(config));
+    drive(config, &mut state, Some(every), &mut recorder, progress)?;
+    recorder.sync_rows()?;
+    let wall_seconds = recorder.wall_seconds();
+    write_json(&dir.join("final_state.json"), &TissueState::of(&state.sim))?;
+    let mut files_sha256 = BTreeMap::new();
+    for name in DATA_FILES {
+        files_sha256.insert(name.to_string(), file_sha256(&dir.join(name))?);
+    }
+    let record = RunRecord {
+        config: config.clone(),
+        seed: config.seed,
+        config_sha256,
+        code_version: code_version(),
+        final_state_sha256: tissue_digest(state.sim.tissue()),
+        steps: state.sim.step_count(),
+        t1: state.sim.t1_stats(),
+        wall_seconds,
+        files_sha256,
+    };
+    write_json(&dir.join("run.json"), &record)?;
+    checkpoint::sync_dir(dir)?;
+    checkpoint::remove_all(dir)?;
+    Ok(record)
 }
 
 /// The run.json record.
@@ -204,36 +451,6 @@ pub fn ensure_fresh(dir: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Writes timeseries.csv, final_state.json and, last, run.json into `dir`.
-pub fn write_outputs(dir: &Path, config: &RunConfig, out: &RunOutput, wall_seconds: f64) -> Result<()> {
-    ensure_fresh(dir)?;
-    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    let ts = dir.join("timeseries.csv");
-    let mut w = csv::Writer::from_path(&ts).map_err(|e| Error::io(&ts, e.into()))?;
-    for s in &out.samples {
-        w.serialize(s).map_err(|e| Error::io(&ts, e.into()))?;
-    }
-    w.flush().map_err(|e| Error::io(&ts, e))?;
-    write_json(&dir.join("initial_state.json"), &out.initial_state)?;
-    write_json(&dir.join("final_state.json"), &TissueState::of(&out.simulation))?;
-    let mut files_sha256 = BTreeMap::new();
-    for name in DATA_FILES {
-        files_sha256.insert(name.to_string(), file_sha256(&dir.join(name))?);
-    }
-    let record = RunRecord {
-        config: config.clone(),
-        seed: config.seed,
-        config_sha256: sha256_hex(config.canonical_json().as_bytes()),
-        code_version: code_version(),
-        final_state_sha256: tissue_digest(out.simulation.tissue()),
-        steps: out.simulation.step_count(),
-        t1: out.simulation.t1_stats(),
-        wall_seconds,
-        files_sha256,
-    };
-    write_json(&dir.join("run.json"), &record)
-}
-
 /// sha256 of a file's bytes.
 pub fn file_sha256(path: &Path) -> Result<String> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
@@ -250,10 +467,14 @@ pub fn read_samples(path: &Path) -> Result<Vec<Sample>> {
     r.deserialize().map(|row| row.map_err(|e| bad(e.to_string()))).collect()
 }
 
+/// Writes JSON atomically: a synced temporary file, renamed into place.
 fn write_json(path: &Path, value: &impl Serialize) -> Result<()> {
     let text = serde_json::to_string_pretty(value).expect("serialisable");
     let tmp = path.with_extension("json.tmp");
-    std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, e))?;
+    let mut f = std::fs::File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
+    std::io::Write::write_all(&mut f, text.as_bytes())
+        .and_then(|()| f.sync_all())
+        .map_err(|e| Error::io(&tmp, e))?;
     std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
 }
 

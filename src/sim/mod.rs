@@ -106,6 +106,24 @@ impl Simulation {
         self.step = step;
     }
 
+    /// The largest vertex move of the last step (infinite before the first), which sets
+    /// the next step's T1 candidate slack.
+    pub fn last_max_move(&self) -> f64 {
+        self.last_max_move
+    }
+
+    /// A simulation resumed from a checkpoint: the tissue, the clock, the T1 counters
+    /// and the last step's largest move. Stepping it gives the same bits as stepping the
+    /// simulation the checkpoint was taken from (the batch layout is rebuilt, and the
+    /// forces do not depend on it; a T1 stamp matters only within its step).
+    pub fn restore(tissue: Tissue, params: ModelParams, step: u64, t1: T1Stats, last_max_move: f64) -> Result<Self> {
+        let mut sim = Simulation::new(tissue, params)?;
+        sim.step = step;
+        sim.t1 = t1;
+        sim.last_max_move = last_max_move;
+        Ok(sim)
+    }
+
     /// One explicit Euler step: forces → move → T1s.
     pub fn step(&mut self) {
         self.step_marked(|_| {});
