@@ -194,6 +194,15 @@ impl Cache {
                 }
             }
         }
+        if show_progress {
+            eprintln!(
+                "{} distinct runs: {} cached, {} to compute in {}",
+                found.len() + missing.len(),
+                found.len(),
+                missing.len(),
+                self.root.display()
+            );
+        }
         if !missing.is_empty() {
             self.run_missing(configs, &keys, &missing, jobs, show_progress)?;
             for &i in &missing {
