@@ -41,6 +41,7 @@ impl ModelParams {
     pub fn validate(&self) -> Result<()> {
         let positive = [
             ("k_area", self.k_area),
+            ("p0", self.target_perimeter),
             ("dt", self.dt),
             ("t1_threshold", self.t1_threshold),
             ("t1_new_length", self.t1_new_length),
@@ -50,10 +51,11 @@ impl ModelParams {
                 return Err(Error::invalid(name, format!("{v} must be a positive number")));
             }
         }
-        for (name, v) in [("k_perimeter", self.k_perimeter), ("p0", self.target_perimeter)] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(Error::invalid(name, format!("{v} must be a non-negative number")));
-            }
+        if !(self.k_perimeter.is_finite() && self.k_perimeter >= 0.0) {
+            return Err(Error::invalid(
+                "k_perimeter",
+                format!("{} must be a non-negative number", self.k_perimeter),
+            ));
         }
         if self.t1_new_length < self.t1_threshold {
             return Err(Error::invalid(

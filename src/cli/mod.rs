@@ -140,19 +140,37 @@ impl FigureArgs {
 }
 
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            // --help, --version.
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            eprintln!("{}", one_line(&e.to_string()));
+            return ExitCode::FAILURE;
+        }
+    };
     match dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
+            // Every error's text already includes its cause.
             eprintln!("error: {e}");
-            let mut source = std::error::Error::source(&e);
-            while let Some(s) = source {
-                eprintln!("  caused by: {s}");
-                source = s.source();
-            }
             ExitCode::FAILURE
         }
     }
+}
+
+/// A clap error on one line: its message and the hints under it, without the usage.
+fn one_line(message: &str) -> String {
+    message
+        .lines()
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 fn dispatch(cli: Cli) -> Result<()> {
@@ -312,5 +330,12 @@ fn simulate(config: Option<PathBuf>, out: PathBuf, checkpoint_every: Option<u64>
         record.wall_seconds,
         out.display()
     );
+    let seen = record.self_intersections;
+    if seen.samples_with_any > 0 {
+        eprintln!(
+            "note: {} of {} samples had self-intersecting (bow-tie) cells, at most {} at once (see ARCHITECTURE.md)",
+            seen.samples_with_any, seen.samples, seen.most_cells
+        );
+    }
     Ok(())
 }

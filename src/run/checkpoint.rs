@@ -48,6 +48,28 @@ pub struct Checkpoint {
     pub timeseries_sha256: String,
     /// Wall time spent on the run so far (seconds).
     pub wall_seconds: f64,
+    #[serde(default)]
+    pub self_intersections: SelfIntersections,
+}
+
+/// How often the samples of a run saw self-intersecting (bow-tie) cells. A diagnostic
+/// of run.json, not part of the results: such cells are common at the paper's
+/// activities (ARCHITECTURE.md, "Self-intersecting cells").
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SelfIntersections {
+    pub samples: u64,
+    /// Samples in which at least one cell was self-intersecting.
+    pub samples_with_any: u64,
+    /// The most self-intersecting cells in one sample.
+    pub most_cells: u64,
+}
+
+impl SelfIntersections {
+    pub fn record(&mut self, cells: usize) {
+        self.samples += 1;
+        self.samples_with_any += (cells > 0) as u64;
+        self.most_cells = self.most_cells.max(cells as u64);
+    }
 }
 
 fn pairs(v: &[Vec2]) -> Vec<[f64; 2]> {
@@ -64,6 +86,7 @@ pub struct RunState {
     pub sim: Simulation,
     pub tracker: CentreTracker,
     pub since_check: u64,
+    pub self_intersections: SelfIntersections,
 }
 
 impl Checkpoint {
@@ -82,6 +105,7 @@ impl Checkpoint {
             timeseries_bytes: timeseries.len() as u64,
             timeseries_sha256: sha256_hex(timeseries),
             wall_seconds,
+            self_intersections: state.self_intersections,
         }
     }
 
@@ -110,6 +134,7 @@ impl Checkpoint {
             sim,
             tracker,
             since_check: self.since_check,
+            self_intersections: self.self_intersections,
         })
     }
 

@@ -73,7 +73,7 @@ impl RunConfig {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
         let config: RunConfig = toml::from_str(&text).map_err(|e| Error::Config {
             path: path.into(),
-            message: e.to_string(),
+            message: one_line(&text, &e),
         })?;
         config.validate()?;
         Ok(config)
@@ -143,6 +143,20 @@ impl RunConfig {
     /// The resolved config as canonical JSON (fixed key order), the input of the run's hash.
     pub fn canonical_json(&self) -> String {
         serde_json::to_string(self).expect("config serialises")
+    }
+}
+
+/// A TOML error on one line: where (line and column) and what.
+fn one_line(text: &str, e: &toml::de::Error) -> String {
+    let what = e.message().trim().replace('\n', "; ");
+    match e.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+            format!("line {line}, column {column}: {what}")
+        }
+        None => what,
     }
 }
 

@@ -17,7 +17,7 @@ mod config;
 mod guard;
 mod state;
 
-pub use checkpoint::{Checkpoint, RunState};
+pub use checkpoint::{Checkpoint, RunState, SelfIntersections};
 pub use config::RunConfig;
 pub use guard::{check_model_version, guard_digest};
 pub use state::{sha256_hex, tissue_digest, TissueState};
@@ -103,6 +103,7 @@ pub fn start(config: &RunConfig) -> Result<RunState> {
         sim,
         tracker,
         since_check: 0,
+        self_intersections: SelfIntersections::default(),
     })
 }
 
@@ -178,6 +179,7 @@ fn drive(
         }
         if step.is_multiple_of(sample_steps) || step == total {
             recorder.sample(&sample(&state.sim, &state.tracker, &elastic))?;
+            state.self_intersections.record(state.sim.self_intersecting_cells());
         }
         if step >= total {
             break;
@@ -414,6 +416,7 @@ pub fn run_in_dir(dir: &Path, config: &RunConfig, options: RunOptions, progress:
         steps: state.sim.step_count(),
         t1: state.sim.t1_stats(),
         wall_seconds,
+        self_intersections: state.self_intersections,
         files_sha256,
     };
     write_json(&dir.join("run.json"), &record)?;
@@ -435,6 +438,10 @@ pub struct RunRecord {
     pub steps: u64,
     pub t1: T1Stats,
     pub wall_seconds: f64,
+    /// How often the samples saw self-intersecting cells (absent in runs made before
+    /// it was recorded).
+    #[serde(default)]
+    pub self_intersections: SelfIntersections,
     /// sha256 of each data file written beside run.json.
     pub files_sha256: BTreeMap<String, String>,
 }

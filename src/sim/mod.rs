@@ -229,7 +229,10 @@ impl Simulation {
         }
     }
 
-    /// Stops the run if any vertex is not finite or any cell is inverted or collapsed.
+    /// Stops the run if it has become unphysical: a vertex not finite, a vertex far from
+    /// the centre of one of its cells, or a cell inverted or collapsed. The error names
+    /// the step, the time and the cell. (Self-intersecting cells are counted, not
+    /// fatal: see [`Simulation::self_intersecting_cells`].)
     pub fn check_sane(&self) -> Result<()> {
         let unstable = |cell, what: String| Error::Unstable {
             step: self.step,
@@ -245,7 +248,20 @@ impl Simulation {
         {
             return Err(unstable(None, format!("vertex {v} has a non-finite position")));
         }
+        let far = FAR_FROM_CELL * self.tissue.bbox.lx.min(self.tissue.bbox.ly);
         for c in 0..self.tissue.n_cells() {
+            let polygon = self.tissue.cell_polygon(c);
+            let centre = polygon.iter().sum::<Vec2>() / polygon.len() as f64;
+            if let Some(k) = polygon.iter().position(|r| (r - centre).norm() > far) {
+                return Err(unstable(
+                    Some(c),
+                    format!(
+                        "vertex {} is {:.3} from its cell's centre (more than {far:.3}, {FAR_FROM_CELL} of the box)",
+                        self.tissue.cell_vertices(c)[k],
+                        (polygon[k] - centre).norm()
+                    ),
+                ));
+            }
             let area = cell_shape(&self.tissue, c).area;
             if area.is_nan() || area <= 0.0 {
                 return Err(unstable(
@@ -256,6 +272,44 @@ impl Simulation {
         }
         Ok(())
     }
+}
+
+/// A vertex farther than this fraction of the box's shorter side from the centre of one
+/// of its cells means the run has blown up: the cell no longer fits the minimum-image
+/// convention its geometry relies on. (Measured on 16 × 16 mixtures to t = 3×10³: the
+/// farthest vertex is 1.7 from its centre at (ζe, ζc) = (0.1, −0.4) and 3.6 at
+/// (0.8, −0.8); the bound there is 6.0.)
+const FAR_FROM_CELL: f64 = 0.4;
+
+impl Simulation {
+    /// How many cells are self-intersecting (two of their sides cross: a bow-tie).
+    /// Not an error: at the paper's activities such cells are common (see ARCHITECTURE.md,
+    /// "Self-intersecting cells"), so the run records how many it saw.
+    pub fn self_intersecting_cells(&self) -> usize {
+        (0..self.tissue.n_cells())
+            .filter(|&c| crossing_sides(&self.tissue.cell_polygon(c)).is_some())
+            .count()
+    }
+}
+
+/// Two sides of a polygon (not neighbours) that cross, if any: side k joins vertex k and
+/// k + 1. Touching is not crossing.
+fn crossing_sides(polygon: &[Vec2]) -> Option<(usize, usize)> {
+    let n = polygon.len();
+    let cross = |o: Vec2, a: Vec2, b: Vec2| (a - o).perp(&(b - o));
+    let side = |k: usize| (polygon[k], polygon[(k + 1) % n]);
+    for i in 0..n {
+        for j in i + 2..n {
+            if i == 0 && j == n - 1 {
+                continue;
+            }
+            let ((a, b), (c, d)) = (side(i), side(j));
+            if cross(a, b, c) * cross(a, b, d) < 0.0 && cross(c, d, a) * cross(c, d, b) < 0.0 {
+                return Some((i, j));
+            }
+        }
+    }
+    None
 }
 
 #[cfg(test)]
@@ -339,6 +393,52 @@ mod tests {
             last = e;
         }
         assert!(last < first, "the perturbed lattice should relax ({first} -> {last})");
+    }
+
+    #[test]
+    fn a_bow_tie_cell_is_counted_and_a_far_vertex_stops_the_run_naming_the_cell() {
+        let mut rng = Pcg64::seed_from_u64(1);
+        let tissue = LatticeSpec::new(6, 6).build(&mut rng).unwrap();
+        let sane = Simulation::new(tissue.clone(), ModelParams::default()).unwrap();
+        sane.check_sane().unwrap();
+        assert_eq!(sane.self_intersecting_cells(), 0);
+        // Two neighbouring vertices of cell 14 swap places: in cell 14 and in the cell
+        // across their junction, the two sides beside them cross.
+        let mut bow_tie = tissue.clone();
+        let ring = bow_tie.cell_vertices(14).to_vec();
+        let (p, q) = (
+            bow_tie.positions()[ring[1] as usize],
+            bow_tie.positions()[ring[2] as usize],
+        );
+        bow_tie.set_position(ring[1] as usize, q);
+        bow_tie.set_position(ring[2] as usize, p);
+        let bow_tie = Simulation::new(bow_tie, ModelParams::default()).unwrap();
+        assert_eq!(bow_tie.self_intersecting_cells(), 2);
+        // A vertex thrown 7.5 along x in a 16 × 16 tissue (box 17.2 × 14.9, so the bound is
+        // 0.4 · 14.9 = 5.96; its cells' centres follow it by about a sixth).
+        let mut far = LatticeSpec::new(16, 16).build(&mut rng).unwrap();
+        let v = far.cell_vertices(20)[0] as usize;
+        far.set_position(v, far.positions()[v] + Vec2::new(7.5, 0.0));
+        let err = Simulation::new(far, ModelParams::default())
+            .unwrap()
+            .check_sane()
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains(&format!("vertex {v} is")) && err.contains("from its cell's centre"),
+            "{err}"
+        );
+        assert!(err.contains("step 0 (t = 0)") && err.contains("(cell "), "{err}");
+    }
+
+    #[test]
+    fn crossing_sides_finds_a_bow_tie_and_not_a_convex_or_concave_polygon() {
+        let square = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)].map(|(x, y)| Vec2::new(x, y));
+        assert_eq!(crossing_sides(&square), None);
+        let arrow = [(0.0, 0.0), (2.0, 1.0), (0.0, 2.0), (0.5, 1.0)].map(|(x, y)| Vec2::new(x, y));
+        assert_eq!(crossing_sides(&arrow), None);
+        let bow_tie = [(0.0, 0.0), (1.0, 1.0), (1.0, 0.0), (0.0, 1.0)].map(|(x, y)| Vec2::new(x, y));
+        assert_eq!(crossing_sides(&bow_tie), Some((0, 2)));
     }
 
     #[test]

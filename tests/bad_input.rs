@@ -1,0 +1,349 @@
+//! Every entry point answers bad input with one line that names the problem, a non-zero
+//! exit and no panic, and never overwrites finished results: one table, each case run
+//! through the real binary.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// What a case expects on stderr: an error (exit 1) or a note on a run that goes on.
+enum Expect {
+    Error(&'static str),
+    Recovers(&'static str),
+}
+use Expect::{Error, Recovers};
+
+struct Case {
+    name: &'static str,
+    /// Files to write into the case's directory first: (name, contents).
+    files: &'static [(&'static str, &'static str)],
+    /// Arguments; `@` stands for the case's directory.
+    args: &'static [&'static str],
+    expect: Expect,
+    /// Run before the case, in its directory (e.g. to make a finished run).
+    setup: Option<fn(&Path)>,
+}
+
+const SMALL: &str = "lattice = [6, 6]\nt_end = 20\nsample_every = 5\n";
+
+fn cellsort(args: &[String]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_cellsort"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn simulate_small(dir: &Path, out: &str, every: &str) {
+    std::fs::write(dir.join("small.toml"), SMALL).unwrap();
+    let args: Vec<String> = [
+        "simulate",
+        "--config",
+        "small.toml",
+        "--out",
+        out,
+        "--checkpoint-every",
+        every,
+    ]
+    .iter()
+    .map(|a| a.to_string())
+    .collect();
+    let o = Command::new(env!("CARGO_BIN_EXE_cellsort"))
+        .args(&args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// An unfinished run with checkpoints: a finished one with its run.json and final state
+/// removed and checkpoints planted from a second run killed by a kill point.
+fn unfinished(dir: &Path) {
+    std::fs::write(dir.join("small.toml"), SMALL).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_cellsort"))
+        .args([
+            "simulate",
+            "--config",
+            "small.toml",
+            "--out",
+            "run",
+            "--checkpoint-every",
+            "100",
+        ])
+        .env("CELLSORT_KILL_AT", "torn:5")
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert!(dir.join("run/checkpoint.json").exists());
+}
+
+fn corrupt_both_checkpoints(dir: &Path) {
+    unfinished(dir);
+    for name in ["checkpoint.json", "checkpoint.prev.json"] {
+        std::fs::write(dir.join("run").join(name), "cellsort checkpoint 00\n{}").unwrap();
+    }
+}
+
+fn finished(dir: &Path) {
+    simulate_small(dir, "done", "50");
+}
+
+fn cached(dir: &Path) {
+    let o = Command::new(env!("CARGO_BIN_EXE_cellsort"))
+        .args([
+            "figure", "fig1c", "--scale", "smoke", "--cache", "cache", "--out", "figs",
+        ])
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let runs = dir.join("cache/runs");
+    let entry = std::fs::read_dir(&runs).unwrap().next().unwrap().unwrap().path();
+    std::fs::write(entry.join("timeseries.csv"), "t,si\n0,0.5\n").unwrap();
+}
+
+fn cases() -> Vec<Case> {
+    let case = |name, files, args, expect| Case {
+        name,
+        files,
+        args,
+        expect,
+        setup: None,
+    };
+    vec![
+        case(
+            "unknown experiment",
+            &[],
+            &["figure", "fig9z"],
+            Error("unknown experiment `fig9z`"),
+        ),
+        case(
+            "unknown scale",
+            &[],
+            &["figure", "fig1d", "--scale", "huge"],
+            Error("invalid value 'huge'"),
+        ),
+        case("unknown command", &[], &["simulat"], Error("unrecognized subcommand")),
+        case(
+            "unknown flag",
+            &[],
+            &["simulate", "--out", "@/o", "--bogus"],
+            Error("'--bogus'"),
+        ),
+        case(
+            "unknown config key",
+            &[("c.toml", "zeta_extensil = 0.2\n")],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Error("unknown field `zeta_extensil`"),
+        ),
+        case(
+            "config value of the wrong type",
+            &[("c.toml", "lattice = \"big\"\n")],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Error("invalid type"),
+        ),
+        case(
+            "config not TOML",
+            &[("c.toml", "lattice = [6, 6\n")],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Error("c.toml"),
+        ),
+        case(
+            "dt = 0",
+            &[("c.toml", "dt = 0\n")],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Error("`dt`"),
+        ),
+        case(
+            "dt < 0",
+            &[("c.toml", "dt = -0.01\n")],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Error("`dt`"),
+        ),
+        case(
+            "p0 = 0",
+            &[("c.toml", "p0 = 0\n")],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Error("`p0`"),
+        ),
+        case(
+            "ℓ'_T1 < ℓ_T1",
+            &[("c.toml", "t1_new_length = 0.005\n")],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Error("`t1_new_length`"),
+        ),
+        case(
+            "odd lattice rows",
+            &[("c.toml", "lattice = [8, 7]\n")],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Error("must be even"),
+        ),
+        case(
+            "t_end < 0",
+            &[("c.toml", "t_end = -5\n")],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Error("`t_end`"),
+        ),
+        case(
+            "sample_every = 0",
+            &[("c.toml", "sample_every = 0\n")],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Error("`sample_every`"),
+        ),
+        case(
+            "non-finite activity",
+            &[("c.toml", "zeta_extensile = nan\n")],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Error("`zeta_extensile`: NaN is not a finite number"),
+        ),
+        case(
+            "perturbation out of range",
+            &[("c.toml", "perturbation = 0.7\n")],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Error("`perturbation`"),
+        ),
+        case(
+            "unreadable config",
+            &[],
+            &["simulate", "--config", "@/missing.toml", "--out", "@/o"],
+            Error("missing.toml: No such file"),
+        ),
+        case(
+            "unwritable output",
+            &[("file", "")],
+            &["simulate", "--out", "@/file/o"],
+            Error("file/o"),
+        ),
+        case("--jobs 0", &[], &["figure", "fig1c", "--jobs", "0"], Error("`--jobs`")),
+        case(
+            "--seeds 0",
+            &[],
+            &["figure", "fig1c", "--seeds", "0", "--cache", "@/c"],
+            Error("`--seeds`"),
+        ),
+        case(
+            "--checkpoint-every 0",
+            &[],
+            &["simulate", "--out", "@/o", "--checkpoint-every", "0"],
+            Error("`--checkpoint-every`"),
+        ),
+        case("bench --steps 0", &[], &["bench", "--steps", "0"], Error("`--steps`")),
+        case(
+            "bench with odd rows",
+            &[],
+            &["bench", "--side", "7"],
+            Error("must be even"),
+        ),
+        case(
+            "verify without figures",
+            &[],
+            &["verify", "fig1c", "--figures", "@/nowhere"],
+            Error("nowhere"),
+        ),
+        case(
+            "a diverging run",
+            &[(
+                "c.toml",
+                "lattice = [6, 6]\nt_end = 200\ndt = 0.1\nzeta_extensile = 40\nzeta_contractile = -40\n",
+            )],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Error("run stopped at step"),
+        ),
+        Case {
+            setup: Some(finished),
+            ..case(
+                "a finished run directory",
+                &[],
+                &["simulate", "--config", "@/small.toml", "--out", "@/done"],
+                Error("already holds finished results"),
+            )
+        },
+        Case {
+            setup: Some(unfinished),
+            ..case(
+                "a checkpoint of another config",
+                &[(
+                    "other.toml",
+                    "lattice = [6, 6]\nt_end = 20\nsample_every = 5\nseed = 2\n",
+                )],
+                &["simulate", "--config", "@/other.toml", "--out", "@/run"],
+                Error("a checkpoint of another run"),
+            )
+        },
+        Case {
+            setup: Some(corrupt_both_checkpoints),
+            ..case(
+                "corrupt checkpoints",
+                &[],
+                &["simulate", "--config", "@/small.toml", "--out", "@/run"],
+                Recovers("no usable checkpoint: starting again from t = 0"),
+            )
+        },
+        Case {
+            setup: Some(cached),
+            ..case(
+                "a corrupt cache entry",
+                &[],
+                &[
+                    "figure", "fig1c", "--scale", "smoke", "--cache", "@/cache", "--out", "@/figs2",
+                ],
+                Recovers("does not match its recorded sha256"),
+            )
+        },
+    ]
+}
+
+#[test]
+fn every_bad_input_gets_one_line_naming_it() {
+    let root = std::env::temp_dir().join(format!("cellsort-bad-input-{}", std::process::id()));
+    let cases = cases();
+    assert!(cases.len() >= 20);
+    let mut failures = Vec::new();
+    for (i, case) in cases.iter().enumerate() {
+        let dir: PathBuf = root.join(i.to_string());
+        std::fs::create_dir_all(&dir).unwrap();
+        for (name, text) in case.files {
+            std::fs::write(dir.join(name), text).unwrap();
+        }
+        if let Some(setup) = case.setup {
+            setup(&dir);
+        }
+        let finished_before = std::fs::read(dir.join("done/run.json")).ok();
+        let args: Vec<String> = case
+            .args
+            .iter()
+            .map(|a| a.replace('@', dir.to_str().unwrap()))
+            .collect();
+        let o = cellsort(&args);
+        let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
+        let lines: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
+        let problem = match &case.expect {
+            _ if stderr.contains("panicked") => Some("it panicked".to_string()),
+            Error(text) if o.status.code() != Some(1) => Some(format!("exit {:?}, expected 1 ({text})", o.status)),
+            Error(_) if lines.len() != 1 || !lines[0].starts_with("error: ") => Some("not one `error:` line".into()),
+            Error(text) if !stderr.contains(text) => Some(format!("does not say {text:?}")),
+            Recovers(text) if !o.status.success() || !stderr.contains(text) => {
+                Some(format!("expected success saying {text:?}"))
+            }
+            _ => None,
+        };
+        if let Some(problem) = problem {
+            failures.push(format!("{}: {problem}; stderr: {stderr}", case.name));
+        }
+        if let Some(before) = finished_before {
+            assert_eq!(
+                std::fs::read(dir.join("done/run.json")).unwrap(),
+                before,
+                "{}",
+                case.name
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&root);
+    assert!(
+        failures.is_empty(),
+        "{} of {} cases:\n{}",
+        failures.len(),
+        cases.len(),
+        failures.join("\n")
+    );
+}
