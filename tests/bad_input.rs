@@ -32,47 +32,30 @@ fn cellsort(args: &[String]) -> std::process::Output {
         .unwrap()
 }
 
-fn simulate_small(dir: &Path, out: &str, every: &str) {
+/// `simulate` of a small config in `dir`, into `dir/out`, checkpointing every 100 steps,
+/// with an optional kill point.
+fn simulate_small(dir: &Path, out: &str, kill_at: Option<&str>) -> std::process::Output {
     std::fs::write(dir.join("small.toml"), SMALL).unwrap();
-    let args: Vec<String> = [
+    let mut c = Command::new(env!("CARGO_BIN_EXE_cellsort"));
+    c.args([
         "simulate",
         "--config",
         "small.toml",
         "--out",
         out,
         "--checkpoint-every",
-        every,
-    ]
-    .iter()
-    .map(|a| a.to_string())
-    .collect();
-    let o = Command::new(env!("CARGO_BIN_EXE_cellsort"))
-        .args(&args)
-        .current_dir(dir)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        "100",
+    ])
+    .current_dir(dir);
+    if let Some(point) = kill_at {
+        c.env("CELLSORT_KILL_AT", point);
+    }
+    c.output().unwrap()
 }
 
-/// An unfinished run with checkpoints: a finished one with its run.json and final state
-/// removed and checkpoints planted from a second run killed by a kill point.
+/// An unfinished run with checkpoints: killed in its 5th checkpoint write.
 fn unfinished(dir: &Path) {
-    std::fs::write(dir.join("small.toml"), SMALL).unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_cellsort"))
-        .args([
-            "simulate",
-            "--config",
-            "small.toml",
-            "--out",
-            "run",
-            "--checkpoint-every",
-            "100",
-        ])
-        .env("CELLSORT_KILL_AT", "torn:5")
-        .current_dir(dir)
-        .output()
-        .unwrap();
-    assert!(!o.status.success());
+    assert!(!simulate_small(dir, "run", Some("torn:5")).status.success());
     assert!(dir.join("run/checkpoint.json").exists());
 }
 
@@ -84,7 +67,8 @@ fn corrupt_both_checkpoints(dir: &Path) {
 }
 
 fn finished(dir: &Path) {
-    simulate_small(dir, "done", "50");
+    let o = simulate_small(dir, "done", None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
 
 fn cached(dir: &Path) {
@@ -140,6 +124,12 @@ fn cases() -> Vec<Case> {
             &[("c.toml", "lattice = \"big\"\n")],
             &["simulate", "--config", "@/c.toml", "--out", "@/o"],
             Error("invalid type"),
+        ),
+        case(
+            "a number given as text",
+            &[("c.toml", "t_end = \"long\"\n")],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Error("`t_end = \"long\"`"),
         ),
         case(
             "config not TOML",
@@ -227,6 +217,19 @@ fn cases() -> Vec<Case> {
             Error("`--checkpoint-every`"),
         ),
         case("bench --steps 0", &[], &["bench", "--steps", "0"], Error("`--steps`")),
+        case(
+            "bench --repeats 0",
+            &[],
+            &["bench", "--repeats", "0"],
+            Error("`--repeats`"),
+        ),
+        case(
+            "verify an unknown experiment",
+            &[],
+            &["verify", "nosuch"],
+            Error("unknown experiment `nosuch`"),
+        ),
+        case("verify --jobs 0", &[], &["verify", "--jobs", "0"], Error("`--jobs`")),
         case(
             "bench with odd rows",
             &[],

@@ -36,6 +36,14 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// Checks that a figure command succeeded and said how many of its `n` runs it found
+/// cached.
+fn found_cached(o: &Output, n: usize, cached: usize) {
+    assert!(o.status.success(), "{}", stderr(o));
+    let line = format!("{n} distinct runs: {cached} cached, {} to compute", n - cached);
+    assert!(stderr(o).contains(&line), "expected `{line}`: {}", stderr(o));
+}
+
 struct Copy {
     root: PathBuf,
     target: PathBuf,
@@ -107,10 +115,9 @@ fn a_comment_keeps_the_cache_and_a_change_in_arithmetic_does_not() {
         &cache,
         &scratch.join("release"),
     );
-    assert!(o.status.success(), "{}", stderr(&o));
     let before = entries(&cache);
     let n = before.len();
-    assert!(stderr(&o).contains(&format!("{n} distinct runs: 0 cached, {n} to compute")));
+    found_cached(&o, n, 0);
 
     let copy = Copy::new(&work);
     let elastic = copy.root.join("src/forces/elastic.rs");
@@ -119,13 +126,7 @@ fn a_comment_keeps_the_cache_and_a_change_in_arithmetic_does_not() {
         "impl Elastic {",
         "// A comment changes no result.\nimpl Elastic {",
     );
-    let o = copy.figure(&cache, &scratch.join("comment"));
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains(&format!("{n} distinct runs: {n} cached, 0 to compute")),
-        "{}",
-        stderr(&o)
-    );
+    found_cached(&copy.figure(&cache, &scratch.join("comment")), n, n);
     assert_eq!(entries(&cache), before);
     let csv = |dir: &str| std::fs::read(scratch.join(dir).join("fig1c.csv")).unwrap();
     assert!(csv("comment") == csv("release"), "the comment changed the figure");
@@ -155,13 +156,7 @@ fn a_comment_keeps_the_cache_and_a_change_in_arithmetic_does_not() {
     let history = copy.root.join("expected/model-history.csv");
     let text = std::fs::read_to_string(&history).unwrap();
     std::fs::write(&history, format!("{text}{row}\n")).unwrap();
-    let o = copy.figure(&cache, &scratch.join("bumped"));
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains(&format!("{n} distinct runs: 0 cached, {n} to compute")),
-        "{}",
-        stderr(&o)
-    );
+    found_cached(&copy.figure(&cache, &scratch.join("bumped")), n, 0);
     let after = entries(&cache);
     assert_eq!(after.len(), 2 * n);
     assert!(

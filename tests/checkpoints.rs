@@ -65,6 +65,14 @@ fn killed(o: &Output) -> bool {
     o.status.signal() == Some(9)
 }
 
+/// Runs `command` with the kill point `point` (see `CELLSORT_KILL_AT`) and checks that
+/// it was SIGKILLed there.
+fn killed_at(mut command: Command, point: &str) -> Output {
+    let o = command.env("CELLSORT_KILL_AT", point).output().unwrap();
+    assert!(killed(&o), "not killed at {point}: {}", stderr(&o));
+    o
+}
+
 #[test]
 fn a_run_killed_six_times_ends_bit_identical_to_one_never_interrupted() {
     let dir = scratch("kill");
@@ -82,24 +90,13 @@ fn a_run_killed_six_times_ends_bit_identical_to_one_never_interrupted() {
     assert!(o.status.success(), "{}", stderr(&o));
 
     let out = dir.join("interrupted");
-    let mut kills = 0;
     // 1. Killed in the middle of writing its 3rd checkpoint (half the file written).
-    let o = simulate(&config, &out, Some(EVERY))
-        .env("CELLSORT_KILL_AT", "torn:3")
-        .output()
-        .unwrap();
-    assert!(killed(&o), "{}", stderr(&o));
-    kills += 1;
+    killed_at(simulate(&config, &out, Some(EVERY)), "torn:3");
     assert!(out.join("checkpoint.json.tmp").exists());
     assert_eq!(checkpoint_step(&out), Some(2 * EVERY));
     // 2. Resumed from the 2nd, then killed between the two renames of its 2nd write:
     // only the previous checkpoint is in place.
-    let o = simulate(&config, &out, Some(EVERY))
-        .env("CELLSORT_KILL_AT", "between-renames:2")
-        .output()
-        .unwrap();
-    assert!(killed(&o), "{}", stderr(&o));
-    kills += 1;
+    let o = killed_at(simulate(&config, &out, Some(EVERY)), "between-renames:2");
     assert!(stderr(&o).contains(&format!(
         "resuming from checkpoint checkpoint.json at step {}",
         2 * EVERY
@@ -111,7 +108,6 @@ fn a_run_killed_six_times_ends_bit_identical_to_one_never_interrupted() {
         let child = simulate(&config, &out, Some(EVERY)).spawn().unwrap();
         let o = kill_after_progress(child, &out, from, 3 * EVERY);
         assert!(killed(&o), "round {round}: {}", stderr(&o));
-        kills += 1;
         if round == 0 {
             assert!(
                 stderr(&o).contains(&format!(
@@ -131,7 +127,6 @@ fn a_run_killed_six_times_ends_bit_identical_to_one_never_interrupted() {
     let child = simulate(&config, &out, Some(EVERY)).spawn().unwrap();
     let o = kill_after_progress(child, &out, from, 2 * EVERY);
     assert!(killed(&o));
-    kills += 1;
     let said = stderr(&o);
     assert!(
         said.contains("checkpoint checkpoint.json is unusable: its contents do not match its sha256")
@@ -148,7 +143,6 @@ fn a_run_killed_six_times_ends_bit_identical_to_one_never_interrupted() {
 
     let o = simulate(&config, &out, Some(EVERY)).output().unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(kills, 6);
     for name in ["timeseries.csv", "initial_state.json", "final_state.json"] {
         assert!(
             std::fs::read(out.join(name)).unwrap() == std::fs::read(reference.join(name)).unwrap(),
@@ -196,11 +190,7 @@ fn a_figure_killed_in_a_cache_run_resumes_it() {
         c
     };
     // Killed in the middle of the first cache run's 5th checkpoint.
-    let o = figure(&dir.join("cache"), &dir.join("killed"))
-        .env("CELLSORT_KILL_AT", "torn:5")
-        .output()
-        .unwrap();
-    assert!(killed(&o), "{}", stderr(&o));
+    killed_at(figure(&dir.join("cache"), &dir.join("killed")), "torn:5");
     let in_progress: Vec<PathBuf> = std::fs::read_dir(dir.join("cache/partial"))
         .unwrap()
         .map(|e| e.unwrap().path())

@@ -1,4 +1,4 @@
-//! The `cellsort` command line: outputs, and clear errors on bad input.
+//! The `cellsort` command line: its outputs (bad input: tests/bad_input.rs).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -87,43 +87,6 @@ fn simulate_writes_its_three_files_and_refuses_to_overwrite() {
 }
 
 #[test]
-fn bad_input_is_named_and_exits_non_zero_without_a_backtrace() {
-    let dir = scratch("bad");
-    let cases = [
-        ("zeta_extensil = 0.1\n", "zeta_extensil"),
-        ("lattice = [8, 7]\n", "even"),
-        ("dt = -0.01\n", "`dt`"),
-        ("t_end = \"long\"\n", "t_end"),
-        ("t1_threshold = 0.01\nt1_new_length = 0.001\n", "t1_new_length"),
-    ];
-    for (i, (text, needle)) in cases.iter().enumerate() {
-        let config = dir.join(format!("bad{i}.toml"));
-        write(&config, text);
-        let o = cellsort(&[
-            "simulate",
-            "--config",
-            config.to_str().unwrap(),
-            "--out",
-            dir.join("o").to_str().unwrap(),
-        ]);
-        assert!(!o.status.success(), "{text:?} was accepted");
-        let err = stderr(&o);
-        assert!(err.contains(needle), "{text:?}: error does not name {needle}: {err}");
-        assert!(!err.contains("panicked") && !err.contains("backtrace"), "{err}");
-    }
-    let o = cellsort(&["simulate", "--config", "/no/such/file.toml", "--out", "/tmp/x"]);
-    assert!(
-        !o.status.success() && stderr(&o).contains("/no/such/file.toml"),
-        "{}",
-        stderr(&o)
-    );
-    let o = cellsort(&["bench", "--steps", "0"]);
-    assert!(!o.status.success() && stderr(&o).contains("--steps"));
-    let o = cellsort(&["bench", "--repeats", "0"]);
-    assert!(!o.status.success() && stderr(&o).contains("--repeats"));
-}
-
-#[test]
 fn verify_accepts_a_figure_of_this_code_and_names_what_is_wrong_otherwise() {
     let dir = scratch("verify");
     let (figs, cache) = (dir.join("figures"), dir.join("cache"));
@@ -137,17 +100,4 @@ fn verify_accepts_a_figure_of_this_code_and_names_what_is_wrong_otherwise() {
     let o = cellsort(&["verify", "fig1d", "--figures", figs]);
     assert!(!o.status.success());
     assert!(stderr(&o).contains("made at scale smoke"), "{}", stderr(&o));
-    for (args, needle) in [
-        (vec!["verify", "nosuch"], "unknown experiment `nosuch`"),
-        (vec!["verify", "fig1d", "--figures", "/no/such/dir"], "/no/such/dir"),
-        (vec!["figure", "nosuch"], "unknown experiment `nosuch`"),
-        (vec!["figure", "fig1d", "--seeds", "0"], "--seeds"),
-        (vec!["verify", "--jobs", "0"], "--jobs"),
-    ] {
-        let o = cellsort(&args);
-        assert!(!o.status.success(), "{args:?} was accepted");
-        let err = stderr(&o);
-        assert!(err.contains(needle), "{args:?}: {err}");
-        assert!(!err.contains("panicked"), "{err}");
-    }
 }

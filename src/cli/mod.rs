@@ -245,7 +245,7 @@ fn validate(opts: FigureOptions, expected: Option<PathBuf>, update: bool) -> Res
     print!("{}", experiments::claims_table(&files));
     let now = experiments::verdict_lines(&files);
     if update {
-        crate::jobs::write_atomic(&path, experiments::verdict_snapshot(&now).as_bytes())?;
+        run::write_atomic(&path, experiments::verdict_snapshot(&now).as_bytes())?;
         eprintln!("wrote {}", path.display());
         return Ok(());
     }

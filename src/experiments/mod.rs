@@ -13,8 +13,8 @@ mod sweep;
 mod table;
 
 use crate::error::{Error, Result};
-use crate::jobs::{write_atomic, Cache, RunData};
-use crate::run::RunConfig;
+use crate::jobs::{Cache, RunData};
+use crate::run::{write_atomic, RunConfig};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 pub use table::Table;

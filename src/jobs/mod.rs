@@ -19,7 +19,7 @@ use crate::run::{
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// A finished run, read back from the cache.
 #[derive(Debug, Clone)]
@@ -39,11 +39,7 @@ impl RunData {
 
 /// The cache key of a run: the model version and the resolved config.
 pub fn run_key(config: &RunConfig) -> String {
-    key_for(MODEL_VERSION, config)
-}
-
-fn key_for(model_version: u32, config: &RunConfig) -> String {
-    run::sha256_hex(format!("model {model_version}\n{}", config.canonical_json()).as_bytes())
+    run::sha256_hex(format!("model {MODEL_VERSION}\n{}", config.canonical_json()).as_bytes())
 }
 
 /// Runs the determinism guard once per process: a build whose results differ from
@@ -263,14 +259,4 @@ impl Cache {
 /// The default cache directory: `$CELLSORT_CACHE`, else `cache/` in the working directory.
 pub fn default_cache_dir() -> PathBuf {
     std::env::var_os("CELLSORT_CACHE").map_or_else(|| PathBuf::from("cache"), PathBuf::from)
-}
-
-/// Writes `text` to `path` atomically (temporary file, then rename).
-pub fn write_atomic(path: &Path, text: &[u8]) -> Result<()> {
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    }
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
 }

@@ -474,12 +474,22 @@ pub fn read_samples(path: &Path) -> Result<Vec<Sample>> {
     r.deserialize().map(|row| row.map_err(|e| bad(e.to_string()))).collect()
 }
 
-/// Writes JSON atomically: a synced temporary file, renamed into place.
 fn write_json(path: &Path, value: &impl Serialize) -> Result<()> {
-    let text = serde_json::to_string_pretty(value).expect("serialisable");
-    let tmp = path.with_extension("json.tmp");
+    write_atomic(
+        path,
+        serde_json::to_string_pretty(value).expect("serialisable").as_bytes(),
+    )
+}
+
+/// Writes `bytes` to `path` atomically: a synced temporary file, renamed into place
+/// (creating the parent directory if needed).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    }
+    let tmp = path.with_extension("tmp");
     let mut f = std::fs::File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
-    std::io::Write::write_all(&mut f, text.as_bytes())
+    std::io::Write::write_all(&mut f, bytes)
         .and_then(|()| f.sync_all())
         .map_err(|e| Error::io(&tmp, e))?;
     std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))

@@ -101,11 +101,6 @@ impl Simulation {
         self.t1
     }
 
-    /// Sets the clock (for resuming from a saved state).
-    pub fn set_step_count(&mut self, step: u64) {
-        self.step = step;
-    }
-
     /// The largest vertex move of the last step (infinite before the first), which sets
     /// the next step's T1 candidate slack.
     pub fn last_max_move(&self) -> f64 {
