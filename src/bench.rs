@@ -2,8 +2,13 @@
 //! ζ_c = −0.4) is warmed up into the T1-heavy sorted steady state, then a fixed number
 //! of steps is timed on one thread, a few times over from the same warmed-up state;
 //! the fastest repeat counts. The last printed line is `ns_per_cell_step=<x>`.
+//!
+//! It runs in the process's kernel (`--kernel`, see `crate::kernel`) and prints the
+//! sha256 of the state the timed steps end in, which is the same whichever kernel ran
+//! them; and the process's peak memory, for the scale table in the README.
 
 use crate::error::Result;
+use crate::kernel::Kernel;
 use crate::run::{progress_bar, random_mixture, RunConfig};
 use crate::sim::Simulation;
 use rand::SeedableRng;
@@ -32,6 +37,7 @@ pub fn run(opts: BenchOptions) -> Result<f64> {
     config.validate()?;
     let mut rng = Pcg64::seed_from_u64(config.seed);
     let mut sim = Simulation::new(random_mixture(&config, &mut rng)?, config.model())?;
+    eprintln!("kernel {} (this CPU can run: {})", sim.kernel(), kernels_here());
     let warm_steps = (opts.warmup / config.dt).round() as u64;
     eprintln!("warming up: {warm_steps} steps (t = {})", opts.warmup);
     let bar = progress_bar(warm_steps);
@@ -58,6 +64,7 @@ pub fn run(opts: BenchOptions) -> Result<f64> {
     }
     let secs = times.iter().copied().fold(f64::INFINITY, f64::min);
     let t1_after = sim.t1_stats();
+    let end_digest = crate::run::tissue_digest(sim.tissue());
     let si = crate::measure::segregation_index(warm.tissue());
     sim = warm;
     // A second pass, timing each stage (the clock reads cost a little; the headline
@@ -73,6 +80,7 @@ pub fn run(opts: BenchOptions) -> Result<f64> {
     }
     let cells = sim.tissue().n_cells();
     let ns = secs * 1e9 / (opts.steps as f64 * cells as f64);
+    println!("{:<28} {}", "kernel", sim.kernel());
     println!("{:<28} {}", "cells", cells);
     println!("{:<28} {}", "vertices", sim.tissue().n_vertices());
     println!(
@@ -116,6 +124,28 @@ pub fn run(opts: BenchOptions) -> Result<f64> {
         per(stage_secs[1]),
         per(stage_secs[2])
     );
+    println!("{:<28} {end_digest}", "final state sha256");
+    match peak_memory_bytes() {
+        Some(bytes) => println!(
+            "{:<28} {:.1} MiB",
+            "peak memory (VmHWM)",
+            bytes as f64 / (1024.0 * 1024.0)
+        ),
+        None => println!("{:<28} unknown (no /proc/self/status)", "peak memory"),
+    }
     println!("ns_per_cell_step={ns:.2}");
     Ok(ns)
+}
+
+fn kernels_here() -> String {
+    let names: Vec<&str> = Kernel::available_here().into_iter().map(Kernel::name).collect();
+    names.join(", ")
+}
+
+/// The process's peak resident memory, from Linux's /proc/self/status (`VmHWM`).
+fn peak_memory_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
 }

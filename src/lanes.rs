@@ -1,16 +1,22 @@
 //! Lanes: the arithmetic the geometry and force kernels are written in. A kernel is
 //! generic over `L: Lanes` and processes `L::WIDTH` cells at once: `f64` is one cell
-//! (used by measures and as the reference), `F64x8` eight cells side by side, which the
-//! compiler turns into SIMD instructions where the target has them (AVX-512 here).
+//! (used by measures and as the reference), `F64x8` eight cells side by side: as plain
+//! arrays, which the compiler vectorises for the CPU the kernel is compiled for
+//! (`portable::F64x8`, the AVX2 and portable kernels), or in one AVX-512 register
+//! (`avx512::F64x8`, the AVX-512 kernel). See `crate::kernel` for how one is chosen.
 //!
 //! **Invariant:** every operation is lane-wise IEEE arithmetic in the same order for
-//! both widths, so a batch of eight gives bit-identical results to eight single cells.
+//! every width and type, so a batch of eight gives bit-identical results to eight
+//! single cells, whichever kernel runs it.
 
 use crate::tissue::{Cells, Vec2, MAX_SIDES};
 use std::ops::{Add, Div, Mul, Sub};
 
 pub trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> {
     const WIDTH: usize;
+    /// Values of this type exist only inside the AVX-512 kernel, so code generic over
+    /// it may use AVX-512 for its integer work too (ring edits, slot-table updates).
+    const AVX512: bool = false;
     type Mask: Copy;
     type Index: Copy;
 
@@ -253,16 +259,10 @@ pub fn euler_move<L: Lanes>(
     std::f64::consts::SQRT_2 * largest
 }
 
-#[cfg(all(target_arch = "x86_64", target_feature = "avx512f", target_feature = "avx512vl"))]
-pub use avx512::F64x8;
-#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f", target_feature = "avx512vl")))]
+/// The eight-lane type every CPU can run.
 pub use portable::F64x8;
 
-#[cfg_attr(
-    all(target_arch = "x86_64", target_feature = "avx512f", target_feature = "avx512vl"),
-    allow(dead_code)
-)]
-mod portable {
+pub mod portable {
     use super::*;
 
     /// Eight f64 lanes, as plain arrays (the compiler vectorises what it can).
@@ -402,11 +402,13 @@ mod portable {
 
 /// Eight f64 lanes in one AVX-512 register.
 ///
-/// SAFETY (for every `unsafe` block below that only does register arithmetic): this
-/// module is compiled only when the whole build targets avx512f and avx512vl, so the
-/// intrinsics' target features are always present.
-#[cfg(all(target_arch = "x86_64", target_feature = "avx512f", target_feature = "avx512vl"))]
-mod avx512 {
+/// SAFETY (for every `unsafe` block below that only does register arithmetic): a value
+/// of this type is made only by code generic over `Lanes` instantiated with it, and that
+/// code runs only inside the AVX-512 kernel (`Simulation`'s step for `Kernel::Avx512`,
+/// which is chosen only when the CPU has avx512f and avx512vl, and the tests' AVX-512
+/// checks, which run only then), so the intrinsics' target features are present.
+#[cfg(target_arch = "x86_64")]
+pub mod avx512 {
     use super::Lanes;
     use crate::tissue::{Cells, Vec2, MAX_SIDES};
     use std::arch::x86_64::*;
@@ -433,6 +435,7 @@ mod avx512 {
 
     impl Lanes for F64x8 {
         const WIDTH: usize = 8;
+        const AVX512: bool = true;
         type Mask = __mmask8;
         type Index = __m256i;
 

@@ -8,6 +8,7 @@ mod error;
 mod experiments;
 mod forces;
 mod jobs;
+pub mod kernel;
 mod lanes;
 mod measure;
 mod params;

@@ -218,6 +218,12 @@ fn cases() -> Vec<Case> {
         ),
         case("bench --steps 0", &[], &["bench", "--steps", "0"], Error("`--steps`")),
         case(
+            "an unknown kernel",
+            &[],
+            &["--kernel", "sse9", "bench"],
+            Error("'sse9' for '--kernel"),
+        ),
+        case(
             "bench --repeats 0",
             &[],
             &["bench", "--repeats", "0"],

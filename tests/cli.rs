@@ -101,3 +101,52 @@ fn verify_accepts_a_figure_of_this_code_and_names_what_is_wrong_otherwise() {
     assert!(!o.status.success());
     assert!(stderr(&o).contains("made at scale smoke"), "{}", stderr(&o));
 }
+
+/// One binary, every kernel: each kernel this CPU has ends the benchmark's T1-heavy
+/// steps in the same state (the same sha256, printed by `bench`), and forcing one it
+/// lacks is a one-line error naming what is missing.
+#[test]
+fn every_kernel_this_cpu_has_gives_the_same_bits_and_a_missing_one_is_refused() {
+    use cellsort::kernel::Kernel;
+    let mut digests = Vec::new();
+    for kernel in Kernel::ALL {
+        let o = cellsort(&[
+            "--kernel",
+            kernel.name(),
+            "bench",
+            "--side",
+            "8",
+            "--warmup",
+            "200",
+            "--steps",
+            "2000",
+            "--repeats",
+            "1",
+        ]);
+        if !kernel.available() {
+            assert_eq!(o.status.code(), Some(1));
+            let err = stderr(&o);
+            assert_eq!(err.lines().count(), 1, "{err}");
+            assert!(err.contains(kernel.name()) && err.contains("needs a CPU with"), "{err}");
+            continue;
+        }
+        assert!(o.status.success(), "{kernel}: {}", stderr(&o));
+        let out = String::from_utf8_lossy(&o.stdout).into_owned();
+        let field = |name: &str| {
+            out.lines()
+                .find_map(|l| l.strip_prefix(name))
+                .unwrap_or_else(|| panic!("no {name} in {out}"))
+                .trim()
+                .to_string()
+        };
+        assert_eq!(field("kernel"), kernel.name());
+        let t1s: u64 = field("T1s during timed steps").parse().unwrap();
+        assert!(t1s > 0, "the timed steps should make T1s");
+        digests.push((kernel, field("final state sha256")));
+    }
+    assert!(digests.iter().any(|(k, _)| *k == Kernel::Portable));
+    for (kernel, digest) in &digests {
+        assert_eq!(digest, &digests[0].1, "{kernel} differs from {}", digests[0].0);
+    }
+    eprintln!("same final state in: {digests:?}");
+}

@@ -4,6 +4,7 @@
 use crate::bench::{self, BenchOptions};
 use crate::error::{Error, Result};
 use crate::experiments::{self, FigureOptions, Scale};
+use crate::kernel::{self, Kernel};
 use crate::run::{self, RunConfig};
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -19,6 +20,10 @@ use std::time::Instant;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// The instruction set the time steps run in [default: the fastest this CPU has].
+    /// Every kernel gives the same bits; the choice is speed only.
+    #[arg(long, global = true, value_enum)]
+    kernel: Option<Kernel>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -174,6 +179,9 @@ fn one_line(message: &str) -> String {
 }
 
 fn dispatch(cli: Cli) -> Result<()> {
+    if let Some(kernel) = cli.kernel {
+        kernel::choose(kernel)?;
+    }
     match cli.command {
         Command::List => {
             print!("{}", experiments::list());
@@ -318,7 +326,15 @@ fn simulate(config: Option<PathBuf>, out: PathBuf, checkpoint_every: Option<u64>
     }
     run::ensure_fresh(&out)?;
     let bar = run::progress_bar(config.total_steps());
-    let record = run::run_in_dir(&out, &config, run::RunOptions { checkpoint_every }, &bar)?;
+    let record = run::run_in_dir(
+        &out,
+        &config,
+        run::RunOptions {
+            checkpoint_every,
+            ..Default::default()
+        },
+        &bar,
+    )?;
     bar.finish_and_clear();
     let samples = run::read_samples(&out.join("timeseries.csv"))?;
     let last = samples.last().expect("at least the initial sample");

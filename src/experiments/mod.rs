@@ -254,6 +254,7 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
     let all: Vec<RunConfig> = plans.iter().flatten().cloned().collect();
     let cache = Cache::new(&opts.cache).with_options(crate::run::RunOptions {
         checkpoint_every: opts.checkpoint_every,
+        ..Default::default()
     });
     let data = cache.ensure(&all, opts.jobs, opts.progress)?;
     std::fs::create_dir_all(&opts.out).map_err(|e| Error::io(&opts.out, e))?;

@@ -14,7 +14,7 @@ pub mod polar;
 
 use crate::lanes::{F64x8, Lanes};
 use crate::params::ModelParams;
-use crate::tissue::{slot_buffer_len, slot_index, trace_cells, Junctions, Tissue, Vec2};
+use crate::tissue::{slot_buffer_len, slot_index, trace_cells, Cells, Junctions, Shapes, Tissue, Vec2};
 
 /// Per-cell coefficients of the shape forces: the force on vertex j of the cell is
 /// M ∇_j a − c ∇_j p, with M symmetric (stored as xx, xy, yy). One value per lane.
@@ -76,6 +76,7 @@ pub fn compute_forces(tissue: &Tissue, params: &ModelParams, candidate_length: f
 /// The force pass, `L::WIDTH` cells (then vertices) at a time. Each cell writes its
 /// force on each of its vertices into that vertex's slot; then each vertex sums its
 /// three slots, in increasing cell order (no scattered writes, and a fixed order).
+#[inline(always)]
 pub(crate) fn compute_forces_in<L: Lanes>(
     tissue: &Tissue,
     params: &ModelParams,
@@ -93,22 +94,30 @@ pub(crate) fn compute_forces_in<L: Lanes>(
     for (first, cells) in tissue.batches::<L>() {
         let sides = L::max_sides(cells);
         let listed = out.short_junctions.len();
-        let trace = |wrap: bool, junctions: &mut Junctions<L>, short: &mut Vec<[u32; 2]>| {
-            let (bbox, positions) = (&tissue.bbox, &tissue.positions);
-            if wrap {
-                trace_cells::<L, true>(bbox, positions, cells, sides, junctions, candidate_length, short)
-            } else {
-                trace_cells::<L, false>(bbox, positions, cells, sides, junctions, candidate_length, short)
-            }
-        };
-        let mut shapes = trace(cells.slots.seam, &mut junctions, &mut out.short_junctions);
+        let mut shapes = trace::<L>(
+            tissue,
+            cells,
+            sides,
+            cells.slots.seam,
+            candidate_length,
+            &mut junctions,
+            &mut out.short_junctions,
+        );
         // Raw differences are exact unless a junction crosses the box edge; such a
         // junction is longer than half the box, so the perimeter tells.
         if cells.slots.seam {
             out.batches.minimum_image += 1;
         } else if L::bits(L::gt(shapes.perimeter, crossing_perimeter)) != 0 {
             out.short_junctions.truncate(listed);
-            shapes = trace(true, &mut junctions, &mut out.short_junctions);
+            shapes = trace::<L>(
+                tissue,
+                cells,
+                sides,
+                true,
+                candidate_length,
+                &mut junctions,
+                &mut out.short_junctions,
+            );
             out.batches.redone += 1;
         } else {
             out.batches.raw += 1;
@@ -122,6 +131,28 @@ pub(crate) fn compute_forces_in<L: Lanes>(
     }
     sum_vertex_slots::<L>(tissue, &out.slot_x, &out.slot_y, &mut out.forces);
     polar::add_forces(tissue, &mut out.forces);
+}
+
+/// The junctions and shapes of a batch's cells, with minimum images if `wrap`. (A
+/// function, not a closure: the kernels' `#[target_feature]` entry points would not
+/// inline a closure this big, which would then run without their instructions.)
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn trace<L: Lanes>(
+    tissue: &Tissue,
+    cells: Cells,
+    sides: usize,
+    wrap: bool,
+    candidate_length: f64,
+    junctions: &mut Junctions<L>,
+    short: &mut Vec<[u32; 2]>,
+) -> Shapes<L> {
+    let (bbox, positions) = (&tissue.bbox, &tissue.positions);
+    if wrap {
+        trace_cells::<L, true>(bbox, positions, cells, sides, junctions, candidate_length, short)
+    } else {
+        trace_cells::<L, false>(bbox, positions, cells, sides, junctions, candidate_length, short)
+    }
 }
 
 /// The force M ∇_k a − c ∇_k p on vertex k of each cell of a batch, where (junction k

@@ -14,6 +14,7 @@
 
 use super::{random_mixture, run_in_dir, RunConfig, RunOptions, MODEL_VERSION};
 use crate::error::{Error, Result};
+use crate::kernel::Kernel;
 use crate::sim::Simulation;
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
@@ -50,12 +51,17 @@ fn guard_configs() -> Vec<RunConfig> {
 }
 
 /// The sha256 of the guard runs' files, and of a polar mixture's final state (the
-/// polar force is not yet reachable from a run config).
+/// polar force is not yet reachable from a run config), in the chosen kernel.
 pub fn guard_digest() -> Result<String> {
-    super::checkpoint::quiet(digest)
+    guard_digest_in(crate::kernel::chosen())
 }
 
-fn digest() -> Result<String> {
+/// [`guard_digest`] with the steps in `kernel`.
+pub fn guard_digest_in(kernel: Kernel) -> Result<String> {
+    super::checkpoint::quiet(|| digest(kernel))
+}
+
+fn digest(kernel: Kernel) -> Result<String> {
     let mut h = Sha256::new();
     let stamp = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
@@ -65,6 +71,7 @@ fn digest() -> Result<String> {
         let dir = scratch.join(i.to_string());
         let options = RunOptions {
             checkpoint_every: Some(333),
+            kernel: Some(kernel),
         };
         run_in_dir(&dir, config, options, &indicatif::ProgressBar::hidden())?;
         for name in super::DATA_FILES {
@@ -80,6 +87,7 @@ fn digest() -> Result<String> {
         tissue.set_polarity(c, 0.05 * (c % 3) as f64, 0.9 * c as f64);
     }
     let mut sim = Simulation::new(tissue, config.model())?;
+    sim.set_kernel(kernel)?;
     sim.advance(3000, 0)?;
     h.update(super::tissue_digest(sim.tissue()).as_bytes());
     Ok(h.finalize().iter().map(|b| format!("{b:02x}")).collect())
@@ -167,5 +175,18 @@ mod tests {
         let rows = history().unwrap();
         assert_eq!(rows.last().unwrap().0, MODEL_VERSION);
         check_model_version().unwrap();
+    }
+
+    /// Every kernel this CPU has gives the recorded digest (the AVX-512 one only where
+    /// the CPU has it: the test says which ran).
+    #[test]
+    fn every_kernel_here_gives_the_recorded_digest() {
+        let recorded = history().unwrap().last().unwrap().1.clone();
+        let here = Kernel::available_here();
+        assert!(here.contains(&Kernel::Portable));
+        for kernel in here {
+            eprintln!("guard digest in kernel {kernel}");
+            assert_eq!(guard_digest_in(kernel).unwrap(), recorded, "kernel {kernel}");
+        }
     }
 }

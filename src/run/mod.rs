@@ -24,6 +24,7 @@ pub use state::{sha256_hex, tissue_digest, TissueState};
 
 use crate::error::{Error, Result};
 use crate::forces::elastic::Elastic;
+use crate::kernel::Kernel;
 use crate::measure::{area_stats, largest_cluster, segregation_index, CentreTracker};
 use crate::sim::{Simulation, T1Stats};
 use crate::tissue::{CellType, Tissue};
@@ -237,11 +238,13 @@ pub fn execute(config: &RunConfig, progress: &ProgressBar) -> Result<RunOutput> 
     })
 }
 
-/// How a run in a directory saves its progress.
+/// How a run in a directory is carried out (none of it changes the results).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct RunOptions {
     /// Steps between checkpoints [default: [`default_checkpoint_every`]].
     pub checkpoint_every: Option<u64>,
+    /// The kernel the steps run in [default: [`crate::kernel::chosen`]].
+    pub kernel: Option<Kernel>,
 }
 
 /// The default checkpoint interval: a hundredth of the run, so that a kill loses at
@@ -380,6 +383,9 @@ pub fn run_in_dir(dir: &Path, config: &RunConfig, options: RunOptions, progress:
             (state, 0.0)
         }
     };
+    if let Some(kernel) = options.kernel {
+        state.sim.set_kernel(kernel)?;
+    }
     progress.inc(state.sim.step_count());
     if !dir.join("initial_state.json").exists() {
         write_json(&dir.join("initial_state.json"), &TissueState::of(&start(config)?.sim))?;
@@ -417,6 +423,7 @@ pub fn run_in_dir(dir: &Path, config: &RunConfig, options: RunOptions, progress:
         t1: state.sim.t1_stats(),
         wall_seconds,
         self_intersections: state.self_intersections,
+        kernel: state.sim.kernel().name().into(),
         files_sha256,
     };
     write_json(&dir.join("run.json"), &record)?;
@@ -442,6 +449,10 @@ pub struct RunRecord {
     /// it was recorded).
     #[serde(default)]
     pub self_intersections: SelfIntersections,
+    /// The kernel that ran the steps (of the last part, if the run was resumed), or ""
+    /// in runs made before it was recorded. Speed only: every kernel gives the same bits.
+    #[serde(default)]
+    pub kernel: String,
     /// sha256 of each data file written beside run.json.
     pub files_sha256: BTreeMap<String, String>,
 }

@@ -7,7 +7,9 @@
 //! The simulator does no file I/O.
 
 use crate::error::{Error, Result};
-use crate::forces::{compute_forces, ForceBuffers};
+use crate::forces::{compute_forces_in, ForceBuffers};
+use crate::kernel::Kernel;
+use crate::lanes::{self, Lanes};
 use crate::params::ModelParams;
 use crate::tissue::{cell_shape, T1Refusal, Tissue, Vec2};
 
@@ -65,6 +67,9 @@ pub struct Simulation {
     t1_queue: Vec<[u32; 2]>,
     /// The largest vertex move of the last step.
     last_max_move: f64,
+    /// The instruction set the steps run in (speed only: every kernel gives the same
+    /// bits).
+    kernel: Kernel,
 }
 
 impl Simulation {
@@ -80,7 +85,19 @@ impl Simulation {
             t1_stamp: vec![0; n],
             t1_queue: Vec::new(),
             last_max_move: f64::INFINITY,
+            kernel: crate::kernel::chosen(),
         })
+    }
+
+    /// The kernel the steps run in: [`crate::kernel::chosen`] unless set here.
+    pub fn kernel(&self) -> Kernel {
+        self.kernel
+    }
+
+    /// Runs the steps in `kernel` (an error if this CPU cannot).
+    pub fn set_kernel(&mut self, kernel: Kernel) -> Result<()> {
+        self.kernel = kernel.check()?;
+        Ok(())
     }
 
     pub fn tissue(&self) -> &Tissue {
@@ -125,16 +142,44 @@ impl Simulation {
     }
 
     /// One step, calling `mark(stage)` as each stage ends (for the benchmark's
-    /// breakdown; a no-op `mark` compiles away).
+    /// breakdown; a no-op `mark` compiles away), in the simulation's kernel.
     #[inline(always)]
-    pub fn step_marked(&mut self, mut mark: impl FnMut(Stage)) {
+    pub fn step_marked(&mut self, mark: impl FnMut(Stage)) {
+        match self.kernel {
+            // SAFETY: `kernel` is only ever a kernel this CPU has (`Kernel::check`).
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx512 => unsafe { self.step_avx512(mark) },
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx2 => unsafe { self.step_avx2(mark) },
+            _ => self.step_in::<lanes::F64x8>(mark),
+        }
+    }
+
+    /// The step with AVX-512 throughout: everything it calls on the hot path is
+    /// `#[inline(always)]`, so it is compiled with these features.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512vl,avx2,fma")]
+    fn step_avx512(&mut self, mark: impl FnMut(Stage)) {
+        self.step_in::<lanes::avx512::F64x8>(mark)
+    }
+
+    /// The eight-lane step compiled for AVX2 with fused multiply-adds.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn step_avx2(&mut self, mark: impl FnMut(Stage)) {
+        self.step_in::<lanes::F64x8>(mark)
+    }
+
+    /// The step in lane type `L`, inlined into the kernel that calls it.
+    #[inline(always)]
+    fn step_in<L: Lanes>(&mut self, mut mark: impl FnMut(Stage)) {
         let slack = (SLACK_PER_MOVE * self.last_max_move).max(MIN_SLACK * self.params.t1_threshold);
         let candidate_length = self.params.t1_threshold + slack;
-        compute_forces(&self.tissue, &self.params, candidate_length, &mut self.buffers);
+        compute_forces_in::<L>(&self.tissue, &self.params, candidate_length, &mut self.buffers);
         mark(Stage::Forces);
-        let max_move = self.move_vertices();
+        let max_move = self.move_vertices::<L>();
         mark(Stage::Move);
-        self.resolve_t1s(2.0 * max_move <= slack);
+        self.resolve_t1s::<L>(2.0 * max_move <= slack);
         self.last_max_move = max_move;
         self.step += 1;
         if self.step.is_multiple_of(REGROUP_EVERY) {
@@ -157,8 +202,9 @@ impl Simulation {
 
     /// Returns a bound on the largest vertex displacement of the move (√2 times the
     /// largest displacement component).
-    fn move_vertices(&mut self) -> f64 {
-        crate::lanes::euler_move::<crate::lanes::F64x8>(
+    #[inline(always)]
+    fn move_vertices<L: Lanes>(&mut self) -> f64 {
+        lanes::euler_move::<L>(
             &mut self.tissue.positions,
             &self.buffers.forces,
             self.params.dt,
@@ -168,7 +214,8 @@ impl Simulation {
 
     /// `complete`: the force pass's candidate list holds every junction that can now be
     /// shorter than ℓ_T1.
-    fn resolve_t1s(&mut self, complete: bool) {
+    #[inline(always)]
+    fn resolve_t1s<L: Lanes>(&mut self, complete: bool) {
         let threshold = self.params.t1_threshold;
         let bbox = self.tissue.bbox;
         let positions = &self.tissue.positions;
@@ -212,7 +259,7 @@ impl Simulation {
                 self.t1.skipped_busy_vertex += 1;
                 continue;
             }
-            match self.tissue.t1(a, b, self.params.t1_new_length) {
+            match self.tissue.t1_in::<L>(a, b, self.params.t1_new_length) {
                 Ok(()) => {
                     self.t1.made += 1;
                     self.t1_stamp[a as usize] = stamp;
@@ -310,6 +357,7 @@ fn crossing_sides(polygon: &[Vec2]) -> Option<(usize, usize)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::forces::compute_forces;
     use crate::tissue::LatticeSpec;
     use rand::SeedableRng;
     use rand_pcg::Pcg64;

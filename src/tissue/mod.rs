@@ -18,7 +18,7 @@ pub use lattice::{hexagon_side, LatticeSpec};
 pub use t1::T1Refusal;
 pub use topology::TopologyError;
 
-use crate::lanes::Lanes;
+use crate::lanes::{F64x8, Lanes};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
@@ -165,37 +165,23 @@ impl Ring {
     }
 
     // T1s call these constantly. Each slot k of the edited ring is some slot of the old
-    // one (or the new vertex), so with AVX-512 an edit is two permutes, with no branch
-    // on the shift's length (which is unpredictable); elsewhere the tail is shifted by
-    // hand.
+    // one (or the new vertex), so in the AVX-512 kernel (`L::AVX512`) an edit is two
+    // permutes, with no branch on the shift's length (which is unpredictable); in the
+    // others the tail is shifted by hand.
 
     /// Removes the vertex at index `at` (< len, len > 1): the shifted tail, then the
     /// first vertex as padding (the old second one when the first is removed).
     #[inline(always)]
-    pub(crate) fn remove_at(&mut self, at: usize) {
+    pub(crate) fn remove_at<L: Lanes>(&mut self, at: usize) {
         let n = self.len();
         assert!(at < n && n > 1);
-        #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
-        // SAFETY: register arithmetic and the ring's own 32 u32 (two vectors).
-        unsafe {
-            use std::arch::x86_64::*;
-            let (at, last, pad) = (at as i32, n as i32 - 1, (at == 0) as i32);
-            self.permute_avx512(
-                |k| {
-                    let one = _mm512_set1_epi32(1);
-                    let shifted = _mm512_mask_add_epi32(k, _mm512_cmpge_epi32_mask(k, _mm512_set1_epi32(at)), k, one);
-                    let source = _mm512_mask_blend_epi32(
-                        _mm512_cmpge_epi32_mask(k, _mm512_set1_epi32(last)),
-                        shifted,
-                        _mm512_set1_epi32(pad),
-                    );
-                    (source, 0)
-                },
-                [0, 0],
-            );
-        }
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
-        {
+        if L::AVX512 {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: in the AVX-512 kernel (see `Lanes::AVX512`).
+            unsafe {
+                self.remove_at_avx512(at, n)
+            }
+        } else {
             for k in at..n - 1 {
                 self.vertices[k] = self.vertices[k + 1];
                 self.ranks[k] = self.ranks[k + 1];
@@ -209,28 +195,16 @@ impl Ring {
     /// Inserts `vertex` (with its rank) so that it sits at index `at` (≤ len), shifting
     /// the rest; it is also the padding when it becomes the first.
     #[inline(always)]
-    pub(crate) fn insert_at(&mut self, at: usize, vertex: u32, rank: u32) {
+    pub(crate) fn insert_at<L: Lanes>(&mut self, at: usize, vertex: u32, rank: u32) {
         let n = self.len();
         assert!(n < MAX_SIDES && at <= n);
-        #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
-        // SAFETY: register arithmetic and the ring's own 32 u32 (two vectors).
-        unsafe {
-            use std::arch::x86_64::*;
-            let (at, n) = (at as i32, n as i32);
-            self.permute_avx512(
-                |k| {
-                    let (at_v, n_v) = (_mm512_set1_epi32(at), _mm512_set1_epi32(n));
-                    let past = _mm512_cmpgt_epi32_mask(k, n_v);
-                    let shifted = _mm512_mask_sub_epi32(k, _mm512_cmpgt_epi32_mask(k, at_v), k, _mm512_set1_epi32(1));
-                    let source = _mm512_mask_blend_epi32(past, shifted, _mm512_setzero_si512());
-                    let new = _mm512_cmpeq_epi32_mask(k, at_v) | if at == 0 { past } else { 0 };
-                    (source, new)
-                },
-                [vertex, rank],
-            );
-        }
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
-        {
+        if L::AVX512 {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: in the AVX-512 kernel (see `Lanes::AVX512`).
+            unsafe {
+                self.insert_at_avx512(at, n, vertex, rank)
+            }
+        } else {
             for k in (at..n).rev() {
                 self.vertices[k + 1] = self.vertices[k];
                 self.ranks[k + 1] = self.ranks[k];
@@ -245,14 +219,61 @@ impl Ring {
     }
 }
 
-#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+/// The AVX-512 ring edits. Each is register arithmetic on the ring's own 32 u32 (two
+/// vectors).
+///
+/// # Safety
+/// The CPU must have avx512f (the callers run only in the AVX-512 kernel).
+#[cfg(target_arch = "x86_64")]
 impl Ring {
+    #[inline(always)]
+    unsafe fn remove_at_avx512(&mut self, at: usize, n: usize) {
+        use std::arch::x86_64::*;
+        let (at, last, pad) = (at as i32, n as i32 - 1, (at == 0) as i32);
+        // SAFETY: the caller's (avx512f); the sources are below 32.
+        unsafe {
+            self.permute_avx512(
+                |k| {
+                    let one = _mm512_set1_epi32(1);
+                    let shifted = _mm512_mask_add_epi32(k, _mm512_cmpge_epi32_mask(k, _mm512_set1_epi32(at)), k, one);
+                    let source = _mm512_mask_blend_epi32(
+                        _mm512_cmpge_epi32_mask(k, _mm512_set1_epi32(last)),
+                        shifted,
+                        _mm512_set1_epi32(pad),
+                    );
+                    (source, 0)
+                },
+                [0, 0],
+            )
+        }
+    }
+
+    #[inline(always)]
+    unsafe fn insert_at_avx512(&mut self, at: usize, n: usize, vertex: u32, rank: u32) {
+        use std::arch::x86_64::*;
+        let (at, n) = (at as i32, n as i32);
+        // SAFETY: the caller's (avx512f); the sources are below 32.
+        unsafe {
+            self.permute_avx512(
+                |k| {
+                    let (at_v, n_v) = (_mm512_set1_epi32(at), _mm512_set1_epi32(n));
+                    let past = _mm512_cmpgt_epi32_mask(k, n_v);
+                    let shifted = _mm512_mask_sub_epi32(k, _mm512_cmpgt_epi32_mask(k, at_v), k, _mm512_set1_epi32(1));
+                    let source = _mm512_mask_blend_epi32(past, shifted, _mm512_setzero_si512());
+                    let new = _mm512_cmpeq_epi32_mask(k, at_v) | if at == 0 { past } else { 0 };
+                    (source, new)
+                },
+                [vertex, rank],
+            )
+        }
+    }
+
     /// slot k ← old slot source_k, or `extra` where the mask says, of the vertices and
     /// the ranks (extra = [vertex, rank]); `rule(k)` gives (source, mask) for a vector
     /// of slots k.
     ///
     /// # Safety
-    /// The build targets avx512f (the cfg above); the rule's sources must be below 32.
+    /// The CPU must have avx512f; the rule's sources must be below 32.
     #[inline(always)]
     unsafe fn permute_avx512(
         &mut self,
@@ -506,29 +527,32 @@ impl Tissue {
     /// Copies cell `cell`'s ring into its slot batch and records each of its vertices'
     /// slot in `vertex_slots` (the ring's ranks must be up to date).
     pub(crate) fn refresh_slots(&mut self, cell: usize) {
-        self.refresh_slots_from(cell, 0);
+        self.refresh_slots_from::<F64x8>(cell, 0);
     }
 
     /// As [`Self::refresh_slots`] after an edit of the ring that left slots before
     /// `from` unchanged, and no vertex before `from` changed cells.
-    pub(crate) fn refresh_slots_from(&mut self, cell: usize, from: usize) {
+    #[inline(always)]
+    pub(crate) fn refresh_slots_from<L: Lanes>(&mut self, cell: usize, from: usize) {
         let ring = &self.rings[cell];
         let n = ring.len();
         let place = self.place[cell] as usize;
         let n_vertices = self.positions.len();
-        // With AVX-512, one masked scatter per sixteen slots (one in all for a cell of
-        // up to 16 sides), with no branch on the tail's length (which is unpredictable).
-        #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
-        {
+        // In the AVX-512 kernel, one masked scatter per sixteen slots (one in all for a
+        // cell of up to 16 sides), with no branch on the tail's length (which is
+        // unpredictable).
+        #[cfg(target_arch = "x86_64")]
+        if L::AVX512 {
             let base = slot_index(place, 0);
             assert!(self.vertex_slots.len() == 3 * n_vertices && n_vertices <= i32::MAX as usize / 3);
             for half in [0, 16] {
                 if half >= n {
                     break;
                 }
-                // SAFETY: every rank is below 3 and every vertex below n_vertices (the
-                // tissue's invariants), so each entry is inside vertex_slots and fits an
-                // i32 (checked above); the ring holds 32 slots.
+                // SAFETY: the CPU has avx512f (the AVX-512 kernel, see `Lanes::AVX512`);
+                // every rank is below 3 and every vertex below n_vertices (the tissue's
+                // invariants), so each entry is inside vertex_slots and fits an i32
+                // (checked above); the ring holds 32 slots.
                 unsafe {
                     use std::arch::x86_64::*;
                     let k = _mm512_add_epi32(
@@ -547,10 +571,11 @@ impl Tissue {
                 }
             }
         }
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
-        for (k, &v) in ring.as_slice().iter().enumerate().skip(from) {
-            let entry = ring.rank(k) as usize * n_vertices + v as usize;
-            self.vertex_slots[entry] = slot_index(place, k);
+        if !L::AVX512 {
+            for (k, &v) in ring.as_slice().iter().enumerate().skip(from) {
+                let entry = ring.rank(k) as usize * n_vertices + v as usize;
+                self.vertex_slots[entry] = slot_index(place, k);
+            }
         }
         let batch = &mut self.slot_batches[place / 8];
         let lane = place % 8;
@@ -737,6 +762,21 @@ mod tests {
 
     #[test]
     fn ring_edits_match_vec_insert_and_remove_with_padding_and_ranks() {
+        check_ring_edits::<F64x8>();
+        #[cfg(target_arch = "x86_64")]
+        if crate::kernel::Kernel::Avx512.available() {
+            #[target_feature(enable = "avx512f,avx512vl")]
+            fn in_avx512() {
+                check_ring_edits::<crate::lanes::avx512::F64x8>();
+            }
+            // SAFETY: the CPU has the features (checked above).
+            unsafe { in_avx512() }
+        }
+    }
+
+    /// The ring edits of the kernel of lane type `L`.
+    #[inline(always)]
+    fn check_ring_edits<L: Lanes>() {
         // Removal from a full ring too; insertion only below MAX_SIDES.
         for n in 2..=MAX_SIDES {
             let vertices: Vec<u32> = (0..n as u32).map(|k| 100 + 7 * k).collect();
@@ -751,7 +791,7 @@ mod tests {
             let ranks_of = |ring: &Ring| (0..ring.len()).map(|k| ring.rank(k)).collect::<Vec<_>>();
             for at in 0..n {
                 let mut ring = ring();
-                ring.remove_at(at);
+                ring.remove_at::<L>(at);
                 let (mut expected, mut expected_ranks) = (vertices.clone(), ranks.clone());
                 expected.remove(at);
                 expected_ranks.remove(at);
@@ -765,7 +805,7 @@ mod tests {
             }
             for at in (0..=n).filter(|_| n < MAX_SIDES) {
                 let mut ring = ring();
-                ring.insert_at(at, 9, 2);
+                ring.insert_at::<L>(at, 9, 2);
                 let (mut expected, mut expected_ranks) = (vertices.clone(), ranks.clone());
                 expected.insert(at, 9);
                 expected_ranks.insert(at, 2);

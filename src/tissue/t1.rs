@@ -6,6 +6,7 @@
 //! the new junction of length ℓ'_T1 is perpendicular to the old one, on its midpoint.
 
 use super::{Tissue, Vec2, MAX_SIDES};
+use crate::lanes::{F64x8, Lanes};
 
 /// Why a T1 was not made.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -23,6 +24,12 @@ impl Tissue {
     /// Flips junction (a, b). Cells that shared the junction lose a vertex each; the
     /// cells at its ends gain one each. Cell indices are unchanged.
     pub fn t1(&mut self, a: u32, b: u32, new_length: f64) -> Result<(), T1Refusal> {
+        self.t1_in::<F64x8>(a, b, new_length)
+    }
+
+    /// [`Self::t1`] inside the kernel of lane type `L` (see `Lanes::AVX512`).
+    #[inline(always)]
+    pub(crate) fn t1_in<L: Lanes>(&mut self, a: u32, b: u32, new_length: f64) -> Result<(), T1Refusal> {
         let (ca, cb) = (self.vertex_cells[a as usize], self.vertex_cells[b as usize]);
         // Two of a's cells also hold b (they share the junction); the third, cell_a,
         // sits at a's end, and cell_b at b's. Found by arithmetic rather than searches
@@ -79,11 +86,11 @@ impl Tissue {
         let at_b2 = cyclic(at2 + n2 - 1, n2);
         let r1 = &mut self.rings[c1 as usize];
         let at_b1 = cyclic(at1 + 1, r1.len());
-        r1.remove_at(at_b1);
-        self.rings[c2 as usize].remove_at(at2);
+        r1.remove_at::<L>(at_b1);
+        self.rings[c2 as usize].remove_at::<L>(at2);
         // The ranks of a and b are set below, once their cells are known.
-        self.rings[cell_a as usize].insert_at(at_a, b, 0);
-        self.rings[cell_b as usize].insert_at(at_b, a, 0);
+        self.rings[cell_a as usize].insert_at::<L>(at_a, b, 0);
+        self.rings[cell_b as usize].insert_at::<L>(at_b, a, 0);
         for c in [cell_a, cell_b] {
             let sides = self.rings[c as usize].len() as u8;
             let recent = &mut self.recent_sides[c as usize];
@@ -116,7 +123,7 @@ impl Tissue {
             (cell_a, at_a),
             (cell_b, at_b),
         ] {
-            self.refresh_slots_from(c as usize, from);
+            self.refresh_slots_from::<L>(c as usize, from);
         }
 
         // Geometry: a moves towards c1 (left of the old a → b), b towards c2.
