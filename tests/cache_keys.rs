@@ -54,7 +54,7 @@ impl Copy {
         let here = Path::new(env!("CARGO_MANIFEST_DIR"));
         let root = work.join("crate");
         let _ = std::fs::remove_dir_all(&root);
-        for dir in ["src", "expected", ".cargo"] {
+        for dir in ["src", "expected"] {
             copy_tree(&here.join(dir), &root.join(dir));
         }
         for file in ["Cargo.toml", "Cargo.lock", "build.rs"] {
