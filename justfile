@@ -24,3 +24,11 @@ figures:
 # Every claim at reduced scale against expected/claims-reduced.snap (non-zero exit on a difference).
 validate:
     cargo run --release -- validate
+
+# Submit an experiment's runs (full scale by default) to Slurm as a job array.
+slurm NAME *ARGS:
+    cargo run --release -- slurm {{NAME}} {{ARGS}}
+
+# How an experiment's runs stand in the cache (full scale by default).
+status NAME *ARGS:
+    cargo run --release -- status {{NAME}} {{ARGS}}

@@ -27,6 +27,9 @@ pub enum Error {
     /// This build may not do what was asked (its results differ from its model
     /// version's).
     Refused { message: String },
+    /// The run reached its wall-clock deadline and stopped with a checkpoint (not a
+    /// failure: running it again continues).
+    Stopped { step: u64, time: f64 },
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;
@@ -71,6 +74,10 @@ impl fmt::Display for Error {
             ),
             Error::BadData { path, message } => write!(f, "{}: {message}", path.display()),
             Error::Refused { message } => write!(f, "{message}"),
+            Error::Stopped { step, time } => write!(
+                f,
+                "stopped at step {step} (t = {time}) before the time limit, with a checkpoint; run the same command again to continue"
+            ),
         }
     }
 }

@@ -25,13 +25,6 @@ struct Case {
 
 const SMALL: &str = "lattice = [6, 6]\nt_end = 20\nsample_every = 5\n";
 
-fn cellsort(args: &[String]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_cellsort"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
 /// `simulate` of a small config in `dir`, into `dir/out`, checkpointing every 100 steps,
 /// with an optional kill point.
 fn simulate_small(dir: &Path, out: &str, kill_at: Option<&str>) -> std::process::Output {
@@ -83,6 +76,53 @@ fn cached(dir: &Path) {
     let runs = dir.join("cache/runs");
     let entry = std::fs::read_dir(&runs).unwrap().next().unwrap().unwrap().path();
     std::fs::write(entry.join("timeseries.csv"), "t,si\n0,0.5\n").unwrap();
+}
+
+/// A job manifest for fig1c's 3 smoke runs, copied to `m.json` beside the cache.
+fn manifest(dir: &Path) {
+    let o = Command::new(env!("CARGO_BIN_EXE_cellsort"))
+        .args(["slurm", "fig1c", "--scale", "smoke", "--cache", "cache", "--dry-run"])
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let job = std::fs::read_dir(dir.join("cache/slurm"))
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap()
+        .path();
+    std::fs::copy(job.join("manifest.json"), dir.join("m.json")).unwrap();
+}
+
+fn manifest_of_another_version(dir: &Path) {
+    manifest(dir);
+    let text = std::fs::read_to_string(dir.join("m.json")).unwrap();
+    let older = text.replace(
+        &format!("\"model_version\": {}", cellsort::MODEL_VERSION),
+        "\"model_version\": 1",
+    );
+    assert_ne!(text, older);
+    std::fs::write(dir.join("m.json"), older).unwrap();
+}
+
+fn manifest_without_its_cache(dir: &Path) {
+    manifest(dir);
+    std::fs::remove_dir_all(dir.join("cache")).unwrap();
+}
+
+/// An `sbatch` (first on the case's PATH) that refuses the job.
+fn failing_sbatch(dir: &Path) {
+    use std::os::unix::fs::PermissionsExt;
+    let bin = dir.join("bin");
+    std::fs::create_dir_all(&bin).unwrap();
+    let sbatch = bin.join("sbatch");
+    std::fs::write(
+        &sbatch,
+        "#!/bin/sh\necho 'sbatch: error: invalid partition specified: nosuch' >&2\nexit 1\n",
+    )
+    .unwrap();
+    std::fs::set_permissions(&sbatch, std::fs::Permissions::from_mode(0o755)).unwrap();
 }
 
 fn cases() -> Vec<Case> {
@@ -288,6 +328,66 @@ fn cases() -> Vec<Case> {
             )
         },
         Case {
+            setup: Some(manifest),
+            ..case(
+                "a manifest index out of range",
+                &[],
+                &["run-one", "--manifest", "@/m.json", "--index", "3"],
+                Error("3 is out of range: the manifest has 3 runs"),
+            )
+        },
+        Case {
+            setup: Some(manifest_of_another_version),
+            ..case(
+                "a manifest of another model version",
+                &[],
+                &["run-one", "--manifest", "@/m.json", "--index", "0"],
+                Error("written by model version 1"),
+            )
+        },
+        Case {
+            setup: Some(manifest_without_its_cache),
+            ..case(
+                "a manifest whose cache is gone",
+                &[],
+                &["run-one", "--manifest", "@/m.json", "--index", "0"],
+                Error("does not exist"),
+            )
+        },
+        case(
+            "a file that is not a manifest",
+            &[("m.json", "{\"runs\": 3}")],
+            &["run-one", "--manifest", "@/m.json", "--index", "0"],
+            Error("not a cellsort manifest"),
+        ),
+        Case {
+            setup: Some(failing_sbatch),
+            ..case(
+                "sbatch failing",
+                &[],
+                &["slurm", "fig1c", "--scale", "smoke", "--cache", "@/cache"],
+                Error("sbatch failed (exit status: 1): sbatch: error: invalid partition"),
+            )
+        },
+        case(
+            "a bad Slurm time",
+            &[],
+            &["slurm", "fig1d", "--time", "1:2:3:4", "--cache", "@/c", "--dry-run"],
+            Error("`--time`"),
+        ),
+        case(
+            "status of a missing cache",
+            &[],
+            &["status", "fig1d", "--cache", "@/nowhere"],
+            Error("nowhere is not a directory"),
+        ),
+        case(
+            "a full-scale figure with runs missing",
+            &[],
+            &["figure", "fig1d", "--scale", "full", "--cache", "@/c"],
+            Error("150 of 150 runs of fig1d at scale full are not in the cache"),
+        ),
+        Case {
             setup: Some(cached),
             ..case(
                 "a corrupt cache entry",
@@ -306,6 +406,7 @@ fn every_bad_input_gets_one_line_naming_it() {
     let root = std::env::temp_dir().join(format!("cellsort-bad-input-{}", std::process::id()));
     let cases = cases();
     assert!(cases.len() >= 20);
+    eprintln!("{} bad inputs", cases.len());
     let mut failures = Vec::new();
     for (i, case) in cases.iter().enumerate() {
         let dir: PathBuf = root.join(i.to_string());
@@ -322,7 +423,17 @@ fn every_bad_input_gets_one_line_naming_it() {
             .iter()
             .map(|a| a.replace('@', dir.to_str().unwrap()))
             .collect();
-        let o = cellsort(&args);
+        // A case's own programs (a fake sbatch) come first on its PATH.
+        let path = format!(
+            "{}:{}",
+            dir.join("bin").display(),
+            std::env::var("PATH").unwrap_or_default()
+        );
+        let o = Command::new(env!("CARGO_BIN_EXE_cellsort"))
+            .args(&args)
+            .env("PATH", path)
+            .output()
+            .unwrap();
         let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
         let lines: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
         let problem = match &case.expect {

@@ -150,3 +150,88 @@ fn every_kernel_this_cpu_has_gives_the_same_bits_and_a_missing_one_is_refused() 
     }
     eprintln!("same final state in: {digests:?}");
 }
+
+/// A cluster task honours its time limit: with its stop time already past, `run-one`
+/// checkpoints after at most one sampling interval and exits 75 (for the script to
+/// requeue it); run again it continues from there; and the finished run gives the same
+/// figure as runs made in one go.
+#[test]
+fn run_one_stops_with_a_checkpoint_at_its_time_limit_and_continues_to_the_same_result() {
+    let dir = scratch("run-one");
+    let cache = dir.join("cache");
+    let o = cellsort(&[
+        "slurm",
+        "fig1c",
+        "--scale",
+        "smoke",
+        "--cache",
+        cache.to_str().unwrap(),
+        "--time",
+        "5",
+        "--checkpoint-every",
+        "300",
+        "--dry-run",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let script = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        script.contains("#SBATCH --array=0-2\n") && script.contains("#SBATCH --time=5\n"),
+        "{script}"
+    );
+    let job = std::fs::read_dir(cache.join("slurm"))
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap()
+        .path();
+    let manifest = job.join("manifest.json");
+    let text = std::fs::read_to_string(&manifest).unwrap();
+    assert!(text.contains("\"stop_after_seconds\": 270"), "5 min less 30 s: {text}");
+    let set_stop = |stop: &str| {
+        let edited = text.replace(
+            "\"stop_after_seconds\": 270",
+            &format!("\"stop_after_seconds\": {stop}"),
+        );
+        write(&manifest, &edited);
+    };
+    set_stop("0");
+    let run_one = || cellsort(&["run-one", "--manifest", manifest.to_str().unwrap(), "--index", "1"]);
+    let mut stopped_at = Vec::new();
+    for _ in 0..2 {
+        let o = run_one();
+        assert_eq!(o.status.code(), Some(75), "{}", stderr(&o));
+        let err = stderr(&o);
+        let step: u64 = err
+            .split("stopped at step ")
+            .nth(1)
+            .and_then(|rest| rest.split(' ').next())
+            .and_then(|s| s.parse().ok())
+            .unwrap_or_else(|| panic!("{err}"));
+        stopped_at.push(step);
+    }
+    assert!(stopped_at[0] > 0 && stopped_at[1] > stopped_at[0], "{stopped_at:?}");
+    set_stop("null");
+    let o = run_one();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("resuming from checkpoint"), "{}", stderr(&o));
+    let o = run_one();
+    assert!(stderr(&o).contains("already finished (skipped)"), "{}", stderr(&o));
+    // The same figure as from a cache filled in one go.
+    let figure = |cache: &Path, out: &str| {
+        let out = dir.join(out);
+        let o = cellsort(&[
+            "figure",
+            "fig1c",
+            "--scale",
+            "smoke",
+            "--cache",
+            cache.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        std::fs::read(out.join("fig1c.csv")).unwrap()
+    };
+    assert_eq!(figure(&cache, "stopped"), figure(&dir.join("fresh"), "fresh"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -21,6 +21,7 @@ fn options(scale: Scale, dir: &Path) -> FigureOptions {
         cache: dir.join("cache"),
         progress: false,
         checkpoint_every: None,
+        local: false,
     }
 }
 

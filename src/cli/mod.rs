@@ -4,6 +4,7 @@
 use crate::bench::{self, BenchOptions};
 use crate::error::{Error, Result};
 use crate::experiments::{self, FigureOptions, Scale};
+use crate::jobs::slurm;
 use crate::kernel::{self, Kernel};
 use crate::run::{self, RunConfig};
 use clap::{Parser, Subcommand};
@@ -81,6 +82,50 @@ enum Command {
         #[arg(long)]
         checkpoint_every: Option<u64>,
     },
+    /// Send an experiment's runs to a Slurm cluster as a job array: writes a manifest
+    /// and an sbatch script under CACHE/slurm/, then submits it with sbatch (prints the
+    /// job id). Each task runs one run into the shared cache with `run-one`.
+    Slurm {
+        /// The runs, and the shared cache (on a filesystem every node sees).
+        #[command(flatten)]
+        plan: PlanArgs,
+        /// Slurm partition [default: the cluster's].
+        #[arg(long)]
+        partition: Option<String>,
+        /// Time limit per task, in Slurm's format (e.g. 12:00:00, 1-00:00:00). A task
+        /// checkpoints and stops before it, and is requeued [default: the partition's,
+        /// and then a task hitting it is killed, resuming only if resubmitted].
+        #[arg(long)]
+        time: Option<String>,
+        /// Memory per task, in Slurm's format (e.g. 500M) [default: the cluster's].
+        #[arg(long)]
+        mem: Option<String>,
+        /// At most this many tasks running at once.
+        #[arg(long)]
+        throttle: Option<usize>,
+        /// Steps between the checkpoints of each run [default: a hundredth of the run,
+        /// at least 10⁴].
+        #[arg(long)]
+        checkpoint_every: Option<u64>,
+        /// Write the manifest and the script and print the script, but do not submit.
+        #[arg(long)]
+        dry_run: bool,
+    },
+    /// One task of a job array written by `cellsort slurm`: run INDEX of the manifest,
+    /// into its cache (skipped if finished, resumed if interrupted). Exits 75 when it
+    /// stopped with a checkpoint before its time limit.
+    RunOne {
+        #[arg(long)]
+        manifest: PathBuf,
+        #[arg(long)]
+        index: usize,
+    },
+    /// How an experiment's runs stand in a cache: finished, running (with their
+    /// progress), interrupted and missing.
+    Status {
+        #[command(flatten)]
+        plan: PlanArgs,
+    },
     /// Measure the simulator's speed in ns per cell-step (single thread).
     Bench {
         /// Lattice side: the tissue has side × side cells.
@@ -100,6 +145,44 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
     },
+}
+
+/// An experiment's runs at a scale, in a cache (for `slurm` and `status`).
+#[derive(Debug, clap::Args)]
+struct PlanArgs {
+    /// Experiment name (see `cellsort list`), or `all`.
+    name: String,
+    #[arg(long, value_enum, default_value_t = Scale::Full)]
+    scale: Scale,
+    /// Repeats per parameter point (default: the experiment's, per scale).
+    #[arg(long)]
+    seeds: Option<usize>,
+    /// The run cache [default: $CELLSORT_CACHE, else ./cache].
+    #[arg(long)]
+    cache: Option<PathBuf>,
+}
+
+impl PlanArgs {
+    /// The distinct runs and the cache.
+    fn resolve(&self) -> Result<(Vec<RunConfig>, PathBuf)> {
+        let chosen = chosen(&self.name)?;
+        if self.seeds == Some(0) {
+            return Err(Error::invalid("--seeds", "must be at least 1"));
+        }
+        let runs = experiments::distinct_runs(&chosen, self.scale, self.seeds);
+        Ok((runs, self.cache.clone().unwrap_or_else(crate::jobs::default_cache_dir)))
+    }
+
+    /// The command line that names these runs again (for messages).
+    fn named(&self, command: &str, cache: &std::path::Path) -> String {
+        let seeds = self.seeds.map_or(String::new(), |k| format!(" --seeds {k}"));
+        format!(
+            "cellsort {command} {} --scale {}{seeds} --cache {}",
+            self.name,
+            self.scale.name(),
+            cache.display()
+        )
+    }
 }
 
 #[derive(Debug, clap::Args)]
@@ -124,6 +207,10 @@ struct FigureArgs {
     /// least 10⁴].
     #[arg(long)]
     checkpoint_every: Option<u64>,
+    /// At the full scale, compute missing runs on this machine [default: stop, naming
+    /// them and the `cellsort slurm` command that submits them].
+    #[arg(long)]
+    local: bool,
 }
 
 impl FigureArgs {
@@ -140,6 +227,7 @@ impl FigureArgs {
             cache: self.cache.unwrap_or_else(crate::jobs::default_cache_dir),
             progress: true,
             checkpoint_every: self.checkpoint_every,
+            local: self.local,
         })
     }
 }
@@ -159,6 +247,10 @@ pub fn main() -> ExitCode {
     };
     match dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e @ Error::Stopped { .. }) => {
+            eprintln!("{e}");
+            ExitCode::from(slurm::EXIT_REQUEUE)
+        }
         Err(e) => {
             // Every error's text already includes its cause.
             eprintln!("error: {e}");
@@ -200,6 +292,40 @@ fn dispatch(cli: Cli) -> Result<()> {
             figures,
             jobs,
         } => verify(&name, scale, &figures.unwrap_or_else(|| default_figures(scale)), jobs),
+        Command::Slurm {
+            plan,
+            partition,
+            time,
+            mem,
+            throttle,
+            checkpoint_every,
+            dry_run,
+        } => {
+            let opts = slurm::SlurmOptions {
+                partition,
+                time,
+                mem,
+                throttle,
+                checkpoint_every,
+            };
+            submit(&plan, &opts, dry_run)
+        }
+        Command::RunOne { manifest, index } => slurm::run_one(&manifest, index).map(|_| ()),
+        Command::Status { plan } => {
+            let (runs, cache) = plan.resolve()?;
+            if !cache.is_dir() {
+                return Err(Error::invalid(
+                    "--cache",
+                    format!("{} is not a directory", cache.display()),
+                ));
+            }
+            let standing = slurm::Standing::of(&cache, &runs);
+            print!(
+                "{}",
+                standing.report(&format!("{} at scale {}", plan.name, plan.scale.name()), &cache)
+            );
+            Ok(())
+        }
         Command::Bench {
             side,
             warmup,
@@ -299,6 +425,36 @@ fn jobs_or_cores(jobs: Option<usize>) -> Result<usize> {
         Some(j) => Ok(j),
         None => Ok(cores),
     }
+}
+
+fn submit(plan: &PlanArgs, opts: &slurm::SlurmOptions, dry_run: bool) -> Result<()> {
+    let (runs, cache) = plan.resolve()?;
+    let names = chosen(&plan.name)?.iter().map(|e| e.name().to_string()).collect();
+    let dir = slurm::write_job(&plan.name, names, (plan.scale, plan.seeds), &runs, &cache, opts)?;
+    let script = dir.join("job.sbatch");
+    let follow = plan.named("status", dir.parent().and_then(|d| d.parent()).unwrap_or(&dir));
+    if dry_run {
+        print!(
+            "{}",
+            std::fs::read_to_string(&script).map_err(|e| Error::io(&script, e))?
+        );
+        eprintln!(
+            "dry run: wrote {} ({} tasks) and its manifest; submit with `sbatch {}`, follow with `{follow}`",
+            script.display(),
+            runs.len(),
+            script.display()
+        );
+        return Ok(());
+    }
+    let id = slurm::submit(&script)?;
+    println!("{id}");
+    eprintln!(
+        "submitted job {id}: {} tasks ({}); logs in {}; follow with `{follow}`",
+        runs.len(),
+        script.display(),
+        dir.join("logs").display()
+    );
+    Ok(())
 }
 
 fn verify(name: &str, scale: Scale, figures: &std::path::Path, jobs: Option<usize>) -> Result<()> {

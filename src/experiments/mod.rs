@@ -208,6 +208,58 @@ pub struct FigureOptions {
     pub progress: bool,
     /// Steps between the checkpoints of each run [default: a hundredth of the run].
     pub checkpoint_every: Option<u64>,
+    /// At the full scale, compute missing runs here rather than stop and say how to
+    /// submit them to a cluster.
+    pub local: bool,
+}
+
+/// The distinct runs (by cache key) the experiments need, in the order they first
+/// appear.
+pub fn distinct_runs(experiments: &[&dyn Experiment], scale: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+    let mut seen = std::collections::HashSet::new();
+    experiments
+        .iter()
+        .flat_map(|e| e.runs(scale, seeds))
+        .filter(|c| seen.insert(crate::jobs::run_key(c)))
+        .collect()
+}
+
+/// At the full scale (unless `local`), an error naming the runs not yet in the cache
+/// and the commands that submit them and show their progress.
+fn check_full_scale_runs(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Result<()> {
+    if opts.scale != Scale::Full || opts.local {
+        return Ok(());
+    }
+    let runs = distinct_runs(experiments, opts.scale, opts.seeds);
+    let standing = crate::jobs::slurm::Standing::of(&opts.cache, &runs);
+    let missing = standing.not_finished();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    let names: Vec<&str> = experiments.iter().map(|e| e.name()).collect();
+    let name = if names.len() == 1 { names[0] } else { "all" };
+    let seeds = opts.seeds.map_or(String::new(), |k| format!(" --seeds {k}"));
+    let keys: Vec<String> = missing
+        .iter()
+        .take(6)
+        .map(|c| crate::jobs::run_key(c)[..12].to_string())
+        .collect();
+    let more = if missing.len() > keys.len() {
+        format!(" and {} more", missing.len() - keys.len())
+    } else {
+        String::new()
+    };
+    Err(Error::Refused {
+        message: format!(
+            "{} of {} runs of {name} at scale full are not in the cache {} ({}{more}): submit them with `cellsort slurm {name} --scale full{seeds} --cache {}` and follow them with `cellsort status {name} --scale full{seeds} --cache {}`, or compute them on this machine with `--local`",
+            missing.len(),
+            runs.len(),
+            opts.cache.display(),
+            keys.join(", "),
+            opts.cache.display(),
+            opts.cache.display()
+        ),
+    })
 }
 
 /// One run behind a figure.
@@ -250,6 +302,7 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
     if opts.seeds == Some(0) {
         return Err(Error::invalid("--seeds", "must be at least 1"));
     }
+    check_full_scale_runs(experiments, opts)?;
     let plans: Vec<Vec<RunConfig>> = experiments.iter().map(|e| e.runs(opts.scale, opts.seeds)).collect();
     let all: Vec<RunConfig> = plans.iter().flatten().cloned().collect();
     let cache = Cache::new(&opts.cache).with_options(crate::run::RunOptions {

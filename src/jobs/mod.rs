@@ -12,6 +12,8 @@
 //! **Invariant:** a partial run is computed by one process at a time (a lock file
 //! beside it, released by the OS when its holder dies).
 
+pub mod slurm;
+
 use crate::error::{Error, Result};
 use crate::run::{
     self, read_samples, RunConfig, RunOptions, RunRecord, Sample, TissueState, DATA_FILES, MODEL_VERSION,
@@ -50,6 +52,21 @@ fn guard() -> Result<()> {
         .get_or_init(|| run::check_model_version().map_err(|e| e.to_string()))
         .clone()
         .map_err(|message| Error::Refused { message })
+}
+
+/// Where a run of the cache stands.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RunProgress {
+    Finished,
+    /// Being computed by some process; `t` is its last row's time, if any.
+    Running {
+        t: Option<f64>,
+    },
+    /// Started, and no process is on it now (it resumes from its checkpoint).
+    Interrupted {
+        t: Option<f64>,
+    },
+    Missing,
 }
 
 /// The cache of finished runs, one directory per key.
@@ -160,6 +177,51 @@ impl Cache {
         std::fs::rename(&work, &dest).map_err(|e| Error::io(&dest, e))?;
         // Safe while holding the lock: a process waiting on it finds the entry.
         std::fs::remove_file(&lock_path).map_err(|e| Error::io(&lock_path, e))
+    }
+
+    /// Runs one config into the cache unless it is there already (then `Ok(false)`):
+    /// what a cluster task does. Resumes a run interrupted earlier, and waits for
+    /// another process computing the same run.
+    pub fn ensure_one(&self, config: &RunConfig, progress: &ProgressBar) -> Result<bool> {
+        guard()?;
+        let key = run_key(config);
+        match self.load(&key, config) {
+            Ok(_) => return Ok(false),
+            Err(Miss::Absent) => {}
+            Err(Miss::Invalid(why)) => {
+                let moved = self.set_aside(&key)?;
+                eprintln!(
+                    "cache entry {key} is invalid ({why}); moved to {} and re-running",
+                    moved.display()
+                );
+            }
+        }
+        self.compute(&key, config, progress)?;
+        Ok(true)
+    }
+
+    /// Where a run stands, from the files alone (nothing is hash-checked or locked).
+    pub fn progress_of(&self, config: &RunConfig) -> RunProgress {
+        let key = run_key(config);
+        if self.entry(&key).join("run.json").exists() {
+            return RunProgress::Finished;
+        }
+        let partial = self.root.join("partial");
+        let work = partial.join(&key);
+        if !work.exists() {
+            return RunProgress::Missing;
+        }
+        let t = read_samples(&work.join("timeseries.csv"))
+            .ok()
+            .and_then(|rows| rows.last().map(|r| r.t));
+        // The computing process holds the lock; a free lock means nobody is on it.
+        let held = std::fs::File::open(partial.join(format!("{key}.lock")))
+            .is_ok_and(|f| matches!(f.try_lock(), Err(std::fs::TryLockError::WouldBlock)));
+        if held {
+            RunProgress::Running { t }
+        } else {
+            RunProgress::Interrupted { t }
+        }
     }
 
     /// Makes sure every config has a valid entry (running the missing ones on `jobs`

@@ -72,6 +72,7 @@ fn digest(kernel: Kernel) -> Result<String> {
         let options = RunOptions {
             checkpoint_every: Some(333),
             kernel: Some(kernel),
+            ..Default::default()
         };
         run_in_dir(&dir, config, options, &indicatif::ProgressBar::hidden())?;
         for name in super::DATA_FILES {

@@ -149,8 +149,9 @@ trait Recorder {
     fn checkpoint(&mut self, state: &RunState) -> Result<()>;
 }
 
-/// Steps a run from its current step to the config's t_end, sampling on the config's
-/// schedule and checkpointing every `checkpoint_every` steps. The samples and the
+/// Steps a run from its current step to the config's t_end (or, with a checkpoint, to
+/// the first event past `stop_at`), sampling on the config's schedule and
+/// checkpointing every `checkpoint_every` steps. The samples and the
 /// trajectory do not depend on where the checkpoints fall: the centre tracker is
 /// updated at the same steps either way (multiples of TRACK_EVERY_STEPS and of the
 /// sampling interval, t0 and t_end), so its sums are rounded alike.
@@ -158,6 +159,7 @@ fn drive(
     config: &RunConfig,
     state: &mut RunState,
     checkpoint_every: Option<u64>,
+    stop_at: Option<Instant>,
     recorder: &mut impl Recorder,
     progress: &ProgressBar,
 ) -> Result<()> {
@@ -174,6 +176,14 @@ fn drive(
                 state.sim.check_sane()?;
                 recorder.checkpoint(state)?;
             }
+        }
+        if stop_at.is_some_and(|deadline| step != first && step < total && Instant::now() >= deadline) {
+            state.sim.check_sane()?;
+            recorder.checkpoint(state)?;
+            return Err(Error::Stopped {
+                step,
+                time: state.sim.time(),
+            });
         }
         if step >= t0_step && !state.tracker.has_origin() {
             state.tracker.set_origin();
@@ -230,7 +240,7 @@ pub fn execute(config: &RunConfig, progress: &ProgressBar) -> Result<RunOutput> 
     let mut state = start(config)?;
     let initial_state = TissueState::of(&state.sim);
     let mut memory = Memory(Vec::new());
-    drive(config, &mut state, None, &mut memory, progress)?;
+    drive(config, &mut state, None, None, &mut memory, progress)?;
     Ok(RunOutput {
         samples: memory.0,
         initial_state,
@@ -245,6 +255,10 @@ pub struct RunOptions {
     pub checkpoint_every: Option<u64>,
     /// The kernel the steps run in [default: [`crate::kernel::chosen`]].
     pub kernel: Option<Kernel>,
+    /// A wall-clock deadline: once past it, the run writes a checkpoint and returns
+    /// [`Error::Stopped`] (run it again to continue). Checked between events, so at
+    /// least every 1000 steps.
+    pub stop_at: Option<Instant>,
 }
 
 /// The default checkpoint interval: a hundredth of the run, so that a kill loses at
@@ -405,7 +419,14 @@ pub fn run_in_dir(dir: &Path, config: &RunConfig, options: RunOptions, progress:
     let every = options
         .checkpoint_every
         .unwrap_or_else(|| default_checkpoint_every(config));
-    drive(config, &mut state, Some(every), &mut recorder, progress)?;
+    drive(
+        config,
+        &mut state,
+        Some(every),
+        options.stop_at,
+        &mut recorder,
+        progress,
+    )?;
     recorder.sync_rows()?;
     let wall_seconds = recorder.wall_seconds();
     write_json(&dir.join("final_state.json"), &TissueState::of(&state.sim))?;
