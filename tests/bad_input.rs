@@ -370,6 +370,27 @@ fn cases() -> Vec<Case> {
             )
         },
         case(
+            "an unknown initial condition",
+            &[("c.toml", "initial = \"ring\"\n")],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Error("unknown variant `ring`, expected one of"),
+        ),
+        case(
+            "a cluster as big as the tissue",
+            &[(
+                "c.toml",
+                "lattice = [8, 8]\ninitial = \"cluster\"\ncluster_cells = 64\n",
+            )],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Error("`cluster_cells`"),
+        ),
+        case(
+            "polar cells pushed apart without a pair",
+            &[("c.toml", "polar_alpha = 0.1\npolar_angle = \"apart\"\n")],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Error("`polar_angle`"),
+        ),
+        case(
             "a bad Slurm time",
             &[],
             &["slurm", "fig1d", "--time", "1:2:3:4", "--cache", "@/c", "--dry-run"],

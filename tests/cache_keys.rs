@@ -145,9 +145,17 @@ fn a_comment_keeps_the_cache_and_a_change_in_arithmetic_does_not() {
     );
     assert_eq!(entries(&cache), before, "a refused build touched the cache");
 
-    // Do what the message says: bump the version and record the digest it printed.
-    let row = said.split("add the row `").nth(1).unwrap().split('`').next().unwrap();
-    assert!(row.starts_with("3,"), "{row}");
+    // Do what the message says: bump the version and record the digests it printed,
+    // one row per guard part.
+    let listed = said
+        .split("add the rows ")
+        .nth(1)
+        .unwrap()
+        .split(" to ")
+        .next()
+        .unwrap();
+    let rows: Vec<&str> = listed.split('`').map(str::trim).filter(|r| !r.is_empty()).collect();
+    assert!(rows.len() >= 2 && rows.iter().all(|r| r.starts_with("3,")), "{rows:?}");
     edit(
         &copy.root.join("src/run/mod.rs"),
         "pub const MODEL_VERSION: u32 = 2;",
@@ -155,7 +163,7 @@ fn a_comment_keeps_the_cache_and_a_change_in_arithmetic_does_not() {
     );
     let history = copy.root.join("expected/model-history.csv");
     let text = std::fs::read_to_string(&history).unwrap();
-    std::fs::write(&history, format!("{text}{row}\n")).unwrap();
+    std::fs::write(&history, format!("{text}{}\n", rows.join("\n"))).unwrap();
     found_cached(&copy.figure(&cache, &scratch.join("bumped")), n, 0);
     let after = entries(&cache);
     assert_eq!(after.len(), 2 * n);

@@ -1,6 +1,7 @@
 //! The run config: a flat TOML file whose every key has a default (the paper's
 //! baseline). Unknown keys are rejected. Documented key by key in README.md.
 
+use super::initial::{self, Initial, PolarAngle};
 use crate::error::{Error, Result};
 use crate::params::ModelParams;
 use crate::tissue::LatticeSpec;
@@ -42,6 +43,33 @@ pub struct RunConfig {
     pub msd_t0: f64,
     /// Steps between sanity checks (NaN, inverted cells). Default 10000.
     pub check_every: u64,
+    // The initial condition's keys (see `run::initial`). Left out of the canonical
+    // JSON at their defaults, so the runs made before they existed keep their keys.
+    /// Which cells are of the second population (ζ_c): "mixture" (a random half, the
+    /// default), "extensile" (none), "contractile" (all), "cluster" (the
+    /// `cluster_cells` cells nearest the box centre), "pair" (two neighbours there).
+    #[serde(skip_serializing_if = "Initial::is_mixture")]
+    pub initial: Initial,
+    /// Cells of the cluster (initial = "cluster"). Default 64.
+    #[serde(skip_serializing_if = "is_default_cluster")]
+    pub cluster_cells: usize,
+    /// α, the polar force of each cell of the second population. Default 0.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub polar_alpha: f64,
+    /// θ of those cells: "random" (uniform, default) or "apart" (the pair's two cells
+    /// pointing away from each other).
+    #[serde(skip_serializing_if = "PolarAngle::is_random")]
+    pub polar_angle: PolarAngle,
+}
+
+const DEFAULT_CLUSTER_CELLS: usize = 64;
+
+fn is_default_cluster(n: &usize) -> bool {
+    *n == DEFAULT_CLUSTER_CELLS
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0 && x.is_sign_positive()
 }
 
 impl Default for RunConfig {
@@ -63,6 +91,10 @@ impl Default for RunConfig {
             zeta_contractile: -0.4,
             msd_t0: 0.0,
             check_every: 10_000,
+            initial: Initial::Mixture,
+            cluster_cells: DEFAULT_CLUSTER_CELLS,
+            polar_alpha: 0.0,
+            polar_angle: PolarAngle::Random,
         }
     }
 }
@@ -137,7 +169,7 @@ impl RunConfig {
                 format!("{} must be a non-negative number", self.msd_t0),
             ));
         }
-        Ok(())
+        initial::validate(self)
     }
 
     /// The resolved config as canonical JSON (fixed key order), the input of the run's hash.
@@ -176,6 +208,31 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("zeta_extensil"), "{err}");
+    }
+
+    #[test]
+    fn the_initial_condition_keys_parse_and_stay_out_of_old_configs_canonical_json() {
+        let c: RunConfig = toml::from_str("initial = \"pair\"\npolar_alpha = 0.1\npolar_angle = \"apart\"").unwrap();
+        assert_eq!(
+            (c.initial, c.polar_alpha, c.polar_angle),
+            (Initial::Pair, 0.1, PolarAngle::Apart)
+        );
+        let json = c.canonical_json();
+        assert!(
+            json.contains("\"initial\":\"pair\"") && json.contains("\"polar_angle\":\"apart\""),
+            "{json}"
+        );
+        let old = RunConfig::default().canonical_json();
+        for key in ["initial", "cluster_cells", "polar_alpha", "polar_angle"] {
+            assert!(!old.contains(key), "{old}");
+        }
+        // Read back, the canonical JSON gives the same config (and so the same key).
+        let back: RunConfig = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, c);
+        let err = toml::from_str::<RunConfig>("initial = \"ring\"")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("ring") && err.contains("cluster"), "{err}");
     }
 
     #[test]

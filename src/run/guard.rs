@@ -6,11 +6,17 @@
 //! The guard runs a few short runs that together exercise everything a cached run's
 //! files depend on (initial condition, the three force terms, T1s, the move, batch
 //! regrouping, every measure of a sample, the MSD schedule, checkpoints, the CSV and
-//! JSON writers) and hashes their files. `expected/model-history.csv`, compiled in,
-//! records the digest each model version gave. A build whose digest differs from the
-//! one recorded for its own version refuses to use a cache (and fails CI), with a
-//! message saying what to do. Extend [`guard_digest`] when a run config gains a feature
-//! (an initial condition, a force) that it does not yet reach.
+//! JSON writers) and hashes their files. The runs come in named *parts*, each with its
+//! own digest; `expected/model-history.csv`, compiled in, records the digest each part
+//! gave under each model version. A build whose digest of a part differs from the one
+//! recorded for its own version refuses to use a cache (and fails CI), with a message
+//! saying what to do.
+//!
+//! When a run config gains a feature (an initial condition, a force) that no part
+//! reaches, add a part for it: the earlier parts' digests do not change, which shows
+//! that the results made before the feature existed are unchanged, so the new part's
+//! digest is recorded under the current version (the refusal message gives the row)
+//! and no cached run is lost. A part's recorded digest is never edited.
 
 use super::{random_mixture, run_in_dir, RunConfig, RunOptions, MODEL_VERSION};
 use crate::error::{Error, Result};
@@ -20,7 +26,7 @@ use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use sha2::{Digest, Sha256};
 
-/// `model_version,guard_sha256`, one row per version, oldest first.
+/// `model_version,part,guard_sha256`, one row per version and part, oldest first.
 const HISTORY: &str = include_str!("../../expected/model-history.csv");
 const HISTORY_PATH: &str = "expected/model-history.csv";
 
@@ -50,24 +56,67 @@ fn guard_configs() -> Vec<RunConfig> {
     ]
 }
 
-/// The sha256 of the guard runs' files, and of a polar mixture's final state (the
-/// polar force is not yet reachable from a run config), in the chosen kernel.
-pub fn guard_digest() -> Result<String> {
+/// The initial conditions other than the mixture, with polar forces both ways: a
+/// contractile cluster with random polarities in a passive bulk, a polar pair pushed
+/// apart, and a pure contractile tissue (with an MSD origin after the start).
+fn initial_condition_configs() -> Vec<RunConfig> {
+    use super::initial::{Initial, PolarAngle};
+    let base = RunConfig {
+        lattice: [8, 8],
+        t_end: 60.0,
+        sample_every: 10.0,
+        zeta_extensile: 0.0,
+        zeta_contractile: -0.5,
+        ..RunConfig::default()
+    };
+    vec![
+        RunConfig {
+            initial: Initial::Cluster,
+            cluster_cells: 16,
+            polar_alpha: 0.2,
+            seed: 21,
+            ..base.clone()
+        },
+        RunConfig {
+            initial: Initial::Pair,
+            polar_alpha: 0.3,
+            polar_angle: PolarAngle::Apart,
+            seed: 22,
+            ..base.clone()
+        },
+        RunConfig {
+            initial: Initial::Contractile,
+            msd_t0: 15.0,
+            seed: 23,
+            ..base
+        },
+    ]
+}
+
+/// The guard's parts, by name, in the order the history lists them.
+/// A part's digest in a kernel.
+type Part = fn(Kernel) -> Result<String>;
+
+const PARTS: [(&str, Part); 2] = [("core", core), ("initial-conditions", initial_conditions)];
+
+/// Each part's digest (the sha256 of its runs' files), in the chosen kernel.
+pub fn guard_digest() -> Result<Vec<(&'static str, String)>> {
     guard_digest_in(crate::kernel::chosen())
 }
 
 /// [`guard_digest`] with the steps in `kernel`.
-pub fn guard_digest_in(kernel: Kernel) -> Result<String> {
-    super::checkpoint::quiet(|| digest(kernel))
+pub fn guard_digest_in(kernel: Kernel) -> Result<Vec<(&'static str, String)>> {
+    super::checkpoint::quiet(|| PARTS.iter().map(|&(name, part)| Ok((name, part(kernel)?))).collect())
 }
 
-fn digest(kernel: Kernel) -> Result<String> {
-    let mut h = Sha256::new();
+/// Runs `configs` through the real run path (checkpointing every 333 steps, which
+/// divides no sampling interval) and hashes their files into `h`.
+fn hash_runs(h: &mut Sha256, configs: &[RunConfig], kernel: Kernel) -> Result<()> {
     let stamp = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.as_nanos());
     let scratch = std::env::temp_dir().join(format!("cellsort-guard-{}-{stamp}", std::process::id()));
-    for (i, config) in guard_configs().iter().enumerate() {
+    for (i, config) in configs.iter().enumerate() {
         let dir = scratch.join(i.to_string());
         let options = RunOptions {
             checkpoint_every: Some(333),
@@ -82,6 +131,24 @@ fn digest(kernel: Kernel) -> Result<String> {
         }
     }
     let _ = std::fs::remove_dir_all(&scratch);
+    Ok(())
+}
+
+fn hex(h: Sha256) -> String {
+    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+fn initial_conditions(kernel: Kernel) -> Result<String> {
+    let mut h = Sha256::new();
+    hash_runs(&mut h, &initial_condition_configs(), kernel)?;
+    Ok(hex(h))
+}
+
+/// The mixture runs, and a polar mixture made by hand (as before polar forces were
+/// reachable from a config).
+fn core(kernel: Kernel) -> Result<String> {
+    let mut h = Sha256::new();
+    hash_runs(&mut h, &guard_configs(), kernel)?;
     let config = &guard_configs()[0];
     let mut tissue = random_mixture(config, &mut Pcg64::seed_from_u64(3))?;
     for c in 0..tissue.n_cells() {
@@ -91,13 +158,21 @@ fn digest(kernel: Kernel) -> Result<String> {
     sim.set_kernel(kernel)?;
     sim.advance(3000, 0)?;
     h.update(super::tissue_digest(sim.tissue()).as_bytes());
-    Ok(h.finalize().iter().map(|b| format!("{b:02x}")).collect())
+    Ok(hex(h))
 }
 
-/// The history's rows, checked: versions strictly increasing, digests distinct, the
-/// last row this build's version.
-fn history() -> std::result::Result<Vec<(u32, String)>, String> {
-    let mut rows: Vec<(u32, String)> = Vec::new();
+/// One row of the history.
+#[derive(Debug, Clone, PartialEq)]
+struct Row {
+    version: u32,
+    part: String,
+    digest: String,
+}
+
+/// The history's rows, checked: versions never decreasing, a part at most once per
+/// version, digests distinct, the last row this build's version.
+fn history() -> std::result::Result<Vec<Row>, String> {
+    let mut rows: Vec<Row> = Vec::new();
     for (i, line) in HISTORY
         .lines()
         .enumerate()
@@ -106,53 +181,93 @@ fn history() -> std::result::Result<Vec<(u32, String)>, String> {
     {
         let bad = || {
             format!(
-                "{HISTORY_PATH} line {}: expected `version,sha256`, found `{line}`",
+                "{HISTORY_PATH} line {}: expected `version,part,sha256`, found `{line}`",
                 i + 1
             )
         };
-        let (v, d) = line.split_once(',').ok_or_else(bad)?;
-        let v: u32 = v.trim().parse().map_err(|_| bad())?;
-        let d = d.trim().to_string();
-        if d.len() != 64 || !d.bytes().all(|b| b.is_ascii_hexdigit()) {
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        let [v, part, d] = fields[..] else {
+            return Err(bad());
+        };
+        let version: u32 = v.parse().map_err(|_| bad())?;
+        if d.len() != 64 || !d.bytes().all(|b| b.is_ascii_hexdigit()) || part.is_empty() {
             return Err(bad());
         }
-        if rows.last().is_some_and(|(last, _)| *last >= v) || rows.iter().any(|(_, e)| *e == d) {
+        let repeated = rows
+            .iter()
+            .any(|r| (r.version == version && r.part == part) || r.digest == d);
+        if rows.last().is_some_and(|r| r.version > version) || repeated {
             return Err(format!(
-                "{HISTORY_PATH} line {}: versions must increase and each have their own digest",
+                "{HISTORY_PATH} line {}: versions must not decrease, and each (version, part) and each digest appear once",
                 i + 1
             ));
         }
-        rows.push((v, d));
+        rows.push(Row {
+            version,
+            part: part.into(),
+            digest: d.into(),
+        });
     }
     match rows.last() {
-        Some((v, _)) if *v == MODEL_VERSION => Ok(rows),
+        Some(r) if r.version == MODEL_VERSION => Ok(rows),
         last => Err(format!(
             "{HISTORY_PATH} ends at model version {}, but this build is version {MODEL_VERSION}",
-            last.map_or("(none)".into(), |(v, _)| v.to_string())
+            last.map_or("(none)".into(), |r| r.version.to_string())
         )),
     }
 }
 
-/// Checks that this build gives the results its model version recorded; the error
-/// says what to do when it does not.
+/// Checks that this build gives the results its model version recorded, part by
+/// part; the error says what to do when it does not.
 pub fn check_model_version() -> Result<()> {
     let invalid = |message: String| Error::BadData {
         path: HISTORY_PATH.into(),
         message,
     };
     let rows = history().map_err(invalid)?;
-    let recorded = &rows.last().expect("history() checked it is not empty").1;
+    let recorded = |part: &str| {
+        rows.iter()
+            .find(|r| r.version == MODEL_VERSION && r.part == part)
+            .map(|r| r.digest.as_str())
+    };
     let now = guard_digest()?;
-    if &now == recorded {
-        return Ok(());
+    if let Some(r) = rows
+        .iter()
+        .find(|r| r.version == MODEL_VERSION && !now.iter().any(|(p, _)| *p == r.part))
+    {
+        return Err(invalid(format!(
+            "records guard part `{}` for model version {MODEL_VERSION}, which this build's guard does not have",
+            r.part
+        )));
     }
-    Err(invalid(format!(
-        "this build's simulation results differ from model version {MODEL_VERSION}'s (guard digest {now}, recorded {recorded}). \
-         If the change is meant to alter results, bump MODEL_VERSION in src/run/mod.rs to {} and add the row `{},{now}` \
-         to {HISTORY_PATH} (every cached run is then re-run); otherwise undo it",
-        MODEL_VERSION + 1,
-        MODEL_VERSION + 1
-    )))
+    let changed: Vec<String> = now
+        .iter()
+        .filter_map(|(part, d)| {
+            let was = recorded(part)?;
+            (was != d).then(|| format!("part `{part}`: digest {d}, recorded {was}"))
+        })
+        .collect();
+    if !changed.is_empty() {
+        let rows: Vec<String> = now
+            .iter()
+            .map(|(p, d)| format!("`{},{p},{d}`", MODEL_VERSION + 1))
+            .collect();
+        return Err(invalid(format!(
+            "this build's simulation results differ from model version {MODEL_VERSION}'s ({}). \
+             If the change is meant to alter results, bump MODEL_VERSION in src/run/mod.rs to {} and add the rows {} \
+             to {HISTORY_PATH} (every cached run is then re-run); otherwise undo it",
+            changed.join("; "),
+            MODEL_VERSION + 1,
+            rows.join(" ")
+        )));
+    }
+    if let Some((part, d)) = now.iter().find(|(p, _)| recorded(p).is_none()) {
+        return Err(invalid(format!(
+            "guard part `{part}` has no digest recorded for model version {MODEL_VERSION}. If it covers a new feature \
+             and the other parts' digests are unchanged (they are), add the row `{MODEL_VERSION},{part},{d}` to {HISTORY_PATH}"
+        )));
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -174,20 +289,43 @@ mod tests {
     #[test]
     fn the_history_ends_at_this_version_and_this_build_matches_it() {
         let rows = history().unwrap();
-        assert_eq!(rows.last().unwrap().0, MODEL_VERSION);
+        assert_eq!(rows.last().unwrap().version, MODEL_VERSION);
         check_model_version().unwrap();
     }
 
     /// Every kernel this CPU has gives the recorded digest (the AVX-512 one only where
     /// the CPU has it: the test says which ran).
     #[test]
-    fn every_kernel_here_gives_the_recorded_digest() {
-        let recorded = history().unwrap().last().unwrap().1.clone();
+    fn every_kernel_here_gives_the_recorded_digests() {
+        let recorded: Vec<(String, String)> = history()
+            .unwrap()
+            .into_iter()
+            .filter(|r| r.version == MODEL_VERSION)
+            .map(|r| (r.part, r.digest))
+            .collect();
         let here = Kernel::available_here();
         assert!(here.contains(&Kernel::Portable));
         for kernel in here {
-            eprintln!("guard digest in kernel {kernel}");
-            assert_eq!(guard_digest_in(kernel).unwrap(), recorded, "kernel {kernel}");
+            eprintln!("guard digests in kernel {kernel}");
+            let now: Vec<(String, String)> = guard_digest_in(kernel)
+                .unwrap()
+                .into_iter()
+                .map(|(p, d)| (p.to_string(), d))
+                .collect();
+            assert_eq!(now, recorded, "kernel {kernel}");
+        }
+    }
+
+    #[test]
+    fn the_initial_conditions_part_reaches_polar_forces_and_the_msd() {
+        for config in initial_condition_configs() {
+            let out = super::super::execute(&config, &indicatif::ProgressBar::hidden()).unwrap();
+            let t = out.simulation.tissue();
+            let polar = t.polar_activities().iter().filter(|&&a| a != 0.0).count();
+            assert_eq!(polar > 0, config.polar_alpha != 0.0, "{:?}", config.initial);
+            if config.msd_t0 > 0.0 {
+                assert!(out.samples.iter().any(|s| s.msd.is_finite() && s.msd > 0.0));
+            }
         }
     }
 }

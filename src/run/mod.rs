@@ -15,6 +15,7 @@
 mod checkpoint;
 mod config;
 mod guard;
+pub mod initial;
 mod state;
 
 pub use checkpoint::{Checkpoint, RunState, SelfIntersections};
@@ -29,7 +30,6 @@ use crate::measure::{area_stats, largest_cluster, segregation_index, CentreTrack
 use crate::sim::{Simulation, T1Stats};
 use crate::tissue::{CellType, Tissue};
 use indicatif::{ProgressBar, ProgressStyle};
-use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
@@ -79,25 +79,20 @@ pub struct Sample {
 /// A random 50:50 mixture on the perturbed lattice: half the cells (chosen at random)
 /// are of type EXTENSILE with ζ_e, the rest CONTRACTILE with ζ_c.
 pub fn random_mixture(config: &RunConfig, rng: &mut Pcg64) -> Result<Tissue> {
-    let mut tissue = config.lattice_spec().build(rng)?;
-    let mut cells: Vec<usize> = (0..tissue.n_cells()).collect();
-    cells.shuffle(rng);
-    let half = cells.len() / 2;
-    for (rank, &c) in cells.iter().enumerate() {
-        if rank < half {
-            tissue.set_cell(c, CellType::EXTENSILE, config.zeta_extensile);
-        } else {
-            tissue.set_cell(c, CellType::CONTRACTILE, config.zeta_contractile);
-        }
-    }
-    Ok(tissue)
+    let mixture = RunConfig {
+        initial: initial::Initial::Mixture,
+        polar_alpha: 0.0,
+        polar_angle: initial::PolarAngle::Random,
+        ..config.clone()
+    };
+    initial::initial_tissue(&mixture, rng)
 }
 
 /// Starts a run from its config's initial condition.
 pub fn start(config: &RunConfig) -> Result<RunState> {
     config.validate()?;
     let mut rng = Pcg64::seed_from_u64(config.seed);
-    let tissue = random_mixture(config, &mut rng)?;
+    let tissue = initial::initial_tissue(config, &mut rng)?;
     let sim = Simulation::new(tissue, config.model())?;
     let tracker = CentreTracker::new(sim.tissue());
     Ok(RunState {

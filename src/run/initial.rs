@@ -1,0 +1,332 @@
+//! Initial conditions: the perturbed hexagonal lattice (from the seed), then which cells
+//! are of which population and, optionally, which carry a polar force. Chosen by the
+//! run config's `initial`, `cluster_cells`, `polar_alpha` and `polar_angle`.
+//!
+//! The two populations are the lattice's two cell types: the first (`CellType::EXTENSILE`,
+//! ζ = `zeta_extensile`) and the second (`CellType::CONTRACTILE`, ζ = `zeta_contractile`).
+//! The names are the paper's mixture's; an activity may have either sign (a passive
+//! bulk is the first type with ζ = 0).
+
+use super::RunConfig;
+use crate::error::{Error, Result};
+use crate::tissue::{cell_centre, CellType, Tissue, Vec2};
+use rand::seq::SliceRandom;
+use rand::Rng;
+use rand_pcg::Pcg64;
+use serde::{Deserialize, Serialize};
+
+/// Which cells are of the second population.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Initial {
+    /// A random half (the paper's 50:50 mixture).
+    #[default]
+    Mixture,
+    /// None: a pure tissue of the first population.
+    Extensile,
+    /// All: a pure tissue of the second population.
+    Contractile,
+    /// The `cluster_cells` cells nearest the box centre: a roughly circular cluster.
+    Cluster,
+    /// The cell nearest the box centre and its neighbour nearest the centre.
+    Pair,
+}
+
+/// How the second population's polar forces point.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PolarAngle {
+    /// θ uniform in [0, 2π), drawn per cell from the run's seed.
+    #[default]
+    Random,
+    /// (`pair` only) each cell of the pair away from the other, along the line through
+    /// their centres.
+    Apart,
+}
+
+impl Initial {
+    pub fn is_mixture(&self) -> bool {
+        *self == Initial::Mixture
+    }
+}
+
+impl PolarAngle {
+    pub fn is_random(&self) -> bool {
+        *self == PolarAngle::Random
+    }
+}
+
+/// The checks of the initial condition's keys that need no tissue.
+pub(super) fn validate(c: &RunConfig) -> Result<()> {
+    let cells = c.lattice[0] * c.lattice[1];
+    if c.initial == Initial::Cluster && !(1..cells).contains(&c.cluster_cells) {
+        return Err(Error::invalid(
+            "cluster_cells",
+            format!(
+                "{} must be between 1 and the tissue's {cells} cells less one",
+                c.cluster_cells
+            ),
+        ));
+    }
+    if !c.polar_alpha.is_finite() {
+        return Err(Error::invalid(
+            "polar_alpha",
+            format!("{} is not a finite number", c.polar_alpha),
+        ));
+    }
+    if c.polar_alpha != 0.0 && c.initial == Initial::Extensile {
+        return Err(Error::invalid(
+            "polar_alpha",
+            "acts on the second population, and initial = \"extensile\" has none",
+        ));
+    }
+    if c.polar_angle == PolarAngle::Apart && c.initial != Initial::Pair {
+        return Err(Error::invalid("polar_angle", "\"apart\" needs initial = \"pair\""));
+    }
+    Ok(())
+}
+
+/// The config's initial tissue, from the lattice its seed's generator builds.
+pub fn initial_tissue(config: &RunConfig, rng: &mut Pcg64) -> Result<Tissue> {
+    config.validate()?;
+    let mut tissue = config.lattice_spec().build(rng)?;
+    let n = tissue.n_cells();
+    let second: Vec<usize> = match config.initial {
+        Initial::Mixture => {
+            let mut cells: Vec<usize> = (0..n).collect();
+            cells.shuffle(rng);
+            cells.split_off(n / 2)
+        }
+        Initial::Extensile => Vec::new(),
+        Initial::Contractile => (0..n).collect(),
+        Initial::Cluster => nearest_centre(&tissue, 0..n)
+            .into_iter()
+            .take(config.cluster_cells)
+            .collect(),
+        Initial::Pair => {
+            let first = nearest_centre(&tissue, 0..n)[0];
+            let second = nearest_centre(&tissue, neighbours(&tissue, first))[0];
+            vec![first, second]
+        }
+    };
+    let mut is_second = vec![false; n];
+    for &c in &second {
+        is_second[c] = true;
+    }
+    for (c, &s) in is_second.iter().enumerate() {
+        if s {
+            tissue.set_cell(c, CellType::CONTRACTILE, config.zeta_contractile);
+        } else {
+            tissue.set_cell(c, CellType::EXTENSILE, config.zeta_extensile);
+        }
+    }
+    if config.polar_alpha != 0.0 {
+        let bbox = tissue.periodic_box();
+        for c in (0..n).filter(|&c| is_second[c]) {
+            let theta = match config.polar_angle {
+                PolarAngle::Random => rng.random::<f64>() * std::f64::consts::TAU,
+                PolarAngle::Apart => {
+                    let other = if c == second[0] { second[1] } else { second[0] };
+                    let away = bbox.minimum_image(cell_centre(&tissue, c) - cell_centre(&tissue, other));
+                    away.y.atan2(away.x)
+                }
+            };
+            tissue.set_polarity(c, config.polar_alpha, theta);
+        }
+    }
+    Ok(tissue)
+}
+
+/// `cells`, nearest the box centre first (ties by index).
+fn nearest_centre(tissue: &Tissue, cells: impl IntoIterator<Item = usize>) -> Vec<usize> {
+    let bbox = tissue.periodic_box();
+    let centre = Vec2::new(0.5 * bbox.lx, 0.5 * bbox.ly);
+    let mut by_distance: Vec<(f64, usize)> = cells
+        .into_iter()
+        .map(|c| (bbox.minimum_image(cell_centre(tissue, c) - centre).norm(), c))
+        .collect();
+    by_distance.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    by_distance.into_iter().map(|(_, c)| c).collect()
+}
+
+/// The cells sharing a junction with `cell` (at a three-fold vertex, any two of its
+/// cells share one of its junctions).
+fn neighbours(tissue: &Tissue, cell: usize) -> Vec<usize> {
+    let mut out: Vec<usize> = tissue
+        .cell_vertices(cell)
+        .iter()
+        .flat_map(|&v| tissue.vertex_cells(v as usize))
+        .map(|c| c as usize)
+        .filter(|&c| c != cell)
+        .collect();
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::measure::largest_cluster;
+    use rand::SeedableRng;
+
+    fn config(initial: Initial) -> RunConfig {
+        RunConfig {
+            lattice: [16, 16],
+            initial,
+            zeta_extensile: 0.0,
+            zeta_contractile: -0.3,
+            seed: 5,
+            ..RunConfig::default()
+        }
+    }
+
+    fn build(c: &RunConfig) -> Tissue {
+        initial_tissue(c, &mut Pcg64::seed_from_u64(c.seed)).unwrap()
+    }
+
+    fn second(t: &Tissue) -> Vec<usize> {
+        (0..t.n_cells())
+            .filter(|&c| t.cell_types()[c] == CellType::CONTRACTILE)
+            .collect()
+    }
+
+    #[test]
+    fn pure_tissues_are_all_one_population_with_its_activity() {
+        let t = build(&config(Initial::Extensile));
+        assert!(second(&t).is_empty() && t.activities().iter().all(|&z| z == 0.0));
+        let t = build(&config(Initial::Contractile));
+        assert_eq!(second(&t).len(), 256);
+        assert!(t.activities().iter().all(|&z| z == -0.3));
+        assert!(t.polar_activities().iter().all(|&a| a == 0.0));
+    }
+
+    #[test]
+    fn the_mixture_is_a_random_half() {
+        // (That it is the same tissue as before initial conditions existed is the
+        // determinism guard's: its core part's digest did not change.)
+        let t = build(&config(Initial::Mixture));
+        let half = second(&t);
+        assert_eq!(half.len(), 128);
+        let low = half.iter().filter(|&&c| c < 128).count();
+        assert!((40..=88).contains(&low), "{low} of the half among the first 128 cells");
+    }
+
+    #[test]
+    fn a_cluster_is_the_cells_nearest_the_centre_one_connected_round_patch() {
+        let c = RunConfig {
+            cluster_cells: 64,
+            ..config(Initial::Cluster)
+        };
+        let t = build(&c);
+        let bbox = t.periodic_box();
+        let centre = Vec2::new(0.5 * bbox.lx, 0.5 * bbox.ly);
+        let distance = |c: usize| bbox.minimum_image(cell_centre(&t, c) - centre).norm();
+        let inside = second(&t);
+        assert_eq!(inside.len(), 64);
+        let farthest_in = inside.iter().map(|&c| distance(c)).fold(0.0, f64::max);
+        let nearest_out = (0..256)
+            .filter(|c| !inside.contains(c))
+            .map(distance)
+            .fold(f64::INFINITY, f64::min);
+        assert!(farthest_in <= nearest_out, "{farthest_in} > {nearest_out}");
+        // One piece, and round: 64 cells of area ~1 fill a disc of radius √(64/π) ≈ 4.5.
+        assert_eq!(largest_cluster(&t, CellType::CONTRACTILE), 64);
+        assert!(
+            farthest_in < 1.25 * (64.0 / std::f64::consts::PI).sqrt(),
+            "{farthest_in}"
+        );
+        assert!(inside.iter().all(|&c| t.activities()[c] == -0.3));
+    }
+
+    #[test]
+    fn a_pair_is_two_neighbours_at_the_centre_pushed_apart() {
+        let c = RunConfig {
+            polar_alpha: 0.1,
+            polar_angle: PolarAngle::Apart,
+            ..config(Initial::Pair)
+        };
+        let t = build(&c);
+        let pair = second(&t);
+        assert_eq!(pair.len(), 2);
+        assert!(neighbours(&t, pair[0]).contains(&pair[1]));
+        let bbox = t.periodic_box();
+        for (&a, &b) in [(&pair[0], &pair[1]), (&pair[1], &pair[0])] {
+            let away = bbox.minimum_image(cell_centre(&t, a) - cell_centre(&t, b)).normalize();
+            let theta = t.polar_angles()[a];
+            let n = Vec2::new(theta.cos(), theta.sin());
+            assert!(
+                (n.dot(&away) - 1.0).abs() < 1e-12,
+                "cell {a} points {n:?}, away is {away:?}"
+            );
+            assert_eq!(t.polar_activities()[a], 0.1);
+        }
+        let polar = (0..256).filter(|&c| t.polar_activities()[c] != 0.0).count();
+        assert_eq!(polar, 2, "only the pair is polar");
+    }
+
+    #[test]
+    fn random_polar_angles_are_drawn_for_the_second_population_only() {
+        let c = RunConfig {
+            polar_alpha: 0.05,
+            ..config(Initial::Cluster)
+        };
+        let t = build(&c);
+        let inside = second(&t);
+        let angles: Vec<f64> = inside.iter().map(|&c| t.polar_angles()[c]).collect();
+        assert!(angles.iter().all(|a| (0.0..std::f64::consts::TAU).contains(a)));
+        let mean_direction = angles.iter().map(|a| Vec2::new(a.cos(), a.sin())).sum::<Vec2>() / 64.0;
+        assert!(
+            mean_direction.norm() < 0.4,
+            "64 uniform angles: |mean| ~ 1/8, got {mean_direction:?}"
+        );
+        for c in (0..256).filter(|c| !inside.contains(c)) {
+            assert_eq!(t.polar_activities()[c], 0.0);
+        }
+    }
+
+    #[test]
+    fn bad_initial_keys_are_named() {
+        let bad = [
+            (
+                RunConfig {
+                    cluster_cells: 0,
+                    ..config(Initial::Cluster)
+                },
+                "cluster_cells",
+            ),
+            (
+                RunConfig {
+                    cluster_cells: 256,
+                    ..config(Initial::Cluster)
+                },
+                "cluster_cells",
+            ),
+            (
+                RunConfig {
+                    polar_alpha: f64::NAN,
+                    ..config(Initial::Pair)
+                },
+                "polar_alpha",
+            ),
+            (
+                RunConfig {
+                    polar_alpha: 0.1,
+                    ..config(Initial::Extensile)
+                },
+                "polar_alpha",
+            ),
+            (
+                RunConfig {
+                    polar_angle: PolarAngle::Apart,
+                    ..config(Initial::Cluster)
+                },
+                "polar_angle",
+            ),
+        ];
+        for (c, key) in bad {
+            let e = c.validate().unwrap_err().to_string();
+            assert!(e.contains(&format!("`{key}`")), "{key}: {e}");
+        }
+    }
+}
