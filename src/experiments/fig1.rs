@@ -369,6 +369,7 @@ impl Experiment for SiTrace {
                 series,
                 dotted_y: vec![0.5],
                 y_range: Some((0.4, 1.0)),
+                log_axes: false,
             },
         )
     }
@@ -506,6 +507,7 @@ impl Experiment for SiGrid {
                 series: grid_series(&rows, self.versus_contractile),
                 dotted_y: vec![0.5],
                 y_range: Some((0.4, 1.0)),
+                log_axes: false,
             },
         )
     }

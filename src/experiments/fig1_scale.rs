@@ -312,6 +312,7 @@ impl Experiment for ScaleStudy {
                     series,
                     dotted_y: vec![0.5],
                     y_range: Some((0.4, 1.0)),
+                    log_axes: false,
                 }
             };
         line_plots(

@@ -8,6 +8,7 @@
 mod fig1;
 mod fig1_map;
 mod fig1_scale;
+mod fig2;
 mod stats;
 mod sweep;
 mod table;
@@ -183,6 +184,7 @@ pub fn registry() -> Vec<&'static dyn Experiment> {
     let mut all = fig1::experiments();
     all.push(&fig1_scale::ScaleStudy);
     all.push(&fig1_map::SiMap);
+    all.extend(fig2::experiments());
     all
 }
 

@@ -410,6 +410,28 @@ pub fn at_least(point: &Point, threshold: f64) -> Finding {
     )
 }
 
+/// "> threshold" for a contrast of independent points: its 95 % interval lies above
+/// the threshold (undecided without the spread to tell).
+pub fn exceeds(c: &Contrast, threshold: f64, what: &str) -> Finding {
+    let (lo, hi) = c.interval();
+    if !(lo.is_finite() && hi.is_finite()) {
+        return Finding {
+            outcome: Outcome::Undecided,
+            numbers: format!(
+                "undecided: {what} = {:.3} has no 95 % interval (too few replicates)",
+                c.estimate
+            ),
+        };
+    }
+    Finding::new(
+        lo > threshold,
+        format!(
+            "{what} = {:.3} ± {:.3}, 95 % interval [{lo:.3}, {hi:.3}] vs > {threshold}",
+            c.estimate, c.se
+        ),
+    )
+}
+
 /// Kendall's rank correlation τ-a of two equally long lists (1: same order, −1: reversed).
 /// Ties count 0; NaN for fewer than two entries.
 pub fn kendall_tau(a: &[f64], b: &[f64]) -> f64 {
@@ -552,6 +574,22 @@ pub fn t_quantile(p: f64, df: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_contrast_exceeds_a_threshold_only_when_its_interval_does() {
+        let p = |values: &[f64]| Point {
+            x: 0.0,
+            values: values.to_vec(),
+        };
+        // Means 3 and 1, each with sd 0.1 over 4 replicates: difference 2, se ≈ 0.071.
+        let (a, b) = (p(&[0.9, 1.0, 1.1, 1.0]), p(&[2.9, 3.0, 3.1, 3.0]));
+        let c = Contrast::difference(&a, &b);
+        assert!((c.estimate - 2.0).abs() < 1e-12);
+        assert!(exceeds(&c, 1.5, "d").holds());
+        assert!(!exceeds(&c, 2.0, "d").holds());
+        let single = Contrast::difference(&p(&[1.0]), &b);
+        assert_eq!(exceeds(&single, 0.0, "d").outcome, Outcome::Undecided);
+    }
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
 

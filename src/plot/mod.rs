@@ -48,6 +48,53 @@ pub struct LinePlot {
     pub dotted_y: Vec<f64>,
     /// Fixed y range, or None to fit the data.
     pub y_range: Option<(f64, f64)>,
+    /// Both axes logarithmic (points with x ≤ 0 or y ≤ 0 are left out), with the
+    /// legend in the upper left.
+    pub log_axes: bool,
+}
+
+/// A tick label of a logarithmic axis at log₁₀ value `v`: the value itself, to two
+/// significant digits.
+fn log_tick(v: f64) -> String {
+    let x = 10f64.powf(v);
+    let digits = (1 - x.log10().floor() as i32).max(0) as usize;
+    format!("{x:.digits$}")
+}
+
+/// The plot with every point, error bar and range in log₁₀ (for log–log axes).
+fn to_log(plot: &LinePlot) -> LinePlot {
+    let series = plot
+        .series
+        .iter()
+        .map(|s| {
+            let (points, errors): (Vec<(f64, f64)>, Vec<f64>) = s
+                .points
+                .iter()
+                .enumerate()
+                .filter(|(_, p)| p.0 > 0.0 && p.1 > 0.0)
+                .map(|(i, &(x, y))| {
+                    // A symmetric bar in log space: the larger of the two half-lengths.
+                    let e = s.errors.get(i).map_or(f64::NAN, |&e| {
+                        let up = (y + e).log10() - y.log10();
+                        let down = if y > e { y.log10() - (y - e).log10() } else { up };
+                        up.max(down)
+                    });
+                    ((x.log10(), y.log10()), e)
+                })
+                .unzip();
+            Series {
+                points,
+                errors: if s.errors.is_empty() { Vec::new() } else { errors },
+                ..s.clone()
+            }
+        })
+        .collect();
+    LinePlot {
+        series,
+        dotted_y: plot.dotted_y.iter().filter(|&&y| y > 0.0).map(|y| y.log10()).collect(),
+        y_range: plot.y_range.map(|(a, b)| (a.log10(), b.log10())),
+        ..plot.clone()
+    }
 }
 
 fn plot_error(path: &Path, e: impl std::fmt::Display) -> Error {
@@ -98,6 +145,15 @@ fn draw_line_plot<DB: DrawingBackend>(
     plot: &LinePlot,
 ) -> std::result::Result<(), String> {
     let err = |e: &dyn std::fmt::Display| e.to_string();
+    let log = plot.log_axes;
+    let logged;
+    let plot = if log {
+        logged = to_log(plot);
+        &logged
+    } else {
+        plot
+    };
+    let label = move |v: f64| if log { log_tick(v) } else { tick(v) };
     let xs = plot.series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
     let (x0, x1) = range_of(xs);
     let (y0, y1) = plot.y_range.unwrap_or_else(|| {
@@ -120,8 +176,8 @@ fn draw_line_plot<DB: DrawingBackend>(
         .x_desc(plot.x_label.as_str())
         .y_desc(plot.y_label.as_str())
         .axis_desc_style(("sans-serif", 18))
-        .x_label_formatter(&|x| tick(*x))
-        .y_label_formatter(&|y| tick(*y))
+        .x_label_formatter(&|x| label(*x))
+        .y_label_formatter(&|y| label(*y))
         .light_line_style(WHITE.mix(0.0))
         .draw()
         .map_err(|e| err(&e))?;
@@ -178,7 +234,12 @@ fn draw_line_plot<DB: DrawingBackend>(
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 14))
-            .position(SeriesLabelPosition::UpperRight)
+            // On log–log axes the curves rise from the lower left (MSD): the upper left is free.
+            .position(if log {
+                SeriesLabelPosition::UpperLeft
+            } else {
+                SeriesLabelPosition::UpperRight
+            })
             .draw()
             .map_err(|e| err(&e))?;
     }
@@ -469,6 +530,33 @@ fn clip_segment(a: Vec2, c: Vec2, b: &PeriodicBox) -> Option<(Vec2, Vec2)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn log_axes_take_logs_drop_non_positive_points_and_label_real_values() {
+        let plot = LinePlot {
+            title: String::new(),
+            x_label: String::new(),
+            y_label: String::new(),
+            series: vec![Series {
+                points: vec![(0.0, 1.0), (10.0, 100.0), (1000.0, 0.5)],
+                errors: vec![0.1, 10.0, 0.25],
+                ..Series::default()
+            }],
+            dotted_y: vec![0.0, 10.0],
+            y_range: None,
+            log_axes: true,
+        };
+        let logged = to_log(&plot);
+        let s = &logged.series[0];
+        assert_eq!(s.points, vec![(1.0, 2.0), (3.0, 0.5f64.log10())]);
+        // 100 ± 10: the bar's longer side in log space is the lower one.
+        assert!((s.errors[0] - (2.0 - 90f64.log10())).abs() < 1e-12);
+        assert!((s.errors[1] - (0.5f64.log10() - 0.25f64.log10())).abs() < 1e-12);
+        assert_eq!(logged.dotted_y, vec![1.0]);
+        assert_eq!(log_tick(2.0), "100");
+        assert_eq!(log_tick(0.5), "3.2");
+        assert_eq!(log_tick(-2.0), "0.010");
+    }
 
     #[test]
     fn clipping_keeps_the_part_inside_the_box() {

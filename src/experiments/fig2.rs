@@ -1,0 +1,436 @@
+//! Reproduces Fig. 2, motility. fig2a: the mean squared displacement MSD(t − t0) of a pure
+//! extensile (ζ = 0.1) and a pure contractile (ζ = −0.4) tissue; fig2b: of the
+//! extensile and of the contractile cells of the 50:50 mixture (0.1 / −0.4). Both come
+//! from the same runs — REPLICATES independent runs of each of the three tissues, MSD
+//! from t0 = t_end / 2 (the paper: 3×10⁵ of 6×10⁵) — and judge claim 4: fig2a its
+//! pure-tissue parts, fig2b its mixture parts.
+//!
+//! The rules, each over independent replicates (distinct seeds, distinct tissues), on
+//! the MSD at the last lag, t_end − t0, in log₁₀:
+//! - "far more motile": the pure extensile tissue's log₁₀ MSD exceeds the pure
+//!   contractile one's by more than one decade (95 % interval of the difference);
+//! - "diffusive": the slope of log MSD against log lag, fitted per run over the lags from
+//!   a tenth of the window to all of it, has its 95 % interval within 1 ± 0.25;
+//! - in the mixture, contractile cells move more than in the pure contractile tissue
+//!   (difference of log₁₀ MSD > 0) and less than the mixture's extensile cells (the
+//!   per-run difference, paired, > 0).
+//!
+//! The reduced scale (256 cells to t = 3×10⁴, MSD from 1.5×10⁴) is 1/4 of the paper's
+//! cells and 1/20 of its time, Fig. 1's reduction. That it judges as longer runs would
+//! is not yet measured: the verdicts at the reduced scale are reported as they are.
+
+use super::fig1::mean_and_error;
+use super::stats::{at_least, exceeds, mean, within, Contrast, Point};
+use super::sweep::replicate_seed;
+use super::{Claim, ClaimPart, Experiment, Scale, Table};
+use crate::error::Result;
+use crate::jobs::RunData;
+use crate::plot::{line_plot, LinePlot, Series};
+use crate::run::initial::Initial;
+use crate::run::RunConfig;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+const ZETA_E: f64 = 0.1;
+const ZETA_C: f64 = -0.4;
+const FAMILY: &str = "fig2";
+/// The slope is fitted over the lags from this fraction of the window on.
+const FIT_FROM: f64 = 0.1;
+/// "≈ 1": the slope's interval within 1 ± this.
+const SLOPE_TOLERANCE: f64 = 0.25;
+/// "Far more motile": at least this many decades more MSD.
+const FAR_MORE_DECADES: f64 = 1.0;
+
+pub(super) const CLAIM_4: &str = "pure extensile cells are far more motile than pure contractile ones and move \
+     diffusively (MSD slope ≈ 1 on log–log); in the mixture contractile cells move more than in a pure \
+     contractile tissue but less than the extensile cells";
+
+/// The three tissues, in the order of the run list.
+const TISSUES: [(&str, Initial); 3] = [
+    ("pure extensile", Initial::Extensile),
+    ("pure contractile", Initial::Contractile),
+    ("mixture", Initial::Mixture),
+];
+
+struct Fig2Scale {
+    lattice: [usize; 2],
+    t_end: f64,
+    sample_every: f64,
+    replicates: usize,
+}
+
+fn scale(s: Scale) -> Fig2Scale {
+    match s {
+        Scale::Full => Fig2Scale {
+            lattice: [32, 32],
+            t_end: 6e5,
+            sample_every: 1000.0,
+            replicates: 5,
+        },
+        Scale::Reduced => Fig2Scale {
+            lattice: [16, 16],
+            t_end: 3e4,
+            sample_every: 250.0,
+            replicates: 5,
+        },
+        Scale::Smoke => Fig2Scale {
+            lattice: [6, 6],
+            t_end: 50.0,
+            sample_every: 5.0,
+            replicates: 3,
+        },
+    }
+}
+
+fn plan(s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+    let p = scale(s);
+    let n = seeds.unwrap_or(p.replicates);
+    TISSUES
+        .iter()
+        .flat_map(|&(name, initial)| {
+            (0..n).map(move |r| RunConfig {
+                lattice: p.lattice,
+                t_end: p.t_end,
+                sample_every: p.sample_every,
+                msd_t0: p.t_end / 2.0,
+                initial,
+                zeta_extensile: ZETA_E,
+                zeta_contractile: ZETA_C,
+                seed: replicate_seed(FAMILY, name, r),
+                ..RunConfig::default()
+            })
+        })
+        .collect()
+}
+
+/// One sample of one population's MSD.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct MsdRow {
+    tissue: String,
+    /// `extensile` or `contractile`: which cells (in a pure tissue, all of them).
+    population: String,
+    replicate: usize,
+    seed: u64,
+    n_cells: usize,
+    zeta_extensile: f64,
+    zeta_contractile: f64,
+    t0: f64,
+    /// t − t0.
+    lag: f64,
+    msd: f64,
+    final_state_sha256: String,
+}
+
+fn rows(plan: &[RunConfig], index: usize, run: &RunData) -> Table {
+    let per = plan.len() / TISSUES.len();
+    let (tissue, initial) = TISSUES[index / per];
+    let c = run.config();
+    let row = |population: &str, lag: f64, msd: f64| MsdRow {
+        tissue: tissue.into(),
+        population: population.into(),
+        replicate: index % per,
+        seed: c.seed,
+        n_cells: c.lattice[0] * c.lattice[1],
+        zeta_extensile: c.zeta_extensile,
+        zeta_contractile: c.zeta_contractile,
+        t0: c.msd_t0,
+        lag,
+        msd,
+        final_state_sha256: run.record.final_state_sha256.clone(),
+    };
+    let mut out = Vec::new();
+    for s in run.samples.iter().filter(|s| s.t > c.msd_t0) {
+        let lag = s.t - c.msd_t0;
+        match initial {
+            Initial::Extensile => out.push(row("extensile", lag, s.msd)),
+            Initial::Contractile => out.push(row("contractile", lag, s.msd)),
+            _ => {
+                out.push(row("extensile", lag, s.msd_extensile));
+                out.push(row("contractile", lag, s.msd_contractile));
+            }
+        }
+    }
+    Table::of(&out)
+}
+
+/// One run's MSD curve of one population: (lag, msd), lag ascending.
+struct Curve {
+    replicate: usize,
+    points: Vec<(f64, f64)>,
+}
+
+impl Curve {
+    fn last(&self) -> f64 {
+        self.points.last().map_or(f64::NAN, |p| p.1)
+    }
+    /// The least-squares slope of log MSD against log lag over the lags from FIT_FROM
+    /// of the window on.
+    fn slope(&self) -> f64 {
+        let window = self.points.last().map_or(0.0, |p| p.0);
+        let logs: Vec<(f64, f64)> = self
+            .points
+            .iter()
+            .filter(|p| p.0 >= FIT_FROM * window && p.1 > 0.0)
+            .map(|p| (p.0.log10(), p.1.log10()))
+            .collect();
+        let (mx, my) = (
+            mean(&logs.iter().map(|p| p.0).collect::<Vec<_>>()),
+            mean(&logs.iter().map(|p| p.1).collect::<Vec<_>>()),
+        );
+        let sxy: f64 = logs.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+        let sxx: f64 = logs.iter().map(|p| (p.0 - mx).powi(2)).sum();
+        sxy / sxx
+    }
+}
+
+/// The curves of one tissue's population, one per replicate.
+fn curves(rows: &[MsdRow], tissue: &str, population: &str) -> Vec<Curve> {
+    let mut out: Vec<Curve> = Vec::new();
+    for r in rows.iter().filter(|r| r.tissue == tissue && r.population == population) {
+        match out.iter_mut().find(|c| c.replicate == r.replicate) {
+            Some(c) => c.points.push((r.lag, r.msd)),
+            None => out.push(Curve {
+                replicate: r.replicate,
+                points: vec![(r.lag, r.msd)],
+            }),
+        }
+    }
+    out
+}
+
+/// The replicates' log₁₀ MSD at the last lag.
+fn final_log(curves: &[Curve]) -> Point {
+    Point {
+        x: 0.0,
+        values: curves.iter().map(|c| c.last().log10()).collect(),
+    }
+}
+
+fn pure_parts(rows: &[MsdRow]) -> Vec<ClaimPart> {
+    let ext = curves(rows, "pure extensile", "extensile");
+    let con = curves(rows, "pure contractile", "contractile");
+    let more = Contrast::difference(&final_log(&con), &final_log(&ext));
+    let slope = Point {
+        x: 0.0,
+        values: ext.iter().map(Curve::slope).collect(),
+    };
+    vec![
+        ClaimPart::of(
+            "pure extensile vs pure contractile",
+            exceeds(
+                &more,
+                FAR_MORE_DECADES,
+                "log₁₀ MSD(extensile) − log₁₀ MSD(contractile) at the last lag",
+            ),
+        ),
+        ClaimPart::of("pure extensile slope", within(&slope, 1.0, SLOPE_TOLERANCE)),
+    ]
+}
+
+fn mixture_parts(rows: &[MsdRow]) -> Vec<ClaimPart> {
+    let mix_con = curves(rows, "mixture", "contractile");
+    let mix_ext = curves(rows, "mixture", "extensile");
+    let pure_con = curves(rows, "pure contractile", "contractile");
+    let more = Contrast::difference(&final_log(&pure_con), &final_log(&mix_con));
+    // Paired within each mixture run.
+    let less = Point {
+        x: 0.0,
+        values: mix_ext
+            .iter()
+            .zip(&mix_con)
+            .map(|(e, c)| e.last().log10() - c.last().log10())
+            .collect(),
+    };
+    vec![
+        ClaimPart::of(
+            "mixture contractile vs pure contractile",
+            exceeds(
+                &more,
+                0.0,
+                "log₁₀ MSD(mixture's contractile) − log₁₀ MSD(pure contractile) at the last lag",
+            ),
+        ),
+        ClaimPart::of("mixture extensile vs mixture contractile", at_least(&less, 0.0)),
+    ]
+}
+
+fn rule(pure: bool) -> String {
+    let common = "over independent replicates, MSD at the last lag t_end − t0 in log₁₀";
+    if pure {
+        format!(
+            "{common}: the pure extensile tissue's exceeds the pure contractile one's by more than {FAR_MORE_DECADES} \
+             decade (95 % interval of the difference), and the slope of log MSD vs log lag (each run, lags from \
+             {FIT_FROM} of the window on) has its 95 % interval within 1 ± {SLOPE_TOLERANCE} (this panel's parts; \
+             fig2b judges the mixture's)"
+        )
+    } else {
+        format!(
+            "{common}: the mixture's contractile cells' exceeds the pure contractile tissue's (95 % interval of the \
+             difference above 0), and the mixture's extensile cells' exceeds its contractile cells' (per run, paired; \
+             95 % interval ≥ 0) (this panel's parts; fig2a judges the pure tissues')"
+        )
+    }
+}
+
+/// fig2a (pure tissues) or fig2b (the mixture's two populations).
+struct Motility {
+    pure: bool,
+}
+
+const FIG2A: Motility = Motility { pure: true };
+const FIG2B: Motility = Motility { pure: false };
+
+pub(super) fn experiments() -> Vec<&'static dyn Experiment> {
+    vec![&FIG2A, &FIG2B]
+}
+
+impl Experiment for Motility {
+    fn name(&self) -> &'static str {
+        if self.pure {
+            "fig2a"
+        } else {
+            "fig2b"
+        }
+    }
+    fn caption(&self) -> &'static str {
+        if self.pure {
+            "MSD(t − t0) of a pure extensile (ζ = 0.1) and a pure contractile (ζ = −0.4) tissue, log–log"
+        } else {
+            "MSD(t − t0) of the extensile and the contractile cells of the 50:50 mixture (0.1 / −0.4), log–log"
+        }
+    }
+    fn scale_note(&self, s: Scale) -> String {
+        let p = scale(s);
+        let why = match s {
+            Scale::Full => "the paper's sizes and times",
+            Scale::Reduced => {
+                "Fig. 1's reduction: 1/4 the cells, 1/20 the time (not yet shown to judge as longer runs)"
+            }
+            Scale::Smoke => "plumbing only",
+        };
+        format!(
+            "{} cells, t_end = {}, MSD from t0 = {}, {} replicates of each of the pure extensile, pure contractile \
+             and mixed tissues — {why}",
+            p.lattice[0] * p.lattice[1],
+            p.t_end,
+            p.t_end / 2.0,
+            p.replicates
+        )
+    }
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+        plan(s, seeds)
+    }
+    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+        Ok(rows(plan, index, run))
+    }
+    fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
+        let name = self.name();
+        let rows: Vec<MsdRow> = table.records(&out.join(format!("{name}.csv")))?;
+        let shown: &[(&str, &str, &str)] = if self.pure {
+            &[
+                ("pure extensile", "extensile", "pure extensile (ζ = 0.1)"),
+                ("pure contractile", "contractile", "pure contractile (ζ = −0.4)"),
+            ]
+        } else {
+            &[
+                ("mixture", "extensile", "extensile cells of the mixture"),
+                ("mixture", "contractile", "contractile cells of the mixture"),
+            ]
+        };
+        let mut series = Vec::new();
+        let mut all: Vec<(f64, f64)> = Vec::new();
+        for &(tissue, population, label) in shown {
+            let cs = curves(&rows, tissue, population);
+            for c in &cs {
+                series.push(Series {
+                    points: c.points.clone(),
+                    faint: true,
+                    ..Series::default()
+                });
+            }
+            let lags: Vec<f64> = cs
+                .first()
+                .map_or(Vec::new(), |c| c.points.iter().map(|p| p.0).collect());
+            let points: Vec<Point> = lags
+                .iter()
+                .enumerate()
+                .map(|(k, &lag)| Point {
+                    x: lag,
+                    values: cs.iter().filter_map(|c| c.points.get(k).map(|p| p.1)).collect(),
+                })
+                .collect();
+            all.extend(points.iter().map(|p| (p.x, p.mean())));
+            series.push(mean_and_error(format!("{label}, mean ± s.e. of {}", cs.len()), points));
+        }
+        // The slope-1 reference through the geometric middle of the data.
+        let positive: Vec<&(f64, f64)> = all.iter().filter(|p| p.0 > 0.0 && p.1 > 0.0).collect();
+        if let (Some(first), Some(last)) = (positive.first(), positive.last()) {
+            let (x0, x1) = (first.0, last.0);
+            let y_mid = 10f64.powf(mean(&positive.iter().map(|p| p.1.log10()).collect::<Vec<_>>()));
+            let x_mid = (x0 * x1).sqrt();
+            series.push(Series {
+                label: "slope 1 (diffusive)".into(),
+                points: vec![(x0, y_mid * x0 / x_mid), (x1, y_mid * x1 / x_mid)],
+                ..Series::default()
+            });
+        }
+        let r = &rows[0];
+        line_plot(
+            &out.join(format!("{name}.svg")),
+            &LinePlot {
+                title: format!("MSD, {} cells, t0 = {} (pale: single runs)", r.n_cells, r.t0),
+                x_label: "t − t0".into(),
+                y_label: "MSD".into(),
+                series,
+                dotted_y: Vec::new(),
+                y_range: None,
+                log_axes: true,
+            },
+        )
+    }
+    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
+        let rows: Vec<MsdRow> = table.records(source)?;
+        let parts = if self.pure {
+            pure_parts(&rows)
+        } else {
+            mixture_parts(&rows)
+        };
+        Ok(vec![Claim::from_parts("4", CLAIM_4, rule(self.pure), parts)])
+    }
+    /// The last pure contractile run (fig2a) or the last mixture run (fig2b).
+    fn spot_checks(&self, _: Scale, plan: &[RunConfig]) -> Vec<usize> {
+        let per = plan.len() / TISSUES.len();
+        vec![if self.pure { 2 * per - 1 } else { plan.len() - 1 }]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_power_law_curve_has_its_exponent_as_slope() {
+        let c = Curve {
+            replicate: 0,
+            points: (1..=60)
+                .map(|k| (250.0 * k as f64, 0.3 * (250.0 * k as f64).powf(0.8)))
+                .collect(),
+        };
+        assert!((c.slope() - 0.8).abs() < 1e-12, "{}", c.slope());
+        assert_eq!(c.last(), 0.3 * 15000f64.powf(0.8));
+    }
+
+    #[test]
+    fn the_plan_has_each_tissue_with_its_own_replicates_and_msd_from_half_time() {
+        let p = plan(Scale::Reduced, None);
+        assert_eq!(p.len(), 15);
+        let mut seeds: Vec<u64> = p.iter().map(|c| c.seed).collect();
+        seeds.sort_unstable();
+        seeds.dedup();
+        assert_eq!(seeds.len(), 15, "distinct seeds");
+        assert!(p.iter().all(|c| c.msd_t0 == c.t_end / 2.0));
+        assert_eq!(p[0].initial, Initial::Extensile);
+        assert_eq!(p[5].initial, Initial::Contractile);
+        assert_eq!(p[10].initial, Initial::Mixture);
+    }
+}
