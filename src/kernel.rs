@@ -18,7 +18,7 @@ use std::sync::OnceLock;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, clap::ValueEnum)]
 pub enum Kernel {
     /// 512-bit vectors: the force pass eight cells to a register; ring edits and slot
-    /// updates as permutes and scatters. Needs avx512f and avx512vl.
+    /// updates as permutes and scatters. Needs avx512f and avx512vl (and avx2, fma).
     Avx512,
     /// The eight-lane code in 256-bit vectors with fused multiply-adds. Needs avx2 and fma.
     Avx2,
@@ -43,7 +43,13 @@ impl Kernel {
     pub fn available(self) -> bool {
         match self {
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx512 => is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx512vl"),
+            Kernel::Avx512 => {
+                // Everything `Simulation::step_avx512` enables (a VM may mask any of them).
+                is_x86_feature_detected!("avx512f")
+                    && is_x86_feature_detected!("avx512vl")
+                    && is_x86_feature_detected!("avx2")
+                    && is_x86_feature_detected!("fma")
+            }
             #[cfg(target_arch = "x86_64")]
             Kernel::Avx2 => is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma"),
             Kernel::Portable => true,
@@ -68,7 +74,7 @@ impl Kernel {
             return Ok(self);
         }
         let needs = match self {
-            Kernel::Avx512 => "avx512f and avx512vl",
+            Kernel::Avx512 => "avx512f, avx512vl, avx2 and fma",
             Kernel::Avx2 => "avx2 and fma",
             Kernel::Portable => unreachable!("the portable kernel runs everywhere"),
         };

@@ -106,6 +106,14 @@ fn manifest_of_another_version(dir: &Path) {
     std::fs::write(dir.join("m.json"), older).unwrap();
 }
 
+fn manifest_without_runs(dir: &Path) {
+    manifest(dir);
+    let text = std::fs::read_to_string(dir.join("m.json")).unwrap();
+    let mut m: serde_json::Value = serde_json::from_str(&text).unwrap();
+    m["runs"] = serde_json::json!([]);
+    std::fs::write(dir.join("m.json"), m.to_string()).unwrap();
+}
+
 fn manifest_without_its_cache(dir: &Path) {
     manifest(dir);
     std::fs::remove_dir_all(dir.join("cache")).unwrap();
@@ -333,7 +341,7 @@ fn cases() -> Vec<Case> {
                 "a manifest index out of range",
                 &[],
                 &["run-one", "--manifest", "@/m.json", "--index", "3"],
-                Error("3 is out of range: the manifest has 3 runs"),
+                Error("3 is out of range: the manifest has 3 runs (indices 0 to 2)"),
             )
         },
         Case {
@@ -354,6 +362,21 @@ fn cases() -> Vec<Case> {
                 Error("does not exist"),
             )
         },
+        Case {
+            setup: Some(manifest_without_runs),
+            ..case(
+                "a manifest without runs",
+                &[],
+                &["run-one", "--manifest", "@/m.json", "--index", "0"],
+                Error("lists no runs"),
+            )
+        },
+        case(
+            "cluster_cells without a cluster",
+            &[("c.toml", "cluster_cells = 10\n")],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Error("`cluster_cells`: needs initial = \"cluster\""),
+        ),
         case(
             "a file that is not a manifest",
             &[("m.json", "{\"runs\": 3}")],

@@ -13,14 +13,14 @@
 //!   a tenth of the window to all of it, has its 95 % interval within 1 ± 0.25;
 //! - in the mixture, contractile cells move more than in the pure contractile tissue
 //!   (difference of log₁₀ MSD > 0) and less than the mixture's extensile cells (the
-//!   per-run difference, paired, > 0).
+//!   per-run difference, paired, has its 95 % interval at or above 0).
 //!
 //! The reduced scale (256 cells to t = 3×10⁴, MSD from 1.5×10⁴) is 1/4 of the paper's
 //! cells and 1/20 of its time, Fig. 1's reduction. That it judges as longer runs would
 //! is not yet measured: the verdicts at the reduced scale are reported as they are.
 
 use super::fig1::mean_and_error;
-use super::stats::{at_least, exceeds, mean, within, Contrast, Point};
+use super::stats::{at_least, exceeds, mean, within, Point};
 use super::sweep::replicate_seed;
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
@@ -209,7 +209,6 @@ fn final_log(curves: &[Curve]) -> Point {
 fn pure_parts(rows: &[MsdRow]) -> Vec<ClaimPart> {
     let ext = curves(rows, "pure extensile", "extensile");
     let con = curves(rows, "pure contractile", "contractile");
-    let more = Contrast::difference(&final_log(&con), &final_log(&ext));
     let slope = Point {
         x: 0.0,
         values: ext.iter().map(Curve::slope).collect(),
@@ -218,7 +217,8 @@ fn pure_parts(rows: &[MsdRow]) -> Vec<ClaimPart> {
         ClaimPart::of(
             "pure extensile vs pure contractile",
             exceeds(
-                &more,
+                &final_log(&con),
+                &final_log(&ext),
                 FAR_MORE_DECADES,
                 "log₁₀ MSD(extensile) − log₁₀ MSD(contractile) at the last lag",
             ),
@@ -231,21 +231,23 @@ fn mixture_parts(rows: &[MsdRow]) -> Vec<ClaimPart> {
     let mix_con = curves(rows, "mixture", "contractile");
     let mix_ext = curves(rows, "mixture", "extensile");
     let pure_con = curves(rows, "pure contractile", "contractile");
-    let more = Contrast::difference(&final_log(&pure_con), &final_log(&mix_con));
     // Paired within each mixture run.
     let less = Point {
         x: 0.0,
         values: mix_ext
             .iter()
-            .zip(&mix_con)
-            .map(|(e, c)| e.last().log10() - c.last().log10())
+            .filter_map(|e| {
+                let c = mix_con.iter().find(|c| c.replicate == e.replicate)?;
+                Some(e.last().log10() - c.last().log10())
+            })
             .collect(),
     };
     vec![
         ClaimPart::of(
             "mixture contractile vs pure contractile",
             exceeds(
-                &more,
+                &final_log(&pure_con),
+                &final_log(&mix_con),
                 0.0,
                 "log₁₀ MSD(mixture's contractile) − log₁₀ MSD(pure contractile) at the last lag",
             ),

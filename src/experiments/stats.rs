@@ -410,19 +410,14 @@ pub fn at_least(point: &Point, threshold: f64) -> Finding {
     )
 }
 
-/// "> threshold" for a contrast of independent points: its 95 % interval lies above
-/// the threshold (undecided without the spread to tell).
-pub fn exceeds(c: &Contrast, threshold: f64, what: &str) -> Finding {
-    let (lo, hi) = c.interval();
-    if !(lo.is_finite() && hi.is_finite()) {
-        return Finding {
-            outcome: Outcome::Undecided,
-            numbers: format!(
-                "undecided: {what} = {:.3} has no 95 % interval (too few replicates)",
-                c.estimate
-            ),
-        };
+/// "b − a > threshold" for two independent points: the 95 % interval of the difference
+/// of their means (Welch) lies above the threshold.
+pub fn exceeds(a: &Point, b: &Point, threshold: f64, what: &str) -> Finding {
+    if let Some(f) = too_few(&[a, b], 2) {
+        return f;
     }
+    let c = Contrast::difference(a, b);
+    let (lo, hi) = c.interval();
     Finding::new(
         lo > threshold,
         format!(
@@ -583,12 +578,13 @@ mod tests {
         };
         // Means 3 and 1, each with sd 0.1 over 4 replicates: difference 2, se ≈ 0.071.
         let (a, b) = (p(&[0.9, 1.0, 1.1, 1.0]), p(&[2.9, 3.0, 3.1, 3.0]));
-        let c = Contrast::difference(&a, &b);
-        assert!((c.estimate - 2.0).abs() < 1e-12);
-        assert!(exceeds(&c, 1.5, "d").holds());
-        assert!(!exceeds(&c, 2.0, "d").holds());
-        let single = Contrast::difference(&p(&[1.0]), &b);
-        assert_eq!(exceeds(&single, 0.0, "d").outcome, Outcome::Undecided);
+        assert!((Contrast::difference(&a, &b).estimate - 2.0).abs() < 1e-12);
+        assert!(exceeds(&a, &b, 1.5, "d").holds());
+        assert!(!exceeds(&a, &b, 2.0, "d").holds());
+        assert!(!exceeds(&b, &a, 0.0, "d").holds());
+        let (few, infinite) = (p(&[1.0, 1.1]), p(&[f64::NEG_INFINITY, 1.0, 1.2]));
+        assert_eq!(exceeds(&few, &b, 0.0, "d").outcome, Outcome::Undecided);
+        assert_eq!(exceeds(&infinite, &b, 0.0, "d").outcome, Outcome::Undecided);
     }
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;

@@ -200,7 +200,8 @@ impl Cache {
         Ok(true)
     }
 
-    /// Where a run stands, from the files alone (nothing is hash-checked or locked).
+    /// Where a run stands, from the files alone (nothing is hash-checked; a partial
+    /// run's lock is only tried, to see whether some process holds it).
     pub fn progress_of(&self, config: &RunConfig) -> RunProgress {
         let key = run_key(config);
         if self.entry(&key).join("run.json").exists() {
@@ -215,7 +216,12 @@ impl Cache {
             .ok()
             .and_then(|rows| rows.last().map(|r| r.t));
         // The computing process holds the lock; a free lock means nobody is on it.
-        let held = std::fs::File::open(partial.join(format!("{key}.lock")))
+        // Opened for writing (never created): on NFS an exclusive lock needs a writable
+        // descriptor, else it fails for another reason than "held".
+        let held = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .open(partial.join(format!("{key}.lock")))
             .is_ok_and(|f| matches!(f.try_lock(), Err(std::fs::TryLockError::WouldBlock)));
         if held {
             RunProgress::Running { t }

@@ -80,15 +80,22 @@ pub fn parse_time(text: &str) -> Result<u64> {
         None => (None, text),
     };
     let parts: Vec<u64> = rest.split(':').map(number).collect::<Result<_>>()?;
-    let seconds = match (days, parts.as_slice()) {
-        (None, [m]) => m * 60,
-        (None, [m, s]) => m * 60 + s,
-        (None, [h, m, s]) => h * 3600 + m * 60 + s,
-        (Some(d), [h]) => d * 86400 + h * 3600,
-        (Some(d), [h, m]) => d * 86400 + h * 3600 + m * 60,
-        (Some(d), [h, m, s]) => d * 86400 + h * 3600 + m * 60 + s,
+    // (days, hours, minutes, seconds)
+    let [d, h, m, s] = match (days, parts.as_slice()) {
+        (None, &[m]) => [0, 0, m, 0],
+        (None, &[m, s]) => [0, 0, m, s],
+        (None, &[h, m, s]) => [0, h, m, s],
+        (Some(d), &[h]) => [d, h, 0, 0],
+        (Some(d), &[h, m]) => [d, h, m, 0],
+        (Some(d), &[h, m, s]) => [d, h, m, s],
         _ => return Err(bad()),
     };
+    let seconds = [(d, 86_400), (h, 3600), (m, 60), (s, 1)]
+        .iter()
+        .try_fold(0u64, |sum, &(n, unit)| {
+            n.checked_mul(unit).and_then(|x| sum.checked_add(x))
+        })
+        .ok_or_else(|| Error::invalid("--time", format!("`{text}` is too long a time")))?;
     if seconds == 0 {
         return Err(Error::invalid("--time", "must be more than 0"));
     }
@@ -153,20 +160,30 @@ pub fn write_job(
         })
         .find(|d| !d.exists())
         .expect("some name is free");
-    for path in [&cache, &dir] {
-        if path
-            .to_string_lossy()
+    let exe = std::env::current_exe().map_err(|e| Error::io("the cellsort executable", e))?;
+    // The paths go into `#SBATCH` lines (unquoted; Slurm expands `%` there) and into
+    // single quotes.
+    let unfit = |p: &Path| {
+        p.to_string_lossy()
             .chars()
-            .any(|c| c.is_whitespace() || c == '\'' || c == '"')
-        {
-            return Err(Error::invalid(
-                "--cache",
-                format!(
-                    "{}: Slurm's script lines need a path without spaces or quotes",
-                    path.display()
-                ),
-            ));
-        }
+            .any(|c| c.is_whitespace() || c == '\'' || c == '%')
+    };
+    if unfit(&dir) {
+        return Err(Error::invalid(
+            "--cache",
+            format!(
+                "{}: a job script needs a path without spaces, quotes or %",
+                dir.display()
+            ),
+        ));
+    }
+    if unfit(&exe) {
+        return Err(Error::Refused {
+            message: format!(
+                "the cellsort executable {}: a job script needs a path without spaces, quotes or %",
+                exe.display()
+            ),
+        });
     }
     std::fs::create_dir_all(dir.join("logs")).map_err(|e| Error::io(&dir, e))?;
     let manifest = Manifest {
@@ -194,7 +211,6 @@ pub fn write_job(
             .expect("serialisable")
             .as_bytes(),
     )?;
-    let exe = std::env::current_exe().map_err(|e| Error::io("the cellsort executable", e))?;
     let script = script(label, &manifest, &manifest_path, &exe, opts);
     crate::run::write_atomic(&dir.join("job.sbatch"), script.as_bytes())?;
     Ok(dir)
@@ -286,6 +302,9 @@ impl Manifest {
         if m.format != FORMAT {
             return Err(bad(format!("format `{}`, expected `{FORMAT}`", m.format)));
         }
+        if m.runs.is_empty() {
+            return Err(bad("lists no runs".into()));
+        }
         if m.model_version != MODEL_VERSION {
             return Err(bad(format!(
                 "written by model version {} ({}), but this build is model version {MODEL_VERSION}: its runs are not this build's; write a new one with `cellsort slurm`",
@@ -321,7 +340,10 @@ pub fn run_one(manifest: &Path, index: usize) -> Result<TaskOutcome> {
     let run = m.runs.get(index).ok_or_else(|| {
         Error::invalid(
             "--index",
-            format!("{index} is out of range: the manifest has {n} runs (0–{})", n - 1),
+            format!(
+                "{index} is out of range: the manifest has {n} runs (indices 0 to {})",
+                n.saturating_sub(1)
+            ),
         )
     })?;
     let cache = Cache::new(&m.cache).with_options(RunOptions {
@@ -434,7 +456,17 @@ mod tests {
         ] {
             assert_eq!(parse_time(text).unwrap(), seconds, "{text}");
         }
-        for text in ["", "1:2:3:4", "a", "1-", "-5", "1-2:3:4:5", "0", "1.5"] {
+        for text in [
+            "",
+            "1:2:3:4",
+            "a",
+            "1-",
+            "-5",
+            "1-2:3:4:5",
+            "0",
+            "1.5",
+            "99999999999999999-0",
+        ] {
             let e = parse_time(text).unwrap_err().to_string();
             assert!(e.contains("--time"), "{text}: {e}");
         }

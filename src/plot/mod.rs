@@ -53,8 +53,8 @@ pub struct LinePlot {
     pub log_axes: bool,
 }
 
-/// A tick label of a logarithmic axis at log₁₀ value `v`: the value itself, to two
-/// significant digits.
+/// A tick label of a logarithmic axis at log₁₀ value `v`: the value itself, with two
+/// significant digits below 100 and as a whole number above.
 fn log_tick(v: f64) -> String {
     let x = 10f64.powf(v);
     let digits = (1 - x.log10().floor() as i32).max(0) as usize;

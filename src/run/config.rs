@@ -68,8 +68,9 @@ fn is_default_cluster(n: &usize) -> bool {
     *n == DEFAULT_CLUSTER_CELLS
 }
 
+/// 0 or −0 (both mean no polar force, and both leave the key out).
 fn is_zero(x: &f64) -> bool {
-    *x == 0.0 && x.is_sign_positive()
+    *x == 0.0
 }
 
 impl Default for RunConfig {

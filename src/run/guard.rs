@@ -170,7 +170,9 @@ struct Row {
 }
 
 /// The history's rows, checked: versions never decreasing, a part at most once per
-/// version, digests distinct, the last row this build's version.
+/// version, no digest for two parts of one version, the last row this build's version.
+/// (A part's digest may repeat across versions: a bump that changes one part records
+/// the others unchanged.)
 fn history() -> std::result::Result<Vec<Row>, String> {
     let mut rows: Vec<Row> = Vec::new();
     for (i, line) in HISTORY
@@ -195,10 +197,10 @@ fn history() -> std::result::Result<Vec<Row>, String> {
         }
         let repeated = rows
             .iter()
-            .any(|r| (r.version == version && r.part == part) || r.digest == d);
+            .any(|r| r.version == version && (r.part == part || r.digest == d));
         if rows.last().is_some_and(|r| r.version > version) || repeated {
             return Err(format!(
-                "{HISTORY_PATH} line {}: versions must not decrease, and each (version, part) and each digest appear once",
+                "{HISTORY_PATH} line {}: versions must not decrease, and within a version each part and each digest appear once",
                 i + 1
             ));
         }

@@ -83,6 +83,16 @@ pub(super) fn validate(c: &RunConfig) -> Result<()> {
     if c.polar_angle == PolarAngle::Apart && c.initial != Initial::Pair {
         return Err(Error::invalid("polar_angle", "\"apart\" needs initial = \"pair\""));
     }
+    // Keys that would change nothing are refused, so that one run has one cache key.
+    if c.polar_angle != PolarAngle::Random && c.polar_alpha == 0.0 {
+        return Err(Error::invalid(
+            "polar_angle",
+            "sets the direction of a polar force, and polar_alpha is 0",
+        ));
+    }
+    if c.cluster_cells != RunConfig::default().cluster_cells && c.initial != Initial::Cluster {
+        return Err(Error::invalid("cluster_cells", "needs initial = \"cluster\""));
+    }
     Ok(())
 }
 

@@ -166,15 +166,16 @@ fn drive(
     let next_multiple = |step: u64, k: u64| (step / k + 1) * k;
     loop {
         let step = state.sim.step_count();
-        if let Some(k) = checkpoint_every {
-            if step != first && step.is_multiple_of(k) && step < total {
+        let scheduled = checkpoint_every.is_some_and(|k| step != first && step.is_multiple_of(k) && step < total);
+        if scheduled {
+            state.sim.check_sane()?;
+            recorder.checkpoint(state)?;
+        }
+        if stop_at.is_some_and(|deadline| step != first && step < total && Instant::now() >= deadline) {
+            if !scheduled {
                 state.sim.check_sane()?;
                 recorder.checkpoint(state)?;
             }
-        }
-        if stop_at.is_some_and(|deadline| step != first && step < total && Instant::now() >= deadline) {
-            state.sim.check_sane()?;
-            recorder.checkpoint(state)?;
             return Err(Error::Stopped {
                 step,
                 time: state.sim.time(),
