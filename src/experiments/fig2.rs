@@ -16,8 +16,16 @@
 //!   per-run difference, paired, has its 95 % interval at or above 0).
 //!
 //! The reduced scale (256 cells to t = 3×10⁴, MSD from 1.5×10⁴) is 1/4 of the paper's
-//! cells and 1/20 of its time, Fig. 1's reduction. That it judges as longer runs would
-//! is not yet measured: the verdicts at the reduced scale are reported as they are.
+//! cells and 1/20 of its time, Fig. 1's reduction. Measured (session 18, a copy of this
+//! module with the reduced scale's lattice and t_end changed, `--seeds 5`): every part
+//! of claim 4 passes, with the same numbers within their errors, on runs twice as long
+//! (256 cells to 6×10⁴, MSD from 3×10⁴: 2.15 ± 0.06 decades, slope 1.016 ± 0.055,
+//! +1.51 ± 0.07, +0.37 ± 0.06) and on runs four times as large (1024 cells to 3×10⁴:
+//! 1.99 ± 0.05 decades, slope 1.113 ± 0.031, +1.50 ± 0.06, +0.29 ± 0.03), against the
+//! reduced scale's 2.12 ± 0.03, 1.061 ± 0.012, +1.59 ± 0.03, +0.31 ± 0.05. (With 3
+//! replicates, the slope's interval is too wide to pass at either size: 5 are needed.)
+//! The slope rises a little with the tissue's size (1.06 → 1.11): at 1024 cells the
+//! extensile tissue moves slightly super-diffusively over this window.
 
 use super::fig1::mean_and_error;
 use super::stats::{at_least, exceeds, mean, within, Point};
@@ -306,7 +314,8 @@ impl Experiment for Motility {
         let why = match s {
             Scale::Full => "the paper's sizes and times",
             Scale::Reduced => {
-                "Fig. 1's reduction: 1/4 the cells, 1/20 the time (not yet shown to judge as longer runs)"
+                "Fig. 1's reduction: 1/4 the cells, 1/20 the time; claim 4's parts pass alike on runs twice as long \
+                 and on 1024-cell runs (module doc)"
             }
             Scale::Smoke => "plumbing only",
         };
