@@ -37,7 +37,7 @@ pub fn run(opts: BenchOptions) -> Result<f64> {
     config.validate()?;
     let mut rng = Pcg64::seed_from_u64(config.seed);
     let mut sim = Simulation::new(random_mixture(&config, &mut rng)?, config.model())?;
-    eprintln!("kernel {} (this CPU can run: {})", sim.kernel(), kernels_here());
+    eprintln!("kernel {} (this CPU can run: {})", sim.kernel(), Kernel::names_here());
     let warm_steps = (opts.warmup / config.dt).round() as u64;
     eprintln!("warming up: {warm_steps} steps (t = {})", opts.warmup);
     let bar = progress_bar(warm_steps);
@@ -135,11 +135,6 @@ pub fn run(opts: BenchOptions) -> Result<f64> {
     }
     println!("ns_per_cell_step={ns:.2}");
     Ok(ns)
-}
-
-fn kernels_here() -> String {
-    let names: Vec<&str> = Kernel::available_here().into_iter().map(Kernel::name).collect();
-    names.join(", ")
 }
 
 /// The process's peak resident memory, from Linux's /proc/self/status (`VmHWM`).

@@ -63,6 +63,12 @@ impl Kernel {
         Kernel::ALL.into_iter().filter(|k| k.available()).collect()
     }
 
+    /// Their names, e.g. `avx2, portable`.
+    pub fn names_here() -> String {
+        let names: Vec<&str> = Kernel::available_here().into_iter().map(Kernel::name).collect();
+        names.join(", ")
+    }
+
     /// The fastest kernel this CPU can run.
     pub fn best() -> Kernel {
         Kernel::available_here()[0]
@@ -78,13 +84,12 @@ impl Kernel {
             Kernel::Avx2 => "avx2 and fma",
             Kernel::Portable => unreachable!("the portable kernel runs everywhere"),
         };
-        let here: Vec<&str> = Kernel::available_here().into_iter().map(Kernel::name).collect();
         Err(Error::invalid(
             "--kernel",
             format!(
                 "{} needs a CPU with {needs}; this one can run: {}",
                 self.name(),
-                here.join(", ")
+                Kernel::names_here()
             ),
         ))
     }

@@ -163,25 +163,19 @@ struct PlanArgs {
 }
 
 impl PlanArgs {
-    /// The distinct runs and the cache.
-    fn resolve(&self) -> Result<(Vec<RunConfig>, PathBuf)> {
+    /// The experiments' names, their distinct runs and the cache.
+    fn resolve(&self) -> Result<(Vec<String>, Vec<RunConfig>, PathBuf)> {
         let chosen = chosen(&self.name)?;
         if self.seeds == Some(0) {
             return Err(Error::invalid("--seeds", "must be at least 1"));
         }
+        let names = chosen.iter().map(|e| e.name().to_string()).collect();
         let runs = experiments::distinct_runs(&chosen, self.scale, self.seeds);
-        Ok((runs, self.cache.clone().unwrap_or_else(crate::jobs::default_cache_dir)))
-    }
-
-    /// The command line that names these runs again (for messages).
-    fn named(&self, command: &str, cache: &std::path::Path) -> String {
-        let seeds = self.seeds.map_or(String::new(), |k| format!(" --seeds {k}"));
-        format!(
-            "cellsort {command} {} --scale {}{seeds} --cache {}",
-            self.name,
-            self.scale.name(),
-            cache.display()
-        )
+        Ok((
+            names,
+            runs,
+            self.cache.clone().unwrap_or_else(crate::jobs::default_cache_dir),
+        ))
     }
 }
 
@@ -312,7 +306,7 @@ fn dispatch(cli: Cli) -> Result<()> {
         }
         Command::RunOne { manifest, index } => slurm::run_one(&manifest, index).map(|_| ()),
         Command::Status { plan } => {
-            let (runs, cache) = plan.resolve()?;
+            let (_, runs, cache) = plan.resolve()?;
             if !cache.is_dir() {
                 return Err(Error::invalid(
                     "--cache",
@@ -428,11 +422,16 @@ fn jobs_or_cores(jobs: Option<usize>) -> Result<usize> {
 }
 
 fn submit(plan: &PlanArgs, opts: &slurm::SlurmOptions, dry_run: bool) -> Result<()> {
-    let (runs, cache) = plan.resolve()?;
-    let names = chosen(&plan.name)?.iter().map(|e| e.name().to_string()).collect();
+    let (names, runs, cache) = plan.resolve()?;
     let dir = slurm::write_job(&plan.name, names, (plan.scale, plan.seeds), &runs, &cache, opts)?;
     let script = dir.join("job.sbatch");
-    let follow = plan.named("status", dir.parent().and_then(|d| d.parent()).unwrap_or(&dir));
+    let follow = experiments::plan_command(
+        "status",
+        &plan.name,
+        plan.scale,
+        plan.seeds,
+        dir.parent().and_then(|d| d.parent()).unwrap_or(&dir),
+    );
     if dry_run {
         print!(
             "{}",

@@ -28,7 +28,7 @@
 //! extensile tissue moves slightly super-diffusively over this window.
 
 use super::fig1::mean_and_error;
-use super::stats::{at_least, exceeds, mean, within, Point};
+use super::stats::{at_least, exceeds, least_squares_slope, mean, within, Point};
 use super::sweep::replicate_seed;
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
@@ -175,19 +175,13 @@ impl Curve {
     /// of the window on.
     fn slope(&self) -> f64 {
         let window = self.points.last().map_or(0.0, |p| p.0);
-        let logs: Vec<(f64, f64)> = self
+        let (x, y): (Vec<f64>, Vec<f64>) = self
             .points
             .iter()
             .filter(|p| p.0 >= FIT_FROM * window && p.1 > 0.0)
             .map(|p| (p.0.log10(), p.1.log10()))
-            .collect();
-        let (mx, my) = (
-            mean(&logs.iter().map(|p| p.0).collect::<Vec<_>>()),
-            mean(&logs.iter().map(|p| p.1).collect::<Vec<_>>()),
-        );
-        let sxy: f64 = logs.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-        let sxx: f64 = logs.iter().map(|p| (p.0 - mx).powi(2)).sum();
-        sxy / sxx
+            .unzip();
+        least_squares_slope(&x, &y).unwrap_or(f64::NAN)
     }
 }
 

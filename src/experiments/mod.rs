@@ -226,6 +226,17 @@ pub fn distinct_runs(experiments: &[&dyn Experiment], scale: Scale, seeds: Optio
         .collect()
 }
 
+/// The command line `cellsort COMMAND NAME --scale S [--seeds K] --cache CACHE`, for
+/// messages that tell what to run next.
+pub fn plan_command(command: &str, name: &str, scale: Scale, seeds: Option<usize>, cache: &Path) -> String {
+    let seeds = seeds.map_or(String::new(), |k| format!(" --seeds {k}"));
+    format!(
+        "cellsort {command} {name} --scale {}{seeds} --cache {}",
+        scale.name(),
+        cache.display()
+    )
+}
+
 /// At the full scale (unless `local`), an error naming the runs not yet in the cache
 /// and the commands that submit them and show their progress.
 fn check_full_scale_runs(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Result<()> {
@@ -240,7 +251,7 @@ fn check_full_scale_runs(experiments: &[&dyn Experiment], opts: &FigureOptions) 
     }
     let names: Vec<&str> = experiments.iter().map(|e| e.name()).collect();
     let name = if names.len() == 1 { names[0] } else { "all" };
-    let seeds = opts.seeds.map_or(String::new(), |k| format!(" --seeds {k}"));
+    let command = |c: &str| plan_command(c, name, opts.scale, opts.seeds, &opts.cache);
     let keys: Vec<String> = missing
         .iter()
         .take(6)
@@ -253,13 +264,13 @@ fn check_full_scale_runs(experiments: &[&dyn Experiment], opts: &FigureOptions) 
     };
     Err(Error::Refused {
         message: format!(
-            "{} of {} runs of {name} at scale full are not in the cache {} ({}{more}): submit them with `cellsort slurm {name} --scale full{seeds} --cache {}` and follow them with `cellsort status {name} --scale full{seeds} --cache {}`, or compute them on this machine with `--local`",
+            "{} of {} runs of {name} at scale full are not in the cache {} ({}{more}): submit them with `{}` and follow them with `{}`, or compute them on this machine with `--local`",
             missing.len(),
             runs.len(),
             opts.cache.display(),
             keys.join(", "),
-            opts.cache.display(),
-            opts.cache.display()
+            command("slurm"),
+            command("status")
         ),
     })
 }

@@ -62,6 +62,14 @@ pub fn final_window(t: &[f64], v: &[f64], fraction: f64) -> Noisy {
     }
 }
 
+/// The slope of the least-squares line of `v` against `t` (None when `t` has no spread).
+pub fn least_squares_slope(t: &[f64], v: &[f64]) -> Option<f64> {
+    let (mt, mv) = (mean(t), mean(v));
+    let stt: f64 = t.iter().map(|x| (x - mt).powi(2)).sum();
+    let stv: f64 = t.iter().zip(v).map(|(x, y)| (x - mt) * (y - mv)).sum();
+    (stt > 0.0).then(|| stv / stt)
+}
+
 /// Standard deviation of `v` about its least-squares line in `t` (0 for fewer than
 /// three points).
 pub fn detrended_std(t: &[f64], v: &[f64]) -> f64 {
@@ -69,9 +77,7 @@ pub fn detrended_std(t: &[f64], v: &[f64]) -> f64 {
         return 0.0;
     }
     let (mt, mv) = (mean(t), mean(v));
-    let stt: f64 = t.iter().map(|x| (x - mt).powi(2)).sum();
-    let stv: f64 = t.iter().zip(v).map(|(x, y)| (x - mt) * (y - mv)).sum();
-    let slope = if stt > 0.0 { stv / stt } else { 0.0 };
+    let slope = least_squares_slope(t, v).unwrap_or(0.0);
     let residuals: Vec<f64> = t.iter().zip(v).map(|(x, y)| y - mv - slope * (x - mt)).collect();
     (residuals.iter().map(|r| r * r).sum::<f64>() / residuals.len() as f64).sqrt()
 }

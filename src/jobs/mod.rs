@@ -185,19 +185,28 @@ impl Cache {
     pub fn ensure_one(&self, config: &RunConfig, progress: &ProgressBar) -> Result<bool> {
         guard()?;
         let key = run_key(config);
-        match self.load(&key, config) {
-            Ok(_) => return Ok(false),
-            Err(Miss::Absent) => {}
+        if self.lookup(&key, config)?.is_some() {
+            return Ok(false);
+        }
+        self.compute(&key, config, progress)?;
+        Ok(true)
+    }
+
+    /// The valid entry of `key`, if any; an invalid one is set aside (and said so), to
+    /// be re-run.
+    fn lookup(&self, key: &str, config: &RunConfig) -> Result<Option<RunData>> {
+        match self.load(key, config) {
+            Ok(data) => Ok(Some(data)),
+            Err(Miss::Absent) => Ok(None),
             Err(Miss::Invalid(why)) => {
-                let moved = self.set_aside(&key)?;
+                let moved = self.set_aside(key)?;
                 eprintln!(
                     "cache entry {key} is invalid ({why}); moved to {} and re-running",
                     moved.display()
                 );
+                Ok(None)
             }
         }
-        self.compute(&key, config, progress)?;
-        Ok(true)
     }
 
     /// Where a run stands, from the files alone (nothing is hash-checked; a partial
@@ -243,19 +252,11 @@ impl Cache {
             if found.contains_key(key.as_str()) || missing.iter().any(|&j| keys[j] == *key) {
                 continue;
             }
-            match self.load(key, config) {
-                Ok(data) => {
+            match self.lookup(key, config)? {
+                Some(data) => {
                     found.insert(key, data);
                 }
-                Err(Miss::Absent) => missing.push(i),
-                Err(Miss::Invalid(why)) => {
-                    let moved = self.set_aside(key)?;
-                    eprintln!(
-                        "cache entry {key} is invalid ({why}); moved to {} and re-running",
-                        moved.display()
-                    );
-                    missing.push(i);
-                }
+                None => missing.push(i),
             }
         }
         if show_progress {

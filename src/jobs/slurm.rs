@@ -336,13 +336,13 @@ pub enum TaskOutcome {
 pub fn run_one(manifest: &Path, index: usize) -> Result<TaskOutcome> {
     let started = Instant::now();
     let m = Manifest::load(manifest)?;
-    let n = m.runs.len();
+    let n = m.runs.len(); // at least 1 (`Manifest::load`)
     let run = m.runs.get(index).ok_or_else(|| {
         Error::invalid(
             "--index",
             format!(
                 "{index} is out of range: the manifest has {n} runs (indices 0 to {})",
-                n.saturating_sub(1)
+                n - 1
             ),
         )
     })?;

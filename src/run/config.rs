@@ -62,7 +62,7 @@ pub struct RunConfig {
     pub polar_angle: PolarAngle,
 }
 
-const DEFAULT_CLUSTER_CELLS: usize = 64;
+pub(super) const DEFAULT_CLUSTER_CELLS: usize = 64;
 
 fn is_default_cluster(n: &usize) -> bool {
     *n == DEFAULT_CLUSTER_CELLS

@@ -18,6 +18,7 @@
 //! digest is recorded under the current version (the refusal message gives the row)
 //! and no cached run is lost. A part's recorded digest is never edited.
 
+use super::state::hex;
 use super::{random_mixture, run_in_dir, RunConfig, RunOptions, MODEL_VERSION};
 use crate::error::{Error, Result};
 use crate::kernel::Kernel;
@@ -93,10 +94,10 @@ fn initial_condition_configs() -> Vec<RunConfig> {
     ]
 }
 
-/// The guard's parts, by name, in the order the history lists them.
 /// A part's digest in a kernel.
 type Part = fn(Kernel) -> Result<String>;
 
+/// The guard's parts, by name, in the order the history lists them.
 const PARTS: [(&str, Part); 2] = [("core", core), ("initial-conditions", initial_conditions)];
 
 /// Each part's digest (the sha256 of its runs' files), in the chosen kernel.
@@ -134,14 +135,10 @@ fn hash_runs(h: &mut Sha256, configs: &[RunConfig], kernel: Kernel) -> Result<()
     Ok(())
 }
 
-fn hex(h: Sha256) -> String {
-    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
-}
-
 fn initial_conditions(kernel: Kernel) -> Result<String> {
     let mut h = Sha256::new();
     hash_runs(&mut h, &initial_condition_configs(), kernel)?;
-    Ok(hex(h))
+    Ok(hex(&h.finalize()))
 }
 
 /// The mixture runs, and a polar mixture made by hand (as before polar forces were
@@ -158,7 +155,7 @@ fn core(kernel: Kernel) -> Result<String> {
     sim.set_kernel(kernel)?;
     sim.advance(3000, 0)?;
     h.update(super::tissue_digest(sim.tissue()).as_bytes());
-    Ok(hex(h))
+    Ok(hex(&h.finalize()))
 }
 
 /// One row of the history.

@@ -90,7 +90,7 @@ pub(super) fn validate(c: &RunConfig) -> Result<()> {
             "sets the direction of a polar force, and polar_alpha is 0",
         ));
     }
-    if c.cluster_cells != RunConfig::default().cluster_cells && c.initial != Initial::Cluster {
+    if c.cluster_cells != super::config::DEFAULT_CLUSTER_CELLS && c.initial != Initial::Cluster {
         return Err(Error::invalid("cluster_cells", "needs initial = \"cluster\""));
     }
     Ok(())
@@ -115,7 +115,7 @@ pub fn initial_tissue(config: &RunConfig, rng: &mut Pcg64) -> Result<Tissue> {
             .collect(),
         Initial::Pair => {
             let first = nearest_centre(&tissue, 0..n)[0];
-            let second = nearest_centre(&tissue, neighbours(&tissue, first))[0];
+            let second = nearest_centre(&tissue, tissue.junction_neighbours(first).map(|c| c as usize))[0];
             vec![first, second]
         }
     };
@@ -157,21 +157,6 @@ fn nearest_centre(tissue: &Tissue, cells: impl IntoIterator<Item = usize>) -> Ve
         .collect();
     by_distance.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     by_distance.into_iter().map(|(_, c)| c).collect()
-}
-
-/// The cells sharing a junction with `cell` (at a three-fold vertex, any two of its
-/// cells share one of its junctions).
-fn neighbours(tissue: &Tissue, cell: usize) -> Vec<usize> {
-    let mut out: Vec<usize> = tissue
-        .cell_vertices(cell)
-        .iter()
-        .flat_map(|&v| tissue.vertex_cells(v as usize))
-        .map(|c| c as usize)
-        .filter(|&c| c != cell)
-        .collect();
-    out.sort_unstable();
-    out.dedup();
-    out
 }
 
 #[cfg(test)]
@@ -259,7 +244,7 @@ mod tests {
         let t = build(&c);
         let pair = second(&t);
         assert_eq!(pair.len(), 2);
-        assert!(neighbours(&t, pair[0]).contains(&pair[1]));
+        assert!(t.junction_neighbours(pair[0]).any(|c| c as usize == pair[1]));
         let bbox = t.periodic_box();
         for (&a, &b) in [(&pair[0], &pair[1]), (&pair[1], &pair[0])] {
             let away = bbox.minimum_image(cell_centre(&t, a) - cell_centre(&t, b)).normalize();

@@ -541,37 +541,38 @@ impl Tissue {
         // In the AVX-512 kernel, one masked scatter per sixteen slots (one in all for a
         // cell of up to 16 sides), with no branch on the tail's length (which is
         // unpredictable).
-        #[cfg(target_arch = "x86_64")]
         if L::AVX512 {
-            let base = slot_index(place, 0);
-            assert!(self.vertex_slots.len() == 3 * n_vertices && n_vertices <= i32::MAX as usize / 3);
-            for half in [0, 16] {
-                if half >= n {
-                    break;
-                }
-                // SAFETY: the CPU has avx512f (the AVX-512 kernel, see `Lanes::AVX512`);
-                // every rank is below 3 and every vertex below n_vertices (the tissue's
-                // invariants), so each entry is inside vertex_slots and fits an i32
-                // (checked above); the ring holds 32 slots.
-                unsafe {
-                    use std::arch::x86_64::*;
-                    let k = _mm512_add_epi32(
-                        _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
-                        _mm512_set1_epi32(half as i32),
-                    );
-                    let tail = _mm512_cmpge_epi32_mask(k, _mm512_set1_epi32(from as i32))
-                        & _mm512_cmplt_epi32_mask(k, _mm512_set1_epi32(n as i32));
-                    let v = _mm512_loadu_si512(ring.vertices[half..].as_ptr() as *const _);
-                    let r = _mm512_loadu_si512(ring.ranks[half..].as_ptr() as *const _);
-                    let entry = _mm512_add_epi32(_mm512_mullo_epi32(r, _mm512_set1_epi32(n_vertices as i32)), v);
-                    // Inside the table whatever the ranks (one instruction of insurance).
-                    let tail = tail & _mm512_cmplt_epu32_mask(entry, _mm512_set1_epi32(3 * n_vertices as i32));
-                    let slot = _mm512_add_epi32(_mm512_set1_epi32(base as i32), _mm512_slli_epi32::<3>(k));
-                    _mm512_mask_i32scatter_epi32::<4>(self.vertex_slots.as_mut_ptr() as *mut _, tail, entry, slot);
+            #[cfg(target_arch = "x86_64")]
+            {
+                let base = slot_index(place, 0);
+                assert!(self.vertex_slots.len() == 3 * n_vertices && n_vertices <= i32::MAX as usize / 3);
+                for half in [0, 16] {
+                    if half >= n {
+                        break;
+                    }
+                    // SAFETY: the CPU has avx512f (the AVX-512 kernel, see `Lanes::AVX512`);
+                    // every rank is below 3 and every vertex below n_vertices (the tissue's
+                    // invariants), so each entry is inside vertex_slots and fits an i32
+                    // (checked above); the ring holds 32 slots.
+                    unsafe {
+                        use std::arch::x86_64::*;
+                        let k = _mm512_add_epi32(
+                            _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
+                            _mm512_set1_epi32(half as i32),
+                        );
+                        let tail = _mm512_cmpge_epi32_mask(k, _mm512_set1_epi32(from as i32))
+                            & _mm512_cmplt_epi32_mask(k, _mm512_set1_epi32(n as i32));
+                        let v = _mm512_loadu_si512(ring.vertices[half..].as_ptr() as *const _);
+                        let r = _mm512_loadu_si512(ring.ranks[half..].as_ptr() as *const _);
+                        let entry = _mm512_add_epi32(_mm512_mullo_epi32(r, _mm512_set1_epi32(n_vertices as i32)), v);
+                        // Inside the table whatever the ranks (one instruction of insurance).
+                        let tail = tail & _mm512_cmplt_epu32_mask(entry, _mm512_set1_epi32(3 * n_vertices as i32));
+                        let slot = _mm512_add_epi32(_mm512_set1_epi32(base as i32), _mm512_slli_epi32::<3>(k));
+                        _mm512_mask_i32scatter_epi32::<4>(self.vertex_slots.as_mut_ptr() as *mut _, tail, entry, slot);
+                    }
                 }
             }
-        }
-        if !L::AVX512 {
+        } else {
             for (k, &v) in ring.as_slice().iter().enumerate().skip(from) {
                 let entry = ring.rank(k) as usize * n_vertices + v as usize;
                 self.vertex_slots[entry] = slot_index(place, k);
