@@ -17,9 +17,10 @@ simulate CONFIG DIR:
 figure NAME SCALE="reduced":
     cargo run --release -- figure {{NAME}} --scale {{SCALE}}
 
-# Every figure at reduced scale.
+# Every figure at reduced scale, then the review page figures/README.md.
 figures:
     cargo run --release -- figure all
+    cargo run --release -- report
 
 # Every claim at reduced scale against expected/claims-reduced.snap (non-zero exit on a difference).
 validate:

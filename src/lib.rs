@@ -23,9 +23,11 @@ pub use experiments::{
     ClaimPart, ClaimsFile, Experiment, FigureOptions, RunRef, Scale, Table, Verdict,
 };
 pub use forces::elastic::Elastic;
-pub use forces::{compute_forces, ForceBuffers};
+pub use forces::{compute_forces, ForceBuffers, ForceTerms};
 pub use jobs::{run_key, Cache, RunData};
-pub use measure::{area_stats, directors, largest_cluster, neighbour_sets, segregation_index, CentreTracker};
+pub use measure::{
+    area_stats, directors, largest_cluster, largest_cluster_cells, neighbour_sets, segregation_index, CentreTracker,
+};
 pub use params::ModelParams;
 pub use run::{
     check_model_version, code_version, default_checkpoint_every, execute, guard_digest, random_mixture, run_in_dir,

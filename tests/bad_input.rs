@@ -297,6 +297,25 @@ fn cases() -> Vec<Case> {
             Error("nowhere"),
         ),
         case(
+            "export of a directory that is no run",
+            &[],
+            &["export", "@", "--vtp"],
+            Error("is not a finished run"),
+        ),
+        case("export without a format", &[], &["export", "@"], Error("--vtp")),
+        case(
+            "report without figures",
+            &[],
+            &["report", "--figures", "@/nowhere"],
+            Error("`--figures`"),
+        ),
+        case(
+            "report over a torn claims file",
+            &[("fig1d.claims.json", "{\"experiment\": ")],
+            &["report", "--figures", "@"],
+            Error("fig1d.claims.json: not a claims file"),
+        ),
+        case(
             "a diverging run",
             &[(
                 "c.toml",

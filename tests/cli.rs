@@ -235,3 +235,66 @@ fn run_one_stops_with_a_checkpoint_at_its_time_limit_and_continues_to_the_same_r
     assert_eq!(figure(&cache, "stopped"), figure(&dir.join("fresh"), "fresh"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The Python check of an exported .vtp: VTK's own XML reader, every cell's area from
+/// the points it reads against the file's `area` array, and the cell count.
+const VTK_CHECK: &str = r#"
+import sys, vtk
+r = vtk.vtkXMLPolyDataReader()
+r.SetFileName(sys.argv[1])
+r.Update()
+pd = r.GetOutput()
+area = pd.GetCellData().GetArray("area")
+worst = 0.0
+for c in range(pd.GetNumberOfCells()):
+    cell = pd.GetCell(c)
+    p = [pd.GetPoint(cell.GetPointId(k)) for k in range(cell.GetNumberOfPoints())]
+    s = sum(p[k][0] * p[(k + 1) % len(p)][1] - p[(k + 1) % len(p)][0] * p[k][1] for k in range(len(p))) / 2
+    worst = max(worst, abs(s - area.GetValue(c)))
+print(pd.GetNumberOfCells(), worst)
+"#;
+
+#[test]
+fn export_writes_a_vtp_per_state_and_a_pvd_that_a_vtk_reader_opens() {
+    let dir = scratch("export");
+    let config = dir.join("run.toml");
+    write(&config, "lattice = [8, 6]\nt_end = 30\nsample_every = 10\n");
+    let run = dir.join("run");
+    let o = cellsort(&[
+        "simulate",
+        "--config",
+        config.to_str().unwrap(),
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = cellsort(&["export", run.to_str().unwrap(), "--vtp"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let pvd = std::fs::read_to_string(run.join("vtk/run.pvd")).unwrap();
+    assert!(
+        pvd.contains(r#"timestep="0""#) && pvd.contains(r#"timestep="30""#),
+        "{pvd}"
+    );
+    // A second export into the same place is refused, and the first is kept.
+    let o = cellsort(&["export", run.to_str().unwrap(), "--vtp"]);
+    assert!(!o.status.success() && stderr(&o).contains("already holds an export"));
+    let vtp = run.join("vtk/final.vtp");
+    let has_vtk = Command::new("python3")
+        .args(["-c", "import vtk"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !has_vtk {
+        eprintln!("skipped the VTK reader check: Python's vtk is not installed (pip install vtk)");
+        return;
+    }
+    let o = Command::new("python3")
+        .args(["-c", VTK_CHECK, vtp.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    let mut fields = text.split_whitespace();
+    assert_eq!(fields.next(), Some("48"), "48 cells: {text}");
+    let worst: f64 = fields.next().unwrap().parse().unwrap();
+    assert!(worst < 1e-9, "areas from VTK's points differ by {worst}");
+}

@@ -69,6 +69,25 @@ enum Command {
         #[arg(long)]
         jobs: Option<usize>,
     },
+    /// Export a finished run's recorded tissue states for ParaView: one VTK XML PolyData
+    /// file (.vtp) per state and a .pvd time series of them.
+    Export {
+        /// A finished run's directory (`simulate --out`, or an entry of the run cache).
+        run_dir: PathBuf,
+        /// Write VTK XML PolyData (the one format so far).
+        #[arg(long)]
+        vtp: bool,
+        /// Where the files go [default: RUN_DIR/vtk].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Write the review page, DIR/README.md: every experiment's caption, figure, command,
+    /// scale and claims (each part's verdict and numbers), from its committed claims file.
+    Report {
+        /// The figures' directory.
+        #[arg(long, default_value = "figures")]
+        figures: PathBuf,
+    },
     /// Run one simulation from a TOML config; writes timeseries.csv, final_state.json, run.json.
     Simulate {
         /// The run config (TOML). Every key has a default; omit to run the paper's baseline.
@@ -274,6 +293,28 @@ fn dispatch(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Figure { name, opts } => figure(&name, opts.resolve()?),
+        Command::Export { run_dir, vtp, out } => {
+            if !vtp {
+                return Err(Error::invalid("export", "choose a format: --vtp (VTK XML PolyData)"));
+            }
+            let out = out.unwrap_or_else(|| run_dir.join("vtk"));
+            for path in run::vtk::export_run(&run_dir, &out)? {
+                eprintln!("wrote {}", path.display());
+            }
+            Ok(())
+        }
+        Command::Report { figures } => {
+            if !figures.is_dir() {
+                return Err(Error::invalid(
+                    "--figures",
+                    format!("{} is not a directory", figures.display()),
+                ));
+            }
+            let path = figures.join("README.md");
+            run::write_atomic(&path, experiments::review_page(&figures)?.as_bytes())?;
+            eprintln!("wrote {}", path.display());
+            Ok(())
+        }
         Command::Validate { opts, expected, update } => validate(opts.resolve()?, expected, update),
         Command::Simulate {
             config,

@@ -55,15 +55,15 @@
 //!   SI_end − SI(0) within ±0.05; a paired measure, so the seed-to-seed spread of the
 //!   random start, ≈ 0.025, does not blur it).
 
+use super::snapshot::{cell_rows, tissue_of};
 use super::stats::{at_least, final_window, interior_maximum, rising, within, Point};
 use super::sweep::{curve, distinct, mixture_rows, replicate_index, MixtureRow, MixtureSweep, FINAL_WINDOW};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
-use crate::plot::{line_plot, tissue_snapshot, LinePlot, Series};
+use crate::plot::{line_plot, tissue_snapshot, Legend, LinePlot, Series};
 use crate::run::RunConfig;
-use crate::tissue::{cell_centre, cell_shape, Tissue};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -172,29 +172,6 @@ fn note(s: Scale) -> String {
     )
 }
 
-fn tissue_of(run: &RunData, state: &crate::run::TissueState) -> Result<Tissue> {
-    state.to_tissue().map_err(|e| Error::BadData {
-        path: run.key.clone().into(),
-        message: e.to_string(),
-    })
-}
-
-/// One cell of a snapshot.
-#[derive(Debug, Serialize, Deserialize)]
-struct CellRow {
-    t: f64,
-    cell: usize,
-    #[serde(rename = "type")]
-    kind: u8,
-    zeta: f64,
-    centre_x: f64,
-    centre_y: f64,
-    area: f64,
-    perimeter: f64,
-    director_angle: f64,
-    q_magnitude: f64,
-}
-
 struct Snapshot {
     name: &'static str,
     caption: &'static str,
@@ -231,27 +208,7 @@ impl Experiment for Snapshot {
     }
     fn rows(&self, _: Scale, _: &[RunConfig], _: usize, run: &RunData) -> Result<Table> {
         let state = self.state(run);
-        let tissue = tissue_of(run, state)?;
-        let b = tissue.periodic_box();
-        let rows: Vec<CellRow> = (0..tissue.n_cells())
-            .map(|c| {
-                let s = cell_shape(&tissue, c);
-                let centre = cell_centre(&tissue, c);
-                CellRow {
-                    t: state.time,
-                    cell: c,
-                    kind: tissue.cell_types()[c].0,
-                    zeta: tissue.activities()[c],
-                    centre_x: centre.x.rem_euclid(b.lx),
-                    centre_y: centre.y.rem_euclid(b.ly),
-                    area: s.area,
-                    perimeter: s.perimeter,
-                    director_angle: s.director_angle(),
-                    q_magnitude: s.q_magnitude(),
-                }
-            })
-            .collect();
-        Ok(Table::of(&rows))
+        Ok(cell_rows(&tissue_of(run, state)?, state.time, None))
     }
     fn plot(&self, runs: &[RunData], _: &Table, out: &Path) -> Result<()> {
         let run = &runs[0];
@@ -370,6 +327,7 @@ impl Experiment for SiTrace {
                 dotted_y: vec![0.5],
                 y_range: Some((0.4, 1.0)),
                 log_axes: false,
+                legend: Legend::UpperRight,
             },
         )
     }
@@ -508,6 +466,7 @@ impl Experiment for SiGrid {
                 dotted_y: vec![0.5],
                 y_range: Some((0.4, 1.0)),
                 log_axes: false,
+                legend: Legend::UpperRight,
             },
         )
     }

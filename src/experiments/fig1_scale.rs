@@ -23,7 +23,7 @@ use super::sweep::{curve, distinct, mixture_point, replicate_index, replicate_se
 use super::{Claim, ClaimPart, Experiment, Scale, Table, Verdict};
 use crate::error::Result;
 use crate::jobs::RunData;
-use crate::plot::{line_plots, LinePlot};
+use crate::plot::{line_plots, Legend, LinePlot};
 use crate::run::RunConfig;
 use std::path::Path;
 
@@ -313,6 +313,7 @@ impl Experiment for ScaleStudy {
                     dotted_y: vec![0.5],
                     y_range: Some((0.4, 1.0)),
                     log_axes: false,
+                    legend: Legend::UpperRight,
                 }
             };
         line_plots(

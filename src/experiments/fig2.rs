@@ -33,7 +33,7 @@ use super::sweep::replicate_seed;
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
-use crate::plot::{line_plot, LinePlot, Series};
+use crate::plot::{line_plot, Legend, LinePlot, Series};
 use crate::run::initial::Initial;
 use crate::run::RunConfig;
 use serde::{Deserialize, Serialize};
@@ -390,6 +390,7 @@ impl Experiment for Motility {
                 dotted_y: Vec::new(),
                 y_range: None,
                 log_axes: true,
+                legend: Legend::UpperLeft,
             },
         )
     }

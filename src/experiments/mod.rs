@@ -5,10 +5,15 @@
 //!
 //! **Invariant:** an experiment module never computes forces or steps a tissue.
 
+mod cluster;
 mod fig1;
 mod fig1_map;
 mod fig1_scale;
 mod fig2;
+mod fig3;
+mod report;
+mod s1;
+mod snapshot;
 mod stats;
 mod sweep;
 mod table;
@@ -16,6 +21,7 @@ mod table;
 use crate::error::{Error, Result};
 use crate::jobs::{Cache, RunData};
 use crate::run::{write_atomic, RunConfig};
+pub use report::review_page;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 pub use table::Table;
@@ -171,6 +177,15 @@ pub trait Experiment: Sync {
     /// The runs (indices into `plan`) that `verify` simulates afresh to show that a
     /// committed table comes from the current code: by default the middle one and the
     /// last (in a sweep the first is usually a passive point, which tests little).
+    /// For a scan, whose runs depend on what earlier ones found: the runs to add to
+    /// `plan` (what `runs` gave, plus what earlier calls added) now that its runs have
+    /// given `table` (their rows, in plan order). Asked again after each addition until
+    /// it adds none; by default it adds none. It must read the table alone, so that
+    /// `verify` can replay the plan from a committed table. (`slurm` and `status` know a
+    /// scan's first stage only, the runs `runs` gives.)
+    fn more_runs(&self, _scale: Scale, _seeds: Option<usize>, _plan: &[RunConfig], _table: &Table) -> Vec<RunConfig> {
+        Vec::new()
+    }
     fn spot_checks(&self, _scale: Scale, plan: &[RunConfig]) -> Vec<usize> {
         let mut v = vec![plan.len() / 2, plan.len().saturating_sub(1)];
         v.dedup();
@@ -185,6 +200,8 @@ pub fn registry() -> Vec<&'static dyn Experiment> {
     all.push(&fig1_scale::ScaleStudy);
     all.push(&fig1_map::SiMap);
     all.extend(fig2::experiments());
+    all.extend(fig3::experiments());
+    all.push(&s1::T1Schematic);
     all
 }
 
@@ -316,13 +333,29 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
         return Err(Error::invalid("--seeds", "must be at least 1"));
     }
     check_full_scale_runs(experiments, opts)?;
-    let plans: Vec<Vec<RunConfig>> = experiments.iter().map(|e| e.runs(opts.scale, opts.seeds)).collect();
-    let all: Vec<RunConfig> = plans.iter().flatten().cloned().collect();
+    let mut plans: Vec<Vec<RunConfig>> = experiments.iter().map(|e| e.runs(opts.scale, opts.seeds)).collect();
     let cache = Cache::new(&opts.cache).with_options(crate::run::RunOptions {
         checkpoint_every: opts.checkpoint_every,
         ..Default::default()
     });
-    let data = cache.ensure(&all, opts.jobs, opts.progress)?;
+    // Every experiment's runs at once; then a scan's next stage, until none asks for more.
+    let data = loop {
+        let all: Vec<RunConfig> = plans.iter().flatten().cloned().collect();
+        let data = cache.ensure(&all, opts.jobs, opts.progress)?;
+        let mut offset = 0;
+        let mut grew = false;
+        for (exp, plan) in experiments.iter().zip(plans.iter_mut()) {
+            let runs = &data[offset..offset + plan.len()];
+            offset += plan.len();
+            let table = table_of(*exp, opts.scale, plan, runs)?;
+            let more = exp.more_runs(opts.scale, opts.seeds, plan, &table);
+            grew |= !more.is_empty();
+            plan.extend(more);
+        }
+        if !grew {
+            break data;
+        }
+    };
     std::fs::create_dir_all(&opts.out).map_err(|e| Error::io(&opts.out, e))?;
     let mut offset = 0;
     let mut files = Vec::new();
@@ -496,7 +529,16 @@ fn read_committed(exp: &dyn Experiment, scale: Scale, dir: &Path) -> Result<Comm
             "its experiment name, caption or scale note is not the current code's".into(),
         ));
     }
-    let plan = exp.runs(scale, None);
+    let table = Table::read(&csv_path)?;
+    // A scan's plan replayed from the committed table, stage by stage.
+    let mut plan = exp.runs(scale, None);
+    loop {
+        let more = exp.more_runs(scale, None, &plan, &table.first_runs(plan.len()));
+        if more.is_empty() || plan.len() > file.runs.len() {
+            break;
+        }
+        plan.extend(more);
+    }
     if file.runs.len() != plan.len() {
         return Err(stale(
             &claims_path,
@@ -518,7 +560,6 @@ fn read_committed(exp: &dyn Experiment, scale: Scale, dir: &Path) -> Result<Comm
             ),
         ));
     }
-    let table = Table::read(&csv_path)?;
     let runs = table.run_column(&csv_path)?;
     // Rows come run by run, in order: each row's run is the previous row's or the next.
     let mut previous: Option<usize> = None;
@@ -632,6 +673,89 @@ pub fn verify_committed(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A toy scan: one run of a tiny tissue, then, stage by stage, one more (its seed
+    /// the last row's plus one) until there are three.
+    struct Scan;
+
+    #[derive(Serialize, Deserialize)]
+    struct SeedRow {
+        seed: u64,
+    }
+
+    fn tiny(seed: u64) -> RunConfig {
+        RunConfig {
+            lattice: [4, 4],
+            t_end: 1.0,
+            sample_every: 0.5,
+            seed,
+            ..RunConfig::default()
+        }
+    }
+
+    impl Experiment for Scan {
+        fn name(&self) -> &'static str {
+            "test-scan"
+        }
+        fn caption(&self) -> &'static str {
+            "a toy scan"
+        }
+        fn scale_note(&self, _: Scale) -> String {
+            "three tiny runs, one per stage".into()
+        }
+        fn runs(&self, _: Scale, _: Option<usize>) -> Vec<RunConfig> {
+            vec![tiny(1)]
+        }
+        fn rows(&self, _: Scale, _: &[RunConfig], _: usize, run: &RunData) -> Result<Table> {
+            Ok(Table::of(&[SeedRow {
+                seed: run.config().seed,
+            }]))
+        }
+        fn plot(&self, _: &[RunData], _: &Table, _: &Path) -> Result<()> {
+            Ok(())
+        }
+        fn judge(&self, _: &Table, _: &Path) -> Result<Vec<Claim>> {
+            Ok(vec![])
+        }
+        fn more_runs(&self, _: Scale, _: Option<usize>, plan: &[RunConfig], table: &Table) -> Vec<RunConfig> {
+            let rows: Vec<SeedRow> = table.records(Path::new("(scan)")).unwrap();
+            match rows.last() {
+                Some(last) if rows.len() == plan.len() && plan.len() < 3 => vec![tiny(last.seed + 1)],
+                _ => Vec::new(),
+            }
+        }
+    }
+
+    #[test]
+    fn a_scan_grows_stage_by_stage_and_verify_replays_it_from_the_committed_table() {
+        let root = std::env::temp_dir().join(format!("cellsort-scan-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        let opts = FigureOptions {
+            scale: Scale::Smoke,
+            seeds: None,
+            jobs: 2,
+            out: root.join("figures"),
+            cache: root.join("cache"),
+            progress: false,
+            checkpoint_every: None,
+            local: false,
+        };
+        let files = make_figures(&[&Scan], &opts).unwrap();
+        assert_eq!(files[0].runs.len(), 3);
+        let (_, rerun) = verify_committed(&[&Scan], Scale::Smoke, &opts.out, 2, false).unwrap();
+        assert_eq!(rerun, 2, "the default spot checks: the middle and the last run");
+        // A committed table that stops after the second stage asks for a third run the
+        // claims file lists, but whose rows are not there.
+        let csv = opts.out.join("test-scan.csv");
+        let text = std::fs::read_to_string(&csv).unwrap();
+        let kept: Vec<&str> = text.lines().filter(|l| !l.starts_with("2,")).collect();
+        std::fs::write(&csv, kept.join("\n") + "\n").unwrap();
+        let e = verify_committed(&[&Scan], Scale::Smoke, &opts.out, 2, false)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("rows of 2 runs, not of each of the 3"), "{e}");
+        std::fs::remove_dir_all(&root).unwrap();
+    }
 
     fn part(scope: &str, verdict: Verdict) -> ClaimPart {
         ClaimPart {

@@ -165,8 +165,8 @@ pub fn curve(rows: &[MixtureRow], fixed: impl Fn(&MixtureRow) -> bool, x: impl F
     points
 }
 
-/// The distinct values of a column, ascending.
-pub fn distinct(rows: &[MixtureRow], value: impl Fn(&MixtureRow) -> f64) -> Vec<f64> {
+/// The distinct values of a column of any table's rows, ascending.
+pub fn distinct<R>(rows: &[R], value: impl Fn(&R) -> f64) -> Vec<f64> {
     let mut v: Vec<f64> = rows.iter().map(value).collect();
     v.sort_by(f64::total_cmp);
     v.dedup();

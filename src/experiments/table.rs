@@ -98,6 +98,20 @@ impl Table {
         Ok(())
     }
 
+    /// The rows of runs 0 to n − 1 (with the `run` column): the table as it stood when
+    /// only the first n runs of its plan were made.
+    pub fn first_runs(&self, n: usize) -> Table {
+        Table {
+            header: self.header.clone(),
+            rows: self
+                .rows
+                .iter()
+                .filter(|r| r.first().and_then(|k| k.parse::<usize>().ok()).is_some_and(|k| k < n))
+                .cloned()
+                .collect(),
+        }
+    }
+
     /// The rows of run `run`, without the `run` column, as a table of their own.
     pub fn run_rows(&self, run: usize) -> Table {
         let key = run.to_string();

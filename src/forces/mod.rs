@@ -73,6 +73,49 @@ pub fn compute_forces(tissue: &Tissue, params: &ModelParams, candidate_length: f
     compute_forces_in::<Batch>(tissue, params, candidate_length, out)
 }
 
+/// The forces on every vertex, term by term (for drawing them, e.g. Fig. S6's arrows;
+/// the step uses [`compute_forces`], their sum).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForceTerms {
+    /// Area and perimeter elasticity.
+    pub elastic: Vec<Vec2>,
+    /// The active nematic stress σ = −ζQ (extensile and contractile cells alike).
+    pub nematic: Vec<Vec2>,
+    pub polar: Vec<Vec2>,
+}
+
+impl ForceTerms {
+    /// Each term from the force pass with the others switched off.
+    pub fn of(tissue: &Tissue, params: &ModelParams) -> ForceTerms {
+        let mut passive = tissue.clone();
+        for c in 0..tissue.n_cells() {
+            passive.set_cell(c, tissue.cell_types()[c], 0.0);
+            passive.set_polarity(c, 0.0, tissue.polar_angles()[c]);
+        }
+        let mut active = tissue.clone();
+        for c in 0..tissue.n_cells() {
+            active.set_polarity(c, 0.0, tissue.polar_angles()[c]);
+        }
+        let without_elasticity = ModelParams {
+            k_area: 0.0,
+            k_perimeter: 0.0,
+            ..*params
+        };
+        let pass = |t: &Tissue, p: &ModelParams| {
+            let mut out = ForceBuffers::default();
+            compute_forces(t, p, 0.0, &mut out);
+            out.forces
+        };
+        let mut polar = vec![Vec2::zeros(); tissue.n_vertices()];
+        polar::add_forces(tissue, &mut polar);
+        ForceTerms {
+            elastic: pass(&passive, params),
+            nematic: pass(&active, &without_elasticity),
+            polar,
+        }
+    }
+}
+
 /// The force pass, `L::WIDTH` cells (then vertices) at a time. Each cell writes its
 /// force on each of its vertices into that vertex's slot; then each vertex sums its
 /// three slots, in increasing cell order (no scattered writes, and a fixed order).
@@ -240,6 +283,32 @@ mod tests {
     use super::*;
     use crate::forces::testing::rough_tissue;
     use crate::tissue::CellType;
+
+    #[test]
+    fn the_terms_add_up_to_the_force_and_each_is_its_own() {
+        let mut t = rough_tissue(8);
+        for c in 0..t.n_cells() {
+            t.set_cell(c, CellType((c % 2) as u8), if c % 2 == 0 { 0.3 } else { -0.6 });
+        }
+        t.set_polarity(5, 0.05, 2.0);
+        let params = ModelParams::default();
+        let terms = ForceTerms::of(&t, &params);
+        let mut all = ForceBuffers::default();
+        compute_forces(&t, &params, 0.0, &mut all);
+        for v in 0..t.n_vertices() {
+            let sum = terms.elastic[v] + terms.nematic[v] + terms.polar[v];
+            assert!((sum - all.forces[v]).norm() < 1e-12, "vertex {v}");
+        }
+        // The polar term is cell 5's push, a third on each of its vertices; the nematic
+        // one vanishes without activity.
+        for &v in t.cell_vertices(5) {
+            assert!((terms.polar[v as usize] - 0.05 / 3.0 * Vec2::new(2f64.cos(), 2f64.sin())).norm() < 1e-15);
+        }
+        for c in 0..t.n_cells() {
+            t.set_cell(c, CellType(0), 0.0);
+        }
+        assert!(ForceTerms::of(&t, &params).nematic.iter().all(|f| f.norm() == 0.0));
+    }
 
     #[test]
     fn batched_pass_is_bit_identical_to_one_cell_at_a_time() {

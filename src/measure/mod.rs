@@ -40,10 +40,16 @@ pub fn segregation_index(tissue: &Tissue) -> f64 {
 /// Size (in cells) of the largest connected cluster of cells of type `kind`, adjacency
 /// being a shared junction. 0 if there is no such cell.
 pub fn largest_cluster(tissue: &Tissue, kind: CellType) -> usize {
+    largest_cluster_cells(tissue, kind).len()
+}
+
+/// The cells of the largest connected cluster of type `kind`, ascending (of two equally
+/// large clusters, the one holding the lowest cell index). Empty if there is no such cell.
+pub fn largest_cluster_cells(tissue: &Tissue, kind: CellType) -> Vec<usize> {
     let types = tissue.cell_types();
     let sets = neighbour_sets(tissue);
     let mut seen = vec![false; tissue.n_cells()];
-    let mut best = 0;
+    let mut best: Vec<usize> = Vec::new();
     let mut stack = Vec::new();
     for start in 0..tissue.n_cells() {
         if seen[start] || types[start] != kind {
@@ -51,9 +57,9 @@ pub fn largest_cluster(tissue: &Tissue, kind: CellType) -> usize {
         }
         seen[start] = true;
         stack.push(start);
-        let mut size = 0;
+        let mut cluster = Vec::new();
         while let Some(c) = stack.pop() {
-            size += 1;
+            cluster.push(c);
             for &n in &sets[c] {
                 let n = n as usize;
                 if !seen[n] && types[n] == kind {
@@ -62,8 +68,11 @@ pub fn largest_cluster(tissue: &Tissue, kind: CellType) -> usize {
                 }
             }
         }
-        best = best.max(size);
+        if cluster.len() > best.len() {
+            best = cluster;
+        }
     }
+    best.sort_unstable();
     best
 }
 
@@ -124,6 +133,7 @@ mod tests {
         let expected = (32.0 * 1.0 + 32.0 * 4.0 / 6.0) / 64.0;
         assert!((segregation_index(&t) - expected).abs() < 1e-12);
         assert_eq!(largest_cluster(&t, CellType(1)), 32);
+        assert_eq!(largest_cluster_cells(&t, CellType(1)), (32..64).collect::<Vec<_>>());
         // One type only: SI = 1.
         for c in 0..t.n_cells() {
             t.set_cell(c, CellType(0), 0.0);
@@ -131,6 +141,23 @@ mod tests {
         assert_eq!(segregation_index(&t), 1.0);
         assert_eq!(largest_cluster(&t, CellType(0)), 64);
         assert_eq!(largest_cluster(&t, CellType(1)), 0);
+    }
+
+    #[test]
+    fn the_largest_cluster_is_the_bigger_of_two_apart() {
+        // Two bands of type 1 in an 8 × 8 lattice, rows 0–1 (16 cells) and row 4 (8
+        // cells), apart: rows 2–3 and 5–7 (which wraps onto row 0) are type 0.
+        let mut t = lattice(8, 8);
+        for c in 0..t.n_cells() {
+            let row = c / 8;
+            t.set_cell(c, CellType((row <= 1 || row == 4) as u8), 0.0);
+        }
+        assert_eq!(largest_cluster_cells(&t, CellType(1)), (0..16).collect::<Vec<_>>());
+        // Row 1 made type 0: two bands of 8; the tie goes to the one holding cell 0.
+        for c in 8..16 {
+            t.set_cell(c, CellType(0), 0.0);
+        }
+        assert_eq!(largest_cluster_cells(&t, CellType(1)), (0..8).collect::<Vec<_>>());
     }
 
     #[test]

@@ -4,12 +4,17 @@
 use crate::error::{Error, Result};
 use crate::tissue::{cell_shape, PeriodicBox, Tissue, Vec2};
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+pub use plotters::style::RGBColor;
 use std::path::Path;
 
 /// Extensile cells (the ζ_e population), as in the paper: blue.
 pub const EXTENSILE_BLUE: RGBColor = RGBColor(52, 120, 198);
 /// Contractile cells (the ζ_c population): orange.
 pub const CONTRACTILE_ORANGE: RGBColor = RGBColor(243, 142, 36);
+
+/// Marks on snapshots (polar forces, a junction pointed at): red.
+pub const MARK_RED: RGBColor = RGBColor(214, 39, 40);
 
 /// Distinct series colours (matplotlib's tab10).
 const PALETTE: [RGBColor; 10] = [
@@ -48,9 +53,21 @@ pub struct LinePlot {
     pub dotted_y: Vec<f64>,
     /// Fixed y range, or None to fit the data.
     pub y_range: Option<(f64, f64)>,
-    /// Both axes logarithmic (points with x ≤ 0 or y ≤ 0 are left out), with the
-    /// legend in the upper left.
+    /// Both axes logarithmic (points with x ≤ 0 or y ≤ 0 are left out).
     pub log_axes: bool,
+    /// Where the legend goes: the corner the curves leave free.
+    pub legend: Legend,
+}
+
+/// A corner of a plot, for its legend.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Legend {
+    #[default]
+    UpperRight,
+    /// E.g. for curves rising from the lower left (an MSD on log–log axes).
+    UpperLeft,
+    /// E.g. for curves that all start high and some fall (a cluster breaking up).
+    LowerLeft,
 }
 
 /// A tick label of a logarithmic axis at log₁₀ value `v`: the value itself, with two
@@ -234,11 +251,10 @@ fn draw_line_plot<DB: DrawingBackend>(
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 14))
-            // On log–log axes the curves rise from the lower left (MSD): the upper left is free.
-            .position(if log {
-                SeriesLabelPosition::UpperLeft
-            } else {
-                SeriesLabelPosition::UpperRight
+            .position(match plot.legend {
+                Legend::UpperRight => SeriesLabelPosition::UpperRight,
+                Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
+                Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
             })
             .draw()
             .map_err(|e| err(&e))?;
@@ -276,82 +292,179 @@ fn clip_to_box(poly: &[Vec2], b: &PeriodicBox) -> Vec<Vec2> {
     out
 }
 
-/// Colour of a cell by its type id.
-fn type_colour(kind: u8) -> RGBColor {
-    match kind {
-        0 => EXTENSILE_BLUE,
-        1 => CONTRACTILE_ORANGE,
-        _ => RGBColor(170, 170, 170),
+/// Passive cells: grey.
+pub const PASSIVE_GREY: RGBColor = RGBColor(165, 165, 165);
+
+/// Colour of a cell by the sign of its activity ζ: extensile blue, contractile orange,
+/// passive grey (so a bulk or a cluster of either sign reads alike in every figure).
+fn activity_colour(zeta: f64) -> RGBColor {
+    if zeta > 0.0 {
+        EXTENSILE_BLUE
+    } else if zeta < 0.0 {
+        CONTRACTILE_ORANGE
+    } else {
+        PASSIVE_GREY
     }
 }
 
-/// Draws the tissue: cells as filled polygons coloured by type (drawn across the
+/// An arrow drawn on a snapshot, in the tissue's coordinates.
+#[derive(Debug, Clone, Copy)]
+pub struct Arrow {
+    pub from: Vec2,
+    /// Tip minus tail.
+    pub vector: Vec2,
+    pub colour: RGBColor,
+}
+
+/// One panel of a snapshot figure: a tissue, its title, which cells stand out, arrows.
+#[derive(Debug, Clone)]
+pub struct Snapshot<'a> {
+    pub tissue: &'a Tissue,
+    pub title: String,
+    /// The cells drawn in full colour; every other cell is drawn pale. None: all in full.
+    pub highlight: Option<Vec<usize>>,
+    /// Cell directors as white segments.
+    pub directors: bool,
+    pub arrows: Vec<Arrow>,
+    /// Thick segments (e.g. a junction to point at), drawn over the cells.
+    pub segments: Vec<(Vec2, Vec2, RGBColor)>,
+    /// Text centred on a point (e.g. cell labels).
+    pub labels: Vec<(Vec2, String)>,
+}
+
+impl<'a> Snapshot<'a> {
+    /// Every cell in its activity's colour, with directors, no arrows.
+    pub fn plain(tissue: &'a Tissue, title: impl Into<String>) -> Self {
+        Snapshot {
+            tissue,
+            title: title.into(),
+            highlight: None,
+            directors: true,
+            arrows: Vec::new(),
+            segments: Vec::new(),
+            labels: Vec::new(),
+        }
+    }
+}
+
+/// Draws the tissue: cells as filled polygons coloured by activity (drawn across the
 /// periodic boundary), directors as white segments, and the box outline.
 pub fn tissue_snapshot(path: &Path, tissue: &Tissue, title: &str) -> Result<()> {
-    let err = |e: &dyn std::fmt::Display| plot_error(path, e);
     let b = tissue.periodic_box();
-    let width = 820u32;
-    let plot_w = width as f64 - 40.0;
-    let height = (plot_w * b.ly / b.lx + 70.0) as u32;
-    let root = SVGBackend::new(path, (width, height)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 20))
+    let height = (780.0 * b.ly / b.lx + 70.0) as u32;
+    let root = SVGBackend::new(path, (820, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
+    draw_snapshot(&root, &Snapshot::plain(tissue, title)).map_err(|e| plot_error(path, e))?;
+    root.present().map_err(|e| plot_error(path, e))
+}
+
+/// A colour mixed with white: `keep` of the colour.
+fn pale(c: RGBColor, keep: f64) -> RGBColor {
+    let mix = |v: u8| (255.0 - keep * (255.0 - v as f64)).round() as u8;
+    RGBColor(mix(c.0), mix(c.1), mix(c.2))
+}
+
+/// The drawn head of an arrow, as a fraction of the arrow's length (at most 0.35 tissue units).
+const ARROW_HEAD: f64 = 0.3;
+
+fn draw_snapshot<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    panel: &Snapshot,
+) -> std::result::Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| e.to_string();
+    let tissue = panel.tissue;
+    let b = tissue.periodic_box();
+    let mut chart = ChartBuilder::on(root)
+        .caption(&panel.title, ("sans-serif", 18))
         .margin(20)
         .build_cartesian_2d(0.0..b.lx, 0.0..b.ly)
         .map_err(|e| err(&e))?;
-    let shifts = [-1.0, 0.0, 1.0];
-    let mut directors = Vec::new();
-    for cell in 0..tissue.n_cells() {
-        let poly = tissue.cell_polygon(cell);
-        let colour = type_colour(tissue.cell_types()[cell].0);
-        for sx in shifts {
-            for sy in shifts {
-                let shift = Vec2::new(sx * b.lx, sy * b.ly);
-                let moved: Vec<Vec2> = poly.iter().map(|p| p + shift).collect();
-                let clipped = clip_to_box(&moved, &b);
-                if clipped.len() < 3 {
-                    continue;
-                }
-                let pts: Vec<(f64, f64)> = clipped.iter().map(|p| (p.x, p.y)).collect();
+    let mut full = vec![panel.highlight.is_none(); tissue.n_cells()];
+    for &c in panel.highlight.iter().flatten() {
+        full[c] = true;
+    }
+    // The nine periodic images' offsets.
+    let shifts: Vec<Vec2> = [-1.0, 0.0, 1.0]
+        .iter()
+        .flat_map(|&sx| [-1.0, 0.0, 1.0].map(|sy| Vec2::new(sx * b.lx, sy * b.ly)))
+        .collect();
+    let segment = |chart: &mut ChartContext<DB, _>, a: Vec2, c: Vec2, style: ShapeStyle| {
+        for &shift in &shifts {
+            if let Some((p, q)) = clip_segment(a + shift, c + shift, &b) {
                 chart
-                    .draw_series(std::iter::once(Polygon::new(pts.clone(), colour.filled())))
-                    .map_err(|e| err(&e))?;
-                let mut outline = pts;
-                outline.push(outline[0]);
-                chart
-                    .draw_series(std::iter::once(PathElement::new(
-                        outline,
-                        RGBColor(40, 40, 40).stroke_width(1),
-                    )))
+                    .draw_series(std::iter::once(PathElement::new(vec![(p.x, p.y), (q.x, q.y)], style)))
                     .map_err(|e| err(&e))?;
             }
         }
-        let centre: Vec2 = poly.iter().sum::<Vec2>() / poly.len() as f64;
-        let phi = cell_shape(tissue, cell).director_angle();
-        let half = DIRECTOR_HALF_LENGTH * Vec2::new(phi.cos(), phi.sin());
-        directors.push((centre - half, centre + half));
+        Ok::<(), String>(())
+    };
+    let mut directors = Vec::new();
+    for (cell, &in_full) in full.iter().enumerate() {
+        let poly = tissue.cell_polygon(cell);
+        let colour = activity_colour(tissue.activities()[cell]);
+        let colour = if in_full { colour } else { pale(colour, 0.3) };
+        for &shift in &shifts {
+            let moved: Vec<Vec2> = poly.iter().map(|p| p + shift).collect();
+            let clipped = clip_to_box(&moved, &b);
+            if clipped.len() < 3 {
+                continue;
+            }
+            let pts: Vec<(f64, f64)> = clipped.iter().map(|p| (p.x, p.y)).collect();
+            chart
+                .draw_series(std::iter::once(Polygon::new(pts.clone(), colour.filled())))
+                .map_err(|e| err(&e))?;
+            let mut outline = pts;
+            outline.push(outline[0]);
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    outline,
+                    RGBColor(40, 40, 40).stroke_width(1),
+                )))
+                .map_err(|e| err(&e))?;
+        }
+        if panel.directors {
+            let centre: Vec2 = poly.iter().sum::<Vec2>() / poly.len() as f64;
+            let phi = cell_shape(tissue, cell).director_angle();
+            let half = DIRECTOR_HALF_LENGTH * Vec2::new(phi.cos(), phi.sin());
+            directors.push((centre - half, centre + half));
+        }
     }
     for (a, c) in directors {
-        for sx in shifts {
-            for sy in shifts {
-                let shift = Vec2::new(sx * b.lx, sy * b.ly);
-                if let Some((p, q)) = clip_segment(a + shift, c + shift, &b) {
-                    chart
-                        .draw_series(std::iter::once(PathElement::new(
-                            vec![(p.x, p.y), (q.x, q.y)],
-                            WHITE.stroke_width(2),
-                        )))
-                        .map_err(|e| err(&e))?;
-                }
+        segment(&mut chart, a, c, WHITE.stroke_width(2))?;
+    }
+    for arrow in &panel.arrows {
+        let (tail, tip) = (arrow.from, arrow.from + arrow.vector);
+        let style = arrow.colour.stroke_width(2);
+        segment(&mut chart, tail, tip, style)?;
+        // The head: two barbs at ±25° from the shaft, back from the tip.
+        let length = arrow.vector.norm();
+        if length > 0.0 {
+            let back = -arrow.vector / length * (ARROW_HEAD * length).min(0.35);
+            for angle in [0.44f64, -0.44] {
+                let (s, c) = angle.sin_cos();
+                let barb = Vec2::new(c * back.x - s * back.y, s * back.x + c * back.y);
+                segment(&mut chart, tip, tip + barb, style)?;
             }
         }
+    }
+    for &(a, c, colour) in &panel.segments {
+        segment(&mut chart, a, c, colour.stroke_width(5))?;
+    }
+    let centred = ("sans-serif", 26)
+        .into_font()
+        .color(&BLACK)
+        .pos(Pos::new(HPos::Center, VPos::Center));
+    for (at, text) in &panel.labels {
+        let at = b.wrap(*at);
+        chart
+            .draw_series(std::iter::once(Text::new(text.clone(), (at.x, at.y), centred.clone())))
+            .map_err(|e| err(&e))?;
     }
     let outline = vec![(0.0, 0.0), (b.lx, 0.0), (b.lx, b.ly), (0.0, b.ly), (0.0, 0.0)];
     chart
         .draw_series(std::iter::once(PathElement::new(outline, BLACK.stroke_width(2))))
         .map_err(|e| err(&e))?;
-    root.present().map_err(|e| err(&e))
+    Ok(())
 }
 
 /// A heat map over a grid of two parameters, with a colour bar.
@@ -398,10 +511,22 @@ fn viridis(f: f64) -> RGBColor {
 /// Draws a heat map into an SVG file: one square per grid cell, labelled by its
 /// parameter values, a colour bar on the right.
 pub fn heat_map(path: &Path, map: &HeatMap) -> Result<()> {
-    let err = |e: &dyn std::fmt::Display| plot_error(path, e);
-    let root = SVGBackend::new(path, (820, 640)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let (main, bar) = root.split_horizontally(700);
+    let root = SVGBackend::new(path, HEAT_MAP_SIZE).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
+    draw_heat_map(&root, map).map_err(|e| plot_error(path, e))?;
+    root.present().map_err(|e| plot_error(path, e))
+}
+
+/// A heat map's size in pixels.
+const HEAT_MAP_SIZE: (u32, u32) = (820, 640);
+
+fn draw_heat_map<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    map: &HeatMap,
+) -> std::result::Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| e.to_string();
+    let (w, _) = root.dim_in_pixel();
+    let (main, bar) = root.split_horizontally(w * 700 / 820);
     let (nx, ny) = (map.xs.len() as u32, map.ys.len() as u32);
     let mut chart = ChartBuilder::on(&main)
         .caption(&map.title, ("sans-serif", 18))
@@ -500,6 +625,53 @@ pub fn heat_map(path: &Path, map: &HeatMap) -> Result<()> {
             Rectangle::new([(0.0, y), (1.0, y + step)], viridis(k as f64 / 99.0).filled())
         }))
         .map_err(|e| err(&e))?;
+    Ok(())
+}
+
+/// One panel of a composite figure.
+#[derive(Debug, Clone)]
+pub enum Panel<'a> {
+    Tissue(Snapshot<'a>),
+}
+
+/// The width of one panel of a composite figure, in pixels.
+const PANEL_WIDTH: u32 = 640;
+
+impl Panel<'_> {
+    /// Its height at PANEL_WIDTH.
+    fn height(&self) -> u32 {
+        match self {
+            Panel::Tissue(s) => {
+                let b = s.tissue.periodic_box();
+                ((PANEL_WIDTH as f64 - 40.0) * b.ly / b.lx + 70.0) as u32
+            }
+        }
+    }
+}
+
+/// Draws rows of panels into one SVG file: each row
+/// as tall as its tallest panel, each panel PANEL_WIDTH wide, rows left-aligned.
+pub fn panels(path: &Path, rows: &[Vec<Panel>]) -> Result<()> {
+    let err = |e: &dyn std::fmt::Display| plot_error(path, e);
+    let heights: Vec<u32> = rows
+        .iter()
+        .map(|r| r.iter().map(Panel::height).max().unwrap_or(0))
+        .collect();
+    let columns = rows.iter().map(Vec::len).max().unwrap_or(1).max(1) as u32;
+    let root = SVGBackend::new(path, (PANEL_WIDTH * columns, heights.iter().sum::<u32>().max(1))).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let mut top = 0;
+    for (row, &h) in rows.iter().zip(&heights) {
+        for (k, panel) in row.iter().enumerate() {
+            let x = PANEL_WIDTH * k as u32;
+            let area = root.clone().shrink((x, top), (PANEL_WIDTH, h));
+            match panel {
+                Panel::Tissue(s) => draw_snapshot(&area, s),
+            }
+            .map_err(|e| err(&e))?;
+        }
+        top += h;
+    }
     root.present().map_err(|e| err(&e))
 }
 
@@ -545,6 +717,7 @@ mod tests {
             dotted_y: vec![0.0, 10.0],
             y_range: None,
             log_axes: true,
+            legend: Legend::UpperLeft,
         };
         let logged = to_log(&plot);
         let s = &logged.series[0];

@@ -17,6 +17,7 @@ mod config;
 mod guard;
 pub mod initial;
 mod state;
+pub mod vtk;
 
 pub use checkpoint::{Checkpoint, RunState, SelfIntersections};
 pub use config::RunConfig;

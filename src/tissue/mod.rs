@@ -15,7 +15,7 @@ pub use geometry::{cell_centre, cell_shape, CellShape};
 pub(crate) use geometry::{trace_cells, Junctions, Shapes};
 
 pub use lattice::{hexagon_side, LatticeSpec};
-pub use t1::T1Refusal;
+pub use t1::{T1Demo, T1Refusal};
 pub use topology::TopologyError;
 
 use crate::lanes::{F64x8, Lanes};

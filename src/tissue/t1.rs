@@ -143,6 +143,65 @@ impl Tissue {
     }
 }
 
+/// One T1 on its own, as the supplement's schematic (Fig. S1) shows it: the junction
+/// whose midpoint is nearest the box centre, flipped by [`Tissue::t1`].
+#[derive(Debug, Clone)]
+pub struct T1Demo {
+    pub before: Tissue,
+    pub after: Tissue,
+    /// The junction's two vertices (the new junction joins the same two).
+    pub junction: [u32; 2],
+    /// The cells that shared the junction (they stop touching): the schematic's 1 and 2.
+    pub parted: [u32; 2],
+    /// The cells at its ends (they become neighbours): 3 and 4.
+    pub joined: [u32; 2],
+}
+
+impl T1Demo {
+    /// Flips the central junction of `tissue`, the new junction `new_length` long.
+    pub fn of(tissue: &Tissue, new_length: f64) -> Result<T1Demo, T1Refusal> {
+        let b = tissue.bbox;
+        let centre = Vec2::new(b.lx / 2.0, b.ly / 2.0);
+        let distance = |[u, v]: [u32; 2]| {
+            let (ru, rv) = (tissue.positions[u as usize], tissue.positions[v as usize]);
+            let mid = ru + b.minimum_image(rv - ru) / 2.0;
+            b.minimum_image(mid - centre).norm()
+        };
+        // Every junction once, as (lower vertex, higher vertex).
+        let mut junctions: Vec<[u32; 2]> = (0..tissue.n_cells())
+            .flat_map(|c| {
+                let ring = tissue.cell_vertices(c);
+                (0..ring.len()).map(move |k| {
+                    let (u, v) = (ring[k], ring[(k + 1) % ring.len()]);
+                    [u.min(v), u.max(v)]
+                })
+            })
+            .collect();
+        junctions.sort_unstable();
+        junctions.dedup();
+        let junction = junctions
+            .into_iter()
+            .min_by(|&p, &q| distance(p).total_cmp(&distance(q)).then(p.cmp(&q)))
+            .ok_or(T1Refusal::Degenerate)?;
+        let [u, v] = junction;
+        let (cu, cv) = (tissue.vertex_cells(u as usize), tissue.vertex_cells(v as usize));
+        let shared: Vec<u32> = cu.iter().copied().filter(|c| cv.contains(c)).collect();
+        let end = |cells: [u32; 3]| cells.into_iter().find(|c| !shared.contains(c));
+        let (Some(end_u), Some(end_v), &[p, q]) = (end(cu), end(cv), &shared[..]) else {
+            return Err(T1Refusal::Degenerate);
+        };
+        let mut after = tissue.clone();
+        after.t1(u, v, new_length)?;
+        Ok(T1Demo {
+            before: tissue.clone(),
+            after,
+            junction,
+            parted: [p, q],
+            joined: [end_u, end_v],
+        })
+    }
+}
+
 /// k mod n for k < 2n, without a division.
 #[inline(always)]
 fn cyclic(k: usize, n: usize) -> usize {
@@ -205,6 +264,46 @@ mod tests {
             .periodic_box()
             .minimum_image(t.positions()[b as usize] - t.positions()[a as usize]);
         assert!((d.norm() - 0.011).abs() < 1e-12, "new junction has length ℓ'_T1");
+    }
+
+    #[test]
+    fn the_demonstration_flips_the_central_junction_perpendicular_on_its_midpoint() {
+        use super::T1Demo;
+        let mut rng = Pcg64::seed_from_u64(1);
+        let t = LatticeSpec {
+            perturbation: 0.0,
+            ..LatticeSpec::new(6, 6)
+        }
+        .build(&mut rng)
+        .unwrap();
+        let d = T1Demo::of(&t, 0.4).unwrap();
+        d.after.check_topology().unwrap();
+        let (before, after) = (neighbour_sets(&d.before), neighbour_sets(&d.after));
+        let [p, q] = d.parted;
+        let [e, f] = d.joined;
+        assert!(before[p as usize].contains(&q) && !after[p as usize].contains(&q));
+        assert!(!before[e as usize].contains(&f) && after[e as usize].contains(&f));
+        let b = t.periodic_box();
+        let [u, v] = d.junction.map(|x| x as usize);
+        let old = b.minimum_image(t.positions()[v] - t.positions()[u]);
+        let new = b.minimum_image(d.after.positions()[v] - d.after.positions()[u]);
+        // A regular hexagon's side, then the new length, at right angles.
+        assert!((old.norm() - (2.0 / (3.0 * 3f64.sqrt())).sqrt()).abs() < 1e-12);
+        assert!((new.norm() - 0.4).abs() < 1e-12);
+        assert!(old.dot(&new).abs() < 1e-12);
+        let mid = |r: &[crate::tissue::Vec2], d: crate::tissue::Vec2| b.wrap(r[u] + d / 2.0);
+        assert!((mid(t.positions(), old) - mid(d.after.positions(), new)).norm() < 1e-12);
+        // The central junction: no other junction's midpoint is nearer the centre.
+        let centre = crate::tissue::Vec2::new(b.lx / 2.0, b.ly / 2.0);
+        let near = b.minimum_image(mid(t.positions(), old) - centre).norm();
+        for c in 0..t.n_cells() {
+            let ring = t.cell_vertices(c);
+            for k in 0..ring.len() {
+                let (x, y) = (ring[k] as usize, ring[(k + 1) % ring.len()] as usize);
+                let m = t.positions()[x] + b.minimum_image(t.positions()[y] - t.positions()[x]) / 2.0;
+                assert!(b.minimum_image(m - centre).norm() >= near - 1e-12);
+            }
+        }
     }
 
     #[test]

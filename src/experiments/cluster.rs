@@ -1,0 +1,224 @@
+//! Runs that start from a cluster of the second population in a bulk of the first
+//! (`initial = "cluster"`): the runs of Fig. 3 and of the supplement's cluster figures
+//! (s5, s9). The first population's ζ (`zeta_extensile`) is the bulk's, the second's
+//! (`zeta_contractile`) the cluster's, whatever their signs. This module holds the
+//! per-sample record those experiments tabulate — the size of the largest connected
+//! cluster of the cluster's population — and what they read from it; it never steps a
+//! tissue.
+
+use super::stats::{mean, Point};
+use super::sweep::{replicate_index, FINAL_WINDOW};
+use super::Table;
+use crate::jobs::RunData;
+use crate::plot::{Legend, LinePlot, Series};
+use crate::run::RunConfig;
+use serde::{Deserialize, Serialize};
+
+/// One sample of one cluster run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ClusterRow {
+    /// ζ of the bulk (the first population).
+    pub zeta_extensile: f64,
+    /// ζ of the cluster (the second population).
+    pub zeta_contractile: f64,
+    /// α of the cluster's cells.
+    pub polar_alpha: f64,
+    pub replicate: usize,
+    pub seed: u64,
+    pub n_cells: usize,
+    /// Cells of the initial cluster.
+    pub cluster_cells: usize,
+    pub t: f64,
+    /// Cells in the largest connected cluster of the cluster's population.
+    pub largest_cluster: usize,
+    /// sha256 of the final tissue's exact bits.
+    pub final_state_sha256: String,
+}
+
+/// The table rows of run `index` of a plan of cluster runs: one per sample.
+pub fn cluster_rows(plan: &[RunConfig], index: usize, run: &RunData) -> Table {
+    let c = run.config();
+    let replicate = replicate_index(plan, index);
+    let rows: Vec<ClusterRow> = run
+        .samples
+        .iter()
+        .map(|s| ClusterRow {
+            zeta_extensile: c.zeta_extensile,
+            zeta_contractile: c.zeta_contractile,
+            polar_alpha: c.polar_alpha,
+            replicate,
+            seed: c.seed,
+            n_cells: c.lattice[0] * c.lattice[1],
+            cluster_cells: c.cluster_cells,
+            t: s.t,
+            largest_cluster: s.largest_cluster_contractile,
+            final_state_sha256: run.record.final_state_sha256.clone(),
+        })
+        .collect();
+    Table::of(&rows)
+}
+
+/// One run's largest-cluster size over time: (t, cells), t ascending.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trace {
+    pub replicate: usize,
+    pub points: Vec<(f64, f64)>,
+}
+
+impl Trace {
+    /// The size at t_end: its mean over the run's final fifth (the largest cluster
+    /// jumps as fragments touch and part; the window averages that out within the run).
+    pub fn final_size(&self) -> f64 {
+        let t_end = self.points.last().map_or(0.0, |p| p.0);
+        let v: Vec<f64> = self
+            .points
+            .iter()
+            .filter(|p| p.0 >= (1.0 - FINAL_WINDOW) * t_end)
+            .map(|p| p.1)
+            .collect();
+        mean(&v)
+    }
+
+    /// The size averaged over the whole run (the area under its curve over t_end): the
+    /// sooner a cluster breaks up, the smaller.
+    pub fn mean_size(&self) -> f64 {
+        mean(&self.points.iter().map(|p| p.1).collect::<Vec<_>>())
+    }
+}
+
+/// The traces of the runs at one (bulk ζ, cluster ζ) point, one per replicate, in
+/// replicate order.
+pub fn traces(rows: &[ClusterRow], zeta_bulk: f64, zeta_cluster: f64) -> Vec<Trace> {
+    let mut out: Vec<Trace> = Vec::new();
+    for r in rows
+        .iter()
+        .filter(|r| r.zeta_extensile == zeta_bulk && r.zeta_contractile == zeta_cluster)
+    {
+        match out.iter_mut().find(|t| t.replicate == r.replicate) {
+            Some(t) => t.points.push((r.t, r.largest_cluster as f64)),
+            None => out.push(Trace {
+                replicate: r.replicate,
+                points: vec![(r.t, r.largest_cluster as f64)],
+            }),
+        }
+    }
+    out.sort_by_key(|t| t.replicate);
+    out
+}
+
+/// The replicates' values of one measure of their traces, as a point at `x`.
+pub fn point(traces: &[Trace], x: f64, measure: fn(&Trace) -> f64) -> Point {
+    Point {
+        x,
+        values: traces.iter().map(measure).collect(),
+    }
+}
+
+/// The mean trace of a point's replicates with its standard error at each sample
+/// (every replicate has the same schedule): (t, mean) and the errors.
+pub fn mean_trace(traces: &[Trace]) -> Vec<Point> {
+    let Some(first) = traces.first() else {
+        return Vec::new();
+    };
+    first
+        .points
+        .iter()
+        .enumerate()
+        .map(|(k, &(t, _))| Point {
+            x: t,
+            values: traces.iter().filter_map(|tr| tr.points.get(k).map(|p| p.1)).collect(),
+        })
+        .collect()
+}
+
+/// The size-at-t_end curve of the bulk ζ `zeta_bulk` over the cluster's |ζ|, one point
+/// per cluster ζ of `zeta_clusters` that has runs.
+pub fn final_curve(rows: &[ClusterRow], zeta_bulk: f64, zeta_clusters: &[f64]) -> Vec<Point> {
+    let mut curve: Vec<Point> = zeta_clusters
+        .iter()
+        .map(|&zc| point(&traces(rows, zeta_bulk, zc), zc.abs(), Trace::final_size))
+        .filter(|p| p.n() > 0)
+        .collect();
+    curve.sort_by(|a, b| a.x.total_cmp(&b.x));
+    curve
+}
+
+/// A point's mean trace as a plotted curve, with standard-error bars on every tenth
+/// sample (so that several curves stay readable).
+pub fn mean_series(label: String, traces: &[Trace]) -> Series {
+    let mean = mean_trace(traces);
+    Series {
+        label,
+        points: mean.iter().map(|p| (p.x, p.mean())).collect(),
+        errors: mean
+            .iter()
+            .enumerate()
+            .map(|(k, p)| if k % 10 == 5 { p.se() } else { f64::NAN })
+            .collect(),
+        faint: false,
+    }
+}
+
+/// The plot of largest-cluster size vs t, from 0 to a little above the cluster's cells;
+/// the legend in the lower left, which curves that start whole leave free.
+pub fn size_plot(title: String, series: Vec<Series>, cluster_cells: usize) -> LinePlot {
+    LinePlot {
+        title,
+        x_label: "t".into(),
+        y_label: "largest cluster (cells)".into(),
+        series,
+        dotted_y: Vec::new(),
+        y_range: Some((0.0, cluster_cells as f64 * 1.05)),
+        log_axes: false,
+        legend: Legend::LowerLeft,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(zc: f64, replicate: usize, t: f64, size: usize) -> ClusterRow {
+        ClusterRow {
+            zeta_extensile: 0.2,
+            zeta_contractile: zc,
+            polar_alpha: 0.0,
+            replicate,
+            seed: replicate as u64,
+            n_cells: 256,
+            cluster_cells: 64,
+            t,
+            largest_cluster: size,
+            final_state_sha256: String::new(),
+        }
+    }
+
+    #[test]
+    fn a_trace_s_final_size_is_its_last_fifth_and_its_mean_size_the_whole_run() {
+        // t = 0, 10, …, 100; size 64 until t = 50, then 10: the final fifth is t ≥ 80.
+        let rows: Vec<ClusterRow> = (0..=10)
+            .map(|k| row(-0.1, 0, 10.0 * k as f64, if k <= 5 { 64 } else { 10 }))
+            .collect();
+        let t = &traces(&rows, 0.2, -0.1)[0];
+        assert_eq!(t.final_size(), 10.0);
+        assert!((t.mean_size() - (6.0 * 64.0 + 5.0 * 10.0) / 11.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn traces_group_by_point_and_replicate_and_the_mean_trace_averages_them() {
+        let mut rows = Vec::new();
+        for r in [1, 0] {
+            for k in 0..3 {
+                rows.push(row(-0.4, r, k as f64, 60 + r + k));
+            }
+        }
+        rows.push(row(-0.8, 0, 0.0, 64));
+        let ts = traces(&rows, 0.2, -0.4);
+        assert_eq!(ts.iter().map(|t| t.replicate).collect::<Vec<_>>(), vec![0, 1]);
+        let m = mean_trace(&ts);
+        assert_eq!(m.len(), 3);
+        assert_eq!(m[2].x, 2.0);
+        assert_eq!(m[2].values, vec![62.0, 63.0]);
+        assert_eq!(point(&ts, -0.4, Trace::mean_size).values, vec![61.0, 62.0]);
+    }
+}

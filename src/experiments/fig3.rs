@@ -1,0 +1,453 @@
+//! Reproduces Fig. 3, the contractile cluster: a cluster of 64 contractile cells (the
+//! 64 nearest the box centre) in an extensile bulk. fig3a: the largest contractile
+//! cluster at t_end for (ζe, ζc) = (0.1, −0.1), (0.4, −0.1), (0.4, −0.8), its cells
+//! coloured and the rest pale; fig3b, fig3c: the largest cluster's size vs t at ζe = 0.2
+//! and 0.4, one curve per ζc, mean ± standard error over replicates; fig3d: the heat map
+//! of the size at t_end over (ζe, ζc), one run per point as in the paper.
+//!
+//! Claim 5, judged in fig3b (its curve) and fig3c (its curve, and the comparison with
+//! fig3b's, whose runs it shares), each over independent replicates (distinct seeds,
+//! distinct tissues). A run's *size at t_end* is its largest cluster's mean over the
+//! run's final fifth, its *mean size* the average over the whole run (the sooner the
+//! cluster breaks up, the smaller):
+//! - "stays larger with larger |ζc|": along each ζe's curve, the size at t_end rises with
+//!   |ζc| (stats::rising: the whole-curve trend above zero and no significant reversal
+//!   of a step, Holm-corrected);
+//! - "breaks up faster with larger ζe": at each ζc, the mean size at ζe = 0.4 is below
+//!   that at ζe = 0.2 (95 % interval of the difference above zero).
+//!
+//! The reduced scale keeps the paper's cluster (64 cells) and time (t_end = 5×10⁴) and
+//! reduces the tissue to 256 cells (16 × 16), with 4 replicates per point; the map is
+//! read at the curves' t_end (5×10⁴, the paper 10⁵) so that it shares their runs. A
+//! 256-cell tissue holds the cluster at a quarter of its cells (the paper's: a
+//! sixteenth), so fragments meet again sooner: the broken-up sizes are larger than in
+//! the paper's box. Shorter runs would judge less: in a probe at ζe = 0.2, ζc = −0.1
+//! the cluster still held 61 of its 64 cells at t = 3×10⁴.
+//!
+//! The measurement that the 256-cell box judges what 1024 cells would is in the
+//! README's section "Fig. 3 at the reduced scale".
+
+use super::cluster::{cluster_rows, final_curve, mean_series, mean_trace, point, size_plot, traces, ClusterRow, Trace};
+use super::snapshot::{cell_rows, cluster_panel, tissue_of};
+use super::stats::{exceeds, rising};
+use super::sweep::{distinct, MixtureSweep};
+use super::{Claim, ClaimPart, Experiment, Scale, Table};
+use crate::error::Result;
+use crate::jobs::RunData;
+use crate::measure::largest_cluster_cells;
+use crate::plot::{heat_map, line_plot, panels, HeatMap, Panel, Series};
+use crate::run::initial::Initial;
+use crate::run::RunConfig;
+use crate::tissue::CellType;
+use std::path::Path;
+
+const FAMILY: &str = "fig3";
+/// The contractile activities of the curves and the map.
+const ZETA_C: &[f64] = &[0.0, -0.1, -0.2, -0.4, -0.8];
+/// fig3b's and fig3c's extensile activity.
+const ZETA_E_B: f64 = 0.2;
+const ZETA_E_C: f64 = 0.4;
+/// The map's rows.
+const MAP_ZETA_E: &[f64] = &[0.1, 0.2, 0.4, 0.8];
+/// fig3a's panels.
+const SNAPSHOTS: [(f64, f64); 3] = [(0.1, -0.1), (0.4, -0.1), (0.4, -0.8)];
+
+pub(super) const CLAIM_5: &str =
+    "a contractile cluster in an extensile bulk stays larger with larger |ζc| and breaks up faster with larger ζe";
+
+struct Fig3Scale {
+    lattice: [usize; 2],
+    /// fig3a–c's t_end (the paper's 5×10⁴).
+    t_end: f64,
+    /// fig3d's (the paper's 10⁵).
+    t_end_map: f64,
+    sample_every: f64,
+    replicates: usize,
+}
+
+fn scale(s: Scale) -> Fig3Scale {
+    match s {
+        Scale::Full => Fig3Scale {
+            lattice: [32, 32],
+            t_end: 5e4,
+            t_end_map: 1e5,
+            sample_every: 500.0,
+            replicates: 10,
+        },
+        Scale::Reduced => Fig3Scale {
+            lattice: [16, 16],
+            t_end: 5e4,
+            t_end_map: 5e4,
+            sample_every: 500.0,
+            replicates: 4,
+        },
+        Scale::Smoke => Fig3Scale {
+            lattice: [12, 12],
+            t_end: 20.0,
+            t_end_map: 20.0,
+            sample_every: 5.0,
+            replicates: 3,
+        },
+    }
+}
+
+/// The cluster runs of Fig. 3 at a scale, to `t_end` (`seeds` overrides the replicates).
+fn sweep(s: Scale, seeds: Option<usize>, t_end: f64, points: Vec<(f64, f64)>) -> MixtureSweep {
+    let p = scale(s);
+    MixtureSweep {
+        family: FAMILY,
+        base: RunConfig {
+            lattice: p.lattice,
+            t_end,
+            sample_every: p.sample_every,
+            initial: Initial::Cluster,
+            ..RunConfig::default()
+        },
+        points,
+        replicates: seeds.unwrap_or(p.replicates),
+    }
+}
+
+/// One ζe's curves: every ζc, with replicates.
+fn curve_runs(s: Scale, seeds: Option<usize>, ze: f64) -> Vec<RunConfig> {
+    sweep(s, seeds, scale(s).t_end, MixtureSweep::grid(&[ze], ZETA_C)).runs()
+}
+
+/// The position of the run of `point`, replicate 0, in a plan.
+fn position(plan: &[RunConfig], (ze, zc): (f64, f64)) -> Vec<usize> {
+    plan.iter()
+        .position(|c| c.zeta_extensile == ze && c.zeta_contractile == zc)
+        .into_iter()
+        .collect()
+}
+
+fn rule(faster: bool) -> String {
+    let common = "over independent replicates; a run's size at t_end is its largest contractile cluster's mean over \
+                  the final fifth of the run, its mean size the average over the whole run: along the curve, the size \
+                  at t_end rises with |ζc| (whole-curve trend's 95 % interval above 0, no step significantly reversed, \
+                  Holm)";
+    if faster {
+        format!(
+            "{common}; and at each ζc the mean size at ζe = {ZETA_E_C} is below that at ζe = {ZETA_E_B} (95 % interval \
+             of the difference above 0; fig3b's runs)"
+        )
+    } else {
+        format!("{common} (this panel's curve; fig3c judges the other, and the comparison of the two)")
+    }
+}
+
+fn larger_with_contractility(rows: &[ClusterRow], ze: f64) -> ClaimPart {
+    ClaimPart::of(
+        format!("ζe = {ze}: larger with |ζc|"),
+        rising(&final_curve(rows, ze, ZETA_C), "|ζc|"),
+    )
+}
+
+fn faster_with_extensility(rows: &[ClusterRow], zc: f64) -> ClaimPart {
+    let at = |ze: f64| point(&traces(rows, ze, zc), ze, Trace::mean_size);
+    ClaimPart::of(
+        format!("ζc = {zc}: faster at ζe = {ZETA_E_C}"),
+        exceeds(
+            &at(ZETA_E_C),
+            &at(ZETA_E_B),
+            0.0,
+            &format!("mean size at ζe = {ZETA_E_B} − at ζe = {ZETA_E_C}"),
+        ),
+    )
+}
+
+/// fig3a: the three panels' largest clusters.
+struct Snapshots;
+
+/// fig3b or fig3c: the largest cluster vs t at one ζe.
+struct Curves {
+    zeta_e: f64,
+}
+
+/// fig3d: the map of the size at t_end.
+struct Map;
+
+const FIG3B: Curves = Curves { zeta_e: ZETA_E_B };
+const FIG3C: Curves = Curves { zeta_e: ZETA_E_C };
+
+pub(super) fn experiments() -> Vec<&'static dyn Experiment> {
+    vec![&Snapshots, &FIG3B, &FIG3C, &Map]
+}
+
+fn base_note(s: Scale) -> String {
+    let p = scale(s);
+    format!(
+        "{} cells, a 64-cell contractile cluster at the centre",
+        p.lattice[0] * p.lattice[1]
+    )
+}
+
+fn why(s: Scale) -> &'static str {
+    match s {
+        Scale::Full => "the paper's sizes, times and repeats",
+        Scale::Reduced => {
+            "1/4 the cells, the paper's cluster and time; the README's section on Fig. 3 measures that 1024-cell runs \
+             judge claim 5 alike"
+        }
+        Scale::Smoke => "plumbing only",
+    }
+}
+
+impl Experiment for Snapshots {
+    fn name(&self) -> &'static str {
+        "fig3a"
+    }
+    fn caption(&self) -> &'static str {
+        "the largest contractile cluster at t_end from a 64-cell contractile cluster, for (ζe, ζc) = (0.1, −0.1), \
+         (0.4, −0.1), (0.4, −0.8)"
+    }
+    fn scale_note(&self, s: Scale) -> String {
+        format!(
+            "{}, t_end = {}, replicate 0 of each point — {}",
+            base_note(s),
+            scale(s).t_end,
+            why(s)
+        )
+    }
+    fn runs(&self, s: Scale, _: Option<usize>) -> Vec<RunConfig> {
+        let sw = sweep(s, None, scale(s).t_end, SNAPSHOTS.to_vec());
+        SNAPSHOTS.iter().map(|&p| sw.run(p, 0)).collect()
+    }
+    fn rows(&self, _: Scale, _: &[RunConfig], _: usize, run: &RunData) -> Result<Table> {
+        let tissue = tissue_of(run, &run.final_state)?;
+        let cluster = largest_cluster_cells(&tissue, CellType::CONTRACTILE);
+        Ok(cell_rows(&tissue, run.final_state.time, Some(&cluster)))
+    }
+    fn plot(&self, runs: &[RunData], _: &Table, out: &Path) -> Result<()> {
+        let tissues = runs
+            .iter()
+            .map(|r| tissue_of(r, &r.final_state))
+            .collect::<Result<Vec<_>>>()?;
+        let row: Vec<Panel> = tissues
+            .iter()
+            .zip(runs)
+            .map(|(t, r)| {
+                let c = r.config();
+                Panel::Tissue(cluster_panel(
+                    t,
+                    &format!(
+                        "ζe = {}, ζc = {}, t = {}",
+                        c.zeta_extensile, c.zeta_contractile, r.final_state.time
+                    ),
+                ))
+            })
+            .collect();
+        panels(&out.join("fig3a.svg"), &[row])
+    }
+    fn judge(&self, _: &Table, _: &Path) -> Result<Vec<Claim>> {
+        Ok(vec![])
+    }
+    fn spot_checks(&self, _: Scale, plan: &[RunConfig]) -> Vec<usize> {
+        position(plan, SNAPSHOTS[0])
+    }
+}
+
+impl Experiment for Curves {
+    fn name(&self) -> &'static str {
+        if self.zeta_e == ZETA_E_B {
+            "fig3b"
+        } else {
+            "fig3c"
+        }
+    }
+    fn caption(&self) -> &'static str {
+        if self.zeta_e == ZETA_E_B {
+            "the largest contractile cluster vs t at ζe = 0.2, one curve per ζc, mean ± s.e. over replicates"
+        } else {
+            "the largest contractile cluster vs t at ζe = 0.4, one curve per ζc, mean ± s.e. over replicates (pale: \
+             ζe = 0.2)"
+        }
+    }
+    fn scale_note(&self, s: Scale) -> String {
+        let p = scale(s);
+        format!(
+            "{}, t_end = {}, ζc ∈ {ZETA_C:?}, {} replicates per point{} — {}",
+            base_note(s),
+            p.t_end,
+            p.replicates,
+            if self.zeta_e == ZETA_E_C {
+                " (and fig3b's runs, for the comparison)"
+            } else {
+                ""
+            },
+            why(s)
+        )
+    }
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+        let mut plan = curve_runs(s, seeds, self.zeta_e);
+        if self.zeta_e == ZETA_E_C {
+            plan.extend(curve_runs(s, seeds, ZETA_E_B));
+        }
+        plan
+    }
+    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+        Ok(cluster_rows(plan, index, run))
+    }
+    fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
+        let name = self.name();
+        let rows: Vec<ClusterRow> = table.records(&out.join(format!("{name}.csv")))?;
+        let mut series = Vec::new();
+        for &zc in ZETA_C {
+            if self.zeta_e == ZETA_E_C {
+                // The same ζc at ζe = 0.2, pale, in this curve's colour.
+                series.push(Series {
+                    points: mean_trace(&traces(&rows, ZETA_E_B, zc))
+                        .iter()
+                        .map(|p| (p.x, p.mean()))
+                        .collect(),
+                    faint: true,
+                    ..Series::default()
+                });
+            }
+            let ts = traces(&rows, self.zeta_e, zc);
+            series.push(mean_series(format!("ζc = {zc} (n = {})", ts.len()), &ts));
+        }
+        let r = &rows[0];
+        line_plot(
+            &out.join(format!("{name}.svg")),
+            &size_plot(
+                format!(
+                    "largest contractile cluster, ζe = {}, {} cells{}",
+                    self.zeta_e,
+                    r.n_cells,
+                    if self.zeta_e == ZETA_E_C {
+                        " (pale: ζe = 0.2)"
+                    } else {
+                        ""
+                    }
+                ),
+                series,
+                r.cluster_cells,
+            ),
+        )
+    }
+    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
+        let rows: Vec<ClusterRow> = table.records(source)?;
+        let mut parts = vec![larger_with_contractility(&rows, self.zeta_e)];
+        if self.zeta_e == ZETA_E_C {
+            parts.extend(ZETA_C.iter().map(|&zc| faster_with_extensility(&rows, zc)));
+        }
+        Ok(vec![Claim::from_parts(
+            "5",
+            CLAIM_5,
+            rule(self.zeta_e == ZETA_E_C),
+            parts,
+        )])
+    }
+    /// A ζe = 0.2 run (fig3b's; fig3c's plan holds it too): one re-simulation for both.
+    fn spot_checks(&self, _: Scale, plan: &[RunConfig]) -> Vec<usize> {
+        position(plan, (ZETA_E_B, -0.4))
+    }
+}
+
+impl Experiment for Map {
+    fn name(&self) -> &'static str {
+        "fig3d"
+    }
+    fn caption(&self) -> &'static str {
+        "heat map of the largest contractile cluster at t_end over (ζe, ζc), from a 64-cell contractile cluster, one \
+         run per point"
+    }
+    fn scale_note(&self, s: Scale) -> String {
+        format!(
+            "{}, t_end = {}, ζe ∈ {MAP_ZETA_E:?} × ζc ∈ {ZETA_C:?}, one run per point (replicate 0; the paper's \
+             single runs; claim 5 is judged with replicates in fig3b/fig3c) — {}",
+            base_note(s),
+            scale(s).t_end_map,
+            match s {
+                Scale::Reduced => "1/4 the cells, t_end that of the curves (the paper: 10⁵), so the runs are theirs",
+                _ => why(s),
+            }
+        )
+    }
+    fn runs(&self, s: Scale, _: Option<usize>) -> Vec<RunConfig> {
+        let sw = sweep(s, None, scale(s).t_end_map, MixtureSweep::grid(MAP_ZETA_E, ZETA_C));
+        sw.points.iter().map(|&p| sw.run(p, 0)).collect()
+    }
+    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+        Ok(cluster_rows(plan, index, run))
+    }
+    fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
+        let rows: Vec<ClusterRow> = table.records(&out.join("fig3d.csv"))?;
+        let zes = distinct(&rows, |r| r.zeta_extensile);
+        let strengths: Vec<f64> = ZETA_C.iter().map(|z| z.abs()).collect();
+        let values: Vec<Vec<f64>> = zes
+            .iter()
+            .map(|&ze| {
+                ZETA_C
+                    .iter()
+                    .map(|&zc| traces(&rows, ze, zc).first().map_or(f64::NAN, Trace::final_size))
+                    .collect()
+            })
+            .collect();
+        let r = &rows[0];
+        heat_map(
+            &out.join("fig3d.svg"),
+            &HeatMap {
+                title: format!(
+                    "largest contractile cluster at t_end = {} ({} cells, one run per point)",
+                    rows.iter().map(|r| r.t).fold(0.0, f64::max),
+                    r.n_cells
+                ),
+                x_label: "|ζc|".into(),
+                y_label: "ζe".into(),
+                xs: strengths,
+                ys: zes,
+                values,
+                range: (0.0, r.cluster_cells as f64),
+                colour_label: "cells".into(),
+                marks: Vec::new(),
+                marks_label: String::new(),
+            },
+        )
+    }
+    fn judge(&self, _: &Table, _: &Path) -> Result<Vec<Claim>> {
+        Ok(vec![])
+    }
+    fn spot_checks(&self, _: Scale, plan: &[RunConfig]) -> Vec<usize> {
+        position(plan, (ZETA_E_B, -0.4))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_reduced_plans_share_their_runs_and_fig3c_holds_fig3b_s() {
+        let s = Scale::Reduced;
+        let b = FIG3B.runs(s, None);
+        let c = FIG3C.runs(s, None);
+        assert_eq!(b.len(), ZETA_C.len() * 4);
+        assert_eq!(c.len(), 2 * b.len());
+        assert_eq!(&c[b.len()..], &b[..], "fig3c ends with fig3b's runs");
+        let map = Map.runs(s, None);
+        let a = Snapshots.runs(s, None);
+        for run in a.iter().chain(&b) {
+            assert!(
+                run.initial == Initial::Cluster && run.cluster_cells == 64,
+                "every run starts from the 64-cell cluster"
+            );
+        }
+        // At the reduced scale the map reads the curves' t_end: its ζe = 0.2 and 0.4 rows
+        // are the curves' replicate 0, and every snapshot is a map or curve run.
+        for run in map.iter().filter(|r| [ZETA_E_B, ZETA_E_C].contains(&r.zeta_extensile)) {
+            assert!(b.contains(run) || c.contains(run));
+        }
+        for run in &a {
+            assert!(map.contains(run) || c.contains(run));
+        }
+        // Distinct seeds for distinct replicates.
+        let mut seeds: Vec<u64> = c.iter().map(|r| r.seed).collect();
+        seeds.sort_unstable();
+        seeds.dedup();
+        assert_eq!(seeds.len(), c.len());
+        // At full scale the map runs to 10⁵ (its own runs).
+        assert!(Map.runs(Scale::Full, None).iter().all(|r| r.t_end == 1e5));
+    }
+}

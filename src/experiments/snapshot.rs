@@ -1,0 +1,87 @@
+//! What a snapshot panel tabulates: one row per cell of a saved tissue (shared by every
+//! experiment that draws tissues: fig1a/b, fig3a, the supplement's snapshots).
+
+use super::Table;
+use crate::error::{Error, Result};
+use crate::jobs::RunData;
+use crate::measure::largest_cluster_cells;
+use crate::plot::Snapshot;
+use crate::run::TissueState;
+use crate::tissue::{cell_centre, cell_shape, CellType, Tissue};
+use serde::{Deserialize, Serialize};
+
+/// A saved tissue of a run, rebuilt (its topology checked).
+pub fn tissue_of(run: &RunData, state: &TissueState) -> Result<Tissue> {
+    state.to_tissue().map_err(|e| Error::BadData {
+        path: run.key.clone().into(),
+        message: e.to_string(),
+    })
+}
+
+/// One cell of a snapshot.
+#[derive(Debug, Serialize, Deserialize)]
+pub struct CellRow {
+    pub t: f64,
+    pub cell: usize,
+    #[serde(rename = "type")]
+    pub kind: u8,
+    pub zeta: f64,
+    pub centre_x: f64,
+    pub centre_y: f64,
+    pub area: f64,
+    pub perimeter: f64,
+    pub director_angle: f64,
+    pub q_magnitude: f64,
+    /// α and θ of its polar force (columns only where some cell has one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub polar_alpha: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub polar_angle: Option<f64>,
+    /// Whether it is in the largest cluster of its population (a column only where
+    /// the panel marks that cluster).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub in_largest_cluster: Option<bool>,
+}
+
+/// The rows of a tissue at time `t`: every cell, centres wrapped into the box; the
+/// polar columns where some cell has a polar force, and the cluster column where
+/// `cluster` (its cells) is given.
+pub fn cell_rows(tissue: &Tissue, t: f64, cluster: Option<&[usize]>) -> Table {
+    let b = tissue.periodic_box();
+    let polar = tissue.polar_activities().iter().any(|&a| a != 0.0);
+    let rows: Vec<CellRow> = (0..tissue.n_cells())
+        .map(|c| {
+            let s = cell_shape(tissue, c);
+            let centre = cell_centre(tissue, c);
+            CellRow {
+                t,
+                cell: c,
+                kind: tissue.cell_types()[c].0,
+                zeta: tissue.activities()[c],
+                centre_x: centre.x.rem_euclid(b.lx),
+                centre_y: centre.y.rem_euclid(b.ly),
+                area: s.area,
+                perimeter: s.perimeter,
+                director_angle: s.director_angle(),
+                q_magnitude: s.q_magnitude(),
+                polar_alpha: polar.then(|| tissue.polar_activities()[c]),
+                polar_angle: polar.then(|| tissue.polar_angles()[c]),
+                in_largest_cluster: cluster.map(|cells| cells.binary_search(&c).is_ok()),
+            }
+        })
+        .collect();
+    Table::of(&rows)
+}
+
+/// A panel of a tissue with the largest cluster of the second population (the
+/// cluster's, in the cluster runs) in full colour and every other cell pale; its title
+/// ends with the cluster's size.
+pub fn cluster_panel<'a>(tissue: &'a Tissue, title: &str) -> Snapshot<'a> {
+    let cluster = largest_cluster_cells(tissue, CellType::CONTRACTILE);
+    Snapshot {
+        title: format!("{title}: largest cluster {} cells", cluster.len()),
+        highlight: Some(cluster),
+        directors: false,
+        ..Snapshot::plain(tissue, "")
+    }
+}
