@@ -24,8 +24,14 @@
 //! the paper's box. Shorter runs would judge less: in a probe at ζe = 0.2, ζc = −0.1
 //! the cluster still held 61 of its 64 cells at t = 3×10⁴.
 //!
-//! The measurement that the 256-cell box judges what 1024 cells would is in the
-//! README's section "Fig. 3 at the reduced scale".
+//! Measured (session 19, a copy of this module with the reduced scale's lattice 32 × 32
+//! and the points (0.4, −0.1), (0.4, −0.8), (0.2, −0.1), `--seeds 3`): both parts of
+//! claim 5 it covers pass at 1024 cells as at 256, with the same signs and larger
+//! contrasts — at ζe = 0.4 the size at t_end at ζc = −0.8 exceeds that at −0.1 by
+//! 39.1 ± 1.7 cells (256 cells: 23.7 ± 1.6), and at ζc = −0.1 the mean size at ζe = 0.2
+//! exceeds that at 0.4 by 29.2 ± 2.1 (256: 19.0 ± 1.5). The 256-cell box understates the
+//! break-up (at (0.4, −0.1): 34.7 cells at t_end, against 6.4 at 1024 cells), since its
+//! fragments keep meeting. README: "Fig. 3 at the reduced scale".
 
 use super::cluster::{cluster_rows, final_curve, mean_series, mean_trace, point, size_plot, traces, ClusterRow, Trace};
 use super::snapshot::{cell_rows, cluster_panel, tissue_of};
