@@ -33,7 +33,7 @@
 //! break-up (at (0.4, −0.1): 34.7 cells at t_end, against 6.4 at 1024 cells), since its
 //! fragments keep meeting. README: "Fig. 3 at the reduced scale".
 
-use super::cluster::{cluster_rows, final_curve, mean_series, mean_trace, point, size_plot, traces, ClusterRow, Trace};
+use super::cluster::{cluster_rows, final_curve, mean_series, point, size_plot, traces, ClusterRow, Trace};
 use super::snapshot::{cell_rows, cluster_panel, tissue_of};
 use super::stats::{exceeds, rising};
 use super::sweep::{distinct, MixtureSweep};
@@ -302,12 +302,8 @@ impl Experiment for Curves {
             if self.zeta_e == ZETA_E_C {
                 // The same ζc at ζe = 0.2, pale, in this curve's colour.
                 series.push(Series {
-                    points: mean_trace(&traces(&rows, ZETA_E_B, zc))
-                        .iter()
-                        .map(|p| (p.x, p.mean()))
-                        .collect(),
                     faint: true,
-                    ..Series::default()
+                    ..mean_series(String::new(), &traces(&rows, ZETA_E_B, zc))
                 });
             }
             let ts = traces(&rows, self.zeta_e, zc);

@@ -339,11 +339,12 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
         ..Default::default()
     });
     // Every experiment's runs at once; then a scan's next stage, until none asks for more.
-    let data = loop {
+    let (data, tables) = loop {
         let all: Vec<RunConfig> = plans.iter().flatten().cloned().collect();
         let data = cache.ensure(&all, opts.jobs, opts.progress)?;
         let mut offset = 0;
         let mut grew = false;
+        let mut tables = Vec::new();
         for (exp, plan) in experiments.iter().zip(plans.iter_mut()) {
             let runs = &data[offset..offset + plan.len()];
             offset += plan.len();
@@ -351,18 +352,18 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
             let more = exp.more_runs(opts.scale, opts.seeds, plan, &table);
             grew |= !more.is_empty();
             plan.extend(more);
+            tables.push(table);
         }
         if !grew {
-            break data;
+            break (data, tables);
         }
     };
     std::fs::create_dir_all(&opts.out).map_err(|e| Error::io(&opts.out, e))?;
     let mut offset = 0;
     let mut files = Vec::new();
-    for (exp, plan) in experiments.iter().zip(&plans) {
+    for ((exp, plan), table) in experiments.iter().zip(&plans).zip(tables) {
         let runs = &data[offset..offset + plan.len()];
         offset += plan.len();
-        let table = table_of(*exp, opts.scale, plan, runs)?;
         let csv_path = opts.out.join(format!("{}.csv", exp.name()));
         write_atomic(&csv_path, &table.to_csv())?;
         exp.plot(runs, &table, &opts.out)?;
