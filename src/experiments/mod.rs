@@ -13,6 +13,9 @@ mod fig2;
 mod fig3;
 mod report;
 mod s1;
+mod s5;
+mod s6;
+mod s9;
 mod snapshot;
 mod stats;
 mod sweep;
@@ -202,6 +205,9 @@ pub fn registry() -> Vec<&'static dyn Experiment> {
     all.extend(fig2::experiments());
     all.extend(fig3::experiments());
     all.push(&s1::T1Schematic);
+    all.push(&s5::PolarCluster);
+    all.push(&s6::PairApart);
+    all.push(&s9::Dispersion);
     all
 }
 

@@ -5,9 +5,9 @@ use super::Table;
 use crate::error::{Error, Result};
 use crate::jobs::RunData;
 use crate::measure::largest_cluster_cells;
-use crate::plot::Snapshot;
+use crate::plot::{Arrow, RGBColor, Snapshot};
 use crate::run::TissueState;
-use crate::tissue::{cell_centre, cell_shape, CellType, Tissue};
+use crate::tissue::{cell_centre, cell_shape, CellType, Tissue, Vec2};
 use serde::{Deserialize, Serialize};
 
 /// A saved tissue of a run, rebuilt (its topology checked).
@@ -84,4 +84,26 @@ pub fn cluster_panel<'a>(tissue: &'a Tissue, title: &str) -> Snapshot<'a> {
         directors: false,
         ..Snapshot::plain(tissue, "")
     }
+}
+
+/// Drawn length of a polar arrow, per unit of the largest α in the tissue (a cell is
+/// about 1.1 across).
+const POLAR_ARROW: f64 = 0.9;
+
+/// An arrow on every cell with a polar force, from its centre along its fixed θ, as
+/// long for every cell of the largest α (the direction is what a snapshot shows).
+pub fn polar_arrows(tissue: &Tissue, colour: RGBColor) -> Vec<Arrow> {
+    let alpha = tissue.polar_activities();
+    let top = alpha.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+    (0..tissue.n_cells())
+        .filter(|&c| alpha[c] != 0.0)
+        .map(|c| {
+            let th = tissue.polar_angles()[c];
+            Arrow {
+                from: cell_centre(tissue, c),
+                vector: POLAR_ARROW * alpha[c] / top * Vec2::new(th.cos(), th.sin()),
+                colour,
+            }
+        })
+        .collect()
 }

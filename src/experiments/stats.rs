@@ -11,7 +11,7 @@
 //! - [`interior_maximum`]: some interior point stands significantly above both ends
 //!   (Bonferroni-corrected over the interior points it could have been).
 //! - [`within`]: a point's 95 % interval lies inside target ± tolerance.
-//! - [`at_least`]: a point's 95 % interval lies above a threshold.
+//! - [`at_least`], [`at_most`]: a point's 95 % interval lies above (below) a threshold.
 //!
 //! Each rule first checks that every point has at least [`MIN_REPLICATES`] replicates and
 //! otherwise answers [`Outcome::Undecided`], saying so, rather than guessing.
@@ -416,6 +416,21 @@ pub fn at_least(point: &Point, threshold: f64) -> Finding {
     )
 }
 
+/// "≤ threshold": the point's 95 % interval lies below the threshold.
+pub fn at_most(point: &Point, threshold: f64) -> Finding {
+    if let Some(f) = too_few(&[point], 1) {
+        return f;
+    }
+    let (lo, hi) = point.interval();
+    Finding::new(
+        hi <= threshold,
+        format!(
+            "{}, 95 % interval [{lo:.3}, {hi:.3}] vs ≤ {threshold}",
+            point.describe()
+        ),
+    )
+}
+
 /// "b − a > threshold" for two independent points: the 95 % interval of the difference
 /// of their means (Welch) lies above the threshold.
 pub fn exceeds(a: &Point, b: &Point, threshold: f64, what: &str) -> Finding {
@@ -729,6 +744,9 @@ mod tests {
         assert!(!within(&loose, 0.5, 0.05).holds());
         assert!(at_least(&curve(&[0.72], 5, 0.01, 5)[0], 0.65).holds());
         assert!(!at_least(&loose, 0.45).holds());
+        // Mean 0.507, se 0.058: interval [0.257, 0.757] (t = 4.303, 2 degrees of freedom).
+        assert!(at_most(&loose, 0.76).holds());
+        assert!(!at_most(&loose, 0.6).holds(), "the mean is below, the interval is not");
     }
 
     #[test]

@@ -16,6 +16,9 @@ pub const CONTRACTILE_ORANGE: RGBColor = RGBColor(243, 142, 36);
 /// Marks on snapshots (polar forces, a junction pointed at): red.
 pub const MARK_RED: RGBColor = RGBColor(214, 39, 40);
 
+/// Force arrows other than polar ones (e.g. the contractile force): blue.
+pub const FORCE_BLUE: RGBColor = RGBColor(31, 119, 180);
+
 /// Distinct series colours (matplotlib's tab10).
 const PALETTE: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
@@ -632,6 +635,8 @@ fn draw_heat_map<DB: DrawingBackend>(
 #[derive(Debug, Clone)]
 pub enum Panel<'a> {
     Tissue(Snapshot<'a>),
+    Line(LinePlot),
+    Heat(HeatMap),
 }
 
 /// The width of one panel of a composite figure, in pixels.
@@ -645,6 +650,8 @@ impl Panel<'_> {
                 let b = s.tissue.periodic_box();
                 ((PANEL_WIDTH as f64 - 40.0) * b.ly / b.lx + 70.0) as u32
             }
+            Panel::Line(_) => 520,
+            Panel::Heat(_) => PANEL_WIDTH * HEAT_MAP_SIZE.1 / HEAT_MAP_SIZE.0,
         }
     }
 }
@@ -667,6 +674,8 @@ pub fn panels(path: &Path, rows: &[Vec<Panel>]) -> Result<()> {
             let area = root.clone().shrink((x, top), (PANEL_WIDTH, h));
             match panel {
                 Panel::Tissue(s) => draw_snapshot(&area, s),
+                Panel::Line(p) => draw_line_plot(&area, p),
+                Panel::Heat(m) => draw_heat_map(&area, m),
             }
             .map_err(|e| err(&e))?;
         }

@@ -1,0 +1,211 @@
+//! Reproduces Fig. S5, the polar contractile cluster: 64 contractile cells (the 64
+//! nearest the box centre), each with a polar force α = 0.02 along its own fixed,
+//! uniformly random θ, in a passive bulk (ζ = 0). The figure: the initial condition with
+//! the polar forces as arrows; the largest cluster at t_end for ζc = 0, −0.2, −0.8
+//! (replicate 0), its cells coloured and the rest pale; and the largest cluster's size
+//! vs t for each ζc, mean ± standard error over replicates.
+//!
+//! Claim 9, "in a passive bulk, a polar contractile cluster holds together better with
+//! larger |ζc|": over independent replicates (distinct seeds, so distinct tissues and
+//! distinct angles), the size at t_end (the largest cluster's mean over the final fifth
+//! of each run) rises with |ζc| over ζc ∈ {0, −0.2, −0.4, −0.8} (stats::rising: the
+//! whole-curve trend above zero and no step significantly reversed, Holm).
+//!
+//! The reduced scale keeps the paper's cluster, α and time (t_end = 2.5×10⁴) and
+//! reduces the tissue to 256 cells (16 × 16), with 4 replicates per ζc (the paper: 10).
+//! How that judges what 1024 cells would is measured in the README's section "The
+//! cluster figures at the reduced scale".
+
+use super::cluster::{cluster_rows, final_curve, mean_series, size_plot, traces, ClusterRow};
+use super::snapshot::{cluster_panel, polar_arrows, tissue_of};
+use super::stats::rising;
+use super::sweep::MixtureSweep;
+use super::{Claim, ClaimPart, Experiment, Scale, Table};
+use crate::error::Result;
+use crate::jobs::RunData;
+use crate::plot::{panels, Panel, Snapshot, MARK_RED};
+use crate::run::initial::Initial;
+use crate::run::RunConfig;
+use std::path::Path;
+
+const FAMILY: &str = "s5";
+/// The bulk's activity: passive.
+const ZETA_BULK: f64 = 0.0;
+/// The cluster's contractile activities (the curve of claim 9).
+const ZETA_C: &[f64] = &[0.0, -0.2, -0.4, -0.8];
+/// The ζc of the t_end snapshots.
+const SHOWN: [f64; 3] = [0.0, -0.2, -0.8];
+/// The ζc of the initial-condition panel.
+const INITIAL_SHOWN: f64 = -0.2;
+/// The cluster cells' polar activity.
+const ALPHA: f64 = 0.02;
+
+pub(super) const CLAIM_9: &str =
+    "in a passive bulk, a polar contractile cluster holds together better with larger |ζc|";
+
+struct S5Scale {
+    lattice: [usize; 2],
+    t_end: f64,
+    sample_every: f64,
+    replicates: usize,
+}
+
+fn scale(s: Scale) -> S5Scale {
+    match s {
+        Scale::Full => S5Scale {
+            lattice: [32, 32],
+            t_end: 2.5e4,
+            sample_every: 250.0,
+            replicates: 10,
+        },
+        Scale::Reduced => S5Scale {
+            lattice: [16, 16],
+            t_end: 2.5e4,
+            sample_every: 250.0,
+            replicates: 4,
+        },
+        Scale::Smoke => S5Scale {
+            lattice: [12, 12],
+            t_end: 20.0,
+            sample_every: 5.0,
+            replicates: 3,
+        },
+    }
+}
+
+fn sweep(s: Scale, seeds: Option<usize>) -> MixtureSweep {
+    let p = scale(s);
+    MixtureSweep {
+        family: FAMILY,
+        base: RunConfig {
+            lattice: p.lattice,
+            t_end: p.t_end,
+            sample_every: p.sample_every,
+            initial: Initial::Cluster,
+            polar_alpha: ALPHA,
+            ..RunConfig::default()
+        },
+        points: MixtureSweep::grid(&[ZETA_BULK], ZETA_C),
+        replicates: seeds.unwrap_or(p.replicates),
+    }
+}
+
+/// Fig. S5.
+pub(super) struct PolarCluster;
+
+impl Experiment for PolarCluster {
+    fn name(&self) -> &'static str {
+        "s5"
+    }
+    fn caption(&self) -> &'static str {
+        "a 64-cell polar (α = 0.02, random fixed θ) contractile cluster in a passive bulk: the initial condition with \
+         its polar forces, the largest cluster at t_end for ζc = 0, −0.2, −0.8, and its size vs t"
+    }
+    fn scale_note(&self, s: Scale) -> String {
+        let p = scale(s);
+        format!(
+            "{} cells, t_end = {}, ζc ∈ {ZETA_C:?}, {} replicates per ζc — {}",
+            p.lattice[0] * p.lattice[1],
+            p.t_end,
+            p.replicates,
+            match s {
+                Scale::Full => "the paper's sizes, times and repeats",
+                Scale::Reduced =>
+                    "1/4 the cells, the paper's cluster, α and time (README: the cluster figures at the reduced scale)",
+                Scale::Smoke => "plumbing only",
+            }
+        )
+    }
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+        sweep(s, seeds).runs()
+    }
+    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+        Ok(cluster_rows(plan, index, run))
+    }
+    fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
+        let rows: Vec<ClusterRow> = table.records(&out.join("s5.csv"))?;
+        let first = |zc: f64| runs.iter().find(|r| r.config().zeta_contractile == zc);
+        let mut tissues = Vec::new();
+        if let Some(r) = first(INITIAL_SHOWN) {
+            tissues.push((tissue_of(r, &r.initial_state)?, r, true));
+        }
+        for zc in SHOWN {
+            if let Some(r) = first(zc) {
+                tissues.push((tissue_of(r, &r.final_state)?, r, false));
+            }
+        }
+        let snapshots: Vec<Panel> = tissues
+            .iter()
+            .map(|(t, r, initial)| {
+                let zc = r.config().zeta_contractile;
+                Panel::Tissue(if *initial {
+                    Snapshot {
+                        arrows: polar_arrows(t, MARK_RED),
+                        directors: false,
+                        ..Snapshot::plain(t, format!("t = 0, ζc = {zc}: polar forces (α = {ALPHA}, red)"))
+                    }
+                } else {
+                    cluster_panel(t, &format!("ζc = {zc}, t = {}", r.final_state.time))
+                })
+            })
+            .collect();
+        let series = ZETA_C
+            .iter()
+            .map(|&zc| {
+                let ts = traces(&rows, ZETA_BULK, zc);
+                mean_series(format!("ζc = {zc} (n = {})", ts.len()), &ts)
+            })
+            .collect();
+        let r = &rows[0];
+        let curves = size_plot(
+            format!(
+                "largest contractile cluster, passive bulk, α = {ALPHA}, {} cells",
+                r.n_cells
+            ),
+            series,
+            r.cluster_cells,
+        );
+        panels(&out.join("s5.svg"), &[snapshots, vec![Panel::Line(curves)]])
+    }
+    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
+        let rows: Vec<ClusterRow> = table.records(source)?;
+        Ok(vec![Claim::from_parts(
+            "9",
+            CLAIM_9,
+            "over independent replicates: the size at t_end (each run's largest contractile cluster, mean over its \
+             final fifth) rises with |ζc| (whole-curve trend's 95 % interval above 0, no step significantly reversed, \
+             Holm)"
+                .into(),
+            vec![ClaimPart::of(
+                "passive bulk: larger with |ζc|",
+                rising(&final_curve(&rows, ZETA_BULK, ZETA_C), "|ζc|"),
+            )],
+        )])
+    }
+    /// Replicate 0 of ζc = −0.8.
+    fn spot_checks(&self, _: Scale, plan: &[RunConfig]) -> Vec<usize> {
+        plan.iter()
+            .position(|c| c.zeta_contractile == -0.8)
+            .into_iter()
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_plan_is_a_polar_cluster_in_a_passive_bulk_with_replicates() {
+        let p = PolarCluster.runs(Scale::Reduced, None);
+        assert_eq!(p.len(), ZETA_C.len() * 4);
+        assert!(p.iter().all(|c| c.initial == Initial::Cluster
+            && c.polar_alpha == ALPHA
+            && c.zeta_extensile == 0.0
+            && c.t_end == 2.5e4));
+        let mut seeds: Vec<u64> = p.iter().map(|c| c.seed).collect();
+        seeds.sort_unstable();
+        seeds.dedup();
+        assert_eq!(seeds.len(), p.len(), "distinct seeds");
+    }
+}

@@ -1,0 +1,442 @@
+//! Reproduces Fig. S6, the pair pulled apart: two adjacent contractile cells (ζc; the
+//! cell nearest the box centre and its neighbour nearest it) in a passive tissue, each
+//! with a polar force α pointing away from the other along the line through their
+//! centres (`polar_angle = "apart"`). α* is the lowest α of 0, 0.01, 0.02, … that
+//! separates them by t_end — at some sample they no longer share a junction (their
+//! largest cluster is one cell). The figure: α* vs |ζc| (mean ± s.e. over replicates,
+//! pale: each replicate's scan) with the least-squares line; and the pair (α = 0.1,
+//! ζc = −0.2) at t_end with the polar (red) and the contractile (blue) forces on its
+//! vertices as arrows.
+//!
+//! The scan: every (ζc, replicate) starts at α = 0 and, stage by stage
+//! (`Experiment::more_runs`), adds the next α until its pair separates (or α reaches
+//! the scale's `max_alpha`, reported as not separated). A replicate is its own tissue (seed); every
+//! α of its scan starts from that same tissue.
+//!
+//! Claim 10, "the separating polar activity α* grows roughly linearly with |ζc|": over
+//! the replicates' α*, the least-squares slope of α* against |ζc| has its 95 % interval
+//! above 0, and the line explains at least 90 % of the variance of the per-ζc means
+//! (R² ≥ 0.9; "roughly linear": no curvature the line misses by much).
+
+use super::stats::{least_squares_slope, mean, t_quantile, Point};
+use super::sweep::{mixture_point, replicate_seed};
+use super::{Claim, ClaimPart, Experiment, Scale, Table};
+use crate::error::Result;
+use crate::forces::ForceTerms;
+use crate::jobs::RunData;
+use crate::plot::{panels, Arrow, Legend, LinePlot, Panel, Series, Snapshot, FORCE_BLUE, MARK_RED};
+use crate::run::initial::{Initial, PolarAngle};
+use crate::run::RunConfig;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+use super::snapshot::tissue_of;
+
+const FAMILY: &str = "s6";
+/// The contractile activities scanned.
+const ZETA_C: &[f64] = &[0.0, -0.1, -0.2, -0.4, -0.8];
+/// α steps of the scan (α = k / STEPS_PER_UNIT).
+const STEPS_PER_UNIT: f64 = 100.0;
+/// The snapshot's (α, ζc).
+const SNAPSHOT: (f64, f64) = (0.1, -0.2);
+/// "Roughly linear": the line explains at least this share of the means' variance.
+const MIN_R2: f64 = 0.9;
+/// Drawn length of the largest force arrow (a cell is about 1.1 across).
+const LONGEST_ARROW: f64 = 0.8;
+
+pub(super) const CLAIM_10: &str = "the separating polar activity α* grows roughly linearly with |ζc|";
+
+struct S6Scale {
+    lattice: [usize; 2],
+    t_end: f64,
+    sample_every: f64,
+    replicates: usize,
+    /// A scan that reaches this α without separating stops there.
+    max_alpha: f64,
+}
+
+fn scale(s: Scale) -> S6Scale {
+    match s {
+        Scale::Full => S6Scale {
+            lattice: [32, 32],
+            t_end: 5e4,
+            sample_every: 100.0,
+            replicates: 3,
+            max_alpha: 1.0,
+        },
+        Scale::Reduced => S6Scale {
+            lattice: [16, 16],
+            t_end: 1e4,
+            sample_every: 50.0,
+            replicates: 3,
+            max_alpha: 1.0,
+        },
+        Scale::Smoke => S6Scale {
+            lattice: [8, 8],
+            t_end: 10.0,
+            sample_every: 1.0,
+            replicates: 3,
+            max_alpha: 0.02,
+        },
+    }
+}
+
+/// Replicate `replicate` of ζc with polar activity α.
+fn run(s: Scale, zc: f64, alpha: f64, replicate: usize) -> RunConfig {
+    let p = scale(s);
+    RunConfig {
+        lattice: p.lattice,
+        t_end: p.t_end,
+        sample_every: p.sample_every,
+        initial: Initial::Pair,
+        zeta_extensile: 0.0,
+        zeta_contractile: zc,
+        polar_alpha: alpha,
+        // "apart" needs a polar force: α = 0 keeps the default.
+        polar_angle: if alpha == 0.0 {
+            PolarAngle::Random
+        } else {
+            PolarAngle::Apart
+        },
+        seed: replicate_seed(FAMILY, &mixture_point(0.0, zc), replicate),
+        ..RunConfig::default()
+    }
+}
+
+/// The α of scan step k.
+fn alpha(k: u32) -> f64 {
+    k as f64 / STEPS_PER_UNIT
+}
+
+/// One run: the snapshot run (row 0) or a step of a scan.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct PairRow {
+    /// `snapshot` or `scan`.
+    role: String,
+    zeta_contractile: f64,
+    polar_alpha: f64,
+    replicate: usize,
+    seed: u64,
+    n_cells: usize,
+    /// The first sample at which the two no longer share a junction (NaN: never).
+    separated_at: f64,
+    final_state_sha256: String,
+}
+
+impl PairRow {
+    fn separated(&self) -> bool {
+        self.separated_at.is_finite()
+    }
+}
+
+/// The replicate of a run: which seed of its ζc it has (usize::MAX: none of the first
+/// thousand).
+fn replicate_of(c: &RunConfig) -> usize {
+    (0..1000)
+        .find(|&r| replicate_seed(FAMILY, &mixture_point(0.0, c.zeta_contractile), r) == c.seed)
+        .unwrap_or(usize::MAX)
+}
+
+/// Each (ζc, replicate)'s α*: the α of its first separating run (NaN: none yet, or
+/// none up to MAX_ALPHA). Points over |ζc|, ascending.
+fn thresholds(rows: &[PairRow]) -> Vec<Point> {
+    let mut points: Vec<Point> = Vec::new();
+    for &zc in ZETA_C {
+        let scans: Vec<&PairRow> = rows
+            .iter()
+            .filter(|r| r.role == "scan" && r.zeta_contractile == zc)
+            .collect();
+        let mut replicates: Vec<usize> = scans.iter().map(|r| r.replicate).collect();
+        replicates.sort_unstable();
+        replicates.dedup();
+        let values: Vec<f64> = replicates
+            .iter()
+            .map(|&rep| {
+                scans
+                    .iter()
+                    .filter(|r| r.replicate == rep && r.separated())
+                    .map(|r| r.polar_alpha)
+                    .fold(f64::NAN, f64::min)
+            })
+            .collect();
+        if !values.is_empty() {
+            points.push(Point { x: zc.abs(), values });
+        }
+    }
+    points
+}
+
+/// The least-squares line α* = a + b |ζc| through every replicate's α*: (a, b), their
+/// 95 % half-widths, and R² of the line against the points' means.
+struct Fit {
+    intercept: f64,
+    slope: f64,
+    intercept_half: f64,
+    slope_half: f64,
+    r2_of_means: f64,
+}
+
+fn fit(points: &[Point]) -> Option<Fit> {
+    let (x, y): (Vec<f64>, Vec<f64>) = points
+        .iter()
+        .flat_map(|p| p.values.iter().map(move |&v| (p.x, v)))
+        .unzip();
+    let n = x.len() as f64;
+    if x.len() < 3 || y.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let slope = least_squares_slope(&x, &y)?;
+    let (mx, my) = (mean(&x), mean(&y));
+    let intercept = my - slope * mx;
+    let sxx: f64 = x.iter().map(|v| (v - mx).powi(2)).sum();
+    let ssr: f64 = x.iter().zip(&y).map(|(a, b)| (b - intercept - slope * a).powi(2)).sum();
+    let s = (ssr / (n - 2.0)).sqrt();
+    let t = t_quantile(0.975, n - 2.0);
+    let means: Vec<f64> = points.iter().map(Point::mean).collect();
+    let m = mean(&means);
+    let total: f64 = means.iter().map(|v| (v - m).powi(2)).sum();
+    let missed: f64 = points
+        .iter()
+        .map(|p| (p.mean() - intercept - slope * p.x).powi(2))
+        .sum();
+    Some(Fit {
+        intercept,
+        slope,
+        intercept_half: t * s * (1.0 / n + mx * mx / sxx).sqrt(),
+        slope_half: t * s / sxx.sqrt(),
+        r2_of_means: if total > 0.0 { 1.0 - missed / total } else { f64::NAN },
+    })
+}
+
+fn judge_rows(rows: &[PairRow]) -> ClaimPart {
+    let max_alpha = rows
+        .iter()
+        .filter(|r| r.role == "scan")
+        .map(|r| r.polar_alpha)
+        .fold(0.0, f64::max);
+    let points = thresholds(rows);
+    let unseparated: Vec<String> = points
+        .iter()
+        .filter(|p| p.values.iter().any(|v| !v.is_finite()))
+        .map(|p| format!("|ζc| = {}", p.x))
+        .collect();
+    let scope = "α* vs |ζc|";
+    if !unseparated.is_empty() {
+        return ClaimPart {
+            scope: scope.into(),
+            verdict: super::Verdict::Fail,
+            numbers: format!(
+                "undecided: some replicate's pair did not separate up to α = {max_alpha} at {}",
+                unseparated.join(", ")
+            ),
+        };
+    }
+    let described: Vec<String> = points.iter().map(|p| format!("{}: {}", p.x, p.describe())).collect();
+    match fit(&points) {
+        None => ClaimPart {
+            scope: scope.into(),
+            verdict: super::Verdict::Fail,
+            numbers: "undecided: fewer than three α* to fit".into(),
+        },
+        Some(f) => ClaimPart {
+            scope: scope.into(),
+            verdict: super::Verdict::from_bool(f.slope - f.slope_half > 0.0 && f.r2_of_means >= MIN_R2),
+            numbers: format!(
+                "α* = {:.3} ± {:.3} + ({:.3} ± {:.3}) |ζc| (95 % intervals), R² of the means {:.3} vs ≥ {MIN_R2}; α* \
+                 by |ζc|: {}",
+                f.intercept,
+                f.intercept_half,
+                f.slope,
+                f.slope_half,
+                f.r2_of_means,
+                described.join("; ")
+            ),
+        },
+    }
+}
+
+/// Fig. S6.
+pub(super) struct PairApart;
+
+impl Experiment for PairApart {
+    fn name(&self) -> &'static str {
+        "s6"
+    }
+    fn caption(&self) -> &'static str {
+        "a pair of contractile cells in a passive tissue pulled apart by opposite polar forces: the lowest separating \
+         α (scanned in steps of 0.01) vs ζc, with a linear fit; the pair at α = 0.1, ζc = −0.2 with its polar (red) \
+         and contractile (blue) vertex forces"
+    }
+    fn scale_note(&self, s: Scale) -> String {
+        let p = scale(s);
+        format!(
+            "{} cells, t_end = {}, samples every {}, ζc ∈ {ZETA_C:?}, {} replicate scans per ζc{}",
+            p.lattice[0] * p.lattice[1],
+            p.t_end,
+            p.sample_every,
+            p.replicates,
+            match s {
+                Scale::Full => " — the paper's sizes and times",
+                Scale::Reduced => " — 1/4 the cells, 1/5 the time",
+                Scale::Smoke => " — plumbing only",
+            }
+        )
+    }
+    /// The snapshot run, then every scan's first step (α = 0).
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+        let n = seeds.unwrap_or(scale(s).replicates);
+        std::iter::once(run(s, SNAPSHOT.1, SNAPSHOT.0, 0))
+            .chain(ZETA_C.iter().flat_map(|&zc| (0..n).map(move |r| run(s, zc, 0.0, r))))
+            .collect()
+    }
+    fn more_runs(&self, s: Scale, _: Option<usize>, plan: &[RunConfig], table: &Table) -> Vec<RunConfig> {
+        let Ok(rows) = table.records::<PairRow>(Path::new("(s6 scan)")) else {
+            return Vec::new();
+        };
+        if rows.len() != plan.len() {
+            return Vec::new();
+        }
+        // Each scan's last step so far: separated → done; else the next α.
+        let mut last: Vec<&PairRow> = Vec::new();
+        for r in rows.iter().filter(|r| r.role == "scan") {
+            match last
+                .iter_mut()
+                .find(|l| l.zeta_contractile == r.zeta_contractile && l.replicate == r.replicate)
+            {
+                Some(l) if r.polar_alpha > l.polar_alpha => *l = r,
+                Some(_) => {}
+                None => last.push(r),
+            }
+        }
+        last.iter()
+            .filter(|l| !l.separated() && l.polar_alpha < scale(s).max_alpha)
+            .map(|l| {
+                let k = (l.polar_alpha * STEPS_PER_UNIT).round() as u32 + 1;
+                run(s, l.zeta_contractile, alpha(k), l.replicate)
+            })
+            .collect()
+    }
+    fn rows(&self, _: Scale, _: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+        let c = run.config();
+        Ok(Table::of(&[PairRow {
+            role: if index == 0 { "snapshot" } else { "scan" }.into(),
+            zeta_contractile: c.zeta_contractile,
+            polar_alpha: c.polar_alpha,
+            replicate: replicate_of(c),
+            seed: c.seed,
+            n_cells: c.lattice[0] * c.lattice[1],
+            separated_at: run
+                .samples
+                .iter()
+                .find(|x| x.largest_cluster_contractile <= 1)
+                .map_or(f64::NAN, |x| x.t),
+            final_state_sha256: run.record.final_state_sha256.clone(),
+        }]))
+    }
+    fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
+        let rows: Vec<PairRow> = table.records(&out.join("s6.csv"))?;
+        let points = thresholds(&rows);
+        let mut series: Vec<Series> = Vec::new();
+        let replicates = points.iter().map(|p| p.n()).max().unwrap_or(0);
+        for k in 0..replicates {
+            series.push(Series {
+                points: points
+                    .iter()
+                    .filter_map(|p| p.values.get(k).map(|&v| (p.x, v)))
+                    .collect(),
+                faint: true,
+                ..Series::default()
+            });
+        }
+        series.push(Series {
+            label: format!("α*, mean ± s.e. of {replicates} scans"),
+            points: points.iter().map(|p| (p.x, p.mean())).collect(),
+            errors: points.iter().map(Point::se).collect(),
+            faint: false,
+        });
+        if let Some(f) = fit(&points) {
+            let top = points.iter().map(|p| p.x).fold(0.0, f64::max);
+            series.push(Series {
+                label: format!("least squares: {:.3} + {:.3} |ζc|", f.intercept, f.slope),
+                points: vec![(0.0, f.intercept), (top, f.intercept + f.slope * top)],
+                ..Series::default()
+            });
+        }
+        let curve = LinePlot {
+            title: format!("separating polar activity, {} cells", rows[0].n_cells),
+            x_label: "|ζc|".into(),
+            y_label: "α*".into(),
+            series,
+            dotted_y: Vec::new(),
+            y_range: None,
+            log_axes: false,
+            legend: Legend::UpperLeft,
+        };
+        let shown = &runs[0];
+        let tissue = tissue_of(shown, &shown.final_state)?;
+        let terms = ForceTerms::of(&tissue, &shown.config().model());
+        let pair: Vec<usize> = (0..tissue.n_cells())
+            .filter(|&c| tissue.polar_activities()[c] != 0.0)
+            .collect();
+        let mut vertices: Vec<u32> = pair.iter().flat_map(|&c| tissue.cell_vertices(c).to_vec()).collect();
+        vertices.sort_unstable();
+        vertices.dedup();
+        let longest = vertices
+            .iter()
+            .flat_map(|&v| [terms.polar[v as usize].norm(), terms.nematic[v as usize].norm()])
+            .fold(0.0, f64::max);
+        let scale_to = if longest > 0.0 { LONGEST_ARROW / longest } else { 0.0 };
+        let arrows = vertices
+            .iter()
+            .flat_map(|&v| {
+                let at = tissue.positions()[v as usize];
+                [
+                    Arrow {
+                        from: at,
+                        vector: scale_to * terms.polar[v as usize],
+                        colour: MARK_RED,
+                    },
+                    Arrow {
+                        from: at,
+                        vector: scale_to * terms.nematic[v as usize],
+                        colour: FORCE_BLUE,
+                    },
+                ]
+            })
+            .collect();
+        let c = shown.config();
+        let snapshot = Snapshot {
+            highlight: Some(pair),
+            directors: false,
+            arrows,
+            ..Snapshot::plain(
+                &tissue,
+                format!(
+                    "α = {}, ζc = {}, t = {}: polar (red), contractile (blue) vertex forces",
+                    c.polar_alpha, c.zeta_contractile, shown.final_state.time
+                ),
+            )
+        };
+        panels(
+            &out.join("s6.svg"),
+            &[vec![Panel::Line(curve), Panel::Tissue(snapshot)]],
+        )
+    }
+    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
+        let rows: Vec<PairRow> = table.records(source)?;
+        Ok(vec![Claim::from_parts(
+            "10",
+            CLAIM_10,
+            format!(
+                "over every replicate's α* (the first α of 0, 0.01, … whose pair stops sharing a junction by t_end): \
+                 the least-squares slope of α* vs |ζc| has its 95 % interval above 0 and the line explains at least \
+                 {MIN_R2} of the variance of the per-ζc means"
+            ),
+            vec![judge_rows(&rows)],
+        )])
+    }
+    /// The snapshot run.
+    fn spot_checks(&self, _: Scale, _: &[RunConfig]) -> Vec<usize> {
+        vec![0]
+    }
+}

@@ -1,0 +1,274 @@
+//! Reproduces Fig. S9, cluster dispersion: a cluster of 64 cells (the 64 nearest the box
+//! centre) of activity ζcl in a bulk of activity ζbu, either sign each. The figure: the
+//! largest cluster at t_end for (ζbu, ζcl) = (0.1, 0.4), (−0.1, −0.8), (−0.1, 0.4),
+//! (−0.8, 0.4) (replicate 0), its cells coloured and the rest pale; and the heat map of
+//! the size at t_end over (ζcl, ζbu), one run per point as in the paper.
+//!
+//! Claim 13, each part over independent replicates (distinct seeds, distinct tissues) of
+//! its points, on the size at t_end (each run's largest cluster of the cluster's cells,
+//! mean over the final fifth of the run):
+//! - "an extensile cluster in an extensile bulk disperses": at (0.1, 0.4) the size's
+//!   95 % interval lies below half the cluster (32 cells);
+//! - "a contractile cluster in a contractile bulk stays": at (−0.1, −0.8) it lies above
+//!   three quarters of the cluster (48 cells);
+//! - "for an extensile cluster in a contractile bulk, a more contractile bulk holds it":
+//!   the size at (−0.8, 0.4) exceeds that at (−0.1, 0.4) (95 % interval of the
+//!   difference above 0);
+//! - "… and a more extensile cluster disperses": the size at (−0.1, 0.1) exceeds that at
+//!   (−0.1, 0.4).
+//!
+//! (The halves and quarters are this module's reading of "disperses" and "stays"; the
+//! heat map shows the sizes they cut.)
+//!
+//! The reduced scale keeps the paper's cluster and reduces the tissue to 256 cells
+//! (16 × 16) and t_end to 5×10⁴ (the paper: 10⁵), with 4 replicates at the claim's five
+//! points and one run at every other point of the map. How that judges what the full
+//! scale would is measured in the README's section "The cluster figures at the reduced
+//! scale".
+
+use super::cluster::{cluster_rows, point, traces, ClusterRow, Trace};
+use super::snapshot::{cluster_panel, tissue_of};
+use super::stats::{at_least, at_most, exceeds};
+use super::sweep::{mixture_point, replicate_seed};
+use super::{Claim, ClaimPart, Experiment, Scale, Table};
+use crate::error::Result;
+use crate::jobs::RunData;
+use crate::plot::{panels, HeatMap, Panel};
+use crate::run::initial::Initial;
+use crate::run::RunConfig;
+use std::path::Path;
+
+const FAMILY: &str = "s9";
+/// The map's activities, for the bulk (rows) and for the cluster (columns).
+const GRID: &[f64] = &[-0.8, -0.1, 0.1, 0.4];
+/// The snapshots' (ζbu, ζcl).
+const SHOWN: [(f64, f64); 4] = [(0.1, 0.4), (-0.1, -0.8), (-0.1, 0.4), (-0.8, 0.4)];
+/// The points claim 13 compares, with replicates: the snapshots' and (−0.1, 0.1).
+const CLAIM_POINTS: [(f64, f64); 5] = [(0.1, 0.4), (-0.1, -0.8), (-0.1, 0.4), (-0.8, 0.4), (-0.1, 0.1)];
+/// "Disperses": the size at t_end below this fraction of the cluster.
+const DISPERSED: f64 = 0.5;
+/// "Stays": above this fraction.
+const STAYS: f64 = 0.75;
+
+pub(super) const CLAIM_13: &str = "an extensile cluster in an extensile bulk disperses; a contractile cluster in a \
+     contractile bulk stays; for an extensile cluster in a contractile bulk, a more contractile bulk holds it and a \
+     more extensile cluster disperses";
+
+struct S9Scale {
+    lattice: [usize; 2],
+    t_end: f64,
+    sample_every: f64,
+    replicates: usize,
+}
+
+fn scale(s: Scale) -> S9Scale {
+    match s {
+        Scale::Full => S9Scale {
+            lattice: [32, 32],
+            t_end: 1e5,
+            sample_every: 1000.0,
+            replicates: 10,
+        },
+        Scale::Reduced => S9Scale {
+            lattice: [16, 16],
+            t_end: 5e4,
+            sample_every: 500.0,
+            replicates: 4,
+        },
+        Scale::Smoke => S9Scale {
+            lattice: [12, 12],
+            t_end: 20.0,
+            sample_every: 5.0,
+            replicates: 3,
+        },
+    }
+}
+
+fn run(s: Scale, (bulk, cluster): (f64, f64), replicate: usize) -> RunConfig {
+    let p = scale(s);
+    RunConfig {
+        lattice: p.lattice,
+        t_end: p.t_end,
+        sample_every: p.sample_every,
+        initial: Initial::Cluster,
+        zeta_extensile: bulk,
+        zeta_contractile: cluster,
+        seed: replicate_seed(FAMILY, &mixture_point(bulk, cluster), replicate),
+        ..RunConfig::default()
+    }
+}
+
+/// Fig. S9.
+pub(super) struct Dispersion;
+
+fn size_at(rows: &[ClusterRow], p: (f64, f64)) -> super::stats::Point {
+    point(&traces(rows, p.0, p.1), 0.0, Trace::final_size)
+}
+
+fn parts(rows: &[ClusterRow]) -> Vec<ClaimPart> {
+    let cells = rows.first().map_or(0, |r| r.cluster_cells) as f64;
+    let what = |a: (f64, f64), b: (f64, f64)| format!("size at {b:?} − at {a:?}");
+    vec![
+        ClaimPart::of(
+            "(0.1, 0.4) extensile in extensile: disperses",
+            at_most(&size_at(rows, (0.1, 0.4)), DISPERSED * cells),
+        ),
+        ClaimPart::of(
+            "(-0.1, -0.8) contractile in contractile: stays",
+            at_least(&size_at(rows, (-0.1, -0.8)), STAYS * cells),
+        ),
+        ClaimPart::of(
+            "ζcl = 0.4: held by the more contractile bulk (-0.8 vs -0.1)",
+            exceeds(
+                &size_at(rows, (-0.1, 0.4)),
+                &size_at(rows, (-0.8, 0.4)),
+                0.0,
+                &what((-0.1, 0.4), (-0.8, 0.4)),
+            ),
+        ),
+        ClaimPart::of(
+            "ζbu = -0.1: the more extensile cluster disperses (0.4 vs 0.1)",
+            exceeds(
+                &size_at(rows, (-0.1, 0.4)),
+                &size_at(rows, (-0.1, 0.1)),
+                0.0,
+                &what((-0.1, 0.4), (-0.1, 0.1)),
+            ),
+        ),
+    ]
+}
+
+impl Experiment for Dispersion {
+    fn name(&self) -> &'static str {
+        "s9"
+    }
+    fn caption(&self) -> &'static str {
+        "cluster dispersion: a 64-cell cluster of ζcl in a bulk of ζbu; the largest cluster at t_end for four \
+         (ζbu, ζcl), and its size at t_end over (ζcl, ζbu)"
+    }
+    fn scale_note(&self, s: Scale) -> String {
+        let p = scale(s);
+        format!(
+            "{} cells, t_end = {}, ζbu, ζcl ∈ {GRID:?}: one run per point, {} replicates at the claim's points {:?} \
+             — {}",
+            p.lattice[0] * p.lattice[1],
+            p.t_end,
+            p.replicates,
+            CLAIM_POINTS,
+            match s {
+                Scale::Full => "the paper's sizes and times",
+                Scale::Reduced =>
+                    "1/4 the cells, 1/2 the time, the paper's cluster (README: the cluster figures at the reduced scale)",
+                Scale::Smoke => "plumbing only",
+            }
+        )
+    }
+    /// The map (ζbu outermost, replicate 0), then the claim points' other replicates.
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+        let n = seeds.unwrap_or(scale(s).replicates);
+        let map = GRID
+            .iter()
+            .flat_map(|&bu| GRID.iter().map(move |&cl| run(s, (bu, cl), 0)));
+        let more = CLAIM_POINTS.iter().flat_map(|&p| (1..n).map(move |r| run(s, p, r)));
+        map.chain(more).collect()
+    }
+    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+        Ok(cluster_rows(plan, index, run))
+    }
+    fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
+        let rows: Vec<ClusterRow> = table.records(&out.join("s9.csv"))?;
+        let mut shown = Vec::new();
+        for (bu, cl) in SHOWN {
+            if let Some(r) = runs
+                .iter()
+                .find(|r| r.config().zeta_extensile == bu && r.config().zeta_contractile == cl)
+            {
+                shown.push((tissue_of(r, &r.final_state)?, r));
+            }
+        }
+        let snapshots: Vec<Panel> = shown
+            .iter()
+            .map(|(t, r)| {
+                let c = r.config();
+                Panel::Tissue(cluster_panel(
+                    t,
+                    &format!(
+                        "ζbu = {}, ζcl = {}, t = {}",
+                        c.zeta_extensile, c.zeta_contractile, r.final_state.time
+                    ),
+                ))
+            })
+            .collect();
+        let values: Vec<Vec<f64>> = GRID
+            .iter()
+            .map(|&bu| {
+                GRID.iter()
+                    .map(|&cl| traces(&rows, bu, cl).first().map_or(f64::NAN, Trace::final_size))
+                    .collect()
+            })
+            .collect();
+        let r = &rows[0];
+        let map = HeatMap {
+            title: format!(
+                "largest cluster at t_end = {} ({} cells, replicate 0)",
+                rows.iter().map(|r| r.t).fold(0.0, f64::max),
+                r.n_cells
+            ),
+            x_label: "ζcl (cluster)".into(),
+            y_label: "ζbu (bulk)".into(),
+            xs: GRID.to_vec(),
+            ys: GRID.to_vec(),
+            values,
+            range: (0.0, r.cluster_cells as f64),
+            colour_label: "cells".into(),
+            marks: Vec::new(),
+            marks_label: String::new(),
+        };
+        panels(&out.join("s9.svg"), &[snapshots, vec![Panel::Heat(map)]])
+    }
+    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
+        let rows: Vec<ClusterRow> = table.records(source)?;
+        Ok(vec![Claim::from_parts(
+            "13",
+            CLAIM_13,
+            format!(
+                "over independent replicates, on the size at t_end (each run's largest cluster of the cluster's cells, \
+                 mean over its final fifth): at (ζbu, ζcl) = (0.1, 0.4) its 95 % interval lies below {DISPERSED} of \
+                 the cluster's cells; at (−0.1, −0.8) above {STAYS} of them; the size at (−0.8, 0.4) exceeds that at \
+                 (−0.1, 0.4), and the size at (−0.1, 0.1) exceeds that at (−0.1, 0.4) (95 % intervals of the \
+                 differences above 0)"
+            ),
+            parts(&rows),
+        )])
+    }
+    /// Replicate 0 of (−0.1, −0.8), the contractile pair (the least T1-heavy claim point).
+    fn spot_checks(&self, _: Scale, plan: &[RunConfig]) -> Vec<usize> {
+        plan.iter()
+            .position(|c| (c.zeta_extensile, c.zeta_contractile) == (-0.1, -0.8))
+            .into_iter()
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_plan_has_the_map_once_and_the_claim_points_with_replicates() {
+        let p = Dispersion.runs(Scale::Reduced, None);
+        assert_eq!(p.len(), GRID.len() * GRID.len() + CLAIM_POINTS.len() * 3);
+        for &point in &CLAIM_POINTS {
+            let n = p
+                .iter()
+                .filter(|c| (c.zeta_extensile, c.zeta_contractile) == point)
+                .count();
+            assert_eq!(n, 4, "{point:?}");
+        }
+        let mut seeds: Vec<u64> = p.iter().map(|c| c.seed).collect();
+        seeds.sort_unstable();
+        seeds.dedup();
+        assert_eq!(seeds.len(), p.len(), "distinct seeds");
+        assert!(p.iter().all(|c| c.initial == Initial::Cluster));
+    }
+}
