@@ -16,7 +16,17 @@
 //! Claim 10, "the separating polar activity α* grows roughly linearly with |ζc|": over
 //! the replicates' α*, the least-squares slope of α* against |ζc| has its 95 % interval
 //! above 0, and the line explains at least 90 % of the variance of the per-ζc means
-//! (R² ≥ 0.9; "roughly linear": no curvature the line misses by much).
+//! (R² ≥ 0.9; "roughly linear": no curvature the line misses by much). A replicate
+//! whose scan reaches the scale's `max_alpha` unseparated makes the verdict FAIL,
+//! "undecided", with the α* of the points that did separate.
+//!
+//! The reduced scale: 144 cells (12 × 12), t_end = 5×10³ (the paper: 1024 cells,
+//! 5×10⁴), 3 replicate scans per ζc, α up to 0.5. Scans are many short runs (one per α
+//! step), so the box and the time are cut further than in the cluster figures. The
+//! limit 0.5 is the box's: in a first scan without it, at ζc = −0.8 one replicate's pair
+//! separated at α = 0.57 and a cell of it was then stretched to 0.4 of the 12-cell box,
+//! where the run's sanity check stops it. What the box and the time change is measured
+//! in the README's section "The cluster figures at the reduced scale".
 
 use super::stats::{least_squares_slope, mean, t_quantile, Point};
 use super::sweep::{mixture_point, replicate_seed};
@@ -65,11 +75,11 @@ fn scale(s: Scale) -> S6Scale {
             max_alpha: 1.0,
         },
         Scale::Reduced => S6Scale {
-            lattice: [16, 16],
-            t_end: 1e4,
+            lattice: [12, 12],
+            t_end: 5e3,
             sample_every: 50.0,
             replicates: 3,
-            max_alpha: 1.0,
+            max_alpha: 0.5,
         },
         Scale::Smoke => S6Scale {
             lattice: [8, 8],
@@ -221,17 +231,23 @@ fn judge_rows(rows: &[PairRow]) -> ClaimPart {
         .map(|p| format!("|ζc| = {}", p.x))
         .collect();
     let scope = "α* vs |ζc|";
+    let described: Vec<String> = points
+        .iter()
+        .filter(|p| p.values.iter().all(|v| v.is_finite()))
+        .map(|p| format!("{}: {}", p.x, p.describe()))
+        .collect();
     if !unseparated.is_empty() {
         return ClaimPart {
             scope: scope.into(),
             verdict: super::Verdict::Fail,
             numbers: format!(
-                "undecided: some replicate's pair did not separate up to α = {max_alpha} at {}",
-                unseparated.join(", ")
+                "undecided: some replicate's pair did not separate up to α = {max_alpha} at {}; α* where every \
+                 replicate separated, by |ζc|: {}",
+                unseparated.join(", "),
+                described.join("; ")
             ),
         };
     }
-    let described: Vec<String> = points.iter().map(|p| format!("{}: {}", p.x, p.describe())).collect();
     match fit(&points) {
         None => ClaimPart {
             scope: scope.into(),
@@ -277,7 +293,7 @@ impl Experiment for PairApart {
             p.replicates,
             match s {
                 Scale::Full => " — the paper's sizes and times",
-                Scale::Reduced => " — 1/4 the cells, 1/5 the time",
+                Scale::Reduced => " — 1/7 the cells, 1/10 the time (README: the cluster figures at the reduced scale)",
                 Scale::Smoke => " — plumbing only",
             }
         )
@@ -354,6 +370,23 @@ impl Experiment for PairApart {
             errors: points.iter().map(Point::se).collect(),
             faint: false,
         });
+        let max_alpha = rows
+            .iter()
+            .filter(|r| r.role == "scan")
+            .map(|r| r.polar_alpha)
+            .fold(0.0, f64::max);
+        let censored: Vec<(f64, f64)> = points
+            .iter()
+            .filter(|p| p.values.iter().any(|v| !v.is_finite()))
+            .map(|p| (p.x, max_alpha))
+            .collect();
+        if !censored.is_empty() {
+            series.push(Series {
+                label: format!("not separated by α = {max_alpha}: α* higher"),
+                points: censored,
+                ..Series::default()
+            });
+        }
         if let Some(f) = fit(&points) {
             let top = points.iter().map(|p| p.x).fold(0.0, f64::max);
             series.push(Series {
