@@ -286,11 +286,12 @@ impl Experiment for PairApart {
     fn scale_note(&self, s: Scale) -> String {
         let p = scale(s);
         format!(
-            "{} cells, t_end = {}, samples every {}, ζc ∈ {ZETA_C:?}, {} replicate scans per ζc{}",
+            "{} cells, t_end = {}, samples every {}, ζc ∈ {ZETA_C:?}, {} replicate scans per ζc, α up to {}{}",
             p.lattice[0] * p.lattice[1],
             p.t_end,
             p.sample_every,
             p.replicates,
+            p.max_alpha,
             match s {
                 Scale::Full => " — the paper's sizes and times",
                 Scale::Reduced => " — 1/7 the cells, 1/10 the time (README: the cluster figures at the reduced scale)",
