@@ -13,8 +13,11 @@
 //!
 //! The reduced scale keeps the paper's cluster, α and time (t_end = 2.5×10⁴) and
 //! reduces the tissue to 256 cells (16 × 16), with 4 replicates per ζc (the paper: 10).
-//! How that judges what 1024 cells would is measured in the README's section "The
-//! cluster figures at the reduced scale".
+//! Measured at the paper's 1024 cells, 3 replicates per ζc (README, "The cluster
+//! figures at the reduced scale"): the verdict and the curve's shape are the same (trend
+//! +16.9 per step [+12.5, +21.3] against +13.9 [+11.2, +16.6], the same insignificant dip
+//! at −0.8), every contractile point agrees within its error, and at ζc = 0 the larger
+//! tissue breaks the cluster up further (4 cells against 15), widening the contrast.
 
 use super::cluster::{cluster_rows, final_curve, mean_series, size_plot, traces, ClusterRow};
 use super::snapshot::{cluster_panel, polar_arrows, tissue_of};

@@ -22,9 +22,12 @@
 //!
 //! The reduced scale keeps the paper's cluster and reduces the tissue to 256 cells
 //! (16 × 16) and t_end to 5×10⁴ (the paper: 10⁵), with 4 replicates at the claim's five
-//! points and one run at every other point of the map. How that judges what the full
-//! scale would is measured in the README's section "The cluster figures at the reduced
-//! scale".
+//! points and one run at every other point of the map. Measured at the paper's 1024
+//! cells (2 replicates of (−0.1, 0.4), (−0.8, 0.4), (−0.1, 0.1); README, "The cluster
+//! figures at the reduced scale"): the last two parts' contrasts keep their sign but
+//! are half as large (+14.6 and +16.2 cells against +29.3 and +30.2), because there the
+//! extensile cluster in the bulk −0.1 holds at about 47 cells instead of breaking up
+//! further. The first two parts and the paper's time are not checked yet.
 
 use super::cluster::{cluster_rows, point, traces, ClusterRow, Trace};
 use super::snapshot::{cluster_panel, tissue_of};
