@@ -147,30 +147,58 @@ fn replicate_of(c: &RunConfig) -> usize {
         .unwrap_or(usize::MAX)
 }
 
-/// Each (ζc, replicate)'s α*: the α of its first separating run (NaN: none yet, or
-/// none up to MAX_ALPHA). Points over |ζc|, ascending.
-fn thresholds(rows: &[PairRow]) -> Vec<Point> {
-    let mut points: Vec<Point> = Vec::new();
+/// One (ζc, replicate)'s scan so far.
+struct Scan {
+    zeta_contractile: f64,
+    replicate: usize,
+    /// The highest α run so far.
+    highest: f64,
+    /// α*: the α of its first separating run (NaN: none yet).
+    alpha_star: f64,
+}
+
+/// Every scan in the table, in plan order (ζc as in ZETA_C, then replicate).
+fn scans(rows: &[PairRow]) -> Vec<Scan> {
+    let mut out = Vec::new();
     for &zc in ZETA_C {
-        let scans: Vec<&PairRow> = rows
+        let steps: Vec<&PairRow> = rows
             .iter()
             .filter(|r| r.role == "scan" && r.zeta_contractile == zc)
             .collect();
-        let mut replicates: Vec<usize> = scans.iter().map(|r| r.replicate).collect();
+        let mut replicates: Vec<usize> = steps.iter().map(|r| r.replicate).collect();
         replicates.sort_unstable();
         replicates.dedup();
-        let values: Vec<f64> = replicates
-            .iter()
-            .map(|&rep| {
-                scans
-                    .iter()
-                    .filter(|r| r.replicate == rep && r.separated())
+        for rep in replicates {
+            let mine = steps.iter().filter(|r| r.replicate == rep);
+            out.push(Scan {
+                zeta_contractile: zc,
+                replicate: rep,
+                highest: mine.clone().map(|r| r.polar_alpha).fold(f64::NEG_INFINITY, f64::max),
+                alpha_star: mine
+                    .filter(|r| r.separated())
                     .map(|r| r.polar_alpha)
-                    .fold(f64::NAN, f64::min)
-            })
-            .collect();
-        if !values.is_empty() {
-            points.push(Point { x: zc.abs(), values });
+                    .fold(f64::NAN, f64::min),
+            });
+        }
+    }
+    out
+}
+
+/// The highest α any scan has reached.
+fn highest_alpha(scans: &[Scan]) -> f64 {
+    scans.iter().map(|s| s.highest).fold(0.0, f64::max)
+}
+
+/// Each scan's α* (NaN: none, up to the α it reached), as points over |ζc|, ascending.
+fn thresholds(scans: &[Scan]) -> Vec<Point> {
+    let mut points: Vec<Point> = Vec::new();
+    for s in scans {
+        match points.last_mut() {
+            Some(p) if p.x == s.zeta_contractile.abs() => p.values.push(s.alpha_star),
+            _ => points.push(Point {
+                x: s.zeta_contractile.abs(),
+                values: vec![s.alpha_star],
+            }),
         }
     }
     points
@@ -219,12 +247,9 @@ fn fit(points: &[Point]) -> Option<Fit> {
 }
 
 fn judge_rows(rows: &[PairRow]) -> ClaimPart {
-    let max_alpha = rows
-        .iter()
-        .filter(|r| r.role == "scan")
-        .map(|r| r.polar_alpha)
-        .fold(0.0, f64::max);
-    let points = thresholds(rows);
+    let scans = scans(rows);
+    let max_alpha = highest_alpha(&scans);
+    let points = thresholds(&scans);
     let unseparated: Vec<String> = points
         .iter()
         .filter(|p| p.values.iter().any(|v| !v.is_finite()))
@@ -313,22 +338,12 @@ impl Experiment for PairApart {
         if rows.len() != plan.len() {
             return Vec::new();
         }
-        // Each scan's last step so far: separated → done; else the next α.
-        let mut last: Vec<&PairRow> = Vec::new();
-        for r in rows.iter().filter(|r| r.role == "scan") {
-            match last
-                .iter_mut()
-                .find(|l| l.zeta_contractile == r.zeta_contractile && l.replicate == r.replicate)
-            {
-                Some(l) if r.polar_alpha > l.polar_alpha => *l = r,
-                Some(_) => {}
-                None => last.push(r),
-            }
-        }
-        last.iter()
-            .filter(|l| !l.separated() && l.polar_alpha < scale(s).max_alpha)
+        // A scan that has separated is done; else it runs the next α.
+        scans(&rows)
+            .iter()
+            .filter(|l| l.alpha_star.is_nan() && l.highest < scale(s).max_alpha)
             .map(|l| {
-                let k = (l.polar_alpha * STEPS_PER_UNIT).round() as u32 + 1;
+                let k = (l.highest * STEPS_PER_UNIT).round() as u32 + 1;
                 run(s, l.zeta_contractile, alpha(k), l.replicate)
             })
             .collect()
@@ -352,7 +367,8 @@ impl Experiment for PairApart {
     }
     fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<PairRow> = table.records(&out.join("s6.csv"))?;
-        let points = thresholds(&rows);
+        let scans = scans(&rows);
+        let points = thresholds(&scans);
         let mut series: Vec<Series> = Vec::new();
         let replicates = points.iter().map(|p| p.n()).max().unwrap_or(0);
         for k in 0..replicates {
@@ -371,11 +387,7 @@ impl Experiment for PairApart {
             errors: points.iter().map(Point::se).collect(),
             faint: false,
         });
-        let max_alpha = rows
-            .iter()
-            .filter(|r| r.role == "scan")
-            .map(|r| r.polar_alpha)
-            .fold(0.0, f64::max);
+        let max_alpha = highest_alpha(&scans);
         let censored: Vec<(f64, f64)> = points
             .iter()
             .filter(|p| p.values.iter().any(|v| !v.is_finite()))
