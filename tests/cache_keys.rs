@@ -6,9 +6,9 @@
 //! - with the version bumped and its guard digest recorded: every run is computed
 //!   afresh under new keys, and the old entries are left alone.
 //!
-//! The copies are built in the dev profile, in target/edit-check (kept between runs);
-//! their results must equal the release build's bit for bit, which the first step also
-//! checks.
+//! The copies are built in the dev profile without debug info, in target/edit-check
+//! (kept between runs); their results must equal the release build's bit for bit, which
+//! the first step also checks.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -72,6 +72,8 @@ impl Copy {
             .args(["build", "--offline", "--quiet", "--bin", "cellsort"])
             .current_dir(&self.root)
             .env("CARGO_TARGET_DIR", &self.target)
+            // No debug info: a quicker build, the same arithmetic.
+            .env("CARGO_PROFILE_DEV_DEBUG", "0")
             .output()
             .unwrap();
         assert!(build.status.success(), "build failed: {}", stderr(&build));

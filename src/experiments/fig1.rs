@@ -149,6 +149,14 @@ fn sweep(s: Scale, seeds: Option<usize>) -> MixtureSweep {
 
 /// The (ζe, ζc) of panels a–c.
 pub(super) const SHOWCASE: (f64, f64) = (0.1, -0.4);
+/// The spot check of every Fig. 1 study whose plan holds the fig1a/b run (replicate 0
+/// of the showcase point, both activities on): one re-simulation, shared through the
+/// cache, checks all their tables. (Any change to the physics changes every
+/// trajectory; the other runs' configs are checked by their sha256.)
+pub(super) fn showcase_check(s: Scale, plan: &[RunConfig]) -> Vec<usize> {
+    let probe = sweep(s, None).run(SHOWCASE, 0);
+    plan.iter().position(|c| *c == probe).into_iter().collect()
+}
 /// "≈ 0.5": a random mixture's SI lies within this of 0.5.
 const MIXED_BAND: f64 = 0.05;
 /// "Well above 0.5": at least this far above.
@@ -331,6 +339,9 @@ impl Experiment for SiTrace {
             },
         )
     }
+    fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {
+        showcase_check(s, plan)
+    }
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
         let rows: Vec<TraceRow> = table.records(source)?;
         let groups = by_replicate(&rows);
@@ -469,6 +480,9 @@ impl Experiment for SiGrid {
                 legend: Legend::UpperRight,
             },
         )
+    }
+    fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {
+        showcase_check(s, plan)
     }
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
         let rows: Vec<MixtureRow> = table.records(source)?;

@@ -30,7 +30,8 @@ const MAP_REPLICATES: usize = 3;
 
 fn sweep(s: Scale, seeds: Option<usize>) -> MixtureSweep {
     let (zes, zcs) = match s {
-        Scale::Smoke => (&MAP_ZETA_E[..2], &MAP_ZETA_C[..3]),
+        // Plumbing only, but holding the showcase point (0.1, −0.4), the spot check.
+        Scale::Smoke => (&MAP_ZETA_E[..2], &[0.0, -0.2, -0.4][..]),
         _ => (MAP_ZETA_E, MAP_ZETA_C),
     };
     fig1::sweep_over(s, Some(seeds.unwrap_or(MAP_REPLICATES)), MixtureSweep::grid(zes, zcs))
@@ -130,15 +131,8 @@ impl Experiment for SiMap {
             },
         )
     }
-    /// A point of the map's own (not on the fig1 grid, whose runs fig1d's spot checks
-    /// cover), with both activities on.
     fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {
-        let own = sweep(s, None).points.into_iter().find(|&(ze, zc)| {
-            ze > 0.0 && zc < 0.0 && !(fig1::PAPER_ZETA_E.contains(&ze) && fig1::PAPER_ZETA_C.contains(&zc))
-        });
-        own.and_then(|p| plan.iter().position(|c| (c.zeta_extensile, c.zeta_contractile) == p))
-            .into_iter()
-            .collect()
+        fig1::showcase_check(s, plan)
     }
     /// Claim 2's rule on every row of the map (beyond the paper's grid): where it holds.
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {

@@ -248,8 +248,10 @@ impl Experiment for Snapshots {
     fn judge(&self, _: &Table, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![])
     }
+    /// The (0.4, −0.8) snapshot, which fig3c's and fig3d's plans hold too (and the
+    /// cheapest of the three: its cluster makes the fewest T1s).
     fn spot_checks(&self, _: Scale, plan: &[RunConfig]) -> Vec<usize> {
-        position(plan, SNAPSHOTS[0])
+        position(plan, SNAPSHOTS[2])
     }
 }
 

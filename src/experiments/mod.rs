@@ -733,6 +733,23 @@ mod tests {
         }
     }
 
+    /// A spot check that finds no run re-simulates nothing of its experiment's table.
+    #[test]
+    fn every_experiment_names_spot_checks_within_its_plan() {
+        for s in [Scale::Smoke, Scale::Reduced, Scale::Full] {
+            for e in registry() {
+                let plan = e.runs(s, None);
+                let checks = e.spot_checks(s, &plan);
+                assert!(!checks.is_empty(), "{} at {s:?}: no spot check", e.name());
+                assert!(
+                    checks.iter().all(|&i| i < plan.len()),
+                    "{} at {s:?}: {checks:?}",
+                    e.name()
+                );
+            }
+        }
+    }
+
     #[test]
     fn a_scan_grows_stage_by_stage_and_verify_replays_it_from_the_committed_table() {
         let root = std::env::temp_dir().join(format!("cellsort-scan-{}", std::process::id()));
