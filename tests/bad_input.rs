@@ -433,6 +433,12 @@ fn cases() -> Vec<Case> {
             Error("`polar_angle`"),
         ),
         case(
+            "a stop when apart without a pair",
+            &[("c.toml", "initial = \"cluster\"\nstop_when_apart = true\n")],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Error("`stop_when_apart`: watches a pair: it needs initial = \"pair\""),
+        ),
+        case(
             "a bad Slurm time",
             &[],
             &["slurm", "fig1d", "--time", "1:2:3:4", "--cache", "@/c", "--dry-run"],

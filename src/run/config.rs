@@ -60,6 +60,15 @@ pub struct RunConfig {
     /// pointing away from each other).
     #[serde(skip_serializing_if = "PolarAngle::is_random")]
     pub polar_angle: PolarAngle,
+    /// End the run at the first sample where the pair (initial = "pair") no longer
+    /// shares a junction (the second population's largest cluster is one cell), rather
+    /// than at t_end: a scan for the separating force needs no more of it. Default false.
+    #[serde(skip_serializing_if = "is_false")]
+    pub stop_when_apart: bool,
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 pub(super) const DEFAULT_CLUSTER_CELLS: usize = 64;
@@ -96,6 +105,7 @@ impl Default for RunConfig {
             cluster_cells: DEFAULT_CLUSTER_CELLS,
             polar_alpha: 0.0,
             polar_angle: PolarAngle::Random,
+            stop_when_apart: false,
         }
     }
 }
@@ -224,12 +234,29 @@ mod tests {
             "{json}"
         );
         let old = RunConfig::default().canonical_json();
-        for key in ["initial", "cluster_cells", "polar_alpha", "polar_angle"] {
+        for key in [
+            "initial",
+            "cluster_cells",
+            "polar_alpha",
+            "polar_angle",
+            "stop_when_apart",
+        ] {
             assert!(!old.contains(key), "{old}");
         }
         // Read back, the canonical JSON gives the same config (and so the same key).
         let back: RunConfig = serde_json::from_str(&json).unwrap();
         assert_eq!(back, c);
+        let stop: RunConfig = toml::from_str("initial = \"pair\"\nstop_when_apart = true").unwrap();
+        assert!(stop.canonical_json().contains("\"stop_when_apart\":true"));
+        stop.validate().unwrap();
+        let err = RunConfig {
+            stop_when_apart: true,
+            ..Default::default()
+        }
+        .validate()
+        .unwrap_err()
+        .to_string();
+        assert!(err.contains("`stop_when_apart`") && err.contains("pair"), "{err}");
         let err = toml::from_str::<RunConfig>("initial = \"ring\"")
             .unwrap_err()
             .to_string();

@@ -94,11 +94,40 @@ fn initial_condition_configs() -> Vec<RunConfig> {
     ]
 }
 
+/// A pair pulled hard apart in a small passive tissue, ended when it separates
+/// (`stop_when_apart`), well before its t_end.
+pub(super) fn stop_config() -> RunConfig {
+    use super::initial::{Initial, PolarAngle};
+    RunConfig {
+        lattice: [8, 8],
+        t_end: 300.0,
+        sample_every: 1.0,
+        seed: 24,
+        zeta_extensile: 0.0,
+        zeta_contractile: -0.1,
+        initial: Initial::Pair,
+        polar_alpha: 0.3,
+        polar_angle: PolarAngle::Apart,
+        stop_when_apart: true,
+        ..RunConfig::default()
+    }
+}
+
+fn stop_when_apart(kernel: Kernel) -> Result<String> {
+    let mut h = Sha256::new();
+    hash_runs(&mut h, &[stop_config()], kernel)?;
+    Ok(hex(&h.finalize()))
+}
+
 /// A part's digest in a kernel.
 type Part = fn(Kernel) -> Result<String>;
 
 /// The guard's parts, by name, in the order the history lists them.
-const PARTS: [(&str, Part); 2] = [("core", core), ("initial-conditions", initial_conditions)];
+const PARTS: [(&str, Part); 3] = [
+    ("core", core),
+    ("initial-conditions", initial_conditions),
+    ("stop-when-apart", stop_when_apart),
+];
 
 /// Each part's digest (the sha256 of its runs' files), in the chosen kernel.
 pub fn guard_digest() -> Result<Vec<(&'static str, String)>> {

@@ -90,6 +90,12 @@ pub(super) fn validate(c: &RunConfig) -> Result<()> {
             "sets the direction of a polar force, and polar_alpha is 0",
         ));
     }
+    if c.stop_when_apart && c.initial != Initial::Pair {
+        return Err(Error::invalid(
+            "stop_when_apart",
+            "watches a pair: it needs initial = \"pair\"",
+        ));
+    }
     if c.cluster_cells != super::config::DEFAULT_CLUSTER_CELLS && c.initial != Initial::Cluster {
         return Err(Error::invalid("cluster_cells", "needs initial = \"cluster\""));
     }

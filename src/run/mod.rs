@@ -7,8 +7,8 @@
 //!   flushed as each sample is taken, so a run in progress can be plotted;
 //! - `checkpoint.json`, `checkpoint.prev.json` while the run is unfinished (see
 //!   [`checkpoint`]): running again in the same directory continues from them;
-//! - `initial_state.json`, `final_state.json`: the tissue at t = 0 and at t_end
-//!   ([`TissueState`]);
+//! - `initial_state.json`, `final_state.json`: the tissue at t = 0 and at t_end, or at
+//!   the sample where the run stopped (`stop_when_apart`) ([`TissueState`]);
 //! - `run.json`: resolved config, seed, sha256 of the config, code version, digest of
 //!   the final state, T1 counters. Written last: its presence marks a finished run.
 
@@ -145,8 +145,9 @@ trait Recorder {
     fn checkpoint(&mut self, state: &RunState) -> Result<()>;
 }
 
-/// Steps a run from its current step to the config's t_end (or, with a checkpoint, to
-/// the first event past `stop_at`), sampling on the config's schedule and
+/// Steps a run from its current step to the config's t_end (or to the first sample
+/// where its pair has separated, with `stop_when_apart`; or, with a checkpoint, to the
+/// first event past `stop_at`), sampling on the config's schedule and
 /// checkpointing every `checkpoint_every` steps. The samples and the
 /// trajectory do not depend on where the checkpoints fall: the centre tracker is
 /// updated at the same steps either way (multiples of TRACK_EVERY_STEPS and of the
@@ -186,8 +187,13 @@ fn drive(
             state.tracker.set_origin();
         }
         if step.is_multiple_of(sample_steps) || step == total {
-            recorder.sample(&sample(&state.sim, &state.tracker, &elastic))?;
+            let now = sample(&state.sim, &state.tracker, &elastic);
+            recorder.sample(&now)?;
             state.self_intersections.record(state.sim.self_intersecting_cells());
+            if config.stop_when_apart && now.largest_cluster_contractile <= 1 {
+                progress.inc(total - step);
+                break;
+            }
         }
         if step >= total {
             break;
@@ -535,4 +541,31 @@ pub fn progress_bar(steps: u64) -> ProgressBar {
         .expect("valid template"),
     );
     bar
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A run ended when its pair separates is the same run as one to t_end, up to the
+    /// first sample where they are apart.
+    #[test]
+    fn a_run_stopped_when_its_pair_separates_is_the_full_runs_prefix() {
+        let stopping = guard::stop_config();
+        let full = RunConfig {
+            stop_when_apart: false,
+            ..stopping.clone()
+        };
+        let hidden = ProgressBar::hidden();
+        let (full, stopped) = (execute(&full, &hidden).unwrap(), execute(&stopping, &hidden).unwrap());
+        let apart = full
+            .samples
+            .iter()
+            .position(|s| s.largest_cluster_contractile <= 1)
+            .expect("the pair separates");
+        assert!(apart > 0 && apart + 1 < full.samples.len(), "apart at sample {apart}");
+        assert_eq!(stopped.samples[..], full.samples[..=apart]);
+        assert_eq!(stopped.simulation.time(), full.samples[apart].t);
+        assert!(stopped.simulation.step_count() < stopping.total_steps());
+    }
 }
