@@ -96,9 +96,9 @@ fn verify_catches_tables_claims_and_runs_that_are_not_the_codes() {
         lines[row] = fields.join(",");
         lines.join("\n") + "\n"
     };
-    // A value the claims do not read, in a spot-checked run's row (the middle run):
-    // only re-simulating it shows.
-    std::fs::write(&csv, edit_cell(&csv_text, 6, "si_end_within_std", "0.5")).unwrap();
+    // A value the claims do not read, in the spot-checked run's row (the fig1a/b run,
+    // replicate 0 of (0.1, −0.4): run 9 of the smoke grid): only re-simulating it shows.
+    std::fs::write(&csv, edit_cell(&csv_text, 9, "si_end_within_std", "0.5")).unwrap();
     let e = verify_error(fig, &opts.out);
     assert!(e.contains("re-simulated gives other rows"), "{e}");
     restore();
