@@ -15,6 +15,7 @@ mod report;
 mod s1;
 mod s5;
 mod s6;
+mod s8;
 mod s9;
 mod snapshot;
 mod stats;
@@ -207,6 +208,7 @@ pub fn registry() -> Vec<&'static dyn Experiment> {
     all.push(&s1::T1Schematic);
     all.push(&s5::PolarCluster);
     all.push(&s6::PairApart);
+    all.push(&s8::AreaElasticity);
     all.push(&s9::Dispersion);
     all
 }

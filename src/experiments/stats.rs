@@ -335,6 +335,33 @@ pub fn rising(curve: &[Point], x_name: &str) -> Finding {
     Finding::new(rises && reversed.is_empty(), format!("{trend_text}; {pair_text}"))
 }
 
+/// "The curve stays about level": the change over its whole length that its trend
+/// gives (the trend per step times the steps, first point to last) has its 95 %
+/// interval inside ±tolerance. (Too few replicates to pin the trend down fails it too:
+/// "the same" must be shown, not merely not refuted.)
+pub fn level(curve: &[Point], tolerance: f64, x_name: &str) -> Finding {
+    let refs: Vec<&Point> = curve.iter().collect();
+    if let Some(f) = too_few(&refs, 3) {
+        return f;
+    }
+    let steps = (curve.len() - 1) as f64;
+    let t = trend(curve);
+    let (lo, hi) = t.interval();
+    let (lo, hi) = (lo * steps, hi * steps);
+    let means: Vec<String> = curve
+        .iter()
+        .map(|p| format!("{} at {x_name} = {}", p.describe(), p.x))
+        .collect();
+    Finding::new(
+        lo >= -tolerance && hi <= tolerance,
+        format!(
+            "change over the curve by its trend {:+.4} [{lo:+.4}, {hi:+.4}] vs within ±{tolerance}; {}",
+            t.estimate * steps,
+            means.join("; ")
+        ),
+    )
+}
+
 /// "The curve has an interior maximum": some interior point stands above both ends, each
 /// difference's one-sided test at 2.5 % / (number of interior points) (Bonferroni over
 /// which interior point it is). Reports the interior point that comes closest to (or
@@ -797,6 +824,30 @@ mod tests {
         assert_eq!(significant_reversals(&ps).len(), 1); // 0.001 ≤ 0.025/3; 0.013 > 0.025/2
         let ps = [mk(0.001), mk(0.012), mk(0.02)];
         assert_eq!(significant_reversals(&ps).len(), 3); // 0.012 ≤ 0.025/2, 0.02 ≤ 0.025/1
+    }
+
+    #[test]
+    fn a_level_curve_is_told_from_a_sloped_or_a_noisy_one() {
+        // Replicates ±0.01 about a mean that moves by `slope` per step.
+        let curve = |slope: f64, spread: f64| -> Vec<Point> {
+            (0..5)
+                .map(|k| Point {
+                    x: k as f64,
+                    values: vec![
+                        0.6 + slope * k as f64 - spread,
+                        0.6 + slope * k as f64,
+                        0.6 + slope * k as f64 + spread,
+                    ],
+                })
+                .collect()
+        };
+        assert!(level(&curve(0.0, 0.01), 0.05, "k").holds());
+        // 0.02 per step is 0.08 over the curve's four steps.
+        assert!(!level(&curve(0.02, 0.01), 0.05, "k").holds());
+        assert!(level(&curve(-0.005, 0.01), 0.05, "k").holds());
+        // Level on average but too noisy to show it within ±0.05.
+        assert!(!level(&curve(0.0, 0.2), 0.05, "k").holds());
+        assert_eq!(level(&curve(0.0, 0.01)[..2], 0.05, "k").outcome, Outcome::Undecided);
     }
 
     #[test]

@@ -1,0 +1,295 @@
+//! Reproduces Fig. S8, area elasticity: the fig1 mixture (ζe = 0.1, ζc = −0.4) with the
+//! area stiffness k_A = 1, 2, 3, 4, 5. The figure: each type's mean cell area at t_end
+//! vs k_A, and SI at t_end vs k_A (mean ± standard error over replicates). At t_end
+//! means over the final fifth of each run, as for every SI at t_end.
+//!
+//! Claim 12, "a larger k_A shrinks the area difference between the types but leaves SI
+//! about the same", in two parts over independent replicates (every (k_A, replicate)
+//! its own seed, so its own tissue; at k_A = 1 they are Fig. 1's runs of the point):
+//! - the area difference |Ā_e − Ā_c| at t_end falls with k_A (stats::rising on the
+//!   negated values: the whole-curve trend below zero and no step significantly
+//!   reversed, Holm);
+//! - SI at t_end stays level (stats::level): the change over k_A = 1 … 5 that the
+//!   whole-curve trend gives has its 95 % interval inside ±[`SAME_SI`].
+//!
+//! The reduced scale is Fig. 1's: 256 cells (16 × 16), t_end = 3×10⁴, 5 replicates per
+//! k_A (the paper: 1024 cells, 6×10⁵). What the scale changes is measured in the
+//! README's section "Area elasticity at the reduced scale (s8)".
+
+use super::fig1::{self, SHOWCASE};
+use super::stats::{final_window, level, rising, Point};
+use super::sweep::{distinct, mixture_point, replicate_index, replicate_seed, FINAL_WINDOW};
+use super::{Claim, ClaimPart, Experiment, Scale, Table};
+use crate::error::Result;
+use crate::jobs::RunData;
+use crate::plot::{panels, Legend, LinePlot, Panel, Series};
+use crate::run::RunConfig;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+const FAMILY: &str = "s8";
+/// The area stiffnesses.
+const K_AREA: &[f64] = &[1.0, 2.0, 3.0, 4.0, 5.0];
+/// "About the same": SI at t_end moves by less than this over the k_A range — the band
+/// within which fig1c calls a mixture's SI "≈ 0.5", a tenth of the way from a random
+/// mixture (0.5) to full separation (1).
+const SAME_SI: f64 = 0.05;
+
+const CLAIM_12: &str = "a larger kA shrinks the area difference between the types but leaves SI about the same";
+
+struct S8Scale {
+    replicates: usize,
+    k_area: &'static [f64],
+}
+
+fn scale(s: Scale) -> S8Scale {
+    match s {
+        Scale::Full | Scale::Reduced => S8Scale {
+            replicates: 5,
+            k_area: K_AREA,
+        },
+        Scale::Smoke => S8Scale {
+            replicates: 3,
+            k_area: &[1.0, 3.0, 5.0],
+        },
+    }
+}
+
+/// Replicate `replicate` at k_A: Fig. 1's tissue, times and activities at the scale.
+/// At Fig. 1's k_A = 1 it is Fig. 1's own run of the point (shared through the cache);
+/// every other k_A has seeds of its own.
+fn run(s: Scale, k_area: f64, replicate: usize) -> RunConfig {
+    let fig1 = fig1::sweep_over(s, None, vec![SHOWCASE]).run(SHOWCASE, replicate);
+    if k_area == fig1.k_area {
+        return fig1;
+    }
+    let point = format!("k_area={k_area} {}", mixture_point(SHOWCASE.0, SHOWCASE.1));
+    RunConfig {
+        k_area,
+        seed: replicate_seed(FAMILY, &point, replicate),
+        ..fig1
+    }
+}
+
+/// One run at t_end (each value the mean over the final fifth of the run).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct AreaRow {
+    k_area: f64,
+    replicate: usize,
+    seed: u64,
+    n_cells: usize,
+    t_end: f64,
+    si_end: f64,
+    area_extensile: f64,
+    area_contractile: f64,
+    /// |area_extensile − area_contractile|.
+    area_difference: f64,
+    final_state_sha256: String,
+}
+
+/// The curve of `value` over k_A, one point per k_A with its replicates.
+fn curve(rows: &[AreaRow], value: impl Fn(&AreaRow) -> f64) -> Vec<Point> {
+    distinct(rows, |r| r.k_area)
+        .into_iter()
+        .map(|k| Point {
+            x: k,
+            values: rows.iter().filter(|r| r.k_area == k).map(&value).collect(),
+        })
+        .collect()
+}
+
+fn mean_series(label: &str, points: &[Point]) -> Series {
+    Series {
+        label: label.into(),
+        points: points.iter().map(|p| (p.x, p.mean())).collect(),
+        errors: points.iter().map(Point::se).collect(),
+        faint: false,
+    }
+}
+
+/// Fig. S8.
+pub(super) struct AreaElasticity;
+
+impl Experiment for AreaElasticity {
+    fn name(&self) -> &'static str {
+        "s8"
+    }
+    fn caption(&self) -> &'static str {
+        "area elasticity: each type's mean cell area at t_end and SI at t_end vs k_A, for the fig1 mixture \
+         (ζe = 0.1, ζc = −0.4)"
+    }
+    fn scale_note(&self, s: Scale) -> String {
+        let (f, p) = (fig1::scale(s), scale(s));
+        format!(
+            "{} cells, t_end = {}, k_A ∈ {:?}, {} replicates per k_A — {}",
+            f.lattice[0] * f.lattice[1],
+            f.t_end,
+            p.k_area,
+            p.replicates,
+            match s {
+                Scale::Full => "the paper's sizes and times",
+                Scale::Reduced => "Fig. 1's reduced scale (README: area elasticity at the reduced scale)",
+                Scale::Smoke => "plumbing only",
+            }
+        )
+    }
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+        let p = scale(s);
+        let n = seeds.unwrap_or(p.replicates);
+        p.k_area
+            .iter()
+            .flat_map(|&k| (0..n).map(move |r| run(s, k, r)))
+            .collect()
+    }
+    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+        let c = run.config();
+        let t: Vec<f64> = run.samples.iter().map(|s| s.t).collect();
+        let at_end = |v: &dyn Fn(&crate::run::Sample) -> f64| {
+            final_window(&t, &run.samples.iter().map(v).collect::<Vec<_>>(), FINAL_WINDOW).value
+        };
+        let (e, k) = (at_end(&|s| s.area_mean_extensile), at_end(&|s| s.area_mean_contractile));
+        Ok(Table::of(&[AreaRow {
+            k_area: c.k_area,
+            replicate: replicate_index(plan, index),
+            seed: c.seed,
+            n_cells: c.lattice[0] * c.lattice[1],
+            t_end: c.t_end,
+            si_end: at_end(&|s| s.si),
+            area_extensile: e,
+            area_contractile: k,
+            area_difference: (e - k).abs(),
+            final_state_sha256: run.record.final_state_sha256.clone(),
+        }]))
+    }
+    fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
+        let rows: Vec<AreaRow> = table.records(&out.join("s8.csv"))?;
+        let n = distinct(&rows, |r| r.replicate as f64).len();
+        let r = &rows[0];
+        let areas = LinePlot {
+            title: format!(
+                "mean cell area at t_end = {} ({} cells; ± s.e. of {n})",
+                r.t_end, r.n_cells
+            ),
+            x_label: "k_A".into(),
+            y_label: "mean area".into(),
+            series: vec![
+                mean_series("extensile (ζe = 0.1)", &curve(&rows, |r| r.area_extensile)),
+                mean_series("contractile (ζc = −0.4)", &curve(&rows, |r| r.area_contractile)),
+            ],
+            dotted_y: vec![1.0],
+            y_range: None,
+            log_axes: false,
+            legend: Legend::UpperRight,
+        };
+        let si = LinePlot {
+            title: format!("SI at t_end ({} cells; ± s.e. of {n})", r.n_cells),
+            x_label: "k_A".into(),
+            y_label: "SI".into(),
+            series: vec![mean_series("SI", &curve(&rows, |r| r.si_end))],
+            dotted_y: vec![0.5],
+            y_range: Some((0.4, 1.0)),
+            log_axes: false,
+            legend: Legend::UpperRight,
+        };
+        panels(&out.join("s8.svg"), &[vec![Panel::Line(areas), Panel::Line(si)]])
+    }
+    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
+        let rows: Vec<AreaRow> = table.records(source)?;
+        let shrinking = curve(&rows, |r| -r.area_difference);
+        Ok(vec![Claim::from_parts(
+            "12",
+            CLAIM_12,
+            format!(
+                "over independent replicates, values at t_end (mean over the final fifth): the area difference \
+                 |Ā_e − Ā_c| falls with k_A (whole-curve trend of its negation above 0, no step significantly \
+                 reversed, Holm), and SI stays level: the change over the k_A range by the whole-curve trend has its \
+                 95 % interval inside ±{SAME_SI}"
+            ),
+            vec![
+                ClaimPart::of(
+                    "−|Ā_e − Ā_c| vs k_A (rising: the difference shrinks)",
+                    rising(&shrinking, "k_A"),
+                ),
+                ClaimPart::of("SI vs k_A", level(&curve(&rows, |r| r.si_end), SAME_SI, "k_A")),
+            ],
+        )])
+    }
+    /// The fig1a/b run (k_A = 1, replicate 0), Fig. 1's spot check too.
+    fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {
+        fig1::showcase_check(s, plan)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Rows of five replicates per k_A, the area difference falling by `shrink` and SI
+    /// moving by `si_step` per step of k_A.
+    fn rows(shrink: f64, si_step: f64) -> Table {
+        let rows: Vec<AreaRow> = K_AREA
+            .iter()
+            .enumerate()
+            .flat_map(|(k, &ka)| {
+                (0..5).map(move |r| {
+                    let noise = 0.002 * (r as f64 - 2.0);
+                    let difference = 0.05 - shrink * k as f64 + noise;
+                    AreaRow {
+                        k_area: ka,
+                        replicate: r,
+                        seed: r as u64,
+                        n_cells: 256,
+                        t_end: 3e4,
+                        si_end: 0.75 + si_step * k as f64 + 5.0 * noise,
+                        area_extensile: 1.0 - difference / 2.0,
+                        area_contractile: 1.0 + difference / 2.0,
+                        area_difference: difference,
+                        final_state_sha256: String::new(),
+                    }
+                })
+            })
+            .collect();
+        Table::of(&rows)
+    }
+
+    fn verdicts(table: &Table) -> Vec<super::super::Verdict> {
+        let claim = AreaElasticity.judge(table, Path::new("(test)")).unwrap().remove(0);
+        claim.parts.iter().map(|p| p.verdict).collect()
+    }
+
+    #[test]
+    fn the_claim_needs_the_difference_to_shrink_and_si_to_stay_level() {
+        use super::super::Verdict::{Fail, Pass};
+        assert_eq!(verdicts(&rows(0.01, 0.0)), [Pass, Pass]);
+        assert_eq!(verdicts(&rows(0.0, 0.0)), [Fail, Pass]);
+        // SI rising by 0.02 per step: 0.08 over the range, beyond "about the same".
+        assert_eq!(verdicts(&rows(0.01, 0.02)), [Pass, Fail]);
+    }
+
+    #[test]
+    fn every_stiffness_has_its_own_tissues_and_only_k_area_differs_from_fig1s() {
+        let plan = AreaElasticity.runs(Scale::Reduced, None);
+        assert_eq!(plan.len(), K_AREA.len() * 5);
+        let seeds: std::collections::HashSet<u64> = plan.iter().map(|c| c.seed).collect();
+        assert_eq!(seeds.len(), plan.len());
+        let fig1c = fig1::experiments()[2].runs(Scale::Reduced, None);
+        for (i, c) in plan.iter().enumerate() {
+            let (replicate, like_fig1) = (
+                i % 5,
+                RunConfig {
+                    k_area: 1.0,
+                    ..c.clone()
+                },
+            );
+            assert_eq!(like_fig1.seed == fig1c[replicate].seed, c.k_area == 1.0);
+            assert_eq!(
+                RunConfig { seed: 0, ..like_fig1 },
+                RunConfig {
+                    seed: 0,
+                    ..fig1c[replicate].clone()
+                }
+            );
+            c.validate().unwrap();
+        }
+    }
+}
