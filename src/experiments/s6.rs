@@ -3,15 +3,17 @@
 //! with a polar force α pointing away from the other along the line through their
 //! centres (`polar_angle = "apart"`). α* is the lowest α of 0, 0.01, 0.02, … that
 //! separates them by t_end — at some sample they no longer share a junction (their
-//! largest cluster is one cell). The figure: α* vs |ζc| (mean ± s.e. over replicates,
-//! pale: each replicate's scan) with the least-squares line; and the pair (α = 0.1,
-//! ζc = −0.2) at t_end with the polar (red) and the contractile (blue) forces on its
-//! vertices as arrows.
+//! largest cluster is one cell). Every run ends there (`stop_when_apart`): what comes
+//! after is not needed, and in a small box a separated cell pulled on is stretched
+//! until the run's sanity check stops it. The figure: α* vs |ζc| (mean ± s.e. over
+//! replicates, pale: each replicate's scan) with the least-squares line; and the pair
+//! (α = 0.1, ζc = −0.2) at t_end with the polar (red) and the contractile (blue) forces
+//! on its vertices as arrows.
 //!
 //! The scan: every (ζc, replicate) starts at α = 0 and, stage by stage
 //! (`Experiment::more_runs`), adds the next α until its pair separates (or α reaches
-//! the scale's `max_alpha`, reported as not separated). A replicate is its own tissue (seed); every
-//! α of its scan starts from that same tissue.
+//! the scale's `max_alpha`, reported as not separated). A replicate is its own tissue
+//! (seed); every α of its scan starts from that same tissue.
 //!
 //! Claim 10, "the separating polar activity α* grows roughly linearly with |ζc|": over
 //! the replicates' α*, the least-squares slope of α* against |ζc| has its 95 % interval
@@ -21,12 +23,13 @@
 //! "undecided", with the α* of the points that did separate.
 //!
 //! The reduced scale: 144 cells (12 × 12), t_end = 5×10³ (the paper: 1024 cells,
-//! 5×10⁴), 3 replicate scans per ζc, α up to 0.5. Scans are many short runs (one per α
-//! step), so the box and the time are cut further than in the cluster figures. The
-//! limit 0.5 is the box's: in a first scan without it, at ζc = −0.8 one replicate's pair
-//! separated at α = 0.57 and a cell of it was then stretched to 0.4 of the 12-cell box,
-//! where the run's sanity check stops it. What the box and the time change is measured
-//! in the README's section "The cluster figures at the reduced scale".
+//! 5×10⁴), 3 replicate scans per ζc, α up to 1 (as at the full scale). Scans are many
+//! short runs (one per α step), so the box and the time are cut further than in the
+//! cluster figures. Measured (README, "The cluster figures at the reduced scale"): in
+//! 256 cells to t = 10⁴, α* is the same step for ζc = 0, −0.1, −0.2, but at ζc = −0.8
+//! no replicate's pair separates up to α = 1 (0.05 steps), against α* = 0.57–0.67 in
+//! the reduced box. So at the end of the curve the reduced scale is not shown to judge
+//! the paper's tissue.
 
 use super::stats::{least_squares_slope, mean, t_quantile, Point};
 use super::sweep::{mixture_point, replicate_seed};
@@ -79,7 +82,7 @@ fn scale(s: Scale) -> S6Scale {
             t_end: 5e3,
             sample_every: 50.0,
             replicates: 3,
-            max_alpha: 0.5,
+            max_alpha: 1.0,
         },
         Scale::Smoke => S6Scale {
             lattice: [8, 8],
@@ -109,6 +112,7 @@ fn run(s: Scale, zc: f64, alpha: f64, replicate: usize) -> RunConfig {
             PolarAngle::Apart
         },
         seed: replicate_seed(FAMILY, &mixture_point(0.0, zc), replicate),
+        stop_when_apart: true,
         ..RunConfig::default()
     }
 }
