@@ -28,8 +28,9 @@
 //! cluster figures. Measured (README, "The cluster figures at the reduced scale"): in
 //! 256 cells to t = 10⁴, α* is the same step for ζc = 0, −0.1, −0.2, but at ζc = −0.8
 //! no replicate's pair separates up to α = 1 (0.05 steps), against α* = 0.57–0.67 in
-//! the reduced box. So at the end of the curve the reduced scale is not shown to judge
-//! the paper's tissue.
+//! the reduced box; at the paper's 1024 cells and t = 5×10⁴, one replicate's pair
+//! separates at α = 0.65, one does not at 0.65, and one not at 0.65, 0.8 or 1. So at
+//! the end of the curve the reduced scale is not shown to judge the paper's tissue.
 
 use super::stats::{least_squares_slope, mean, t_quantile, Point};
 use super::sweep::{mixture_point, replicate_seed};
