@@ -32,6 +32,7 @@
 //! separates at α = 0.65, one does not at 0.65, and one not at 0.65, 0.8 or 1. So at
 //! the end of the curve the reduced scale is not shown to judge the paper's tissue.
 
+use super::fig1::mean_and_error;
 use super::stats::{least_squares_slope, mean, t_quantile, Point};
 use super::sweep::{mixture_point, replicate_seed};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
@@ -386,12 +387,10 @@ impl Experiment for PairApart {
                 ..Series::default()
             });
         }
-        series.push(Series {
-            label: format!("α*, mean ± s.e. of {replicates} scans"),
-            points: points.iter().map(|p| (p.x, p.mean())).collect(),
-            errors: points.iter().map(Point::se).collect(),
-            faint: false,
-        });
+        series.push(mean_and_error(
+            format!("α*, mean ± s.e. of {replicates} scans"),
+            points.clone(),
+        ));
         let max_alpha = highest_alpha(&scans);
         let censored: Vec<(f64, f64)> = points
             .iter()

@@ -16,13 +16,13 @@
 //! k_A (the paper: 1024 cells, 6×10⁵). What the scale changes is measured in the
 //! README's section "Area elasticity at the reduced scale (s8)".
 
-use super::fig1::{self, SHOWCASE};
+use super::fig1::{self, mean_and_error, SHOWCASE};
 use super::stats::{final_window, level, rising, Point};
-use super::sweep::{distinct, mixture_point, replicate_index, replicate_seed, FINAL_WINDOW};
+use super::sweep::{distinct, mixture_point, points_of, replicate_index, replicate_seed, FINAL_WINDOW};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
-use crate::plot::{panels, Legend, LinePlot, Panel, Series};
+use crate::plot::{panels, Legend, LinePlot, Panel};
 use crate::run::RunConfig;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -89,22 +89,7 @@ struct AreaRow {
 
 /// The curve of `value` over k_A, one point per k_A with its replicates.
 fn curve(rows: &[AreaRow], value: impl Fn(&AreaRow) -> f64) -> Vec<Point> {
-    distinct(rows, |r| r.k_area)
-        .into_iter()
-        .map(|k| Point {
-            x: k,
-            values: rows.iter().filter(|r| r.k_area == k).map(&value).collect(),
-        })
-        .collect()
-}
-
-fn mean_series(label: &str, points: &[Point]) -> Series {
-    Series {
-        label: label.into(),
-        points: points.iter().map(|p| (p.x, p.mean())).collect(),
-        errors: points.iter().map(Point::se).collect(),
-        faint: false,
-    }
+    points_of(rows, |r| r.k_area, |r| value(r))
 }
 
 /// Fig. S8.
@@ -173,8 +158,8 @@ impl Experiment for AreaElasticity {
             x_label: "k_A".into(),
             y_label: "mean area".into(),
             series: vec![
-                mean_series("extensile (ζe = 0.1)", &curve(&rows, |r| r.area_extensile)),
-                mean_series("contractile (ζc = −0.4)", &curve(&rows, |r| r.area_contractile)),
+                mean_and_error("extensile (ζe = 0.1)".into(), curve(&rows, |r| r.area_extensile)),
+                mean_and_error("contractile (ζc = −0.4)".into(), curve(&rows, |r| r.area_contractile)),
             ],
             dotted_y: vec![1.0],
             y_range: None,
@@ -185,7 +170,7 @@ impl Experiment for AreaElasticity {
             title: format!("SI at t_end ({} cells; ± s.e. of {n})", r.n_cells),
             x_label: "k_A".into(),
             y_label: "SI".into(),
-            series: vec![mean_series("SI", &curve(&rows, |r| r.si_end))],
+            series: vec![mean_and_error("SI".into(), curve(&rows, |r| r.si_end))],
             dotted_y: vec![0.5],
             y_range: Some((0.4, 1.0)),
             log_axes: false,

@@ -150,15 +150,18 @@ pub fn replicate_index(plan: &[RunConfig], index: usize) -> usize {
 /// The curve of SI at t_end along one axis: the rows with `fixed(row)` true, one point
 /// per distinct `x(row)` (ascending), each holding its replicates' values.
 pub fn curve(rows: &[MixtureRow], fixed: impl Fn(&MixtureRow) -> bool, x: impl Fn(&MixtureRow) -> f64) -> Vec<Point> {
+    points_of(rows.iter().filter(|r| fixed(r)), |r| x(r), |r| r.si_end)
+}
+
+/// Any table's rows as a curve: one point per distinct `x(row)` (ascending), holding the
+/// `value(row)` of each of its rows, in row order.
+pub fn points_of<R>(rows: impl IntoIterator<Item = R>, x: impl Fn(&R) -> f64, value: impl Fn(&R) -> f64) -> Vec<Point> {
     let mut points: Vec<Point> = Vec::new();
-    for row in rows.iter().filter(|r| fixed(r)) {
-        let at = x(row);
+    for row in rows {
+        let (at, v) = (x(&row), value(&row));
         match points.iter_mut().find(|p| p.x == at) {
-            Some(p) => p.values.push(row.si_end),
-            None => points.push(Point {
-                x: at,
-                values: vec![row.si_end],
-            }),
+            Some(p) => p.values.push(v),
+            None => points.push(Point { x: at, values: vec![v] }),
         }
     }
     points.sort_by(|a, b| a.x.total_cmp(&b.x));
