@@ -47,7 +47,8 @@ pub struct RunConfig {
     // JSON at their defaults, so the runs made before they existed keep their keys.
     /// Which cells are of the second population (ζ_c): "mixture" (a random half, the
     /// default), "extensile" (none), "contractile" (all), "cluster" (the
-    /// `cluster_cells` cells nearest the box centre), "pair" (two neighbours there).
+    /// `cluster_cells` cells nearest the box centre), "pair" (two neighbours there),
+    /// "stripes" (the half nearest the vertical line through the centre: two stripes).
     #[serde(skip_serializing_if = "Initial::is_mixture")]
     pub initial: Initial,
     /// Cells of the cluster (initial = "cluster"). Default 64.

@@ -119,14 +119,35 @@ fn stop_when_apart(kernel: Kernel) -> Result<String> {
     Ok(hex(&h.finalize()))
 }
 
+/// Two stripes of opposite activity, the s7 start that no earlier part reaches.
+fn stripes_config() -> RunConfig {
+    RunConfig {
+        lattice: [8, 8],
+        t_end: 60.0,
+        sample_every: 10.0,
+        seed: 25,
+        zeta_extensile: 0.3,
+        zeta_contractile: -0.5,
+        initial: super::initial::Initial::Stripes,
+        ..RunConfig::default()
+    }
+}
+
+fn stripes(kernel: Kernel) -> Result<String> {
+    let mut h = Sha256::new();
+    hash_runs(&mut h, &[stripes_config()], kernel)?;
+    Ok(hex(&h.finalize()))
+}
+
 /// A part's digest in a kernel.
 type Part = fn(Kernel) -> Result<String>;
 
 /// The guard's parts, by name, in the order the history lists them.
-const PARTS: [(&str, Part); 3] = [
+const PARTS: [(&str, Part); 4] = [
     ("core", core),
     ("initial-conditions", initial_conditions),
     ("stop-when-apart", stop_when_apart),
+    ("stripes", stripes),
 ];
 
 /// Each part's digest (the sha256 of its runs' files), in the chosen kernel.

@@ -1,6 +1,8 @@
 //! Initial conditions: the perturbed hexagonal lattice (from the seed), then which cells
 //! are of which population and, optionally, which carry a polar force. Chosen by the
 //! run config's `initial`, `cluster_cells`, `polar_alpha` and `polar_angle`.
+//! (A disk of half the tissue, s7's separated start, is `cluster` with `cluster_cells`
+//! = n/2.)
 //!
 //! The two populations are the lattice's two cell types: the first (`CellType::EXTENSILE`,
 //! ζ = `zeta_extensile`) and the second (`CellType::CONTRACTILE`, ζ = `zeta_contractile`).
@@ -30,6 +32,10 @@ pub enum Initial {
     Cluster,
     /// The cell nearest the box centre and its neighbour nearest the centre.
     Pair,
+    /// The half of the cells (n/2) whose centres are nearest the vertical line through
+    /// the box centre: a stripe across the box, which with the rest makes two parallel
+    /// stripes of equal width (the periodic box joins the rest across its edge).
+    Stripes,
 }
 
 /// How the second population's polar forces point.
@@ -119,6 +125,7 @@ pub fn initial_tissue(config: &RunConfig, rng: &mut Pcg64) -> Result<Tissue> {
             .into_iter()
             .take(config.cluster_cells)
             .collect(),
+        Initial::Stripes => nearest(&tissue, 0..n, |d| d.x.abs()).into_iter().take(n / 2).collect(),
         Initial::Pair => {
             let first = nearest_centre(&tissue, 0..n)[0];
             let second = nearest_centre(&tissue, tissue.junction_neighbours(first).map(|c| c as usize))[0];
@@ -155,11 +162,17 @@ pub fn initial_tissue(config: &RunConfig, rng: &mut Pcg64) -> Result<Tissue> {
 
 /// `cells`, nearest the box centre first (ties by index).
 fn nearest_centre(tissue: &Tissue, cells: impl IntoIterator<Item = usize>) -> Vec<usize> {
+    nearest(tissue, cells, |d| d.norm())
+}
+
+/// `cells` ordered by `distance` of their centre's offset from the box centre (the
+/// minimum image), smallest first (ties by index).
+fn nearest(tissue: &Tissue, cells: impl IntoIterator<Item = usize>, distance: impl Fn(Vec2) -> f64) -> Vec<usize> {
     let bbox = tissue.periodic_box();
     let centre = Vec2::new(0.5 * bbox.lx, 0.5 * bbox.ly);
     let mut by_distance: Vec<(f64, usize)> = cells
         .into_iter()
-        .map(|c| (bbox.minimum_image(cell_centre(tissue, c) - centre).norm(), c))
+        .map(|c| (distance(bbox.minimum_image(cell_centre(tissue, c) - centre)), c))
         .collect();
     by_distance.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     by_distance.into_iter().map(|(_, c)| c).collect()
@@ -238,6 +251,65 @@ mod tests {
             "{farthest_in}"
         );
         assert!(inside.iter().all(|&c| t.activities()[c] == -0.3));
+    }
+
+    #[test]
+    fn stripes_are_the_half_nearest_the_centre_line_two_bands_across_the_box() {
+        let t = build(&config(Initial::Stripes));
+        let bbox = t.periodic_box();
+        let offset = |c: usize| bbox.minimum_image(cell_centre(&t, c) - Vec2::new(0.5 * bbox.lx, 0.0)).x;
+        let inside = second(&t);
+        assert_eq!(inside.len(), 128);
+        let widest_in = inside.iter().map(|&c| offset(c).abs()).fold(0.0, f64::max);
+        let nearest_out = (0..256)
+            .filter(|c| !inside.contains(c))
+            .map(|c| offset(c).abs())
+            .fold(f64::INFINITY, f64::min);
+        assert!(widest_in <= nearest_out, "{widest_in} > {nearest_out}");
+        // A band half the box wide (about a quarter of lx each side, to within a
+        // cell's half-width of 0.54), centred on the line: its mean offset is near 0.
+        assert!(
+            (widest_in - 0.25 * bbox.lx).abs() < 0.6,
+            "{widest_in} vs lx/4 = {}",
+            0.25 * bbox.lx
+        );
+        let mean_offset = inside.iter().map(|&c| offset(c)).sum::<f64>() / 128.0;
+        assert!(mean_offset.abs() < 0.1, "{mean_offset}");
+        // Each stripe is one piece spanning the box: every row of cells meets both.
+        assert_eq!(largest_cluster(&t, CellType::CONTRACTILE), 128);
+        assert_eq!(largest_cluster(&t, CellType::EXTENSILE), 128);
+        // (The lattice's rows are 0.93 apart and its perturbation 0.03: by height, every
+        // 16 cells are a row.)
+        let mut by_height: Vec<usize> = (0..256).collect();
+        by_height.sort_by(|&a, &b| cell_centre(&t, a).y.total_cmp(&cell_centre(&t, b).y));
+        for (row, cells) in by_height.chunks(16).enumerate() {
+            let n_in = cells.iter().filter(|c| inside.contains(c)).count();
+            assert!(
+                (7..=9).contains(&n_in),
+                "row {row}: {n_in} of its 16 cells in the stripe"
+            );
+        }
+        // Two straight interfaces of length ly each (a mixture's is about half its
+        // junctions): the cells at them are about 4 of every 16 in a row.
+        let unlike: usize = (0..256)
+            .filter(|&c| {
+                t.junction_neighbours(c)
+                    .any(|d| t.cell_types()[d as usize] != t.cell_types()[c])
+            })
+            .count();
+        assert!((56..=72).contains(&unlike), "{unlike} cells at an interface");
+    }
+
+    #[test]
+    fn a_disk_of_half_the_tissue_is_a_cluster_of_n_over_2() {
+        let c = RunConfig {
+            cluster_cells: 128,
+            ..config(Initial::Cluster)
+        };
+        let t = build(&c);
+        assert_eq!(second(&t).len(), 128);
+        assert_eq!(largest_cluster(&t, CellType::CONTRACTILE), 128);
+        assert_eq!(largest_cluster(&t, CellType::EXTENSILE), 128);
     }
 
     #[test]
