@@ -6,8 +6,9 @@
 //! cluster of the cluster's population — and what they read from it; it never steps a
 //! tissue.
 
-use super::stats::{mean, Point};
-use super::sweep::{replicate_index, FINAL_WINDOW};
+use super::curves::{point, Trace};
+use super::stats::Point;
+use super::sweep::replicate_index;
 use super::Table;
 use crate::jobs::RunData;
 use crate::plot::{Legend, LinePlot, Series};
@@ -58,34 +59,6 @@ pub fn cluster_rows(plan: &[RunConfig], index: usize, run: &RunData) -> Table {
     Table::of(&rows)
 }
 
-/// One run's largest-cluster size over time: (t, cells), t ascending.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Trace {
-    pub replicate: usize,
-    pub points: Vec<(f64, f64)>,
-}
-
-impl Trace {
-    /// The size at t_end: its mean over the run's final fifth (the largest cluster
-    /// jumps as fragments touch and part; the window averages that out within the run).
-    pub fn final_size(&self) -> f64 {
-        let t_end = self.points.last().map_or(0.0, |p| p.0);
-        let v: Vec<f64> = self
-            .points
-            .iter()
-            .filter(|p| p.0 >= (1.0 - FINAL_WINDOW) * t_end)
-            .map(|p| p.1)
-            .collect();
-        mean(&v)
-    }
-
-    /// The size averaged over the whole run (the area under its curve over t_end): the
-    /// sooner a cluster breaks up, the smaller.
-    pub fn mean_size(&self) -> f64 {
-        mean(&self.points.iter().map(|p| p.1).collect::<Vec<_>>())
-    }
-}
-
 /// The traces of the runs at one (bulk ζ, cluster ζ) point, one per replicate, in
 /// replicate order.
 pub fn traces(rows: &[ClusterRow], zeta_bulk: f64, zeta_cluster: f64) -> Vec<Trace> {
@@ -106,57 +79,16 @@ pub fn traces(rows: &[ClusterRow], zeta_bulk: f64, zeta_cluster: f64) -> Vec<Tra
     out
 }
 
-/// The replicates' values of one measure of their traces, as a point at `x`.
-pub fn point(traces: &[Trace], x: f64, measure: fn(&Trace) -> f64) -> Point {
-    Point {
-        x,
-        values: traces.iter().map(measure).collect(),
-    }
-}
-
-/// The mean trace of a point's replicates with its standard error at each sample
-/// (every replicate has the same schedule): (t, mean) and the errors.
-pub fn mean_trace(traces: &[Trace]) -> Vec<Point> {
-    let Some(first) = traces.first() else {
-        return Vec::new();
-    };
-    first
-        .points
-        .iter()
-        .enumerate()
-        .map(|(k, &(t, _))| Point {
-            x: t,
-            values: traces.iter().filter_map(|tr| tr.points.get(k).map(|p| p.1)).collect(),
-        })
-        .collect()
-}
-
 /// The size-at-t_end curve of the bulk ζ `zeta_bulk` over the cluster's |ζ|, one point
 /// per cluster ζ of `zeta_clusters` that has runs.
 pub fn final_curve(rows: &[ClusterRow], zeta_bulk: f64, zeta_clusters: &[f64]) -> Vec<Point> {
     let mut curve: Vec<Point> = zeta_clusters
         .iter()
-        .map(|&zc| point(&traces(rows, zeta_bulk, zc), zc.abs(), Trace::final_size))
+        .map(|&zc| point(&traces(rows, zeta_bulk, zc), zc.abs(), Trace::final_mean))
         .filter(|p| p.n() > 0)
         .collect();
     curve.sort_by(|a, b| a.x.total_cmp(&b.x));
     curve
-}
-
-/// A point's mean trace as a plotted curve, with standard-error bars on every tenth
-/// sample (so that several curves stay readable).
-pub fn mean_series(label: String, traces: &[Trace]) -> Series {
-    let mean = mean_trace(traces);
-    Series {
-        label,
-        points: mean.iter().map(|p| (p.x, p.mean())).collect(),
-        errors: mean
-            .iter()
-            .enumerate()
-            .map(|(k, p)| if k % 10 == 5 { p.se() } else { f64::NAN })
-            .collect(),
-        faint: false,
-    }
 }
 
 /// The plot of largest-cluster size vs t, from 0 to a little above the cluster's cells;
@@ -177,6 +109,7 @@ pub fn size_plot(title: String, series: Vec<Series>, cluster_cells: usize) -> Li
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::experiments::curves::mean_trace;
 
     fn row(zc: f64, replicate: usize, t: f64, size: usize) -> ClusterRow {
         ClusterRow {
@@ -194,14 +127,14 @@ mod tests {
     }
 
     #[test]
-    fn a_trace_s_final_size_is_its_last_fifth_and_its_mean_size_the_whole_run() {
+    fn a_trace_s_final_mean_is_its_last_fifth_and_its_run_mean_the_whole_run() {
         // t = 0, 10, …, 100; size 64 until t = 50, then 10: the final fifth is t ≥ 80.
         let rows: Vec<ClusterRow> = (0..=10)
             .map(|k| row(-0.1, 0, 10.0 * k as f64, if k <= 5 { 64 } else { 10 }))
             .collect();
         let t = &traces(&rows, 0.2, -0.1)[0];
-        assert_eq!(t.final_size(), 10.0);
-        assert!((t.mean_size() - (6.0 * 64.0 + 5.0 * 10.0) / 11.0).abs() < 1e-12);
+        assert_eq!(t.final_mean(), 10.0);
+        assert!((t.run_mean() - (6.0 * 64.0 + 5.0 * 10.0) / 11.0).abs() < 1e-12);
     }
 
     #[test]
@@ -219,6 +152,6 @@ mod tests {
         assert_eq!(m.len(), 3);
         assert_eq!(m[2].x, 2.0);
         assert_eq!(m[2].values, vec![62.0, 63.0]);
-        assert_eq!(point(&ts, -0.4, Trace::mean_size).values, vec![61.0, 62.0]);
+        assert_eq!(point(&ts, -0.4, Trace::run_mean).values, vec![61.0, 62.0]);
     }
 }

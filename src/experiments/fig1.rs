@@ -55,6 +55,7 @@
 //!   SI_end − SI(0) within ±0.05; a paired measure, so the seed-to-seed spread of the
 //!   random start, ≈ 0.025, does not blur it).
 
+use super::curves::mean_and_error;
 use super::snapshot::{cell_rows, tissue_of};
 use super::stats::{at_least, final_window, interior_maximum, rising, within, Point};
 use super::sweep::{curve, distinct, mixture_rows, replicate_index, MixtureRow, MixtureSweep, FINAL_WINDOW};
@@ -394,16 +395,6 @@ pub(super) fn sorted_well(end: &Point) -> ClaimPart {
 /// fig1d (SI vs ζc per ζe) or fig1e (SI vs ζe per ζc).
 struct SiGrid {
     versus_contractile: bool,
-}
-
-/// A curve drawn as its points' means with standard-error bars.
-pub(super) fn mean_and_error(label: String, points: Vec<Point>) -> Series {
-    Series {
-        label,
-        points: points.iter().map(|p| (p.x, p.mean())).collect(),
-        errors: points.iter().map(Point::se).collect(),
-        ..Series::default()
-    }
 }
 
 /// The curves of a Fig. 1 grid: SI vs ζc (x = ζc) for each ζe, or SI vs ζe for each ζc.

@@ -17,6 +17,7 @@
 //! read at t ≥ 2×10⁴ the longer runs reverse no significantly ordered pair, and from
 //! 3×10⁴ on hardly any pair is left unresolved.
 
+use super::curves::mean_and_error;
 use super::fig1::{self, interior_maximum_in_extensility, monotonic_in_contractility, sorted_well, SHOWCASE};
 use super::stats::{kendall_tau, Contrast, Point};
 use super::sweep::{curve, distinct, mixture_point, replicate_index, replicate_seed, MixtureRow, MixtureSweep};
@@ -302,7 +303,7 @@ impl Experiment for ScaleStudy {
             |title: String, x_label: &str, fixed: &dyn Fn(&MixtureRow) -> bool, x: &dyn Fn(&MixtureRow) -> f64| {
                 let series = setups(&rows)
                     .into_iter()
-                    .map(|(label, rows)| fig1::mean_and_error(label, curve(&rows, fixed, x)))
+                    .map(|(label, rows)| mean_and_error(label, curve(&rows, fixed, x)))
                     .filter(|s| s.points.len() > 1)
                     .collect();
                 LinePlot {

@@ -27,7 +27,7 @@
 //! The slope rises a little with the tissue's size (1.06 → 1.11): at 1024 cells the
 //! extensile tissue moves slightly super-diffusively over this window.
 
-use super::fig1::mean_and_error;
+use super::curves::mean_and_error;
 use super::stats::{at_least, exceeds, least_squares_slope, mean, within, Point};
 use super::sweep::replicate_seed;
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
@@ -91,24 +91,33 @@ fn scale(s: Scale) -> Fig2Scale {
 }
 
 fn plan(s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-    let p = scale(s);
-    let n = seeds.unwrap_or(p.replicates);
-    TISSUES
-        .iter()
-        .flat_map(|&(name, initial)| {
-            (0..n).map(move |r| RunConfig {
-                lattice: p.lattice,
-                t_end: p.t_end,
-                sample_every: p.sample_every,
-                msd_t0: p.t_end / 2.0,
-                initial,
-                zeta_extensile: ZETA_E,
-                zeta_contractile: ZETA_C,
-                seed: replicate_seed(FAMILY, name, r),
-                ..RunConfig::default()
-            })
-        })
+    let n = seeds.unwrap_or(scale(s).replicates);
+    (0..TISSUES.len())
+        .flat_map(|k| (0..n).map(move |r| run(s, k, r)))
         .collect()
+}
+
+/// Replicate `replicate` of the tissue `TISSUES[tissue]` at a scale.
+fn run(s: Scale, tissue: usize, replicate: usize) -> RunConfig {
+    let p = scale(s);
+    let (name, initial) = TISSUES[tissue];
+    RunConfig {
+        lattice: p.lattice,
+        t_end: p.t_end,
+        sample_every: p.sample_every,
+        msd_t0: p.t_end / 2.0,
+        initial,
+        zeta_extensile: ZETA_E,
+        zeta_contractile: ZETA_C,
+        seed: replicate_seed(FAMILY, name, replicate),
+        ..RunConfig::default()
+    }
+}
+
+/// Replicate `replicate` of the pure extensile tissue (ζ = 0.1) at a scale, with its
+/// MSD schedule: the run other experiments vary the activity of.
+pub(super) fn pure_extensile(s: Scale, replicate: usize) -> RunConfig {
+    run(s, 0, replicate)
 }
 
 /// One sample of one population's MSD.
@@ -403,10 +412,10 @@ impl Experiment for Motility {
         };
         Ok(vec![Claim::from_parts("4", CLAIM_4, rule(self.pure), parts)])
     }
-    /// The last pure contractile run (fig2a) or the last mixture run (fig2b).
+    /// The first pure extensile run (fig2a; s4's plan holds it too, so one
+    /// re-simulation checks both tables) or the last mixture run (fig2b).
     fn spot_checks(&self, _: Scale, plan: &[RunConfig]) -> Vec<usize> {
-        let per = plan.len() / TISSUES.len();
-        vec![if self.pure { 2 * per - 1 } else { plan.len() - 1 }]
+        vec![if self.pure { 0 } else { plan.len() - 1 }]
     }
 }
 

@@ -33,7 +33,8 @@
 //! break-up (at (0.4, −0.1): 34.7 cells at t_end, against 6.4 at 1024 cells), since its
 //! fragments keep meeting. README: "Fig. 3 at the reduced scale".
 
-use super::cluster::{cluster_rows, final_curve, mean_series, point, size_plot, traces, ClusterRow, Trace};
+use super::cluster::{cluster_rows, final_curve, size_plot, traces, ClusterRow};
+use super::curves::{mean_series, point, Trace};
 use super::snapshot::{cell_rows, cluster_panel, tissue_of};
 use super::stats::{exceeds, rising};
 use super::sweep::{distinct, MixtureSweep};
@@ -150,7 +151,7 @@ fn larger_with_contractility(rows: &[ClusterRow], ze: f64) -> ClaimPart {
 }
 
 fn faster_with_extensility(rows: &[ClusterRow], zc: f64) -> ClaimPart {
-    let at = |ze: f64| point(&traces(rows, ze, zc), ze, Trace::mean_size);
+    let at = |ze: f64| point(&traces(rows, ze, zc), ze, Trace::run_mean);
     ClaimPart::of(
         format!("ζc = {zc}: faster at ζe = {ZETA_E_C}"),
         exceeds(
@@ -385,7 +386,7 @@ impl Experiment for Map {
             .map(|&ze| {
                 ZETA_C
                     .iter()
-                    .map(|&zc| traces(&rows, ze, zc).first().map_or(f64::NAN, Trace::final_size))
+                    .map(|&zc| traces(&rows, ze, zc).first().map_or(f64::NAN, Trace::final_mean))
                     .collect()
             })
             .collect();

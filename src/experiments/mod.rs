@@ -6,6 +6,7 @@
 //! **Invariant:** an experiment module never computes forces or steps a tissue.
 
 mod cluster;
+mod curves;
 mod fig1;
 mod fig1_map;
 mod fig1_scale;
@@ -13,8 +14,10 @@ mod fig2;
 mod fig3;
 mod report;
 mod s1;
+mod s4;
 mod s5;
 mod s6;
+mod s7;
 mod s8;
 mod s9;
 mod snapshot;
@@ -206,8 +209,10 @@ pub fn registry() -> Vec<&'static dyn Experiment> {
     all.extend(fig2::experiments());
     all.extend(fig3::experiments());
     all.push(&s1::T1Schematic);
+    all.push(&s4::SameSign);
     all.push(&s5::PolarCluster);
     all.push(&s6::PairApart);
+    all.push(&s7::PassiveEnergy);
     all.push(&s8::AreaElasticity);
     all.push(&s9::Dispersion);
     all

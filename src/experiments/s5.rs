@@ -19,7 +19,8 @@
 //! at −0.8), every contractile point agrees within its error, and at ζc = 0 the larger
 //! tissue breaks the cluster up further (4 cells against 15), widening the contrast.
 
-use super::cluster::{cluster_rows, final_curve, mean_series, size_plot, traces, ClusterRow};
+use super::cluster::{cluster_rows, final_curve, size_plot, traces, ClusterRow};
+use super::curves::mean_series;
 use super::snapshot::{cluster_panel, polar_arrows, tissue_of};
 use super::stats::rising;
 use super::sweep::MixtureSweep;

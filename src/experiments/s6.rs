@@ -32,7 +32,7 @@
 //! separates at α = 0.65, one does not at 0.65, and one not at 0.65, 0.8 or 1. So at
 //! the end of the curve the reduced scale is not shown to judge the paper's tissue.
 
-use super::fig1::mean_and_error;
+use super::curves::mean_and_error;
 use super::stats::{least_squares_slope, mean, t_quantile, Point};
 use super::sweep::{mixture_point, replicate_seed};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};

@@ -16,7 +16,8 @@
 //! k_A (the paper: 1024 cells, 6×10⁵). What the scale changes is measured in the
 //! README's section "Area elasticity at the reduced scale (s8)".
 
-use super::fig1::{self, mean_and_error, SHOWCASE};
+use super::curves::mean_and_error;
+use super::fig1::{self, SHOWCASE};
 use super::stats::{final_window, level, rising, Point};
 use super::sweep::{distinct, mixture_point, points_of, replicate_index, replicate_seed, FINAL_WINDOW};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};

@@ -29,7 +29,8 @@
 //! extensile cluster in the bulk −0.1 holds at about 47 cells instead of breaking up
 //! further. The first two parts and the paper's time are not checked yet.
 
-use super::cluster::{cluster_rows, point, traces, ClusterRow, Trace};
+use super::cluster::{cluster_rows, traces, ClusterRow};
+use super::curves::{point, Trace};
 use super::snapshot::{cluster_panel, tissue_of};
 use super::stats::{at_least, at_most, exceeds};
 use super::sweep::{mixture_point, replicate_seed};
@@ -105,7 +106,7 @@ fn run(s: Scale, (bulk, cluster): (f64, f64), replicate: usize) -> RunConfig {
 pub(super) struct Dispersion;
 
 fn size_at(rows: &[ClusterRow], p: (f64, f64)) -> super::stats::Point {
-    point(&traces(rows, p.0, p.1), 0.0, Trace::final_size)
+    point(&traces(rows, p.0, p.1), 0.0, Trace::final_mean)
 }
 
 fn parts(rows: &[ClusterRow]) -> Vec<ClaimPart> {
@@ -206,7 +207,7 @@ impl Experiment for Dispersion {
             .iter()
             .map(|&bu| {
                 GRID.iter()
-                    .map(|&cl| traces(&rows, bu, cl).first().map_or(f64::NAN, Trace::final_size))
+                    .map(|&cl| traces(&rows, bu, cl).first().map_or(f64::NAN, Trace::final_mean))
                     .collect()
             })
             .collect();

@@ -443,6 +443,32 @@ pub fn at_least(point: &Point, threshold: f64) -> Finding {
     )
 }
 
+/// "Some point ≥ threshold": the one-sided lower bound of at least one point's mean, at
+/// level 2.5 % / (number of points) (Bonferroni over which point it is), lies above
+/// the threshold. Reports the point with the largest such bound.
+pub fn some_at_least(curve: &[Point], threshold: f64, x_name: &str) -> Finding {
+    let refs: Vec<&Point> = curve.iter().collect();
+    if let Some(f) = too_few(&refs, 1) {
+        return f;
+    }
+    let level = ONE_SIDED / curve.len() as f64;
+    let lower = |p: &Point| p.mean() - t_quantile(1.0 - level, (p.n() - 1) as f64) * p.se();
+    let best = curve
+        .iter()
+        .max_by(|a, b| lower(a).total_cmp(&lower(b)))
+        .expect("at least one point");
+    Finding::new(
+        lower(best) >= threshold,
+        format!(
+            "best at {x_name} = {}: {}, lower bound {:.3} (Bonferroni over {} points) vs ≥ {threshold}",
+            best.x,
+            best.describe(),
+            lower(best),
+            curve.len()
+        ),
+    )
+}
+
 /// "≤ threshold": the point's 95 % interval lies below the threshold.
 pub fn at_most(point: &Point, threshold: f64) -> Finding {
     if let Some(f) = too_few(&[point], 1) {
@@ -617,6 +643,21 @@ pub fn t_quantile(p: f64, df: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn some_at_least_needs_one_point_clear_of_the_threshold_after_bonferroni() {
+        let p = |x: f64, m: f64| Point {
+            x,
+            values: vec![m - 0.01, m, m + 0.01],
+        };
+        // se = 0.01/√3; t(1 − 0.025/2, 2) ≈ 6.2: a bound ≈ 0.036 below the mean.
+        assert!(some_at_least(&[p(1.0, 0.0), p(2.0, 0.1)], 0.05, "x").holds());
+        assert!(!some_at_least(&[p(1.0, 0.0), p(2.0, 0.08)], 0.05, "x").holds());
+        // One point alone is tested at the plain 2.5 % (t(0.975, 2) ≈ 4.3: 0.025 below).
+        assert!(some_at_least(&[p(2.0, 0.08)], 0.05, "x").holds());
+        let f = some_at_least(&[p(1.0, 0.0), p(2.0, 0.1)], 0.05, "x");
+        assert!(f.numbers.contains("best at x = 2"), "{}", f.numbers);
+    }
 
     #[test]
     fn a_contrast_exceeds_a_threshold_only_when_its_interval_does() {

@@ -1,0 +1,566 @@
+//! Reproduces Fig. S4, same-sign mixtures: 50:50 mixtures of two activities of one sign
+//! (or of one activity and passive cells), and the motility of pure extensile tissues.
+//! The figure: snapshots at t_end of a contractile–contractile (ζ = −0.1 / −0.4) and an
+//! extensile–passive (0.1 / 0) mixture (replicate 0); SI at t_end vs the varied
+//! activity for the contractile–passive and contractile–contractile mixtures and for the
+//! extensile–passive and extensile–extensile ones (mean ± standard error over
+//! replicates); and MSD(t − t0) of pure extensile tissues for several ζe, log–log.
+//!
+//! The mixtures are Fig. 1's sweep with the activities changed: those with a passive half
+//! are points of Fig. 1's own grid (ζe = 0 or ζc = 0), so they are its runs; those with
+//! two active halves have seeds of their own. The pure tissues are Fig. 2's (ζ = 0.1 is
+//! its run; the other ζe have seeds of their own), with its MSD origin t0 = t_end / 2.
+//!
+//! Claim 8, "contractile–contractile and contractile–passive mixtures do not sort;
+//! extensile–extensile and extensile–passive mixtures sort somewhat; pure extensile MSD
+//! grows with ζe", over independent replicates, with SI's rise SI_end − SI(0) taken per
+//! run from its own random start (SI at t_end is the mean over the final fifth):
+//! - no sorting: at every point of the two contractile curves, the rise's 95 % interval
+//!   lies within 0 ± [`MIXED_BAND`] (claim 3's rule at ζe = 0);
+//! - sorts somewhat: on each extensile curve, at some point the rise stands above
+//!   [`MIXED_BAND`] (one-sided lower bound at 2.5 % / points, Bonferroni over which point);
+//! - MSD grows: log₁₀ MSD at the last lag rises with ζe (stats::rising: the whole-curve
+//!   trend above 0 and no step significantly reversed, Holm).
+//!
+//! The reduced scale is Fig. 1's and Fig. 2's: 256 cells (16 × 16), t_end = 3×10⁴, 5
+//! replicates per point (the paper: 1024 cells, 6×10⁵). Fig. 1's scale study measures
+//! that its grid's ranking has settled by then, and Fig. 2's module doc that its MSD
+//! verdicts hold on runs twice as long and four times as large; the same-sign mixtures
+//! have no check of their own at a larger scale yet.
+
+use super::curves::mean_and_error;
+use super::fig1;
+use super::fig2;
+use super::snapshot::tissue_of;
+use super::stats::{rising, some_at_least, within, Point};
+use super::sweep::{distinct, replicate_index, replicate_seed, MixtureRow, MixtureSweep};
+use super::{Claim, ClaimPart, Experiment, Scale, Table};
+use crate::error::Result;
+use crate::jobs::RunData;
+use crate::measure::segregation_index;
+use crate::plot::{panels, Legend, LinePlot, Panel, Snapshot};
+use crate::run::initial::Initial;
+use crate::run::RunConfig;
+use crate::tissue::CellType;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+const FAMILY: &str = "s4";
+/// "Does not sort" / "sorts somewhat": SI's rise from the run's own start within /
+/// beyond this (the band within which fig1c calls a mixture's SI "≈ 0.5").
+const MIXED_BAND: f64 = 0.05;
+
+const CLAIM_8: &str = "contractile–contractile and contractile–passive mixtures do not sort; extensile–extensile and \
+     extensile–passive mixtures sort somewhat; pure extensile MSD grows with ζe";
+
+/// A curve of mixtures: one population at `partner`, the other at each of `varied`.
+struct Mixtures {
+    name: &'static str,
+    partner: f64,
+    varied: &'static [f64],
+    /// Whether the mixtures should sort somewhat (extensile) or not at all (contractile).
+    sorts: bool,
+}
+
+impl Mixtures {
+    /// The (ζe, ζc) config point: the passive or weaker partner is the first population
+    /// of a contractile curve and the second of an extensile one, so that a mixture with
+    /// passive cells is Fig. 1's grid point (0, ζc) or (ζe, 0).
+    fn point(&self, zeta: f64) -> (f64, f64) {
+        if self.sorts {
+            (zeta, self.partner)
+        } else {
+            (self.partner, zeta)
+        }
+    }
+}
+
+const CURVES: [Mixtures; 4] = [
+    Mixtures {
+        name: "contractile–passive",
+        partner: 0.0,
+        varied: &[-0.1, -0.4, -0.8],
+        sorts: false,
+    },
+    Mixtures {
+        name: "contractile–contractile",
+        partner: -0.1,
+        varied: &[-0.4, -0.8],
+        sorts: false,
+    },
+    Mixtures {
+        name: "extensile–passive",
+        partner: 0.0,
+        varied: &[0.1, 0.4, 0.8],
+        sorts: true,
+    },
+    Mixtures {
+        name: "extensile–extensile",
+        partner: 0.1,
+        varied: &[0.4, 0.8],
+        sorts: true,
+    },
+];
+/// The snapshots: (curve, varied ζ).
+const SHOWN: [(usize, f64); 2] = [(1, -0.4), (2, 0.1)];
+/// The pure extensile tissues' activities (0.1 is Fig. 2's).
+const PURE_ZETA: &[f64] = &[0.05, 0.1, 0.2, 0.4];
+
+fn replicates(s: Scale) -> usize {
+    fig1::scale(s).replicates
+}
+
+/// The activities a curve's runs take at a scale. At smoke only the weakest of each
+/// curve, and none of the extensile–extensile one: the 36-cell box cannot hold the
+/// cells that stronger activities elongate (a (0.4 / 0.1) mixture stretches one over
+/// 0.4 of the box by t = 50, which the run's sanity check stops).
+fn varied(s: Scale, curve: &Mixtures) -> &'static [f64] {
+    match s {
+        Scale::Smoke if curve.sorts && curve.partner != 0.0 => &[],
+        Scale::Smoke => &curve.varied[..1],
+        _ => curve.varied,
+    }
+}
+
+fn pure_zeta(s: Scale) -> &'static [f64] {
+    match s {
+        Scale::Smoke => &PURE_ZETA[..2],
+        _ => PURE_ZETA,
+    }
+}
+
+/// Replicate `replicate` of the mixture of curve `curve` at `zeta`.
+fn mixture_run(s: Scale, curve: &Mixtures, zeta: f64, replicate: usize) -> RunConfig {
+    let point = curve.point(zeta);
+    let fig1 = fig1::sweep_over(s, None, vec![point]);
+    if point.0 == 0.0 || point.1 == 0.0 {
+        return fig1.run(point, replicate);
+    }
+    MixtureSweep { family: FAMILY, ..fig1 }.run(point, replicate)
+}
+
+/// Replicate `replicate` of the pure extensile tissue at `zeta`.
+fn pure_run(s: Scale, zeta: f64, replicate: usize) -> RunConfig {
+    let fig2 = fig2::pure_extensile(s, replicate);
+    if zeta == fig2.zeta_extensile {
+        return fig2;
+    }
+    RunConfig {
+        zeta_extensile: zeta,
+        seed: replicate_seed(FAMILY, &format!("pure extensile zeta_extensile={zeta}"), replicate),
+        ..fig2
+    }
+}
+
+/// One row: a mixture run's SI (`lag`, `msd` NaN), or one sample of a pure run's MSD
+/// (`si_start`, `si_end` NaN).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct S4Row {
+    /// The curve's name, or `pure extensile`.
+    curve: String,
+    zeta_extensile: f64,
+    zeta_contractile: f64,
+    /// The curve's abscissa: the varied activity (a pure tissue's ζe).
+    zeta: f64,
+    replicate: usize,
+    seed: u64,
+    n_cells: usize,
+    t_end: f64,
+    si_start: f64,
+    si_end: f64,
+    /// t − t0.
+    lag: f64,
+    msd: f64,
+    final_state_sha256: String,
+}
+
+const PURE: &str = "pure extensile";
+
+/// One value per run along one curve: a point per varied ζ with its replicates.
+fn along(rows: &[S4Row], curve: &Mixtures, value: fn(&S4Row) -> f64) -> Vec<Point> {
+    curve
+        .varied
+        .iter()
+        .map(|&z| Point {
+            x: z,
+            values: rows
+                .iter()
+                .filter(|r| r.curve == curve.name && r.zeta == z)
+                .map(value)
+                .collect(),
+        })
+        .filter(|p| p.n() > 0)
+        .collect()
+}
+
+/// The rise SI_end − SI(0) along one curve.
+fn rises(rows: &[S4Row], curve: &Mixtures) -> Vec<Point> {
+    along(rows, curve, |r| r.si_end - r.si_start)
+}
+
+/// SI at t_end along one curve.
+fn si_curve(rows: &[S4Row], curve: &Mixtures) -> Vec<Point> {
+    along(rows, curve, |r| r.si_end)
+}
+
+/// The pure tissues' MSD curves at `zeta`, one per replicate: (lag, msd).
+fn msd_curves(rows: &[S4Row], zeta: f64) -> Vec<Vec<(f64, f64)>> {
+    let pure: Vec<&S4Row> = rows.iter().filter(|r| r.curve == PURE && r.zeta == zeta).collect();
+    distinct(&pure, |r| r.replicate as f64)
+        .into_iter()
+        .map(|k| {
+            pure.iter()
+                .filter(|r| r.replicate as f64 == k)
+                .map(|r| (r.lag, r.msd))
+                .collect()
+        })
+        .collect()
+}
+
+/// Fig. S4.
+pub(super) struct SameSign;
+
+impl Experiment for SameSign {
+    fn name(&self) -> &'static str {
+        "s4"
+    }
+    fn caption(&self) -> &'static str {
+        "same-sign mixtures: snapshots of (−0.1 / −0.4) and (0.1 / 0), SI at t_end of contractile–passive, \
+         contractile–contractile, extensile–passive and extensile–extensile mixtures, and the MSD of pure \
+         extensile tissues for several ζe"
+    }
+    fn scale_note(&self, s: Scale) -> String {
+        let f = fig1::scale(s);
+        format!(
+            "{} cells, t_end = {}, {} replicates per point; pure tissues with MSD from t0 = t_end / 2 — {}",
+            f.lattice[0] * f.lattice[1],
+            f.t_end,
+            replicates(s),
+            match s {
+                Scale::Full => "the paper's sizes and times",
+                Scale::Reduced => "Fig. 1's and Fig. 2's reduced scale (module doc)",
+                Scale::Smoke => "plumbing only",
+            }
+        )
+    }
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+        let n = seeds.unwrap_or(replicates(s));
+        let mixtures = CURVES.iter().flat_map(|c| {
+            varied(s, c)
+                .iter()
+                .flat_map(move |&z| (0..n).map(move |r| mixture_run(s, c, z, r)))
+        });
+        let pure = pure_zeta(s)
+            .iter()
+            .flat_map(|&z| (0..n).map(move |r| pure_run(s, z, r)));
+        mixtures.chain(pure).collect()
+    }
+    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+        let c = run.config();
+        let replicate = replicate_index(plan, index);
+        let row = |curve: &str, zeta: f64| S4Row {
+            curve: curve.into(),
+            zeta_extensile: c.zeta_extensile,
+            zeta_contractile: c.zeta_contractile,
+            zeta,
+            replicate,
+            seed: c.seed,
+            n_cells: c.lattice[0] * c.lattice[1],
+            t_end: c.t_end,
+            si_start: f64::NAN,
+            si_end: f64::NAN,
+            lag: f64::NAN,
+            msd: f64::NAN,
+            final_state_sha256: run.record.final_state_sha256.clone(),
+        };
+        if c.initial == Initial::Extensile {
+            let rows: Vec<S4Row> = run
+                .samples
+                .iter()
+                .filter(|s| s.t > c.msd_t0)
+                .map(|s| S4Row {
+                    lag: s.t - c.msd_t0,
+                    msd: s.msd,
+                    ..row(PURE, c.zeta_extensile)
+                })
+                .collect();
+            return Ok(Table::of(&rows));
+        }
+        let (curve, zeta) = CURVES
+            .iter()
+            .find_map(|m| {
+                m.varied
+                    .iter()
+                    .find(|&&z| m.point(z) == (c.zeta_extensile, c.zeta_contractile))
+                    .map(|&z| (m, z))
+            })
+            .expect("a mixture of the plan is on a curve");
+        let si = MixtureRow::of(FAMILY, run, replicate, c.t_end);
+        Ok(Table::of(&[S4Row {
+            si_start: si.si_start,
+            si_end: si.si_end,
+            ..row(curve.name, zeta)
+        }]))
+    }
+    fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
+        let rows: Vec<S4Row> = table.records(&out.join("s4.csv"))?;
+        let mut shown = Vec::new();
+        for (k, z) in SHOWN {
+            let (ze, zc) = CURVES[k].point(z);
+            if let Some(r) = runs
+                .iter()
+                .find(|r| r.config().zeta_extensile == ze && r.config().zeta_contractile == zc)
+            {
+                shown.push((tissue_of(r, &r.final_state)?, r));
+            }
+        }
+        // Two activities of one sign share a colour: the second population (the varied
+        // half) is drawn in full colour and the first pale.
+        let snapshots: Vec<Panel> = shown
+            .iter()
+            .map(|(t, r)| {
+                let c = r.config();
+                let title = format!(
+                    "{} / {}, t = {}, SI = {:.3}",
+                    c.zeta_extensile,
+                    c.zeta_contractile,
+                    r.final_state.time,
+                    segregation_index(t)
+                );
+                Panel::Tissue(if c.zeta_extensile * c.zeta_contractile > 0.0 {
+                    let second = (0..t.n_cells())
+                        .filter(|&k| t.cell_types()[k] == CellType::CONTRACTILE)
+                        .collect();
+                    Snapshot {
+                        highlight: Some(second),
+                        ..Snapshot::plain(t, format!("{title} (full colour: ζ = {})", c.zeta_contractile))
+                    }
+                } else {
+                    Snapshot::plain(t, title)
+                })
+            })
+            .collect();
+        let n = replicates_in(&rows);
+        let si_plot = |sorts: bool, x_label: &str| LinePlot {
+            title: format!("SI at t_end = {} (± s.e. of {n})", rows[0].t_end),
+            x_label: x_label.into(),
+            y_label: "SI".into(),
+            series: CURVES
+                .iter()
+                .filter(|c| c.sorts == sorts)
+                .map(|c| mean_and_error(format!("{} (partner ζ = {})", c.name, c.partner), si_curve(&rows, c)))
+                .collect(),
+            dotted_y: vec![0.5],
+            y_range: Some((0.4, 1.0)),
+            log_axes: false,
+            legend: Legend::UpperRight,
+        };
+        let msd = LinePlot {
+            title: format!("MSD of pure extensile tissues, t0 = t_end / 2 (± s.e. of {n})"),
+            x_label: "t − t0".into(),
+            y_label: "MSD".into(),
+            series: pure_present(&rows)
+                .into_iter()
+                .map(|z| {
+                    let curves = msd_curves(&rows, z);
+                    let points = curves
+                        .first()
+                        .map_or(Vec::new(), |c| c.iter().map(|p| p.0).collect::<Vec<_>>())
+                        .into_iter()
+                        .enumerate()
+                        .map(|(k, lag)| Point {
+                            x: lag,
+                            values: curves.iter().filter_map(|c| c.get(k).map(|p| p.1)).collect(),
+                        })
+                        .collect();
+                    mean_and_error(format!("ζe = {z}"), points)
+                })
+                .collect(),
+            dotted_y: Vec::new(),
+            y_range: None,
+            log_axes: true,
+            legend: Legend::UpperLeft,
+        };
+        panels(
+            &out.join("s4.svg"),
+            &[
+                snapshots,
+                vec![
+                    Panel::Line(si_plot(false, "ζ of the varied contractile half")),
+                    Panel::Line(si_plot(true, "ζ of the varied extensile half")),
+                    Panel::Line(msd),
+                ],
+            ],
+        )
+    }
+    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
+        let rows: Vec<S4Row> = table.records(source)?;
+        let mut parts = Vec::new();
+        for c in &CURVES {
+            let rise = rises(&rows, c);
+            if c.sorts {
+                parts.push(ClaimPart::of(
+                    format!("{}: sorts somewhat", c.name),
+                    some_at_least(&rise, MIXED_BAND, "ζ"),
+                ));
+            } else {
+                for p in &rise {
+                    parts.push(ClaimPart::of(
+                        format!("{}, ζ = {}: no sorting", c.name, p.x),
+                        within(p, 0.0, MIXED_BAND),
+                    ));
+                }
+            }
+        }
+        let msd: Vec<Point> = pure_present(&rows)
+            .into_iter()
+            .map(|z| Point {
+                x: z,
+                values: msd_curves(&rows, z)
+                    .iter()
+                    .filter_map(|c| c.last().map(|p| p.1.log10()))
+                    .collect(),
+            })
+            .collect();
+        parts.push(ClaimPart::of(
+            "pure extensile: log₁₀ MSD at the last lag grows with ζe",
+            rising(&msd, "ζe"),
+        ));
+        Ok(vec![Claim::from_parts(
+            "8",
+            CLAIM_8,
+            format!(
+                "over independent replicates, SI's rise SI_end − SI(0) per run from its own random start: at every \
+                 point of the contractile–passive and contractile–contractile curves its 95 % interval lies within \
+                 0 ± {MIXED_BAND}; on each of the extensile–passive and extensile–extensile curves some point's rise \
+                 has its one-sided lower bound (2.5 % / points, Bonferroni) at least {MIXED_BAND}; and the pure \
+                 extensile tissues' log₁₀ MSD at the last lag rises with ζe (whole-curve trend above 0, no step \
+                 significantly reversed, Holm)"
+            ),
+            parts,
+        )])
+    }
+    /// Replicate 0 of the pure extensile tissue at ζe = 0.1: Fig. 2's run, which fig2a
+    /// re-simulates too (one run checks both tables; the other runs' configs are checked
+    /// by their sha256, and any change to the physics changes every trajectory).
+    fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {
+        let probe = fig2::pure_extensile(s, 0);
+        plan.iter().position(|c| *c == probe).into_iter().collect()
+    }
+}
+
+/// The pure tissues' activities in the table, ascending.
+fn pure_present(rows: &[S4Row]) -> Vec<f64> {
+    let pure: Vec<&S4Row> = rows.iter().filter(|r| r.curve == PURE).collect();
+    distinct(&pure, |r| r.zeta)
+}
+
+/// How many replicates a point has (the most of any).
+fn replicates_in(rows: &[S4Row]) -> usize {
+    distinct(rows, |r| r.replicate as f64).len()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::Verdict::{Fail, Pass};
+    use super::*;
+
+    #[test]
+    fn mixtures_with_a_passive_half_are_fig1s_runs_and_the_rest_have_seeds_of_their_own() {
+        let plan = SameSign.runs(Scale::Reduced, None);
+        assert_eq!(plan.len(), (3 + 2 + 3 + 2 + 4) * 5);
+        let fig1e = fig1::experiments()[4].runs(Scale::Reduced, None);
+        let fig2a = fig2::experiments()[0].runs(Scale::Reduced, None);
+        let seeds: std::collections::HashSet<u64> = plan.iter().map(|c| c.seed).collect();
+        assert_eq!(seeds.len(), plan.len(), "distinct seeds");
+        for c in &plan {
+            c.validate().unwrap();
+            let passive_half = c.initial == Initial::Mixture && (c.zeta_extensile == 0.0 || c.zeta_contractile == 0.0);
+            assert_eq!(fig1e.contains(c), passive_half, "{c:?}");
+            let fig2s = c.initial == Initial::Extensile && c.zeta_extensile == 0.1;
+            assert_eq!(fig2a.contains(c), fig2s, "{c:?}");
+            if c.initial == Initial::Mixture {
+                assert!(c.zeta_extensile * c.zeta_contractile >= 0.0, "same sign: {c:?}");
+            }
+        }
+        assert!(plan
+            .iter()
+            .any(|c| (c.zeta_extensile, c.zeta_contractile) == (-0.1, -0.4)));
+        assert_eq!(plan.iter().filter(|c| c.initial == Initial::Extensile).count(), 4 * 5);
+    }
+
+    /// Rows of five replicates: every mixture point rising by `contractile` (the
+    /// contractile curves) or `extensile`, and pure MSD at the last lag 10^(ζe · `msd`).
+    fn table(contractile: f64, extensile: f64, msd: f64) -> Table {
+        let mut rows = Vec::new();
+        for c in &CURVES {
+            for &z in c.varied {
+                for r in 0..5 {
+                    let noise = 0.01 * (r as f64 - 2.0);
+                    let rise = if c.sorts { extensile } else { contractile };
+                    let (ze, zc) = c.point(z);
+                    rows.push(S4Row {
+                        curve: c.name.into(),
+                        zeta_extensile: ze,
+                        zeta_contractile: zc,
+                        zeta: z,
+                        replicate: r,
+                        seed: r as u64,
+                        n_cells: 256,
+                        t_end: 3e4,
+                        si_start: 0.5 + noise,
+                        si_end: 0.5 + rise + 2.0 * noise,
+                        lag: f64::NAN,
+                        msd: f64::NAN,
+                        final_state_sha256: String::new(),
+                    });
+                }
+            }
+        }
+        for &z in PURE_ZETA {
+            for r in 0..5 {
+                for lag in [100.0, 200.0] {
+                    rows.push(S4Row {
+                        curve: PURE.into(),
+                        zeta_extensile: z,
+                        zeta_contractile: -0.4,
+                        zeta: z,
+                        replicate: r,
+                        seed: r as u64,
+                        n_cells: 256,
+                        t_end: 3e4,
+                        si_start: f64::NAN,
+                        si_end: f64::NAN,
+                        lag,
+                        msd: 10f64.powf(z * msd + 0.05 * (r as f64 - 2.0)) * lag / 200.0,
+                        final_state_sha256: String::new(),
+                    });
+                }
+            }
+        }
+        Table::of(&rows)
+    }
+
+    fn verdicts(t: &Table) -> Vec<super::super::Verdict> {
+        let claim = SameSign.judge(t, Path::new("(test)")).unwrap().remove(0);
+        claim.parts.iter().map(|p| p.verdict).collect()
+    }
+
+    #[test]
+    fn contractile_mixtures_must_stay_mixed_extensile_ones_sort_and_msd_grow() {
+        // 3 + 2 no-sorting parts, 2 sorting parts, 1 MSD part.
+        assert_eq!(verdicts(&table(0.0, 0.2, 5.0)), [Pass; 8]);
+        let v = verdicts(&table(0.15, 0.2, 5.0));
+        assert_eq!(v[..5], [Fail; 5]);
+        assert_eq!(v[5..], [Pass; 3]);
+        assert_eq!(verdicts(&table(0.0, 0.0, 5.0))[5..7], [Fail; 2]);
+        assert_eq!(verdicts(&table(0.0, 0.2, 0.0))[7], Fail);
+        // The table round-trips through its CSV text with the NaN columns.
+        let t = table(0.0, 0.2, 5.0);
+        let source = Path::new("(test)");
+        let text = String::from_utf8(t.to_csv()).unwrap();
+        let back: Vec<S4Row> = Table::parse(&text, source).unwrap().records(source).unwrap();
+        assert_eq!(back.len(), t.len());
+        assert!(back[0].msd.is_nan() && back.last().unwrap().si_end.is_nan());
+    }
+}

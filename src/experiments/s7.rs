@@ -1,0 +1,481 @@
+//! Reproduces Fig. S7, the passive energy of sorted and mixed tissues: the fig1 mixture's
+//! two populations (ζe = 0.1, ζc = −0.4, half the cells each) from four starts — a random
+//! mix (Fig. 1's runs of the point), two parallel stripes, a contractile disk in an
+//! extensile bulk, and an extensile disk in a contractile bulk (the disks are the n/2
+//! cells nearest the box centre). The figure: each start at t = 0 and at t_end
+//! (replicate 0), and SI(t) and the passive energy per cell e_VM(t) / N, mean ±
+//! standard error over replicates.
+//!
+//! Claim 11, "a tissue that starts separated has a higher passive energy than one that
+//! starts mixed, and the mixed one's passive energy rises as it sorts", judged over
+//! independent replicates (distinct seeds, so distinct tissues). Every start begins from
+//! the same perturbed hexagonal lattice, whose energy does not depend on which cell is
+//! which; the activities then deform the cells within about 10³ time units (e_VM / N
+//! rises from 0.0016 to 0.0035 by t = 10³ in Fig. 1's runs), so every window below
+//! starts after the first tenth of the run ([`ONSET`]):
+//! - for each separated start, e_VM / N averaged over the run after the onset
+//!   (t ≥ t_end/10) exceeds the mixed start's (Welch, 95 % interval of the difference
+//!   above 0);
+//! - the mixed start's e_VM / N rises: its mean over the run's final fifth less its mean
+//!   over the fifth after the onset (t_end/10 … 3 t_end/10), paired per run, has its 95 %
+//!   interval above 0; the same change in the stripes start, which stays sorted, is
+//!   given beside it for comparison;
+//! - and the mixed start sorts over those same windows: SI's change, paired per run,
+//!   has its 95 % interval above 0.
+//!
+//! The reduced scale is Fig. 1's: 256 cells (16 × 16), t_end = 3×10⁴, 10 replicates per
+//! start — fig1c's 10 runs of the point are the mixed start's (the paper: 1024 cells,
+//! 6×10⁵, 20 runs). What the scale changes is measured in the README's section "Passive
+//! energy at the reduced scale (s7)".
+
+use super::curves::{mean_series, Trace};
+use super::fig1::{self, SHOWCASE};
+use super::snapshot::tissue_of;
+use super::stats::{at_least, exceeds, mean, Point};
+use super::sweep::{mixture_point, replicate_seed, FINAL_WINDOW};
+use super::{Claim, ClaimPart, Experiment, Scale, Table};
+use crate::error::Result;
+use crate::jobs::RunData;
+use crate::measure::segregation_index;
+use crate::plot::{panels, Legend, LinePlot, Panel, Snapshot};
+use crate::run::initial::Initial;
+use crate::run::RunConfig;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+const FAMILY: &str = "s7";
+/// The first fraction of a run, left out of every window: the onset of activity, in
+/// which the regular lattice's cells take their active shapes whatever the start.
+const ONSET: f64 = 0.1;
+/// e_VM / N is tabulated and judged in units of 10⁻³ (a cell's share is a few 10⁻³).
+const ENERGY_UNIT: f64 = 1e-3;
+
+const CLAIM_11: &str = "a tissue that starts separated has a higher passive energy than one that starts mixed, \
+     and the mixed one's passive energy rises as it sorts (sorting is not driven by the passive energy)";
+
+/// One of the four starts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Start {
+    Mixed,
+    Stripes,
+    ContractileDisk,
+    ExtensileDisk,
+}
+
+const STARTS: [Start; 4] = [
+    Start::Mixed,
+    Start::Stripes,
+    Start::ContractileDisk,
+    Start::ExtensileDisk,
+];
+
+impl Start {
+    fn name(self) -> &'static str {
+        match self {
+            Start::Mixed => "mixed",
+            Start::Stripes => "stripes",
+            Start::ContractileDisk => "contractile disk",
+            Start::ExtensileDisk => "extensile disk",
+        }
+    }
+
+    /// Replicate `replicate` at a scale. The mixed start is Fig. 1's run of the point;
+    /// the others have seeds of their own. A disk is the n/2 cells nearest the centre
+    /// (`cluster` with half the cells); an extensile disk swaps the two activities, so
+    /// that the disk (the second population) is the extensile one.
+    fn run(self, s: Scale, replicate: usize) -> RunConfig {
+        let fig1 = fig1::sweep_over(s, None, vec![SHOWCASE]).run(SHOWCASE, replicate);
+        let half = fig1.lattice[0] * fig1.lattice[1] / 2;
+        let (initial, cluster_cells, (ze, zc)) = match self {
+            Start::Mixed => return fig1,
+            Start::Stripes => (Initial::Stripes, fig1.cluster_cells, SHOWCASE),
+            Start::ContractileDisk => (Initial::Cluster, half, SHOWCASE),
+            Start::ExtensileDisk => (Initial::Cluster, half, (SHOWCASE.1, SHOWCASE.0)),
+        };
+        let point = format!("start={} {}", self.name(), mixture_point(ze, zc));
+        RunConfig {
+            initial,
+            cluster_cells,
+            zeta_extensile: ze,
+            zeta_contractile: zc,
+            seed: replicate_seed(FAMILY, &point, replicate),
+            ..fig1
+        }
+    }
+}
+
+fn replicates(s: Scale) -> usize {
+    match s {
+        Scale::Full => 20,
+        Scale::Reduced => fig1::scale(s).showcase_replicates,
+        Scale::Smoke => 3,
+    }
+}
+
+/// One sample of one run.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct EnergyRow {
+    start: String,
+    /// ζ of the first population (the bulk of a disk start) and of the second.
+    zeta_extensile: f64,
+    zeta_contractile: f64,
+    replicate: usize,
+    seed: u64,
+    n_cells: usize,
+    t_end: f64,
+    t: f64,
+    si: f64,
+    /// e_VM / N in units of 10⁻³.
+    energy_per_cell_e3: f64,
+    final_state_sha256: String,
+}
+
+/// The traces of one start's runs of one measure, in replicate order.
+fn traces(rows: &[EnergyRow], start: Start, value: fn(&EnergyRow) -> f64) -> Vec<Trace> {
+    let mut out: Vec<Trace> = Vec::new();
+    for r in rows.iter().filter(|r| r.start == start.name()) {
+        match out.iter_mut().find(|t| t.replicate == r.replicate) {
+            Some(t) => t.points.push((r.t, value(r))),
+            None => out.push(Trace {
+                replicate: r.replicate,
+                points: vec![(r.t, value(r))],
+            }),
+        }
+    }
+    out.sort_by_key(|t| t.replicate);
+    out
+}
+
+fn energy(r: &EnergyRow) -> f64 {
+    r.energy_per_cell_e3
+}
+
+fn si(r: &EnergyRow) -> f64 {
+    r.si
+}
+
+/// A trace's mean over the samples with `from` ≤ t / t_end ≤ `to`.
+fn window_mean(trace: &Trace, from: f64, to: f64) -> f64 {
+    let t_end = trace.points.last().map_or(0.0, |p| p.0);
+    let v: Vec<f64> = trace
+        .points
+        .iter()
+        .filter(|p| p.0 >= from * t_end && p.0 <= to * t_end)
+        .map(|p| p.1)
+        .collect();
+    mean(&v)
+}
+
+/// The replicates' means after the onset.
+fn after_onset(traces: &[Trace]) -> Point {
+    Point {
+        x: 0.0,
+        values: traces.iter().map(|t| window_mean(t, ONSET, 1.0)).collect(),
+    }
+}
+
+/// The replicates' change from the fifth after the onset to the final fifth.
+fn change(traces: &[Trace]) -> Point {
+    Point {
+        x: 0.0,
+        values: traces
+            .iter()
+            .map(|t| window_mean(t, 1.0 - FINAL_WINDOW, 1.0) - window_mean(t, ONSET, ONSET + FINAL_WINDOW))
+            .collect(),
+    }
+}
+
+/// Fig. S7.
+pub(super) struct PassiveEnergy;
+
+impl Experiment for PassiveEnergy {
+    fn name(&self) -> &'static str {
+        "s7"
+    }
+    fn caption(&self) -> &'static str {
+        "four starts of the fig1 mixture (ζe = 0.1, ζc = −0.4): random mix, two stripes, a contractile disk, an \
+         extensile disk; SI(t) and the passive energy e_VM(t) per cell"
+    }
+    fn scale_note(&self, s: Scale) -> String {
+        let f = fig1::scale(s);
+        format!(
+            "{} cells, t_end = {}, {} replicates per start — {}",
+            f.lattice[0] * f.lattice[1],
+            f.t_end,
+            replicates(s),
+            match s {
+                Scale::Full => "the paper's sizes, times and repeats",
+                Scale::Reduced => "Fig. 1's reduced scale (README: passive energy at the reduced scale)",
+                Scale::Smoke => "plumbing only",
+            }
+        )
+    }
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+        let n = seeds.unwrap_or(replicates(s));
+        STARTS
+            .iter()
+            .flat_map(|&start| (0..n).map(move |r| start.run(s, r)))
+            .collect()
+    }
+    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+        let per = plan.len() / STARTS.len();
+        let c = run.config();
+        let n_cells = c.lattice[0] * c.lattice[1];
+        let rows: Vec<EnergyRow> = run
+            .samples
+            .iter()
+            .map(|s| EnergyRow {
+                start: STARTS[index / per].name().into(),
+                zeta_extensile: c.zeta_extensile,
+                zeta_contractile: c.zeta_contractile,
+                replicate: index % per,
+                seed: c.seed,
+                n_cells,
+                t_end: c.t_end,
+                t: s.t,
+                si: s.si,
+                energy_per_cell_e3: s.energy / n_cells as f64 / ENERGY_UNIT,
+                final_state_sha256: run.record.final_state_sha256.clone(),
+            })
+            .collect();
+        Ok(Table::of(&rows))
+    }
+    fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
+        let rows: Vec<EnergyRow> = table.records(&out.join("s7.csv"))?;
+        let per = runs.len() / STARTS.len();
+        let mut shown = Vec::new();
+        for (k, start) in STARTS.iter().enumerate() {
+            let r = &runs[k * per];
+            shown.push((start, tissue_of(r, &r.initial_state)?, tissue_of(r, &r.final_state)?, r));
+        }
+        let title = |start: &Start, t: f64, si: f64| format!("{}, t = {t}, SI = {si:.3}", start.name());
+        let row = |at_end: bool| -> Vec<Panel> {
+            shown
+                .iter()
+                .map(|(start, initial, last, r)| {
+                    let (tissue, t) = if at_end {
+                        (last, r.final_state.time)
+                    } else {
+                        (initial, 0.0)
+                    };
+                    Panel::Tissue(Snapshot {
+                        directors: false,
+                        ..Snapshot::plain(tissue, title(start, t, segregation_index(tissue)))
+                    })
+                })
+                .collect()
+        };
+        let series = |value: fn(&EnergyRow) -> f64| {
+            STARTS
+                .iter()
+                .map(|&start| {
+                    let ts = traces(&rows, start, value);
+                    mean_series(format!("{} (n = {})", start.name(), ts.len()), &ts)
+                })
+                .collect()
+        };
+        let r = &rows[0];
+        let si_plot = LinePlot {
+            title: format!("SI(t), {} cells, mean ± s.e.", r.n_cells),
+            x_label: "t".into(),
+            y_label: "SI".into(),
+            series: series(si),
+            dotted_y: vec![0.5],
+            y_range: Some((0.2, 1.0)),
+            log_axes: false,
+            legend: Legend::LowerLeft,
+        };
+        // The energy's axis spans the curves after the onset (the climb from the
+        // lattice's energy would flatten them), with room below for the legend.
+        let energies = series(energy);
+        let after: Vec<f64> = energies
+            .iter()
+            .flat_map(|s| s.points.iter().filter(|p| p.0 >= ONSET * r.t_end).map(|p| p.1))
+            .collect();
+        let (lo, hi) = after.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+        let span = (hi - lo).max(1e-9);
+        let energy_plot = LinePlot {
+            title: format!(
+                "passive energy per cell, {} cells, mean ± s.e. (axis: t ≥ {})",
+                r.n_cells,
+                ONSET * r.t_end
+            ),
+            x_label: "t".into(),
+            y_label: "e_VM / N (10⁻³)".into(),
+            series: energies,
+            dotted_y: Vec::new(),
+            y_range: (!after.is_empty()).then_some((lo - 0.8 * span, hi + 0.1 * span)),
+            log_axes: false,
+            legend: Legend::LowerLeft,
+        };
+        panels(
+            &out.join("s7.svg"),
+            &[
+                row(false),
+                row(true),
+                vec![Panel::Line(si_plot), Panel::Line(energy_plot)],
+            ],
+        )
+    }
+    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
+        let rows: Vec<EnergyRow> = table.records(source)?;
+        let mixed = after_onset(&traces(&rows, Start::Mixed, energy));
+        let mut parts: Vec<ClaimPart> = STARTS[1..]
+            .iter()
+            .map(|&start| {
+                ClaimPart::of(
+                    format!("{} above mixed", start.name()),
+                    exceeds(
+                        &mixed,
+                        &after_onset(&traces(&rows, start, energy)),
+                        0.0,
+                        &format!("10³ e_VM/N after the onset, {} − mixed", start.name()),
+                    ),
+                )
+            })
+            .collect();
+        let mut rise = ClaimPart::of(
+            "mixed: e_VM rises",
+            at_least(&change(&traces(&rows, Start::Mixed, energy)), 0.0),
+        );
+        rise.numbers = format!(
+            "10³ e_VM/N final fifth − fifth after the onset: {}; stripes, for comparison: {}",
+            rise.numbers,
+            change(&traces(&rows, Start::Stripes, energy)).describe()
+        );
+        parts.push(rise);
+        let mut sorts = ClaimPart::of(
+            "mixed: SI rises meanwhile",
+            at_least(&change(&traces(&rows, Start::Mixed, si)), 0.0),
+        );
+        sorts.numbers = format!("SI final fifth − fifth after the onset: {}", sorts.numbers);
+        parts.push(sorts);
+        Ok(vec![Claim::from_parts(
+            "11",
+            CLAIM_11,
+            format!(
+                "over independent replicates, windows after the onset of activity (the first {ONSET} of the run left \
+                 out): each separated start's e_VM per cell, averaged over the rest of the run, exceeds the mixed \
+                 start's (Welch, 95 % interval of the difference above 0); the mixed start's e_VM per cell rises from \
+                 the fifth after the onset to the final fifth (paired per run, 95 % interval above 0), and so does its \
+                 SI over the same windows"
+            ),
+            parts,
+        )])
+    }
+    /// The fig1a/b run (the mixed start's replicate 0), Fig. 1's spot check too.
+    fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {
+        fig1::showcase_check(s, plan)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::Verdict::{Fail, Pass};
+    use super::*;
+
+    /// Ten replicates of each start sampled every 100 to t = 1000: e_VM / N (×10³) at
+    /// `levels` per start plus `rise` × t / t_end for the mixed start, SI from 0.6 up by
+    /// `sorts`; a replicate-dependent wobble (of the level and of the slope) gives the
+    /// spread.
+    fn table(levels: [f64; 4], rise: f64, sorts: f64) -> Table {
+        let mut rows = Vec::new();
+        for (k, start) in STARTS.iter().enumerate() {
+            for r in 0..10 {
+                let wobble = 0.02 * (r as f64 - 4.5);
+                for i in 0..=10 {
+                    let f = i as f64 / 10.0;
+                    let mixed = *start == Start::Mixed;
+                    rows.push(EnergyRow {
+                        start: start.name().into(),
+                        zeta_extensile: 0.1,
+                        zeta_contractile: -0.4,
+                        replicate: r,
+                        seed: r as u64,
+                        n_cells: 256,
+                        t_end: 1000.0,
+                        t: 1000.0 * f,
+                        si: if mixed {
+                            0.6 + sorts * f * (1.0 + wobble) + wobble
+                        } else {
+                            0.9 + wobble
+                        },
+                        energy_per_cell_e3: levels[k] + if mixed { rise * f * (1.0 + wobble) } else { 0.0 } + wobble,
+                        final_state_sha256: String::new(),
+                    });
+                }
+            }
+        }
+        Table::of(&rows)
+    }
+
+    fn verdicts(t: &Table) -> Vec<super::super::Verdict> {
+        let claim = PassiveEnergy.judge(t, Path::new("(test)")).unwrap().remove(0);
+        claim.parts.iter().map(|p| p.verdict).collect()
+    }
+
+    #[test]
+    fn each_separated_start_must_lie_above_the_mixed_one_which_must_rise_as_it_sorts() {
+        assert_eq!(verdicts(&table([3.0, 3.5, 3.5, 3.5], 0.3, 0.2)), [Pass; 5]);
+        // The extensile disk no higher than the mixed start: that part alone fails.
+        assert_eq!(
+            verdicts(&table([3.0, 3.5, 3.5, 3.0], 0.3, 0.2)),
+            [Pass, Pass, Fail, Pass, Pass]
+        );
+        // A mixed start whose energy and SI drift down a little.
+        assert_eq!(
+            verdicts(&table([3.0, 3.5, 3.5, 3.5], -0.05, -0.05)),
+            [Pass, Pass, Pass, Fail, Fail]
+        );
+    }
+
+    #[test]
+    fn windows_leave_out_the_onset() {
+        // 0, 100, …, 1000: after the onset is t ≥ 100; its first fifth 100 … 300.
+        let trace = Trace {
+            replicate: 0,
+            points: (0..=10)
+                .map(|i| (100.0 * i as f64, if i == 0 { 100.0 } else { i as f64 }))
+                .collect(),
+        };
+        assert_eq!(window_mean(&trace, ONSET, 1.0), 5.5);
+        assert_eq!(window_mean(&trace, ONSET, ONSET + FINAL_WINDOW), 2.0);
+        assert_eq!(change(&[trace]).values, vec![9.0 - 2.0]);
+    }
+
+    #[test]
+    fn the_starts_are_fig1s_mixture_and_three_separated_tissues_of_its_two_activities() {
+        let plan = PassiveEnergy.runs(Scale::Reduced, None);
+        assert_eq!(plan.len(), 4 * 10);
+        let fig1c = fig1::experiments()[2].runs(Scale::Reduced, None);
+        assert_eq!(&plan[..10], &fig1c[..]);
+        let seeds: std::collections::HashSet<u64> = plan.iter().map(|c| c.seed).collect();
+        assert_eq!(seeds.len(), plan.len(), "distinct seeds");
+        for c in &plan[10..] {
+            c.validate().unwrap();
+            let activities = [c.zeta_extensile, c.zeta_contractile];
+            assert!(activities == [0.1, -0.4] || activities == [-0.4, 0.1], "{activities:?}");
+            assert_eq!(
+                RunConfig {
+                    seed: 0,
+                    initial: Initial::Mixture,
+                    cluster_cells: 64,
+                    zeta_extensile: 0.1,
+                    zeta_contractile: -0.4,
+                    ..c.clone()
+                },
+                RunConfig {
+                    seed: 0,
+                    ..fig1c[0].clone()
+                }
+            );
+        }
+        assert!(plan[10..20].iter().all(|c| c.initial == Initial::Stripes));
+        assert!(plan[20..]
+            .iter()
+            .all(|c| c.initial == Initial::Cluster && c.cluster_cells == 128));
+        assert!(plan[30..].iter().all(|c| c.zeta_contractile == 0.1));
+    }
+}
