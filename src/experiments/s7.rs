@@ -27,7 +27,7 @@
 //! start — fig1c's 10 runs of the point are the mixed start's (the paper: 1024 cells,
 //! 6×10⁵, 20 runs). Measured at the paper's 1024 cells to the same time (README,
 //! "Passive energy at the reduced scale (s7)"; 8 replicates of the mixed and stripes
-//! starts, 3 of the disks): every part passes, each estimate with the reduced scale's
+//! starts, 5 of the disks): every part passes, each estimate with the reduced scale's
 //! sign, but the stripes' excess (0.053 against 0.097 ×10⁻³) and the mixed start's rise
 //! (0.035 against 0.069) are about half as large — the reduction judges the signs the
 //! claim is about, not their size. Runs twice as long (256 cells, 3 replicates) agree
