@@ -6,7 +6,7 @@
 //! cluster of the cluster's population — and what they read from it; it never steps a
 //! tissue.
 
-use super::curves::{point, Trace};
+use super::curves::{point, traces_of, Trace};
 use super::stats::Point;
 use super::sweep::replicate_index;
 use super::Table;
@@ -62,21 +62,12 @@ pub fn cluster_rows(plan: &[RunConfig], index: usize, run: &RunData) -> Table {
 /// The traces of the runs at one (bulk ζ, cluster ζ) point, one per replicate, in
 /// replicate order.
 pub fn traces(rows: &[ClusterRow], zeta_bulk: f64, zeta_cluster: f64) -> Vec<Trace> {
-    let mut out: Vec<Trace> = Vec::new();
-    for r in rows
-        .iter()
-        .filter(|r| r.zeta_extensile == zeta_bulk && r.zeta_contractile == zeta_cluster)
-    {
-        match out.iter_mut().find(|t| t.replicate == r.replicate) {
-            Some(t) => t.points.push((r.t, r.largest_cluster as f64)),
-            None => out.push(Trace {
-                replicate: r.replicate,
-                points: vec![(r.t, r.largest_cluster as f64)],
-            }),
-        }
-    }
-    out.sort_by_key(|t| t.replicate);
-    out
+    traces_of(
+        rows.iter()
+            .filter(|r| r.zeta_extensile == zeta_bulk && r.zeta_contractile == zeta_cluster),
+        |r| r.replicate,
+        |r| (r.t, r.largest_cluster as f64),
+    )
 }
 
 /// The size-at-t_end curve of the bulk ζ `zeta_bulk` over the cluster's |ζ|, one point

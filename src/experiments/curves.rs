@@ -17,11 +17,16 @@ impl Trace {
     /// The value at t_end: its mean over the run's final fifth (a largest cluster
     /// jumps as fragments touch and part; the window averages that out within the run).
     pub fn final_mean(&self) -> f64 {
+        self.window_mean(1.0 - FINAL_WINDOW, 1.0)
+    }
+
+    /// Its mean over the samples with `from` ≤ t / t_end ≤ `to` (t_end: the last sample's t).
+    pub fn window_mean(&self, from: f64, to: f64) -> f64 {
         let t_end = self.points.last().map_or(0.0, |p| p.0);
         let v: Vec<f64> = self
             .points
             .iter()
-            .filter(|p| p.0 >= (1.0 - FINAL_WINDOW) * t_end)
+            .filter(|p| p.0 >= from * t_end && p.0 <= to * t_end)
             .map(|p| p.1)
             .collect();
         mean(&v)
@@ -32,6 +37,28 @@ impl Trace {
     pub fn run_mean(&self) -> f64 {
         mean(&self.points.iter().map(|p| p.1).collect::<Vec<_>>())
     }
+}
+
+/// The traces of per-sample rows, one per replicate (in replicate order), each holding
+/// its rows' `sample(row)` = (t, value) in row order.
+pub fn traces_of<R>(
+    rows: impl IntoIterator<Item = R>,
+    replicate: impl Fn(&R) -> usize,
+    sample: impl Fn(&R) -> (f64, f64),
+) -> Vec<Trace> {
+    let mut out: Vec<Trace> = Vec::new();
+    for r in rows {
+        let (k, p) = (replicate(&r), sample(&r));
+        match out.iter_mut().find(|t| t.replicate == k) {
+            Some(t) => t.points.push(p),
+            None => out.push(Trace {
+                replicate: k,
+                points: vec![p],
+            }),
+        }
+    }
+    out.sort_by_key(|t| t.replicate);
+    out
 }
 
 /// The replicates' values of one measure of their traces, as a point at `x`.

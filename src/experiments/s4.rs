@@ -28,12 +28,12 @@
 //! verdicts hold on runs twice as long and four times as large; the same-sign mixtures
 //! have no check of their own at a larger scale yet.
 
-use super::curves::mean_and_error;
+use super::curves::{mean_and_error, mean_trace, point, traces_of, Trace};
 use super::fig1;
 use super::fig2;
 use super::snapshot::tissue_of;
 use super::stats::{rising, some_at_least, within, Point};
-use super::sweep::{distinct, replicate_index, replicate_seed, MixtureRow, MixtureSweep};
+use super::sweep::{distinct, points_of, replicate_index, replicate_seed, MixtureRow, MixtureSweep};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
@@ -176,21 +176,10 @@ struct S4Row {
 
 const PURE: &str = "pure extensile";
 
-/// One value per run along one curve: a point per varied ζ with its replicates.
+/// One value per run along one curve: a point per varied ζ (ascending) with its
+/// replicates.
 fn along(rows: &[S4Row], curve: &Mixtures, value: fn(&S4Row) -> f64) -> Vec<Point> {
-    curve
-        .varied
-        .iter()
-        .map(|&z| Point {
-            x: z,
-            values: rows
-                .iter()
-                .filter(|r| r.curve == curve.name && r.zeta == z)
-                .map(value)
-                .collect(),
-        })
-        .filter(|p| p.n() > 0)
-        .collect()
+    points_of(rows.iter().filter(|r| r.curve == curve.name), |r| r.zeta, |r| value(r))
 }
 
 /// The rise SI_end − SI(0) along one curve.
@@ -204,17 +193,12 @@ fn si_curve(rows: &[S4Row], curve: &Mixtures) -> Vec<Point> {
 }
 
 /// The pure tissues' MSD curves at `zeta`, one per replicate: (lag, msd).
-fn msd_curves(rows: &[S4Row], zeta: f64) -> Vec<Vec<(f64, f64)>> {
-    let pure: Vec<&S4Row> = rows.iter().filter(|r| r.curve == PURE && r.zeta == zeta).collect();
-    distinct(&pure, |r| r.replicate as f64)
-        .into_iter()
-        .map(|k| {
-            pure.iter()
-                .filter(|r| r.replicate as f64 == k)
-                .map(|r| (r.lag, r.msd))
-                .collect()
-        })
-        .collect()
+fn msd_traces(rows: &[S4Row], zeta: f64) -> Vec<Trace> {
+    traces_of(
+        rows.iter().filter(|r| r.curve == PURE && r.zeta == zeta),
+        |r| r.replicate,
+        |r| (r.lag, r.msd),
+    )
 }
 
 /// Fig. S4.
@@ -340,7 +324,7 @@ impl Experiment for SameSign {
                 })
             })
             .collect();
-        let n = replicates_in(&rows);
+        let n = distinct(&rows, |r| r.replicate as f64).len();
         let si_plot = |sorts: bool, x_label: &str| LinePlot {
             title: format!("SI at t_end = {} (± s.e. of {n})", rows[0].t_end),
             x_label: x_label.into(),
@@ -361,20 +345,7 @@ impl Experiment for SameSign {
             y_label: "MSD".into(),
             series: pure_present(&rows)
                 .into_iter()
-                .map(|z| {
-                    let curves = msd_curves(&rows, z);
-                    let points = curves
-                        .first()
-                        .map_or(Vec::new(), |c| c.iter().map(|p| p.0).collect::<Vec<_>>())
-                        .into_iter()
-                        .enumerate()
-                        .map(|(k, lag)| Point {
-                            x: lag,
-                            values: curves.iter().filter_map(|c| c.get(k).map(|p| p.1)).collect(),
-                        })
-                        .collect();
-                    mean_and_error(format!("ζe = {z}"), points)
-                })
+                .map(|z| mean_and_error(format!("ζe = {z}"), mean_trace(&msd_traces(&rows, z))))
                 .collect(),
             dotted_y: Vec::new(),
             y_range: None,
@@ -414,12 +385,10 @@ impl Experiment for SameSign {
         }
         let msd: Vec<Point> = pure_present(&rows)
             .into_iter()
-            .map(|z| Point {
-                x: z,
-                values: msd_curves(&rows, z)
-                    .iter()
-                    .filter_map(|c| c.last().map(|p| p.1.log10()))
-                    .collect(),
+            .map(|z| {
+                point(&msd_traces(&rows, z), z, |t| {
+                    t.points.last().map_or(f64::NAN, |p| p.1.log10())
+                })
             })
             .collect();
         parts.push(ClaimPart::of(
@@ -453,11 +422,6 @@ impl Experiment for SameSign {
 fn pure_present(rows: &[S4Row]) -> Vec<f64> {
     let pure: Vec<&S4Row> = rows.iter().filter(|r| r.curve == PURE).collect();
     distinct(&pure, |r| r.zeta)
-}
-
-/// How many replicates a point has (the most of any).
-fn replicates_in(rows: &[S4Row]) -> usize {
-    distinct(rows, |r| r.replicate as f64).len()
 }
 
 #[cfg(test)]

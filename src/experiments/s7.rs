@@ -33,10 +33,10 @@
 //! claim is about, not their size. Runs twice as long (256 cells, 3 replicates) agree
 //! in sign; the paper's 6×10⁵ is not checked.
 
-use super::curves::{mean_series, Trace};
+use super::curves::{mean_series, traces_of, Trace};
 use super::fig1::{self, SHOWCASE};
 use super::snapshot::tissue_of;
-use super::stats::{at_least, exceeds, mean, Point};
+use super::stats::{at_least, exceeds, Point};
 use super::sweep::{mixture_point, replicate_seed, FINAL_WINDOW};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
@@ -137,18 +137,11 @@ struct EnergyRow {
 
 /// The traces of one start's runs of one measure, in replicate order.
 fn traces(rows: &[EnergyRow], start: Start, value: fn(&EnergyRow) -> f64) -> Vec<Trace> {
-    let mut out: Vec<Trace> = Vec::new();
-    for r in rows.iter().filter(|r| r.start == start.name()) {
-        match out.iter_mut().find(|t| t.replicate == r.replicate) {
-            Some(t) => t.points.push((r.t, value(r))),
-            None => out.push(Trace {
-                replicate: r.replicate,
-                points: vec![(r.t, value(r))],
-            }),
-        }
-    }
-    out.sort_by_key(|t| t.replicate);
-    out
+    traces_of(
+        rows.iter().filter(|r| r.start == start.name()),
+        |r| r.replicate,
+        |r| (r.t, value(r)),
+    )
 }
 
 fn energy(r: &EnergyRow) -> f64 {
@@ -159,23 +152,11 @@ fn si(r: &EnergyRow) -> f64 {
     r.si
 }
 
-/// A trace's mean over the samples with `from` ≤ t / t_end ≤ `to`.
-fn window_mean(trace: &Trace, from: f64, to: f64) -> f64 {
-    let t_end = trace.points.last().map_or(0.0, |p| p.0);
-    let v: Vec<f64> = trace
-        .points
-        .iter()
-        .filter(|p| p.0 >= from * t_end && p.0 <= to * t_end)
-        .map(|p| p.1)
-        .collect();
-    mean(&v)
-}
-
 /// The replicates' means after the onset.
 fn after_onset(traces: &[Trace]) -> Point {
     Point {
         x: 0.0,
-        values: traces.iter().map(|t| window_mean(t, ONSET, 1.0)).collect(),
+        values: traces.iter().map(|t| t.window_mean(ONSET, 1.0)).collect(),
     }
 }
 
@@ -185,7 +166,7 @@ fn change(traces: &[Trace]) -> Point {
         x: 0.0,
         values: traces
             .iter()
-            .map(|t| window_mean(t, 1.0 - FINAL_WINDOW, 1.0) - window_mean(t, ONSET, ONSET + FINAL_WINDOW))
+            .map(|t| t.window_mean(1.0 - FINAL_WINDOW, 1.0) - t.window_mean(ONSET, ONSET + FINAL_WINDOW))
             .collect(),
     }
 }
@@ -445,8 +426,8 @@ mod tests {
                 .map(|i| (100.0 * i as f64, if i == 0 { 100.0 } else { i as f64 }))
                 .collect(),
         };
-        assert_eq!(window_mean(&trace, ONSET, 1.0), 5.5);
-        assert_eq!(window_mean(&trace, ONSET, ONSET + FINAL_WINDOW), 2.0);
+        assert_eq!(trace.window_mean(ONSET, 1.0), 5.5);
+        assert_eq!(trace.window_mean(ONSET, ONSET + FINAL_WINDOW), 2.0);
         assert_eq!(change(&[trace]).values, vec![9.0 - 2.0]);
     }
 
