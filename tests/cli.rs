@@ -298,3 +298,37 @@ fn export_writes_a_vtp_per_state_and_a_pvd_that_a_vtk_reader_opens() {
     let worst: f64 = fields.next().unwrap().parse().unwrap();
     assert!(worst < 1e-9, "areas from VTK's points differ by {worst}");
 }
+
+/// A run with snapshots exports each of them, and its final state when it is later
+/// than the last, in time order.
+#[test]
+fn export_of_a_run_with_snapshots_writes_one_vtp_per_snapshot_and_the_later_final_state() {
+    let dir = scratch("export-snapshots");
+    let config = dir.join("run.toml");
+    write(
+        &config,
+        "lattice = [6, 4]\nt_end = 50\nsample_every = 10\nsnapshot_every = 20\n",
+    );
+    let run = dir.join("run");
+    let o = cellsort(&[
+        "simulate",
+        "--config",
+        config.to_str().unwrap(),
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = cellsort(&["export", run.to_str().unwrap(), "--vtp"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let pvd = std::fs::read_to_string(run.join("vtk/run.pvd")).unwrap();
+    let steps: Vec<&str> = pvd
+        .lines()
+        .filter_map(|l| l.split("timestep=\"").nth(1)?.split('"').next())
+        .collect();
+    assert_eq!(steps, ["0", "20", "40", "50"], "{pvd}");
+    for file in ["state_00000", "state_00001", "state_00002", "final"] {
+        assert!(run.join(format!("vtk/{file}.vtp")).is_file(), "{file}.vtp");
+    }
+    assert!(!run.join("vtk/initial.vtp").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

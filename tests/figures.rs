@@ -174,3 +174,25 @@ fn committed_reduced_figures_verify_and_their_verdicts_are_the_snapshot() {
         insta::assert_snapshot!("claims-reduced", report);
     });
 }
+
+/// Movie S1 is not re-simulated (its spot checks are none): its committed run must end
+/// in fig1b's committed final state, which fig1b's spot check re-simulates, and its last
+/// frame must be that state.
+#[test]
+fn the_committed_movie_is_the_fig1b_run() {
+    let figures = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures");
+    let final_sha = |name: &str| -> String {
+        let text = std::fs::read_to_string(figures.join(format!("{name}.claims.json"))).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        v["runs"][0]["final_state_sha256"].as_str().unwrap().to_string()
+    };
+    let fig1b = final_sha("fig1b");
+    assert_eq!(final_sha("movie-s1"), fig1b);
+    let csv = std::fs::read_to_string(figures.join("movie-s1.csv")).unwrap();
+    let last = csv.lines().last().unwrap();
+    assert!(
+        last.ends_with(&format!(",{fig1b}")),
+        "the last frame {last} is not fig1b's state"
+    );
+    assert!(csv.lines().count() > 100, "about 120 frames");
+}

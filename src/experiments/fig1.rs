@@ -423,6 +423,24 @@ pub(super) fn grid_series(rows: &[MixtureRow], versus_contractile: bool) -> Vec<
     }
 }
 
+/// The plot of fig1d (SI vs ζc per ζe) or fig1e (SI vs ζe per ζc) from a grid's rows.
+pub(super) fn grid_plot(rows: &[MixtureRow], versus_contractile: bool) -> LinePlot {
+    let n = distinct(rows, |r| r.replicate as f64).len();
+    LinePlot {
+        title: format!(
+            "SI at t_end = {} ({} cells; mean ± s.e. of {n} replicates)",
+            rows[0].t_end, rows[0].n_cells
+        ),
+        x_label: if versus_contractile { "ζc" } else { "ζe" }.into(),
+        y_label: "SI".into(),
+        series: grid_series(rows, versus_contractile),
+        dotted_y: vec![0.5],
+        y_range: Some((0.4, 1.0)),
+        log_axes: false,
+        legend: Legend::UpperRight,
+    }
+}
+
 impl Experiment for SiGrid {
     fn name(&self) -> &'static str {
         if self.versus_contractile {
@@ -450,26 +468,9 @@ impl Experiment for SiGrid {
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let name = self.name();
         let rows: Vec<MixtureRow> = table.records(&out.join(format!("{name}.csv")))?;
-        let n = distinct(&rows, |r| r.replicate as f64).len();
         line_plot(
             &out.join(format!("{name}.svg")),
-            &LinePlot {
-                title: format!(
-                    "SI at t_end = {} ({} cells; mean ± s.e. of {n} replicates)",
-                    rows[0].t_end, rows[0].n_cells
-                ),
-                x_label: if self.versus_contractile {
-                    "ζc".into()
-                } else {
-                    "ζe".into()
-                },
-                y_label: "SI".into(),
-                series: grid_series(&rows, self.versus_contractile),
-                dotted_y: vec![0.5],
-                y_range: Some((0.4, 1.0)),
-                log_axes: false,
-                legend: Legend::UpperRight,
-            },
+            &grid_plot(&rows, self.versus_contractile),
         )
     }
     fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {

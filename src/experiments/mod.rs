@@ -12,6 +12,7 @@ mod fig1_map;
 mod fig1_scale;
 mod fig2;
 mod fig3;
+mod movie_s1;
 mod report;
 mod s1;
 mod s4;
@@ -215,6 +216,7 @@ pub fn registry() -> Vec<&'static dyn Experiment> {
     all.push(&s7::PassiveEnergy);
     all.push(&s8::AreaElasticity);
     all.push(&s9::Dispersion);
+    all.push(&movie_s1::Movie);
     all
 }
 

@@ -77,6 +77,9 @@ pub fn review_page(dir: &Path) -> Result<String> {
             f.scale_note,
             f.runs.len()
         );
+        if dir.join(format!("{name}.gif")).exists() {
+            s += &format!("\n![{name}, animated]({name}.gif)\n");
+        }
         for c in &f.claims {
             s += &format!(
                 "\n**Claim {}** {}: {}\n\nRule: {}\n\n| part | verdict | numbers |\n|---|---|---|\n",

@@ -31,6 +31,8 @@ pub struct RunData {
     pub samples: Vec<Sample>,
     pub initial_state: TissueState,
     pub final_state: TissueState,
+    /// The recorded tissue states (`snapshot_every`), in time order; none by default.
+    pub snapshots: Vec<TissueState>,
 }
 
 impl RunData {
@@ -114,11 +116,10 @@ impl Cache {
         if &record.config != config || run_key(&record.config) != key {
             return Err(invalid("run.json holds a different config than its key says".into()));
         }
-        for name in DATA_FILES {
-            let expected = record
-                .files_sha256
-                .get(name)
-                .ok_or_else(|| invalid(format!("no sha256 for {name}")))?;
+        if let Some(name) = DATA_FILES.iter().find(|n| !record.files_sha256.contains_key(**n)) {
+            return Err(invalid(format!("no sha256 for {name}")));
+        }
+        for (name, expected) in &record.files_sha256 {
             let actual = run::file_sha256(&dir.join(name)).map_err(|e| invalid(e.to_string()))?;
             if &actual != expected {
                 return Err(invalid(format!("{name} does not match its recorded sha256")));
@@ -127,12 +128,18 @@ impl Cache {
         let samples = read_samples(&dir.join("timeseries.csv")).map_err(|e| invalid(e.to_string()))?;
         let state = |name: &str| TissueState::load(&dir.join(name)).map_err(|e| invalid(e.to_string()));
         let (initial_state, final_state) = (state("initial_state.json")?, state("final_state.json")?);
+        let snapshots = record
+            .snapshot_files()
+            .into_iter()
+            .map(state)
+            .collect::<std::result::Result<_, _>>()?;
         Ok(RunData {
             key: key.to_string(),
             record,
             samples,
             initial_state,
             final_state,
+            snapshots,
         })
     }
 

@@ -1,5 +1,7 @@
-//! Drawing: line plots and tissue snapshots as SVG (plotters). Plots read recorded data
-//! only; nothing here simulates.
+//! Drawing: line plots and tissue snapshots as SVG, and tissue movies as animated GIF
+//! (plotters). Plots read recorded data only; nothing here simulates. Text is laid out
+//! (and, in a GIF, drawn) with DejaVu Sans, compiled in (`DejaVuSans.ttf`, its licence
+//! beside it), so every machine measures and draws labels alike.
 
 use crate::error::{Error, Result};
 use crate::tissue::{cell_shape, PeriodicBox, Tissue, Vec2};
@@ -7,6 +9,24 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 pub use plotters::style::RGBColor;
 use std::path::Path;
+
+/// DejaVu Sans (Bitstream Vera licence: `DejaVuSans-LICENSE.txt`).
+const FONT: &[u8] = include_bytes!("DejaVuSans.ttf");
+
+/// Registers [`FONT`] as plotters' "sans-serif", once per process.
+fn register_font() {
+    static DONE: std::sync::Once = std::sync::Once::new();
+    DONE.call_once(|| {
+        plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
+            .unwrap_or_else(|_| panic!("the compiled-in DejaVu Sans is a valid font"));
+    });
+}
+
+/// An SVG drawing of `size` pixels, to be written to `path`.
+fn svg(path: &Path, size: (u32, u32)) -> SVGBackend<'_> {
+    register_font();
+    SVGBackend::new(path, size)
+}
 
 /// Extensile cells (the ζ_e population), as in the paper: blue.
 pub const EXTENSILE_BLUE: RGBColor = RGBColor(52, 120, 198);
@@ -152,7 +172,7 @@ pub fn line_plot(path: &Path, plot: &LinePlot) -> Result<()> {
 
 /// Draws line plots side by side into one SVG file.
 pub fn line_plots(path: &Path, plots: &[LinePlot]) -> Result<()> {
-    let root = SVGBackend::new(path, (720 * plots.len() as u32, 520)).into_drawing_area();
+    let root = svg(path, (720 * plots.len() as u32, 520)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
     for (area, plot) in root.split_evenly((1, plots.len())).iter().zip(plots) {
         draw_line_plot(area, plot).map_err(|e| plot_error(path, e))?;
@@ -355,10 +375,30 @@ impl<'a> Snapshot<'a> {
 pub fn tissue_snapshot(path: &Path, tissue: &Tissue, title: &str) -> Result<()> {
     let b = tissue.periodic_box();
     let height = (780.0 * b.ly / b.lx + 70.0) as u32;
-    let root = SVGBackend::new(path, (820, height)).into_drawing_area();
+    let root = svg(path, (820, height)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
     draw_snapshot(&root, &Snapshot::plain(tissue, title)).map_err(|e| plot_error(path, e))?;
     root.present().map_err(|e| plot_error(path, e))
+}
+
+/// Draws tissue snapshots as the frames of an animated GIF, `delay_ms` apart, each
+/// `width` pixels wide (the height follows the box of the first frame's tissue).
+pub fn tissue_movie(path: &Path, frames: &[Snapshot], width: u32, delay_ms: u32) -> Result<()> {
+    register_font();
+    let Some(first) = frames.first() else {
+        return Err(plot_error(path, "a movie needs at least one frame"));
+    };
+    let b = first.tissue.periodic_box();
+    let height = ((width as f64 - 40.0) * b.ly / b.lx + 70.0) as u32;
+    let root = BitMapBackend::gif(path, (width, height), delay_ms)
+        .map_err(|e| plot_error(path, e))?
+        .into_drawing_area();
+    for frame in frames {
+        root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
+        draw_snapshot(&root, frame).map_err(|e| plot_error(path, e))?;
+        root.present().map_err(|e| plot_error(path, e))?;
+    }
+    Ok(())
 }
 
 /// A colour mixed with white: `keep` of the colour.
@@ -514,7 +554,7 @@ fn viridis(f: f64) -> RGBColor {
 /// Draws a heat map into an SVG file: one square per grid cell, labelled by its
 /// parameter values, a colour bar on the right.
 pub fn heat_map(path: &Path, map: &HeatMap) -> Result<()> {
-    let root = SVGBackend::new(path, HEAT_MAP_SIZE).into_drawing_area();
+    let root = svg(path, HEAT_MAP_SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
     draw_heat_map(&root, map).map_err(|e| plot_error(path, e))?;
     root.present().map_err(|e| plot_error(path, e))
@@ -665,7 +705,7 @@ pub fn panels(path: &Path, rows: &[Vec<Panel>]) -> Result<()> {
         .map(|r| r.iter().map(Panel::height).max().unwrap_or(0))
         .collect();
     let columns = rows.iter().map(Vec::len).max().unwrap_or(1).max(1) as u32;
-    let root = SVGBackend::new(path, (PANEL_WIDTH * columns, heights.iter().sum::<u32>().max(1))).into_drawing_area();
+    let root = svg(path, (PANEL_WIDTH * columns, heights.iter().sum::<u32>().max(1))).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let mut top = 0;
     for (row, &h) in rows.iter().zip(&heights) {

@@ -66,6 +66,12 @@ pub struct RunConfig {
     /// than at t_end: a scan for the separating force needs no more of it. Default false.
     #[serde(skip_serializing_if = "is_false")]
     pub stop_when_apart: bool,
+    /// Interval between recorded tissue states (time units; a whole multiple of
+    /// `sample_every`), written as `snapshots/state_NNNNN.json` at t = 0,
+    /// snapshot_every, 2·snapshot_every, … for movies and ParaView. Default 0: none.
+    /// Recording changes no trajectory.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub snapshot_every: f64,
 }
 
 fn is_false(b: &bool) -> bool {
@@ -107,6 +113,7 @@ impl Default for RunConfig {
             polar_alpha: 0.0,
             polar_angle: PolarAngle::Random,
             stop_when_apart: false,
+            snapshot_every: 0.0,
         }
     }
 }
@@ -152,6 +159,12 @@ impl RunConfig {
         ((self.sample_every / self.dt).round() as u64).max(1)
     }
 
+    /// Steps between recorded tissue states, or None (`snapshot_every` = 0).
+    pub fn snapshot_steps(&self) -> Option<u64> {
+        (self.snapshot_every > 0.0)
+            .then(|| self.sample_steps() * (self.snapshot_every / self.sample_every).round() as u64)
+    }
+
     pub fn validate(&self) -> Result<()> {
         self.model().validate()?;
         self.lattice_spec().validate()?;
@@ -179,6 +192,25 @@ impl RunConfig {
             return Err(Error::invalid(
                 "msd_t0",
                 format!("{} must be a non-negative number", self.msd_t0),
+            ));
+        }
+        if !(self.snapshot_every.is_finite() && self.snapshot_every >= 0.0) {
+            return Err(Error::invalid(
+                "snapshot_every",
+                format!(
+                    "{} must be a non-negative number (0: no snapshots)",
+                    self.snapshot_every
+                ),
+            ));
+        }
+        let per_sample = self.snapshot_every / self.sample_every;
+        if self.snapshot_every > 0.0 && (per_sample < 0.5 || (per_sample - per_sample.round()).abs() > 1e-9) {
+            return Err(Error::invalid(
+                "snapshot_every",
+                format!(
+                    "{} must be a whole multiple of sample_every = {} (snapshots are taken at samples)",
+                    self.snapshot_every, self.sample_every
+                ),
             ));
         }
         initial::validate(self)
@@ -241,6 +273,7 @@ mod tests {
             "polar_alpha",
             "polar_angle",
             "stop_when_apart",
+            "snapshot_every",
         ] {
             assert!(!old.contains(key), "{old}");
         }
@@ -262,6 +295,31 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("ring") && err.contains("cluster"), "{err}");
+    }
+
+    #[test]
+    fn snapshots_are_taken_at_samples_and_only_a_whole_multiple_of_their_interval_is_accepted() {
+        let c: RunConfig = toml::from_str("sample_every = 250.0\nsnapshot_every = 500.0").unwrap();
+        c.validate().unwrap();
+        assert_eq!((c.sample_steps(), c.snapshot_steps()), (25_000, Some(50_000)));
+        assert!(c.canonical_json().contains("\"snapshot_every\":500.0"));
+        assert_eq!(RunConfig::default().snapshot_steps(), None);
+        for (bad, why) in [
+            (-250.0, "non-negative"),
+            (f64::NAN, "non-negative"),
+            (375.0, "whole multiple"),
+            (100.0, "whole multiple"),
+        ] {
+            let err = RunConfig {
+                sample_every: 250.0,
+                snapshot_every: bad,
+                ..Default::default()
+            }
+            .validate()
+            .unwrap_err()
+            .to_string();
+            assert!(err.contains("`snapshot_every`") && err.contains(why), "{bad}: {err}");
+        }
     }
 
     #[test]

@@ -139,15 +139,37 @@ fn stripes(kernel: Kernel) -> Result<String> {
     Ok(hex(&h.finalize()))
 }
 
+/// A mixture recording its tissue on a schedule (`snapshot_every`), which no earlier
+/// part does, checkpointed between snapshots.
+fn snapshots_config() -> RunConfig {
+    RunConfig {
+        lattice: [8, 8],
+        t_end: 40.0,
+        sample_every: 2.5,
+        snapshot_every: 7.5,
+        seed: 26,
+        zeta_extensile: 0.3,
+        zeta_contractile: -0.5,
+        ..RunConfig::default()
+    }
+}
+
+fn snapshots(kernel: Kernel) -> Result<String> {
+    let mut h = Sha256::new();
+    hash_runs(&mut h, &[snapshots_config()], kernel)?;
+    Ok(hex(&h.finalize()))
+}
+
 /// A part's digest in a kernel.
 type Part = fn(Kernel) -> Result<String>;
 
 /// The guard's parts, by name, in the order the history lists them.
-const PARTS: [(&str, Part); 4] = [
+const PARTS: [(&str, Part); 5] = [
     ("core", core),
     ("initial-conditions", initial_conditions),
     ("stop-when-apart", stop_when_apart),
     ("stripes", stripes),
+    ("snapshots", snapshots),
 ];
 
 /// Each part's digest (the sha256 of its runs' files), in the chosen kernel.
@@ -161,7 +183,8 @@ pub fn guard_digest_in(kernel: Kernel) -> Result<Vec<(&'static str, String)>> {
 }
 
 /// Runs `configs` through the real run path (checkpointing every 333 steps, which
-/// divides no sampling interval) and hashes their files into `h`.
+/// divides no sampling interval) and hashes their files into `h` (the snapshots after
+/// the data files, where there are any).
 fn hash_runs(h: &mut Sha256, configs: &[RunConfig], kernel: Kernel) -> Result<()> {
     let stamp = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
@@ -174,8 +197,8 @@ fn hash_runs(h: &mut Sha256, configs: &[RunConfig], kernel: Kernel) -> Result<()
             kernel: Some(kernel),
             ..Default::default()
         };
-        run_in_dir(&dir, config, options, &indicatif::ProgressBar::hidden())?;
-        for name in super::DATA_FILES {
+        let record = run_in_dir(&dir, config, options, &indicatif::ProgressBar::hidden())?;
+        for name in super::DATA_FILES.into_iter().chain(record.snapshot_files()) {
             let path = dir.join(name);
             h.update(name.as_bytes());
             h.update(std::fs::read(&path).map_err(|e| Error::io(&path, e))?);

@@ -9,6 +9,8 @@
 //!   [`checkpoint`]): running again in the same directory continues from them;
 //! - `initial_state.json`, `final_state.json`: the tissue at t = 0 and at t_end, or at
 //!   the sample where the run stopped (`stop_when_apart`) ([`TissueState`]);
+//! - with `snapshot_every`, `snapshots/state_NNNNN.json`: the tissue at t = NNNNN ·
+//!   snapshot_every ([`snapshot_file`]);
 //! - `run.json`: resolved config, seed, sha256 of the config, code version, digest of
 //!   the final state, T1 counters. Written last: its presence marks a finished run.
 
@@ -108,6 +110,8 @@ pub fn start(config: &RunConfig) -> Result<RunState> {
 #[derive(Debug, Clone)]
 pub struct RunOutput {
     pub samples: Vec<Sample>,
+    /// The recorded tissue states (`snapshot_every`), in time order.
+    pub snapshots: Vec<TissueState>,
     pub initial_state: TissueState,
     pub simulation: Simulation,
 }
@@ -143,6 +147,8 @@ trait Recorder {
     /// Called at a checkpoint step, before the observers look at it, with a state that
     /// has just been checked sane.
     fn checkpoint(&mut self, state: &RunState) -> Result<()>;
+    /// The `index`-th recorded tissue state (t = index · snapshot_every).
+    fn snapshot(&mut self, index: u64, state: TissueState) -> Result<()>;
 }
 
 /// Steps a run from its current step to the config's t_end (or to the first sample
@@ -164,6 +170,7 @@ fn drive(
     let total = config.total_steps();
     let sample_steps = config.sample_steps();
     let t0_step = (config.msd_t0 / config.dt).round() as u64;
+    let snapshot_steps = config.snapshot_steps();
     let first = state.sim.step_count();
     let next_multiple = |step: u64, k: u64| (step / k + 1) * k;
     loop {
@@ -189,6 +196,9 @@ fn drive(
         if step.is_multiple_of(sample_steps) || step == total {
             let now = sample(&state.sim, &state.tracker, &elastic);
             recorder.sample(&now)?;
+            if let Some(k) = snapshot_steps.filter(|&k| step.is_multiple_of(k)) {
+                recorder.snapshot(step / k, TissueState::of(&state.sim))?;
+            }
             state.self_intersections.record(state.sim.self_intersecting_cells());
             if config.stop_when_apart && now.largest_cluster_contractile <= 1 {
                 progress.inc(total - step);
@@ -223,15 +233,23 @@ fn drive(
     state.sim.check_sane()
 }
 
-/// Keeps the samples in memory.
-struct Memory(Vec<Sample>);
+/// Keeps the samples and snapshots in memory.
+#[derive(Default)]
+struct Memory {
+    samples: Vec<Sample>,
+    snapshots: Vec<TissueState>,
+}
 
 impl Recorder for Memory {
     fn sample(&mut self, sample: &Sample) -> Result<()> {
-        self.0.push(sample.clone());
+        self.samples.push(sample.clone());
         Ok(())
     }
     fn checkpoint(&mut self, _: &RunState) -> Result<()> {
+        Ok(())
+    }
+    fn snapshot(&mut self, _: u64, state: TissueState) -> Result<()> {
+        self.snapshots.push(state);
         Ok(())
     }
 }
@@ -242,10 +260,11 @@ impl Recorder for Memory {
 pub fn execute(config: &RunConfig, progress: &ProgressBar) -> Result<RunOutput> {
     let mut state = start(config)?;
     let initial_state = TissueState::of(&state.sim);
-    let mut memory = Memory(Vec::new());
+    let mut memory = Memory::default();
     drive(config, &mut state, None, None, &mut memory, progress)?;
     Ok(RunOutput {
-        samples: memory.0,
+        samples: memory.samples,
+        snapshots: memory.snapshots,
         initial_state,
         simulation: state.sim,
     })
@@ -312,6 +331,34 @@ impl Recorder for Directory<'_> {
         let rows = std::fs::read(&ts).map_err(|e| Error::io(&ts, e))?;
         Checkpoint::of(state, &self.config_sha256, &rows, self.wall_seconds()).save(self.dir)
     }
+
+    fn snapshot(&mut self, index: u64, state: TissueState) -> Result<()> {
+        write_json(&self.dir.join(snapshot_file(index)), &state)
+    }
+}
+
+/// The file of a run's `index`-th snapshot, relative to its directory.
+pub fn snapshot_file(index: u64) -> String {
+    format!("{SNAPSHOTS}/state_{index:05}.json")
+}
+
+/// The directory of a run's snapshots.
+const SNAPSHOTS: &str = "snapshots";
+
+/// A run directory's snapshot files (relative to it), in time order.
+fn snapshot_files(dir: &Path) -> Result<Vec<String>> {
+    let path = dir.join(SNAPSHOTS);
+    if !path.exists() {
+        return Ok(Vec::new());
+    }
+    let mut names: Vec<String> = std::fs::read_dir(&path)
+        .map_err(|e| Error::io(&path, e))?
+        .map(|entry| entry.map(|e| e.file_name().to_string_lossy().into_owned()))
+        .collect::<std::io::Result<_>>()
+        .map_err(|e| Error::io(&path, e))?;
+    names.retain(|n| n.starts_with("state_") && n.ends_with(".json"));
+    names.sort();
+    Ok(names.into_iter().map(|n| format!("{SNAPSHOTS}/{n}")).collect())
 }
 
 /// Where a run in a directory starts: its last usable checkpoint, or t = 0. Says on
@@ -434,8 +481,9 @@ pub fn run_in_dir(dir: &Path, config: &RunConfig, options: RunOptions, progress:
     let wall_seconds = recorder.wall_seconds();
     write_json(&dir.join("final_state.json"), &TissueState::of(&state.sim))?;
     let mut files_sha256 = BTreeMap::new();
-    for name in DATA_FILES {
-        files_sha256.insert(name.to_string(), file_sha256(&dir.join(name))?);
+    for name in DATA_FILES.iter().map(|n| n.to_string()).chain(snapshot_files(dir)?) {
+        let sha = file_sha256(&dir.join(&name))?;
+        files_sha256.insert(name, sha);
     }
     let record = RunRecord {
         config: config.clone(),
@@ -477,8 +525,19 @@ pub struct RunRecord {
     /// in runs made before it was recorded. Speed only: every kernel gives the same bits.
     #[serde(default)]
     pub kernel: String,
-    /// sha256 of each data file written beside run.json.
+    /// sha256 of each data file written beside run.json (the snapshots included).
     pub files_sha256: BTreeMap<String, String>,
+}
+
+impl RunRecord {
+    /// The run's snapshot files (relative to its directory), in time order.
+    pub fn snapshot_files(&self) -> Vec<&str> {
+        self.files_sha256
+            .keys()
+            .map(String::as_str)
+            .filter(|n| n.starts_with(SNAPSHOTS))
+            .collect()
+    }
 }
 
 /// The data files of a run directory (besides run.json).
@@ -567,5 +626,66 @@ mod tests {
         assert_eq!(stopped.samples[..], full.samples[..=apart]);
         assert_eq!(stopped.simulation.time(), full.samples[apart].t);
         assert!(stopped.simulation.step_count() < stopping.total_steps());
+    }
+
+    /// Recording snapshots changes nothing else; they are the tissue at t = k ·
+    /// snapshot_every, the same in memory, in a run directory, and in a run stopped
+    /// twice and resumed; the record lists them with their sha256.
+    #[test]
+    fn snapshots_are_the_tissue_on_their_schedule_wherever_and_however_the_run_is_made() {
+        let plain = RunConfig {
+            lattice: [6, 6],
+            t_end: 47.0,
+            sample_every: 2.0,
+            seed: 5,
+            ..RunConfig::default()
+        };
+        let config = RunConfig {
+            snapshot_every: 10.0,
+            ..plain.clone()
+        };
+        let hidden = ProgressBar::hidden();
+        let (without, with) = (execute(&plain, &hidden).unwrap(), execute(&config, &hidden).unwrap());
+        assert_eq!(with.samples, without.samples);
+        assert_eq!(
+            tissue_digest(with.simulation.tissue()),
+            tissue_digest(without.simulation.tissue())
+        );
+        assert!(without.snapshots.is_empty());
+        let times: Vec<f64> = with.snapshots.iter().map(|s| s.time).collect();
+        assert_eq!(times, [0.0, 10.0, 20.0, 30.0, 40.0]);
+        assert_eq!(with.snapshots[0], with.initial_state);
+
+        let root = std::env::temp_dir().join(format!("cellsort-snapshots-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        let files = |dir: &Path| -> Vec<Vec<u8>> {
+            (0..5)
+                .map(|k| std::fs::read(dir.join(snapshot_file(k))).unwrap())
+                .collect()
+        };
+        let once = root.join("once");
+        let record = run_in_dir(&once, &config, RunOptions::default(), &hidden).unwrap();
+        assert_eq!(record.snapshot_files(), (0..5).map(snapshot_file).collect::<Vec<_>>());
+        for (name, state) in record.snapshot_files().iter().zip(&with.snapshots) {
+            assert_eq!(TissueState::load(&once.join(name)).unwrap(), *state);
+            assert_eq!(record.files_sha256[*name], file_sha256(&once.join(name)).unwrap());
+        }
+        // Stopped at its first events, twice, then run to the end.
+        let twice = root.join("twice");
+        let stop = RunOptions {
+            checkpoint_every: Some(1300),
+            stop_at: Some(Instant::now()),
+            ..Default::default()
+        };
+        for _ in 0..2 {
+            assert!(matches!(
+                run_in_dir(&twice, &config, stop, &hidden),
+                Err(Error::Stopped { .. })
+            ));
+        }
+        run_in_dir(&twice, &config, RunOptions::default(), &hidden).unwrap();
+        assert_eq!(files(&twice), files(&once));
+        assert!(!once.join(snapshot_file(5)).exists());
+        let _ = std::fs::remove_dir_all(&root);
     }
 }

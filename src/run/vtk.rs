@@ -9,7 +9,7 @@
 //! population), `zeta`, `area`, `perimeter`, `director` (the principal axis of Q as a
 //! unit vector, for glyphs) and `q_magnitude`.
 
-use super::TissueState;
+use super::{RunRecord, TissueState};
 use crate::error::{Error, Result};
 use crate::tissue::{cell_shape, Tissue};
 use std::path::{Path, PathBuf};
@@ -93,19 +93,49 @@ pub fn write_vtp(tissue: &Tissue, title: &str, path: &Path) -> Result<()> {
     super::write_atomic(path, &bytes)
 }
 
-/// The states a finished run recorded, in time order: (file stem, state file).
-const STATES: [(&str, &str); 2] = [("initial", "initial_state.json"), ("final", "final_state.json")];
+/// The states a finished run recorded, in time order: (file stem, state file). With
+/// snapshots (`snapshot_every`), they and the final state if it is later; else the
+/// initial and final states.
+fn recorded_states(record: &RunRecord) -> Vec<(String, String)> {
+    let snapshots = record.snapshot_files();
+    let mut states: Vec<(String, String)> = if snapshots.is_empty() {
+        vec![("initial".into(), "initial_state.json".into())]
+    } else {
+        snapshots
+            .iter()
+            .map(|f| {
+                let stem = Path::new(f)
+                    .file_stem()
+                    .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+                (stem, f.to_string())
+            })
+            .collect()
+    };
+    let last_snapshot_step = record.config.snapshot_steps().map(|k| k * (snapshots.len() as u64 - 1));
+    if snapshots.is_empty() || last_snapshot_step.is_some_and(|s| s < record.steps) {
+        states.push(("final".into(), "final_state.json".into()));
+    }
+    states
+}
 
-/// Exports the finished run in `run_dir` into `out` (created): `initial.vtp`,
-/// `final.vtp` and `run.pvd` (their times). Refuses a directory that is not a finished
-/// run, and an `out` that already holds an export. Returns the files written.
+/// Exports the finished run in `run_dir` into `out` (created): one `.vtp` per recorded
+/// state (`initial.vtp` and `final.vtp`, or with snapshots `state_NNNNN.vtp` and, if
+/// later than the last, `final.vtp`) and `run.pvd` (their times). Refuses a directory
+/// that is not a finished run, and an `out` that already holds an export. Returns the
+/// files written.
 pub fn export_run(run_dir: &Path, out: &Path) -> Result<Vec<PathBuf>> {
-    if !run_dir.join("run.json").is_file() {
+    let record_path = run_dir.join("run.json");
+    if !record_path.is_file() {
         return Err(Error::invalid(
             "RUN_DIR",
             format!("{} is not a finished run (no run.json)", run_dir.display()),
         ));
     }
+    let text = std::fs::read_to_string(&record_path).map_err(|e| Error::io(&record_path, e))?;
+    let record: RunRecord = serde_json::from_str(&text).map_err(|e| Error::BadData {
+        path: record_path.clone(),
+        message: format!("not a run record: {e}"),
+    })?;
     let pvd = out.join("run.pvd");
     if pvd.exists() {
         return Err(Error::invalid(
@@ -120,8 +150,8 @@ pub fn export_run(run_dir: &Path, out: &Path) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let mut written = Vec::new();
     let mut entries = String::new();
-    for (stem, file) in STATES {
-        let path = run_dir.join(file);
+    for (stem, file) in recorded_states(&record) {
+        let path = run_dir.join(&file);
         let state = TissueState::load(&path)?;
         let tissue = state.to_tissue().map_err(|e| Error::BadData {
             path: path.clone(),
