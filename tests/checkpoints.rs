@@ -164,6 +164,7 @@ fn a_run_killed_six_times_ends_bit_identical_to_one_never_interrupted() {
     let o = simulate(&config, &out, Some(EVERY)).output().unwrap();
     assert!(!o.status.success() && stderr(&o).contains("already holds finished results"));
     assert_eq!(record(&out)["final_state_sha256"], b["final_state_sha256"]);
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -211,4 +212,5 @@ fn a_figure_killed_in_a_cache_run_resumes_it() {
         std::fs::read(dir.join("resumed/fig1c.csv")).unwrap(),
         std::fs::read(dir.join("fresh/fig1c.csv")).unwrap()
     );
+    let _ = std::fs::remove_dir_all(&dir);
 }

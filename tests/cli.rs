@@ -84,6 +84,7 @@ fn simulate_writes_its_three_files_and_refuses_to_overwrite() {
         std::fs::read(out.join("run.json")).unwrap(),
         "finished results untouched"
     );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -100,6 +101,7 @@ fn verify_accepts_a_figure_of_this_code_and_names_what_is_wrong_otherwise() {
     let o = cellsort(&["verify", "fig1d", "--figures", figs]);
     assert!(!o.status.success());
     assert!(stderr(&o).contains("made at scale smoke"), "{}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// One binary, every kernel: each kernel this CPU has ends the benchmark's T1-heavy
@@ -254,11 +256,11 @@ for c in range(pd.GetNumberOfCells()):
 print(pd.GetNumberOfCells(), worst)
 "#;
 
-#[test]
-fn export_writes_a_vtp_per_state_and_a_pvd_that_a_vtk_reader_opens() {
-    let dir = scratch("export");
+/// Simulates the run of config text `toml` into `dir/run` and exports it (both must
+/// succeed); returns the run's directory.
+fn simulated_and_exported(dir: &Path, toml: &str) -> PathBuf {
     let config = dir.join("run.toml");
-    write(&config, "lattice = [8, 6]\nt_end = 30\nsample_every = 10\n");
+    write(&config, toml);
     let run = dir.join("run");
     let o = cellsort(&[
         "simulate",
@@ -270,6 +272,13 @@ fn export_writes_a_vtp_per_state_and_a_pvd_that_a_vtk_reader_opens() {
     assert!(o.status.success(), "{}", stderr(&o));
     let o = cellsort(&["export", run.to_str().unwrap(), "--vtp"]);
     assert!(o.status.success(), "{}", stderr(&o));
+    run
+}
+
+#[test]
+fn export_writes_a_vtp_per_state_and_a_pvd_that_a_vtk_reader_opens() {
+    let dir = scratch("export");
+    let run = simulated_and_exported(&dir, "lattice = [8, 6]\nt_end = 30\nsample_every = 10\n");
     let pvd = std::fs::read_to_string(run.join("vtk/run.pvd")).unwrap();
     assert!(
         pvd.contains(r#"timestep="0""#) && pvd.contains(r#"timestep="30""#),
@@ -285,6 +294,7 @@ fn export_writes_a_vtp_per_state_and_a_pvd_that_a_vtk_reader_opens() {
         .is_ok_and(|o| o.status.success());
     if !has_vtk {
         eprintln!("skipped the VTK reader check: Python's vtk is not installed (pip install vtk)");
+        let _ = std::fs::remove_dir_all(&dir);
         return;
     }
     let o = Command::new("python3")
@@ -297,6 +307,7 @@ fn export_writes_a_vtp_per_state_and_a_pvd_that_a_vtk_reader_opens() {
     assert_eq!(fields.next(), Some("48"), "48 cells: {text}");
     let worst: f64 = fields.next().unwrap().parse().unwrap();
     assert!(worst < 1e-9, "areas from VTK's points differ by {worst}");
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// A run with snapshots exports each of them, and its final state when it is later
@@ -304,22 +315,10 @@ fn export_writes_a_vtp_per_state_and_a_pvd_that_a_vtk_reader_opens() {
 #[test]
 fn export_of_a_run_with_snapshots_writes_one_vtp_per_snapshot_and_the_later_final_state() {
     let dir = scratch("export-snapshots");
-    let config = dir.join("run.toml");
-    write(
-        &config,
+    let run = simulated_and_exported(
+        &dir,
         "lattice = [6, 4]\nt_end = 50\nsample_every = 10\nsnapshot_every = 20\n",
     );
-    let run = dir.join("run");
-    let o = cellsort(&[
-        "simulate",
-        "--config",
-        config.to_str().unwrap(),
-        "--out",
-        run.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let o = cellsort(&["export", run.to_str().unwrap(), "--vtp"]);
-    assert!(o.status.success(), "{}", stderr(&o));
     let pvd = std::fs::read_to_string(run.join("vtk/run.pvd")).unwrap();
     let steps: Vec<&str> = pvd
         .lines()

@@ -113,12 +113,6 @@ pub(super) fn stop_config() -> RunConfig {
     }
 }
 
-fn stop_when_apart(kernel: Kernel) -> Result<String> {
-    let mut h = Sha256::new();
-    hash_runs(&mut h, &[stop_config()], kernel)?;
-    Ok(hex(&h.finalize()))
-}
-
 /// Two stripes of opposite activity, the s7 start that no earlier part reaches.
 fn stripes_config() -> RunConfig {
     RunConfig {
@@ -131,12 +125,6 @@ fn stripes_config() -> RunConfig {
         initial: super::initial::Initial::Stripes,
         ..RunConfig::default()
     }
-}
-
-fn stripes(kernel: Kernel) -> Result<String> {
-    let mut h = Sha256::new();
-    hash_runs(&mut h, &[stripes_config()], kernel)?;
-    Ok(hex(&h.finalize()))
 }
 
 /// A mixture recording its tissue on a schedule (`snapshot_every`), which no earlier
@@ -154,22 +142,16 @@ fn snapshots_config() -> RunConfig {
     }
 }
 
-fn snapshots(kernel: Kernel) -> Result<String> {
-    let mut h = Sha256::new();
-    hash_runs(&mut h, &[snapshots_config()], kernel)?;
-    Ok(hex(&h.finalize()))
-}
-
 /// A part's digest in a kernel.
 type Part = fn(Kernel) -> Result<String>;
 
 /// The guard's parts, by name, in the order the history lists them.
 const PARTS: [(&str, Part); 5] = [
     ("core", core),
-    ("initial-conditions", initial_conditions),
-    ("stop-when-apart", stop_when_apart),
-    ("stripes", stripes),
-    ("snapshots", snapshots),
+    ("initial-conditions", |k| digest_of(&initial_condition_configs(), k)),
+    ("stop-when-apart", |k| digest_of(&[stop_config()], k)),
+    ("stripes", |k| digest_of(&[stripes_config()], k)),
+    ("snapshots", |k| digest_of(&[snapshots_config()], k)),
 ];
 
 /// Each part's digest (the sha256 of its runs' files), in the chosen kernel.
@@ -208,9 +190,10 @@ fn hash_runs(h: &mut Sha256, configs: &[RunConfig], kernel: Kernel) -> Result<()
     Ok(())
 }
 
-fn initial_conditions(kernel: Kernel) -> Result<String> {
+/// The sha256 of the files of `configs`' runs (see [`hash_runs`]).
+fn digest_of(configs: &[RunConfig], kernel: Kernel) -> Result<String> {
     let mut h = Sha256::new();
-    hash_runs(&mut h, &initial_condition_configs(), kernel)?;
+    hash_runs(&mut h, configs, kernel)?;
     Ok(hex(&h.finalize()))
 }
 
