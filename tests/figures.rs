@@ -69,6 +69,7 @@ fn every_experiment_runs_at_smoke_scale_and_its_files_verify() {
     let (verified, rerun) = verify_committed(&all, Scale::Smoke, &opts.out, 2, false).unwrap();
     assert_eq!(verdict_lines(&verified), verdict_lines(&files));
     assert!(rerun >= 3, "{rerun} runs re-simulated");
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -158,6 +159,7 @@ fn a_corrupted_cache_entry_is_rerun_not_used() {
         opts.cache.join("invalid").read_dir().unwrap().count() == 1,
         "the bad entry is kept aside"
     );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The committed reduced-scale figures are the claims' record: judged here from their
@@ -175,9 +177,8 @@ fn committed_reduced_figures_verify_and_their_verdicts_are_the_snapshot() {
     });
 }
 
-/// Movie S1 is not re-simulated (its spot checks are none): its committed run must end
-/// in fig1b's committed final state, which fig1b's spot check re-simulates, and its last
-/// frame must be that state.
+/// Movie S1 is fig1a/b's run with snapshots: its committed run must end in fig1b's
+/// committed final state, and its last frame must be that state.
 #[test]
 fn the_committed_movie_is_the_fig1b_run() {
     let figures = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures");

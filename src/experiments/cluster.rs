@@ -91,6 +91,7 @@ pub fn size_plot(title: String, series: Vec<Series>, cluster_cells: usize) -> Li
         y_label: "largest cluster (cells)".into(),
         series,
         dotted_y: Vec::new(),
+        dashed_x: Vec::new(),
         y_range: Some((0.0, cluster_cells as f64 * 1.05)),
         log_axes: false,
         legend: Legend::LowerLeft,

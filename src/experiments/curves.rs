@@ -98,7 +98,7 @@ pub fn mean_series(label: String, traces: &[Trace]) -> Series {
             .enumerate()
             .map(|(k, p)| if k % 10 == 5 { p.se() } else { f64::NAN })
             .collect(),
-        faint: false,
+        ..Series::default()
     }
 }
 

@@ -161,7 +161,7 @@ pub(super) fn showcase_check(s: Scale, plan: &[RunConfig]) -> Vec<usize> {
 /// "≈ 0.5": a random mixture's SI lies within this of 0.5.
 const MIXED_BAND: f64 = 0.05;
 /// "Well above 0.5": at least this far above.
-const WELL_ABOVE: f64 = 0.15;
+pub(super) const WELL_ABOVE: f64 = 0.15;
 
 fn note(s: Scale) -> String {
     let p = scale(s);
@@ -334,6 +334,7 @@ impl Experiment for SiTrace {
                 y_label: "SI".into(),
                 series,
                 dotted_y: vec![0.5],
+                dashed_x: Vec::new(),
                 y_range: Some((0.4, 1.0)),
                 log_axes: false,
                 legend: Legend::UpperRight,
@@ -435,6 +436,7 @@ pub(super) fn grid_plot(rows: &[MixtureRow], versus_contractile: bool) -> LinePl
         y_label: "SI".into(),
         series: grid_series(rows, versus_contractile),
         dotted_y: vec![0.5],
+        dashed_x: Vec::new(),
         y_range: Some((0.4, 1.0)),
         log_axes: false,
         legend: Legend::UpperRight,

@@ -312,6 +312,7 @@ impl Experiment for ScaleStudy {
                     y_label: "SI (mean ± s.e. over replicates)".into(),
                     series,
                     dotted_y: vec![0.5],
+                    dashed_x: Vec::new(),
                     y_range: Some((0.4, 1.0)),
                     log_axes: false,
                     legend: Legend::UpperRight,

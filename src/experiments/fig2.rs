@@ -54,7 +54,7 @@ pub(super) const CLAIM_4: &str = "pure extensile cells are far more motile than 
      contractile tissue but less than the extensile cells";
 
 /// The three tissues, in the order of the run list.
-const TISSUES: [(&str, Initial); 3] = [
+pub(super) const TISSUES: [(&str, Initial); 3] = [
     ("pure extensile", Initial::Extensile),
     ("pure contractile", Initial::Contractile),
     ("mixture", Initial::Mixture),
@@ -98,7 +98,7 @@ fn plan(s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
 }
 
 /// Replicate `replicate` of the tissue `TISSUES[tissue]` at a scale.
-fn run(s: Scale, tissue: usize, replicate: usize) -> RunConfig {
+pub(super) fn run(s: Scale, tissue: usize, replicate: usize) -> RunConfig {
     let p = scale(s);
     let (name, initial) = TISSUES[tissue];
     RunConfig {
@@ -397,6 +397,7 @@ impl Experiment for Motility {
                 y_label: "MSD".into(),
                 series,
                 dotted_y: Vec::new(),
+                dashed_x: Vec::new(),
                 y_range: None,
                 log_axes: true,
                 legend: Legend::UpperLeft,

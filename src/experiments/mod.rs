@@ -25,6 +25,7 @@ mod snapshot;
 mod stats;
 mod sweep;
 mod table;
+mod target_shape;
 
 use crate::error::{Error, Result};
 use crate::jobs::{Cache, RunData};
@@ -210,6 +211,7 @@ pub fn registry() -> Vec<&'static dyn Experiment> {
     all.extend(fig2::experiments());
     all.extend(fig3::experiments());
     all.push(&s1::T1Schematic);
+    all.extend(target_shape::experiments());
     all.push(&s4::SameSign);
     all.push(&s5::PolarCluster);
     all.push(&s6::PairApart);

@@ -5,9 +5,9 @@
 //!
 //! The run is fig1a/b's config with a snapshot schedule (`snapshot_every`), so it is
 //! the same trajectory (recording changes nothing else, tested in `run`), cached apart
-//! because its files differ. Frames: 121 at the reduced scale (every 250), 101 at full
-//! (every 6000), 6 at smoke.
-//! The table has one row per frame (its time, SI and digest); there is no claim.
+//! because its files differ; `verify` re-simulates it, frames and all. Frames: 121 at
+//! the reduced scale (every 250), 101 at full (every 6000), 6 at smoke. The table has
+//! one row per frame (its time, SI and digest); there is no claim.
 
 use super::fig1::{self, SHOWCASE};
 use super::{Claim, Experiment, Scale, Table};
@@ -110,12 +110,6 @@ impl Experiment for Movie {
             .map(|&k| Panel::Tissue(snapshots[k].clone()))
             .collect();
         panels(&out.join("movie-s1.svg"), &[shown])
-    }
-    /// None: the run is fig1a/b's trajectory (its final state is fig1b's, which fig1b's
-    /// spot check re-simulates; `tests/figures.rs` compares the two committed digests),
-    /// so re-simulating it would prove nothing new for its cost.
-    fn spot_checks(&self, _: Scale, _: &[RunConfig]) -> Vec<usize> {
-        Vec::new()
     }
     fn judge(&self, _: &Table, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![])

@@ -335,6 +335,7 @@ impl Experiment for SameSign {
                 .map(|c| mean_and_error(format!("{} (partner ζ = {})", c.name, c.partner), si_curve(&rows, c)))
                 .collect(),
             dotted_y: vec![0.5],
+            dashed_x: Vec::new(),
             y_range: Some((0.4, 1.0)),
             log_axes: false,
             legend: Legend::UpperRight,
@@ -348,6 +349,7 @@ impl Experiment for SameSign {
                 .map(|z| mean_and_error(format!("ζe = {z}"), mean_trace(&msd_traces(&rows, z))))
                 .collect(),
             dotted_y: Vec::new(),
+            dashed_x: Vec::new(),
             y_range: None,
             log_axes: true,
             legend: Legend::UpperLeft,

@@ -418,6 +418,7 @@ impl Experiment for PairApart {
             y_label: "α*".into(),
             series,
             dotted_y: Vec::new(),
+            dashed_x: Vec::new(),
             y_range: None,
             log_axes: false,
             legend: Legend::UpperLeft,

@@ -447,24 +447,30 @@ pub fn at_least(point: &Point, threshold: f64) -> Finding {
 /// level 2.5 % / (number of points) (Bonferroni over which point it is), lies above
 /// the threshold. Reports the point with the largest such bound.
 pub fn some_at_least(curve: &[Point], threshold: f64, x_name: &str) -> Finding {
-    let refs: Vec<&Point> = curve.iter().collect();
+    let named: Vec<(String, &Point)> = curve.iter().map(|p| (format!("{x_name} = {}", p.x), p)).collect();
+    some_named_at_least(&named, threshold)
+}
+
+/// [`some_at_least`] over points named by the caller (e.g. the points of two cuts
+/// through a grid, which share no abscissa).
+pub fn some_named_at_least(points: &[(String, &Point)], threshold: f64) -> Finding {
+    let refs: Vec<&Point> = points.iter().map(|(_, p)| *p).collect();
     if let Some(f) = too_few(&refs, 1) {
         return f;
     }
-    let level = ONE_SIDED / curve.len() as f64;
+    let level = ONE_SIDED / points.len() as f64;
     let lower = |p: &Point| p.mean() - t_quantile(1.0 - level, (p.n() - 1) as f64) * p.se();
-    let best = curve
+    let (name, best) = points
         .iter()
-        .max_by(|a, b| lower(a).total_cmp(&lower(b)))
+        .max_by(|a, b| lower(a.1).total_cmp(&lower(b.1)))
         .expect("at least one point");
     Finding::new(
         lower(best) >= threshold,
         format!(
-            "best at {x_name} = {}: {}, lower bound {:.3} (Bonferroni over {} points) vs ≥ {threshold}",
-            best.x,
+            "best at {name}: {}, lower bound {:.3} (Bonferroni over {} points) vs ≥ {threshold}",
             best.describe(),
             lower(best),
-            curve.len()
+            points.len()
         ),
     )
 }

@@ -63,6 +63,8 @@ pub struct Series {
     /// Drawn thin and pale, without markers or a legend entry (e.g. single replicates
     /// behind their mean); takes the colour of the next full series.
     pub faint: bool,
+    /// Per point: its marker drawn open (e.g. where motion arrested). Empty: all filled.
+    pub hollow: Vec<bool>,
 }
 
 /// A line plot: curves with markers, optional dotted horizontal reference lines.
@@ -74,6 +76,8 @@ pub struct LinePlot {
     pub series: Vec<Series>,
     /// Dotted horizontal lines (e.g. SI = 0.5).
     pub dotted_y: Vec<f64>,
+    /// Dashed vertical lines (e.g. a threshold on the x axis).
+    pub dashed_x: Vec<f64>,
     /// Fixed y range, or None to fit the data.
     pub y_range: Option<(f64, f64)>,
     /// Both axes logarithmic (points with x ≤ 0 or y ≤ 0 are left out).
@@ -132,6 +136,7 @@ fn to_log(plot: &LinePlot) -> LinePlot {
     LinePlot {
         series,
         dotted_y: plot.dotted_y.iter().filter(|&&y| y > 0.0).map(|y| y.log10()).collect(),
+        dashed_x: plot.dashed_x.iter().filter(|&&x| x > 0.0).map(|x| x.log10()).collect(),
         y_range: plot.y_range.map(|(a, b)| (a.log10(), b.log10())),
         ..plot.clone()
     }
@@ -194,7 +199,11 @@ fn draw_line_plot<DB: DrawingBackend>(
         plot
     };
     let label = move |v: f64| if log { log_tick(v) } else { tick(v) };
-    let xs = plot.series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
+    let xs = plot
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.0))
+        .chain(plot.dashed_x.iter().copied());
     let (x0, x1) = range_of(xs);
     let (y0, y1) = plot.y_range.unwrap_or_else(|| {
         range_of(
@@ -231,6 +240,16 @@ fn draw_line_plot<DB: DrawingBackend>(
             ))
             .map_err(|e| err(&e))?;
     }
+    for &x in &plot.dashed_x {
+        chart
+            .draw_series(DashedLineSeries::new(
+                vec![(x, y0), (x, y1)],
+                8,
+                5,
+                BLACK.stroke_width(2),
+            ))
+            .map_err(|e| err(&e))?;
+    }
     let mut colour_index = 0;
     for s in &plot.series {
         let color = PALETTE[colour_index % PALETTE.len()];
@@ -256,9 +275,26 @@ fn draw_line_plot<DB: DrawingBackend>(
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
         }
         if finite.len() <= 60 {
-            chart
-                .draw_series(finite.iter().map(|&p| Circle::new(p, 3, color.filled())))
-                .map_err(|e| err(&e))?;
+            let open = |k: usize| s.hollow.get(k).copied().unwrap_or(false);
+            let marked = s
+                .points
+                .iter()
+                .enumerate()
+                .filter(|(_, p)| p.0.is_finite() && p.1.is_finite());
+            for (k, &p) in marked {
+                if open(k) {
+                    chart
+                        .draw_series([
+                            Circle::new(p, 5, WHITE.filled()),
+                            Circle::new(p, 5, color.stroke_width(2)),
+                        ])
+                        .map_err(|e| err(&e))?;
+                } else {
+                    chart
+                        .draw_series([Circle::new(p, 3, color.filled())])
+                        .map_err(|e| err(&e))?;
+                }
+            }
         }
         let bars = s
             .points
@@ -764,6 +800,7 @@ mod tests {
                 ..Series::default()
             }],
             dotted_y: vec![0.0, 10.0],
+            dashed_x: Vec::new(),
             y_range: None,
             log_axes: true,
             legend: Legend::UpperLeft,
