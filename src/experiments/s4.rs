@@ -31,7 +31,7 @@
 use super::curves::{mean_and_error, mean_trace, point, traces_of, Trace};
 use super::fig1;
 use super::fig2;
-use super::snapshot::tissue_of;
+use super::snapshot::final_at;
 use super::stats::{rising, some_at_least, within, Point};
 use super::sweep::{distinct, points_of, replicate_index, replicate_seed, MixtureRow, MixtureSweep};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
@@ -290,13 +290,7 @@ impl Experiment for SameSign {
         let rows: Vec<S4Row> = table.records(&out.join("s4.csv"))?;
         let mut shown = Vec::new();
         for (k, z) in SHOWN {
-            let (ze, zc) = CURVES[k].point(z);
-            if let Some(r) = runs
-                .iter()
-                .find(|r| r.config().zeta_extensile == ze && r.config().zeta_contractile == zc)
-            {
-                shown.push((tissue_of(r, &r.final_state)?, r));
-            }
+            shown.extend(final_at(runs, CURVES[k].point(z))?);
         }
         // Two activities of one sign share a colour: the second population (the varied
         // half) is drawn in full colour and the first pale.

@@ -31,7 +31,7 @@
 
 use super::cluster::{cluster_rows, traces, ClusterRow};
 use super::curves::{point, Trace};
-use super::snapshot::{cluster_panel, tissue_of};
+use super::snapshot::{cluster_panel, final_at};
 use super::stats::{at_least, at_most, exceeds};
 use super::sweep::{mixture_point, replicate_seed};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
@@ -182,13 +182,8 @@ impl Experiment for Dispersion {
     fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<ClusterRow> = table.records(&out.join("s9.csv"))?;
         let mut shown = Vec::new();
-        for (bu, cl) in SHOWN {
-            if let Some(r) = runs
-                .iter()
-                .find(|r| r.config().zeta_extensile == bu && r.config().zeta_contractile == cl)
-            {
-                shown.push((tissue_of(r, &r.final_state)?, r));
-            }
+        for point in SHOWN {
+            shown.extend(final_at(runs, point)?);
         }
         let snapshots: Vec<Panel> = shown
             .iter()

@@ -10,6 +10,15 @@ use crate::run::TissueState;
 use crate::tissue::{cell_centre, cell_shape, CellType, Tissue, Vec2};
 use serde::{Deserialize, Serialize};
 
+/// The first of `runs` at (ζe, ζc) = `point` (in plan order, its replicate 0), with its
+/// final tissue rebuilt; None if no run is there (e.g. at a scale that leaves it out).
+pub fn final_at(runs: &[RunData], point: (f64, f64)) -> Result<Option<(Tissue, &RunData)>> {
+    runs.iter()
+        .find(|r| (r.config().zeta_extensile, r.config().zeta_contractile) == point)
+        .map(|r| Ok((tissue_of(r, &r.final_state)?, r)))
+        .transpose()
+}
+
 /// A saved tissue of a run, rebuilt (its topology checked).
 pub fn tissue_of(run: &RunData, state: &TissueState) -> Result<Tissue> {
     state.to_tissue().map_err(|e| Error::BadData {

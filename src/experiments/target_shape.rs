@@ -22,7 +22,7 @@
 //! its own yet (README: "A stiffer target shape at the reduced scale (s2)").
 
 use super::fig1::{self, grid_plot, interior_maximum_in_extensility, monotonic_in_contractility};
-use super::snapshot::tissue_of;
+use super::snapshot::final_at;
 use super::sweep::{mixture_rows, MixtureRow, MixtureSweep};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
@@ -120,12 +120,9 @@ impl Experiment for TargetShape {
     }
     fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<MixtureRow> = table.records(&out.join(format!("{}.csv", self.name)))?;
-        let shown = runs
-            .iter()
-            .find(|r| (r.config().zeta_extensile, r.config().zeta_contractile) == self.shown);
-        let tissue = shown.map(|r| tissue_of(r, &r.final_state)).transpose()?;
+        let shown = final_at(runs, self.shown)?;
         let mut row = Vec::new();
-        if let (Some(t), Some(r)) = (&tissue, shown) {
+        if let Some((t, r)) = &shown {
             row.push(Panel::Tissue(Snapshot::plain(
                 t,
                 format!(

@@ -275,26 +275,23 @@ fn draw_line_plot<DB: DrawingBackend>(
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
         }
         if finite.len() <= 60 {
-            let open = |k: usize| s.hollow.get(k).copied().unwrap_or(false);
-            let marked = s
+            let (open, filled): (Vec<_>, Vec<_>) = s
                 .points
                 .iter()
                 .enumerate()
-                .filter(|(_, p)| p.0.is_finite() && p.1.is_finite());
-            for (k, &p) in marked {
-                if open(k) {
-                    chart
-                        .draw_series([
-                            Circle::new(p, 5, WHITE.filled()),
-                            Circle::new(p, 5, color.stroke_width(2)),
-                        ])
-                        .map_err(|e| err(&e))?;
-                } else {
-                    chart
-                        .draw_series([Circle::new(p, 3, color.filled())])
-                        .map_err(|e| err(&e))?;
-                }
-            }
+                .filter(|(_, p)| p.0.is_finite() && p.1.is_finite())
+                .partition(|(k, _)| s.hollow.get(*k).copied().unwrap_or(false));
+            chart
+                .draw_series(filled.iter().map(|&(_, &p)| Circle::new(p, 3, color.filled())))
+                .map_err(|e| err(&e))?;
+            chart
+                .draw_series(open.iter().flat_map(|&(_, &p)| {
+                    [
+                        Circle::new(p, 5, WHITE.filled()),
+                        Circle::new(p, 5, color.stroke_width(2)),
+                    ]
+                }))
+                .map_err(|e| err(&e))?;
         }
         let bars = s
             .points

@@ -111,8 +111,10 @@ fn recorded_states(record: &RunRecord) -> Vec<(String, String)> {
             })
             .collect()
     };
-    let last_snapshot_step = record.config.snapshot_steps().map(|k| k * (snapshots.len() as u64 - 1));
-    if snapshots.is_empty() || last_snapshot_step.is_some_and(|s| s < record.steps) {
+    let last_snapshot_step = (snapshots.len().checked_sub(1))
+        .zip(record.config.snapshot_steps())
+        .map(|(i, k)| i as u64 * k);
+    if last_snapshot_step.is_none_or(|s| s < record.steps) {
         states.push(("final".into(), "final_state.json".into()));
     }
     states
