@@ -428,6 +428,34 @@ pub fn within(point: &Point, target: f64, tolerance: f64) -> Finding {
     )
 }
 
+/// "≈ target all along the curve": every point's 95 % interval lies inside target ±
+/// tolerance (each must hold, so no correction for their number is needed). Reports
+/// the point whose interval reaches farthest from the target.
+pub fn all_within(curve: &[Point], target: f64, tolerance: f64, x_name: &str) -> Finding {
+    let refs: Vec<&Point> = curve.iter().collect();
+    if let Some(f) = too_few(&refs, 1) {
+        return f;
+    }
+    let reach = |p: &Point| {
+        let (lo, hi) = p.interval();
+        (target - lo).max(hi - target)
+    };
+    let worst = curve
+        .iter()
+        .max_by(|a, b| reach(a).total_cmp(&reach(b)))
+        .expect("at least one point");
+    let (lo, hi) = worst.interval();
+    Finding::new(
+        reach(worst) <= tolerance,
+        format!(
+            "farthest at {x_name} = {}: {}, 95 % interval [{lo:.3}, {hi:.3}] vs {target} ± {tolerance} ({} points)",
+            worst.x,
+            worst.describe(),
+            curve.len()
+        ),
+    )
+}
+
 /// "≥ threshold": the point's 95 % interval lies above the threshold.
 pub fn at_least(point: &Point, threshold: f64) -> Finding {
     if let Some(f) = too_few(&[point], 1) {
@@ -663,6 +691,25 @@ mod tests {
         assert!(some_at_least(&[p(2.0, 0.08)], 0.05, "x").holds());
         let f = some_at_least(&[p(1.0, 0.0), p(2.0, 0.1)], 0.05, "x");
         assert!(f.numbers.contains("best at x = 2"), "{}", f.numbers);
+    }
+
+    #[test]
+    fn all_within_needs_every_interval_inside_and_names_the_farthest() {
+        let p = |x: f64, m: f64| Point {
+            x,
+            values: vec![m - 0.01, m, m + 0.01],
+        };
+        // se = 0.01/√3; t(0.975, 2) ≈ 4.30: each interval is mean ± 0.0248.
+        let flat = [p(0.0, 0.0), p(1.0, 0.02), p(2.0, -0.02)];
+        assert!(all_within(&flat, 0.0, 0.05, "x").holds());
+        let f = all_within(&[p(0.0, 0.0), p(1.0, 0.03), p(2.0, -0.02)], 0.0, 0.05, "x");
+        assert!(!f.holds() && f.numbers.contains("farthest at x = 1"), "{}", f.numbers);
+        assert!(!all_within(&[p(0.0, -0.03)], 0.0, 0.05, "x").holds());
+        let few = Point {
+            x: 0.0,
+            values: vec![0.0, 0.0],
+        };
+        assert_eq!(all_within(&[few], 0.0, 0.05, "x").outcome, Outcome::Undecided);
     }
 
     #[test]

@@ -1,29 +1,54 @@
-//! Reproduces Fig. S2, a stiffer target shape: Fig. 1's sweep at p0 = 3.85 (Fig. 1 has
-//! 3.95), nearer the passive rigidity transition (p* ≈ 3.81–3.94). The figure: the
-//! (ζe, ζc) = (0.1, −0.4) mixture at t_end (replicate 0), SI at t_end vs ζc (one curve
-//! per ζe) and SI at t_end vs ζe (one curve per ζc), mean ± standard error over
-//! replicates of SI at t_end (the mean over the final fifth of each run). The module
-//! describes a figure by its target shape, grid, snapshot point and claim, so that
-//! Fig. S3 (p0 = 1, a wider grid) is the same description with other values.
+//! Reproduces Figs. S2 and S3, Fig. 1's sweep at another target shape index p0 (Fig. 1
+//! has 3.95, on the fluid side of the passive rigidity transition p* ≈ 3.81–3.94):
+//! - **s2**, p0 = 3.85, nearer the transition: the (ζe, ζc) = (0.1, −0.4) mixture at
+//!   t_end, SI at t_end vs ζc (one curve per ζe) and vs ζe (one curve per ζc), on
+//!   Fig. 1's grid;
+//! - **s3**, p0 = 1, a solid: the (0.6, −1.2) mixture at t_end and the same two plots on
+//!   a grid reaching higher activities, ζe ∈ {0, 0.1, 0.2, 0.4, 0.6, 0.8, 1.0} and
+//!   ζc ∈ {0, −0.2, −0.4, −0.8, −1.2}, with a dashed line at ζe = 0.37, the
+//!   fluidisation threshold of a pure extensile tissue at p0 = 1 (Lin et al. 2023).
 //!
-//! The runs are Fig. 1's grid, tissue, times and replicates with p0 changed, and seeds
-//! of their own (family `s2`: every (point, replicate) its own random tissue).
+//! The runs are Fig. 1's tissue, times and replicates with p0 changed, and seeds of
+//! their own (families `s2`, `s3`: every (point, replicate) its own random tissue). Every
+//! value is mean ± standard error over replicates of SI at t_end (the mean over the
+//! final fifth of each run).
 //!
-//! Claim 6, "claims 2–3 still hold at p0 = 3.85", is judged with claims 2 and 3's own
-//! rules (`fig1::monotonic_in_contractility`, `fig1::interior_maximum_in_extensility`)
-//! on this grid, each of their parts reported.
+//! Claim 6 (s2), "claims 2–3 still hold at p0 = 3.85", is judged with claims 2 and 3's
+//! own rules (`fig1::monotonic_in_contractility`, `fig1::interior_maximum_in_extensility`)
+//! on s2's grid, each of their parts reported.
+//!
+//! Claim 7 (s3), "at p0 = 1, sorting needs ζe above the fluidisation threshold;
+//! monotonic in |ζc|, non-monotonic in ζe", in parts fixed before any s3 run was made,
+//! with SI's rise SI_end − SI(0) taken per run from its own random start:
+//! - *needs ζe above the threshold*: for every ζe below [`THRESHOLD`] (0, 0.1, 0.2), the
+//!   rise's 95 % interval lies within 0 ± [`MIXED_BAND`] at every ζc (`stats::all_within`);
+//!   and at the strongest ζc some ζe above the threshold sorts: its rise stands above
+//!   [`MIXED_BAND`] (`stats::some_at_least`, Bonferroni over those ζe);
+//! - *monotonic in |ζc|*: claim 2's rule on every ζe above the threshold (below it
+//!   nothing sorts, and a flat curve is not a rising one);
+//! - *non-monotonic in ζe*: claim 3's interior-maximum rule at the strongest ζc.
 //!
 //! The reduced scale is Fig. 1's: 256 cells (16 × 16), t_end = 3×10⁴, 5 replicates per
 //! point (the paper: 1024 cells, 6×10⁵). Fig. 1's scale study (`fig1_scale`) measures at
-//! p0 = 3.95 that the grid's ranking has settled by then. At p0 = 3.85 the measured
-//! check is within the runs (a copy of this module reading each run as if it had ended
-//! at 2×10⁴): every part's verdict is the same at 2×10⁴ as at 3×10⁴, and Kendall τ of
-//! the 25 active points' means between the two is 0.83; no larger or longer runs of
-//! its own yet (README: "A stiffer target shape at the reduced scale (s2)").
+//! p0 = 3.95 that the grid's ranking has settled by then. For s2 the measured check is
+//! within its runs (a copy of this module reading each run as if it had ended at
+//! 2×10⁴): every part's verdict is the same at 2×10⁴ as at 3×10⁴, and Kendall τ of the
+//! 25 active points' means between the two is 0.83; no larger or longer runs of its own
+//! yet (README: "A stiffer target shape at the reduced scale (s2)"). For s3 the same
+//! check, at 2×10⁴ and 2.5×10⁴: every part's verdict is the same as at 3×10⁴, and
+//! Kendall τ of the 30 active points' means is 0.96 and 0.97. At ζe = 0.4, the curve
+//! that fails claim 2's rule, SI stops changing by t ≈ 10⁴: over the last third every
+//! run's SI changes by at most 0.005 and the MSD by 0.001–0.02 (mean per ζc), though the
+//! runs make 18–23 T1s per step, back and forth. The mixture jams just above the pure
+//! tissue's threshold, so longer runs would not turn that part. The ζe = 1 point at the
+//! strongest ζc still rises (0.684, 0.693, 0.703 at 2, 2.5, 3×10⁴), so claim 3's part
+//! could only get further from passing. No larger runs of s3's own (README: "A solid
+//! target shape at the reduced scale (s3)").
 
 use super::fig1::{self, grid_plot, interior_maximum_in_extensility, monotonic_in_contractility};
 use super::snapshot::final_at;
-use super::sweep::{mixture_rows, MixtureRow, MixtureSweep};
+use super::stats::{all_within, some_at_least, Point};
+use super::sweep::{distinct, mixture_rows, points_of, MixtureRow, MixtureSweep};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
@@ -32,7 +57,16 @@ use crate::plot::{panels, LinePlot, Panel, Snapshot};
 use crate::run::RunConfig;
 use std::path::Path;
 
-/// A Fig. 1 sweep at another target shape.
+/// The fluidisation threshold of a pure extensile tissue at p0 = 1 (Lin et al. 2023).
+const THRESHOLD: f64 = 0.37;
+/// "Does not sort" / "sorts": SI's rise from the run's own start within / beyond this
+/// (the band within which fig1c calls a mixture's SI "≈ 0.5").
+const MIXED_BAND: f64 = 0.05;
+
+const S3_ZETA_E: &[f64] = &[0.0, 0.1, 0.2, 0.4, 0.6, 0.8, 1.0];
+const S3_ZETA_C: &[f64] = &[0.0, -0.2, -0.4, -0.8, -1.2];
+
+/// One of the two figures.
 pub(super) struct TargetShape {
     name: &'static str,
     caption: &'static str,
@@ -69,7 +103,16 @@ fn fig1_grid(s: Scale) -> (&'static [f64], &'static [f64]) {
     (p.zeta_extensile, p.zeta_contractile)
 }
 
+fn s3_grid(s: Scale) -> (&'static [f64], &'static [f64]) {
+    match s {
+        Scale::Smoke => (&[0.0, 0.6], &[0.0, -1.2]),
+        _ => (S3_ZETA_E, S3_ZETA_C),
+    }
+}
+
 const CLAIM_6: &str = "claims 2–3 still hold at p0 = 3.85";
+const CLAIM_7: &str =
+    "at p0 = 1, sorting needs ζe above the fluidisation threshold; monotonic in |ζc|, non-monotonic in ζe";
 
 /// A claim's parts, each scope prefixed with `prefix`.
 fn prefixed(claim: Claim, prefix: &str) -> impl Iterator<Item = ClaimPart> + '_ {
@@ -85,6 +128,55 @@ fn claims_2_and_3_hold(rows: &[MixtureRow]) -> Claim {
     let rule = format!("claim 2's rule: {}; claim 3's rule: {}", two.rule, three.rule);
     let parts = prefixed(two, "claim 2, ").chain(prefixed(three, "claim 3, ")).collect();
     Claim::from_parts("6", CLAIM_6, rule, parts)
+}
+
+/// The rise SI_end − SI(0) over ζe (or ζc) along the rows that `keep` selects.
+fn rises(rows: &[MixtureRow], keep: impl Fn(&MixtureRow) -> bool, x: fn(&MixtureRow) -> f64) -> Vec<Point> {
+    points_of(rows.iter().filter(|r| keep(r)), |r| x(r), |r| r.si_end - r.si_start)
+}
+
+/// Claim 7 on s3's rows.
+fn sorting_above_the_threshold(rows: &[MixtureRow]) -> Claim {
+    let zes = distinct(rows, |r| r.zeta_extensile);
+    let strongest = distinct(rows, |r| r.zeta_contractile)[0];
+    let mut parts: Vec<ClaimPart> = zes
+        .iter()
+        .filter(|&&ze| ze < THRESHOLD)
+        .map(|&ze| {
+            let along = rises(rows, |r| r.zeta_extensile == ze, |r| r.zeta_contractile);
+            ClaimPart::of(
+                format!("ζe = {ze} (below {THRESHOLD}): no sorting at any ζc"),
+                all_within(&along, 0.0, MIXED_BAND, "ζc"),
+            )
+        })
+        .collect();
+    let above = rises(
+        rows,
+        |r| r.zeta_contractile == strongest && r.zeta_extensile > THRESHOLD,
+        |r| r.zeta_extensile,
+    );
+    parts.push(ClaimPart::of(
+        format!("ζc = {strongest}: sorts at some ζe above {THRESHOLD}"),
+        some_at_least(&above, MIXED_BAND, "ζe"),
+    ));
+    let fluid: Vec<MixtureRow> = rows.iter().filter(|r| r.zeta_extensile > THRESHOLD).cloned().collect();
+    parts.extend(prefixed(monotonic_in_contractility(&fluid), "monotonic in |ζc|, "));
+    parts.extend(
+        prefixed(interior_maximum_in_extensility(rows), "non-monotonic in ζe, ")
+            .filter(|p| p.scope.contains("peak at")),
+    );
+    Claim::from_parts(
+        "7",
+        CLAIM_7,
+        format!(
+            "with SI's rise SI_end − SI(0) per run from its own start: for every ζe below the threshold {THRESHOLD}, \
+             the rise's 95 % interval lies within 0 ± {MIXED_BAND} at every ζc; at the strongest ζc some ζe above \
+             the threshold has its rise above {MIXED_BAND} (one-sided lower bound at 2.5 % / points, Bonferroni); \
+             claim 2's rule (SI rises with |ζc|) on every ζe above the threshold; claim 3's interior-maximum rule \
+             (SI vs ζe) at the strongest ζc"
+        ),
+        parts,
+    )
 }
 
 impl Experiment for TargetShape {
@@ -165,6 +257,18 @@ static S2: TargetShape = TargetShape {
     judge: claims_2_and_3_hold,
 };
 
+static S3: TargetShape = TargetShape {
+    name: "s3",
+    caption: "p0 = 1 (solid): the (0.6 / −1.2) mixture at t_end, SI at t_end vs ζc (one curve per ζe) and vs ζe \
+              (one curve per ζc; dashed: the fluidisation threshold ζe = 0.37)",
+    family: "s3",
+    p0: 1.0,
+    grid: s3_grid,
+    shown: (0.6, -1.2),
+    threshold: Some(THRESHOLD),
+    judge: sorting_above_the_threshold,
+};
+
 pub(super) fn experiments() -> Vec<&'static dyn Experiment> {
-    vec![&S2]
+    vec![&S2, &S3]
 }
