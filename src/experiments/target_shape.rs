@@ -40,7 +40,8 @@
 //! that fails claim 2's rule, SI stops changing by t ≈ 10⁴: over the last third every
 //! run's SI changes by at most 0.005 and the MSD by 0.001–0.02 (mean per ζc), though the
 //! runs make 18–23 T1s per step, back and forth. The mixture jams just above the pure
-//! tissue's threshold, so longer runs would not turn that part. The ζe = 1 point at the
+//! tissue's threshold, so longer runs would not turn that part; nor does halving Δt
+//! (replicate 0 at (0.4, −1.2) at Δt = 0.005 jams at SI 0.57–0.59 too; README). The ζe = 1 point at the
 //! strongest ζc still rises (0.684, 0.693, 0.703 at 2, 2.5, 3×10⁴), so claim 3's part
 //! could only get further from passing. No larger runs of s3's own (README: "A solid
 //! target shape at the reduced scale (s3)").
