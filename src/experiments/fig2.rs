@@ -27,7 +27,7 @@
 //! The slope rises a little with the tissue's size (1.06 → 1.11): at 1024 cells the
 //! extensile tissue moves slightly super-diffusively over this window.
 
-use super::curves::mean_and_error;
+use super::curves::{mean_and_error, mean_trace, traces_of, Trace};
 use super::stats::{at_least, exceeds, least_squares_slope, mean, within, Point};
 use super::sweep::replicate_seed;
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
@@ -170,50 +170,39 @@ fn rows(plan: &[RunConfig], index: usize, run: &RunData) -> Table {
     Table::of(&out)
 }
 
-/// One run's MSD curve of one population: (lag, msd), lag ascending.
-struct Curve {
-    replicate: usize,
-    points: Vec<(f64, f64)>,
+/// A run's MSD at its last lag.
+fn last(c: &Trace) -> f64 {
+    c.points.last().map_or(f64::NAN, |p| p.1)
 }
 
-impl Curve {
-    fn last(&self) -> f64 {
-        self.points.last().map_or(f64::NAN, |p| p.1)
-    }
-    /// The least-squares slope of log MSD against log lag over the lags from FIT_FROM
-    /// of the window on.
-    fn slope(&self) -> f64 {
-        let window = self.points.last().map_or(0.0, |p| p.0);
-        let (x, y): (Vec<f64>, Vec<f64>) = self
-            .points
-            .iter()
-            .filter(|p| p.0 >= FIT_FROM * window && p.1 > 0.0)
-            .map(|p| (p.0.log10(), p.1.log10()))
-            .unzip();
-        least_squares_slope(&x, &y).unwrap_or(f64::NAN)
-    }
+/// The least-squares slope of log MSD against log lag over the lags from FIT_FROM of
+/// the window on.
+fn slope(c: &Trace) -> f64 {
+    let window = c.points.last().map_or(0.0, |p| p.0);
+    let (x, y): (Vec<f64>, Vec<f64>) = c
+        .points
+        .iter()
+        .filter(|p| p.0 >= FIT_FROM * window && p.1 > 0.0)
+        .map(|p| (p.0.log10(), p.1.log10()))
+        .unzip();
+    least_squares_slope(&x, &y).unwrap_or(f64::NAN)
 }
 
-/// The curves of one tissue's population, one per replicate.
-fn curves(rows: &[MsdRow], tissue: &str, population: &str) -> Vec<Curve> {
-    let mut out: Vec<Curve> = Vec::new();
-    for r in rows.iter().filter(|r| r.tissue == tissue && r.population == population) {
-        match out.iter_mut().find(|c| c.replicate == r.replicate) {
-            Some(c) => c.points.push((r.lag, r.msd)),
-            None => out.push(Curve {
-                replicate: r.replicate,
-                points: vec![(r.lag, r.msd)],
-            }),
-        }
-    }
-    out
+/// The MSD curves of one tissue's population, one per replicate: (lag, msd), lag
+/// ascending.
+fn curves(rows: &[MsdRow], tissue: &str, population: &str) -> Vec<Trace> {
+    traces_of(
+        rows.iter().filter(|r| r.tissue == tissue && r.population == population),
+        |r| r.replicate,
+        |r| (r.lag, r.msd),
+    )
 }
 
 /// The replicates' log₁₀ MSD at the last lag.
-fn final_log(curves: &[Curve]) -> Point {
+fn final_log(curves: &[Trace]) -> Point {
     Point {
         x: 0.0,
-        values: curves.iter().map(|c| c.last().log10()).collect(),
+        values: curves.iter().map(|c| last(c).log10()).collect(),
     }
 }
 
@@ -222,7 +211,7 @@ fn pure_parts(rows: &[MsdRow]) -> Vec<ClaimPart> {
     let con = curves(rows, "pure contractile", "contractile");
     let slope = Point {
         x: 0.0,
-        values: ext.iter().map(Curve::slope).collect(),
+        values: ext.iter().map(slope).collect(),
     };
     vec![
         ClaimPart::of(
@@ -249,7 +238,7 @@ fn mixture_parts(rows: &[MsdRow]) -> Vec<ClaimPart> {
             .iter()
             .filter_map(|e| {
                 let c = mix_con.iter().find(|c| c.replicate == e.replicate)?;
-                Some(e.last().log10() - c.last().log10())
+                Some(last(e).log10() - last(c).log10())
             })
             .collect(),
     };
@@ -362,17 +351,7 @@ impl Experiment for Motility {
                     ..Series::default()
                 });
             }
-            let lags: Vec<f64> = cs
-                .first()
-                .map_or(Vec::new(), |c| c.points.iter().map(|p| p.0).collect());
-            let points: Vec<Point> = lags
-                .iter()
-                .enumerate()
-                .map(|(k, &lag)| Point {
-                    x: lag,
-                    values: cs.iter().filter_map(|c| c.points.get(k).map(|p| p.1)).collect(),
-                })
-                .collect();
+            let points = mean_trace(&cs);
             all.extend(points.iter().map(|p| (p.x, p.mean())));
             series.push(mean_and_error(format!("{label}, mean ± s.e. of {}", cs.len()), points));
         }
@@ -426,14 +405,14 @@ mod tests {
 
     #[test]
     fn a_power_law_curve_has_its_exponent_as_slope() {
-        let c = Curve {
+        let c = Trace {
             replicate: 0,
             points: (1..=60)
                 .map(|k| (250.0 * k as f64, 0.3 * (250.0 * k as f64).powf(0.8)))
                 .collect(),
         };
-        assert!((c.slope() - 0.8).abs() < 1e-12, "{}", c.slope());
-        assert_eq!(c.last(), 0.3 * 15000f64.powf(0.8));
+        assert!((slope(&c) - 0.8).abs() < 1e-12, "{}", slope(&c));
+        assert_eq!(last(&c), 0.3 * 15000f64.powf(0.8));
     }
 
     #[test]
