@@ -509,13 +509,7 @@ pub(super) fn monotonic_in_contractility(rows: &[MixtureRow]) -> Claim {
 /// Claim 3 on a grid's rows: the interior maximum at the strongest ζc, and no sorting at
 /// ζe = 0 (one part per ζc).
 pub(super) fn interior_maximum_in_extensility(rows: &[MixtureRow]) -> Claim {
-    let zcs = distinct(rows, |r| r.zeta_contractile);
-    let strongest = zcs[0];
-    let peak = curve(rows, |r| r.zeta_contractile == strongest, |r| r.zeta_extensile);
-    let mut parts = vec![ClaimPart::of(
-        format!("peak at ζc = {strongest}"),
-        interior_maximum(&peak, "ζe"),
-    )];
+    let mut parts = vec![peak_in_extensility(rows)];
     // Without extensile activity: SI does not rise from each run's own start.
     for zc in distinct(rows, |r| r.zeta_contractile).into_iter().rev() {
         let rise: Vec<f64> = rows
@@ -539,6 +533,13 @@ pub(super) fn interior_maximum_in_extensility(rows: &[MixtureRow]) -> Claim {
         ),
         parts,
     )
+}
+
+/// Claim 3's first part: at the strongest ζc, SI vs ζe has an interior maximum.
+pub(super) fn peak_in_extensility(rows: &[MixtureRow]) -> ClaimPart {
+    let strongest = distinct(rows, |r| r.zeta_contractile)[0];
+    let peak = curve(rows, |r| r.zeta_contractile == strongest, |r| r.zeta_extensile);
+    ClaimPart::of(format!("peak at ζc = {strongest}"), interior_maximum(&peak, "ζe"))
 }
 
 static FIG1A: Snapshot = Snapshot {

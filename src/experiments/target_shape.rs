@@ -162,10 +162,11 @@ fn sorting_above_the_threshold(rows: &[MixtureRow]) -> Claim {
     ));
     let fluid: Vec<MixtureRow> = rows.iter().filter(|r| r.zeta_extensile > THRESHOLD).cloned().collect();
     parts.extend(prefixed(monotonic_in_contractility(&fluid), "monotonic in |ζc|, "));
-    parts.extend(
-        prefixed(interior_maximum_in_extensility(rows), "non-monotonic in ζe, ")
-            .filter(|p| p.scope.contains("peak at")),
-    );
+    let peak = fig1::peak_in_extensility(rows);
+    parts.push(ClaimPart {
+        scope: format!("non-monotonic in ζe, {}", peak.scope),
+        ..peak
+    });
     Claim::from_parts(
         "7",
         CLAIM_7,
