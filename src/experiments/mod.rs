@@ -15,6 +15,7 @@ mod fig3;
 mod movie_s1;
 mod report;
 mod s1;
+mod s10;
 mod s4;
 mod s5;
 mod s6;
@@ -218,6 +219,7 @@ pub fn registry() -> Vec<&'static dyn Experiment> {
     all.push(&s7::PassiveEnergy);
     all.push(&s8::AreaElasticity);
     all.push(&s9::Dispersion);
+    all.push(&s10::T1Thresholds);
     all.push(&movie_s1::Movie);
     all
 }

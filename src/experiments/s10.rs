@@ -1,0 +1,384 @@
+//! Reproduces Fig. S10, the T1 thresholds: Fig. 1's mixtures and Fig. 2's tissues with
+//! each of the four (ℓ_T1, ℓ'_T1) pairs of SPEC §1 — (0.01, 0.011), the default, and
+//! (0.01, 0.01), (0.001, 0.0011), (0.001, 0.001). The figure, one curve per pair: SI at
+//! t_end vs ζe at ζc = −0.4, SI at t_end vs ζc at ζe = 0.1 (Fig. 1's cuts through the
+//! showcase point; mean ± standard error over replicates), the MSD(t − t0) of the pure
+//! extensile (0.1) and pure contractile (−0.4) tissues, and of the extensile and
+//! contractile cells of the (0.1 / −0.4) mixture (Fig. 2's runs, t0 = t_end / 2),
+//! log–log. A point of the SI curves is drawn hollow where motion arrested: its runs'
+//! MSD changed by less than [`ARRESTED`] (mean over replicates) between 2/3 of t_end
+//! and t_end (the paper's 4×10⁵ and 6×10⁵ of 6×10⁵, scaled with the reduction).
+//!
+//! The default pair's runs are Fig. 1's and Fig. 2's own; every other pair has seeds of
+//! its own (family `s10`: every (pair, point, replicate) its own random tissue).
+//!
+//! Claim 14, "sorting happens for all four T1 threshold pairs at suitable activities",
+//! one part per pair, fixed before any s10 run was made: at some point of the pair's two
+//! cuts SI at t_end is well above 0.5 — its one-sided lower bound (2.5 % / points,
+//! Bonferroni over the cuts' points) is at least 0.5 + `fig1::WELL_ABOVE` (0.65, claim
+//! 1's "well above").
+//!
+//! The reduced scale is Fig. 1's and Fig. 2's: 256 cells (16 × 16), t_end = 3×10⁴, 5
+//! replicates per point (the paper: 1024 cells, 6×10⁵). Fig. 1's scale study and Fig. 2's
+//! module doc measure why those judge their claims. For the other pairs, the check within
+//! the runs (README, "T1 thresholds at the reduced scale"): each cut run read as if it had
+//! ended at 2×10⁴ or 2.5×10⁴ gives claim 14 PASS for every pair, with the best lower
+//! bounds rising with time (0.739, 0.679, 0.695, 0.709 at 2×10⁴; 0.780, 0.727, 0.729,
+//! 0.737 at 3×10⁴), and the 40 cut points' means keep their order (Kendall τ = 0.92 from
+//! 2×10⁴ to 3×10⁴). Those pairs have no check of their own at a larger scale yet.
+
+use super::curves::{mean_and_error, mean_series, traces_of, Trace};
+use super::fig1;
+use super::fig2;
+use super::stats::{mean, some_named_at_least, Point};
+use super::sweep::{distinct, mixture_point, points_of, replicate_index, replicate_seed, MixtureRow};
+use super::{Claim, ClaimPart, Experiment, Scale, Table};
+use crate::error::Result;
+use crate::jobs::RunData;
+use crate::plot::{panels, Legend, LinePlot, Panel, Series};
+use crate::run::initial::Initial;
+use crate::run::RunConfig;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+const FAMILY: &str = "s10";
+/// (ℓ_T1, ℓ'_T1), the default first.
+const PAIRS: [(f64, f64); 4] = [(0.01, 0.011), (0.01, 0.01), (0.001, 0.0011), (0.001, 0.001)];
+/// The cuts through Fig. 1's grid: SI vs ζc at this ζe, SI vs ζe at this ζc.
+const CUT_ZETA_E: f64 = 0.1;
+const CUT_ZETA_C: f64 = -0.4;
+/// Motion arrested: the MSD changes by less than this over the last third of the run.
+const ARRESTED: f64 = 0.001;
+
+const CLAIM_14: &str = "sorting happens for all four T1 threshold pairs at suitable activities";
+
+/// The (ζe, ζc) points of the two cuts at a scale: ζe = 0.1 with each of Fig. 1's ζc,
+/// then each other ζe of Fig. 1 with ζc = −0.4.
+fn cut_points(s: Scale) -> Vec<(f64, f64)> {
+    let p = fig1::scale(s);
+    let along_c = p.zeta_contractile.iter().map(|&zc| (CUT_ZETA_E, zc));
+    let along_e = p
+        .zeta_extensile
+        .iter()
+        .filter(|&&ze| ze != CUT_ZETA_E)
+        .map(|&ze| (ze, CUT_ZETA_C));
+    along_c.chain(along_e).collect()
+}
+
+fn pair_text((threshold, new_length): (f64, f64)) -> String {
+    format!("t1_threshold={threshold} t1_new_length={new_length}")
+}
+
+/// A run of Fig. 1 or Fig. 2 with the pair's thresholds, under `point`'s seed of its own
+/// (the default pair's run is the figure's own).
+fn with_pair(base: RunConfig, pair: (f64, f64), point: &str, replicate: usize) -> RunConfig {
+    if pair == PAIRS[0] {
+        return base;
+    }
+    RunConfig {
+        t1_threshold: pair.0,
+        t1_new_length: pair.1,
+        seed: replicate_seed(FAMILY, &format!("{} {point}", pair_text(pair)), replicate),
+        ..base
+    }
+}
+
+fn mixture_run(s: Scale, pair: (f64, f64), point: (f64, f64), replicate: usize) -> RunConfig {
+    let fig1 = fig1::sweep_over(s, None, vec![point]).run(point, replicate);
+    with_pair(fig1, pair, &mixture_point(point.0, point.1), replicate)
+}
+
+fn tissue_run(s: Scale, pair: (f64, f64), tissue: usize, replicate: usize) -> RunConfig {
+    with_pair(
+        fig2::run(s, tissue, replicate),
+        pair,
+        fig2::TISSUES[tissue].0,
+        replicate,
+    )
+}
+
+/// One row: a mixture run of a cut (`lag`, `msd` NaN), or one sample of one
+/// population's MSD in a Fig. 2 tissue (`si_*`, `msd_change` NaN).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct S10Row {
+    t1_threshold: f64,
+    t1_new_length: f64,
+    /// `mixture` for a cut's run, else Fig. 2's tissue (`pure extensile`, `pure
+    /// contractile`, `mixture` with t0 = t_end / 2 is `mixture msd`).
+    tissue: String,
+    /// For MSD rows: `extensile` or `contractile`; empty for a cut's run.
+    population: String,
+    zeta_extensile: f64,
+    zeta_contractile: f64,
+    replicate: usize,
+    seed: u64,
+    n_cells: usize,
+    t_end: f64,
+    si_start: f64,
+    si_end: f64,
+    /// MSD(t_end) − MSD(2 t_end / 3), the whole tissue's.
+    msd_change: f64,
+    lag: f64,
+    msd: f64,
+    final_state_sha256: String,
+}
+
+const CUT: &str = "mixture";
+const MIXTURE_MSD: &str = "mixture msd";
+
+fn of_pair(r: &S10Row, pair: (f64, f64)) -> bool {
+    (r.t1_threshold, r.t1_new_length) == pair
+}
+
+/// The pairs present in the rows, in [`PAIRS`] order.
+fn pairs_present(rows: &[S10Row]) -> Vec<(f64, f64)> {
+    PAIRS
+        .into_iter()
+        .filter(|&p| rows.iter().any(|r| of_pair(r, p)))
+        .collect()
+}
+
+/// SI at t_end of a pair's runs along one cut: vs ζc at ζe = 0.1, or vs ζe at ζc = −0.4.
+fn si_cut(rows: &[S10Row], pair: (f64, f64), versus_contractile: bool, value: fn(&S10Row) -> f64) -> Vec<Point> {
+    let cut = rows.iter().filter(|r| r.tissue == CUT && of_pair(r, pair));
+    if versus_contractile {
+        points_of(
+            cut.filter(|r| r.zeta_extensile == CUT_ZETA_E),
+            |r| r.zeta_contractile,
+            |r| value(r),
+        )
+    } else {
+        points_of(
+            cut.filter(|r| r.zeta_contractile == CUT_ZETA_C),
+            |r| r.zeta_extensile,
+            |r| value(r),
+        )
+    }
+}
+
+/// Every distinct point of a pair's two cuts, named by its (ζe, ζc): SI at t_end over
+/// its replicates.
+fn all_cut_points(rows: &[S10Row], pair: (f64, f64)) -> Vec<(String, Point)> {
+    let cut: Vec<&S10Row> = rows.iter().filter(|r| r.tissue == CUT && of_pair(r, pair)).collect();
+    let mut points = Vec::new();
+    for ze in distinct(&cut, |r| r.zeta_extensile) {
+        for zc in distinct(&cut, |r| r.zeta_contractile) {
+            let values: Vec<f64> = cut
+                .iter()
+                .filter(|r| (r.zeta_extensile, r.zeta_contractile) == (ze, zc))
+                .map(|r| r.si_end)
+                .collect();
+            if !values.is_empty() {
+                points.push((format!("(ζe, ζc) = ({ze}, {zc})"), Point { x: ze, values }));
+            }
+        }
+    }
+    points
+}
+
+/// The MSD traces of one population of one of a pair's Fig. 2 tissues.
+fn msd_traces(rows: &[S10Row], pair: (f64, f64), tissue: &str, population: &str) -> Vec<Trace> {
+    traces_of(
+        rows.iter()
+            .filter(|r| r.tissue == tissue && r.population == population && of_pair(r, pair)),
+        |r| r.replicate,
+        |r| (r.lag, r.msd),
+    )
+}
+
+fn pair_label((threshold, new_length): (f64, f64)) -> String {
+    format!("ℓ_T1 = {threshold}, ℓ'_T1 = {new_length}")
+}
+
+/// Fig. S10.
+pub(super) struct T1Thresholds;
+
+impl Experiment for T1Thresholds {
+    fn name(&self) -> &'static str {
+        "s10"
+    }
+    fn caption(&self) -> &'static str {
+        "T1 thresholds: for the four (ℓ_T1, ℓ'_T1) pairs, SI at t_end vs ζe (ζc = −0.4) and vs ζc (ζe = 0.1), hollow \
+         where motion arrested, and the MSD of pure tissues and of the mixture's two types"
+    }
+    fn scale_note(&self, s: Scale) -> String {
+        let f = fig1::scale(s);
+        format!(
+            "{} cells, t_end = {}, {} replicates per point and pair — {}",
+            f.lattice[0] * f.lattice[1],
+            f.t_end,
+            f.replicates,
+            match s {
+                Scale::Full => "the paper's sizes and times",
+                Scale::Reduced => "Fig. 1's and Fig. 2's reduced scale (module doc)",
+                Scale::Smoke => "plumbing only",
+            }
+        )
+    }
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+        let n = seeds.unwrap_or(fig1::scale(s).replicates);
+        let points = cut_points(s);
+        PAIRS
+            .iter()
+            .flat_map(|&pair| {
+                let cuts = points
+                    .iter()
+                    .flat_map(move |&p| (0..n).map(move |r| mixture_run(s, pair, p, r)));
+                let tissues =
+                    (0..fig2::TISSUES.len()).flat_map(move |k| (0..n).map(move |r| tissue_run(s, pair, k, r)));
+                cuts.chain(tissues).collect::<Vec<_>>()
+            })
+            .collect()
+    }
+    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+        let c = run.config();
+        let row = |tissue: &str, population: &str| S10Row {
+            t1_threshold: c.t1_threshold,
+            t1_new_length: c.t1_new_length,
+            tissue: tissue.into(),
+            population: population.into(),
+            zeta_extensile: c.zeta_extensile,
+            zeta_contractile: c.zeta_contractile,
+            replicate: replicate_index(plan, index),
+            seed: c.seed,
+            n_cells: c.lattice[0] * c.lattice[1],
+            t_end: c.t_end,
+            si_start: f64::NAN,
+            si_end: f64::NAN,
+            msd_change: f64::NAN,
+            lag: f64::NAN,
+            msd: f64::NAN,
+            final_state_sha256: run.record.final_state_sha256.clone(),
+        };
+        if c.msd_t0 == 0.0 {
+            // A cut's mixture: its SI, and whether it still moves over the last third.
+            let si = MixtureRow::of(FAMILY, run, replicate_index(plan, index), c.t_end);
+            let msd_at = |t: f64| {
+                let s = run
+                    .samples
+                    .iter()
+                    .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))
+                    .expect("a run has samples");
+                s.msd
+            };
+            return Ok(Table::of(&[S10Row {
+                si_start: si.si_start,
+                si_end: si.si_end,
+                msd_change: msd_at(c.t_end) - msd_at(2.0 * c.t_end / 3.0),
+                ..row(CUT, "")
+            }]));
+        }
+        let mut out = Vec::new();
+        for s in run.samples.iter().filter(|s| s.t > c.msd_t0) {
+            let lag = s.t - c.msd_t0;
+            let sample = |tissue: &str, population: &str, msd: f64| S10Row {
+                lag,
+                msd,
+                ..row(tissue, population)
+            };
+            match c.initial {
+                Initial::Extensile => out.push(sample(fig2::TISSUES[0].0, "extensile", s.msd)),
+                Initial::Contractile => out.push(sample(fig2::TISSUES[1].0, "contractile", s.msd)),
+                _ => {
+                    out.push(sample(MIXTURE_MSD, "extensile", s.msd_extensile));
+                    out.push(sample(MIXTURE_MSD, "contractile", s.msd_contractile));
+                }
+            }
+        }
+        Ok(Table::of(&out))
+    }
+    fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
+        let rows: Vec<S10Row> = table.records(&out.join("s10.csv"))?;
+        let rows = &rows;
+        let pairs = pairs_present(rows);
+        let n = distinct(rows, |r| r.replicate as f64).len();
+        let si_plot = |versus_contractile: bool| LinePlot {
+            title: if versus_contractile {
+                format!("SI at t_end vs ζc, ζe = {CUT_ZETA_E} (± s.e. of {n}; hollow: arrested)")
+            } else {
+                format!("SI at t_end vs ζe, ζc = {CUT_ZETA_C} (± s.e. of {n}; hollow: arrested)")
+            },
+            x_label: if versus_contractile { "ζc" } else { "ζe" }.into(),
+            y_label: "SI".into(),
+            series: pairs
+                .iter()
+                .map(|&pair| {
+                    let changes = si_cut(rows, pair, versus_contractile, |r| r.msd_change);
+                    Series {
+                        hollow: changes.iter().map(|p| mean(&p.values) < ARRESTED).collect(),
+                        ..mean_and_error(pair_label(pair), si_cut(rows, pair, versus_contractile, |r| r.si_end))
+                    }
+                })
+                .collect(),
+            dotted_y: vec![0.5],
+            dashed_x: Vec::new(),
+            y_range: Some((0.4, 1.0)),
+            log_axes: false,
+            legend: Legend::UpperRight,
+        };
+        // One panel per tissue and population, one curve per pair (in the SI plots'
+        // colours).
+        let msd_plot = |title: &str, tissue: &str, population: &str| LinePlot {
+            title: format!("{title}, t0 = t_end / 2 (mean ± s.e. of {n})"),
+            x_label: "t − t0".into(),
+            y_label: "MSD".into(),
+            series: pairs
+                .iter()
+                .map(|&pair| mean_series(pair_label(pair), &msd_traces(rows, pair, tissue, population)))
+                .collect(),
+            dotted_y: Vec::new(),
+            dashed_x: Vec::new(),
+            y_range: None,
+            log_axes: true,
+            legend: Legend::UpperLeft,
+        };
+        let (pure_e, pure_c) = (fig2::TISSUES[0].0, fig2::TISSUES[1].0);
+        panels(
+            &out.join("s10.svg"),
+            &[
+                vec![Panel::Line(si_plot(false)), Panel::Line(si_plot(true))],
+                vec![
+                    Panel::Line(msd_plot("MSD, pure extensile (ζ = 0.1)", pure_e, "extensile")),
+                    Panel::Line(msd_plot("MSD, pure contractile (ζ = −0.4)", pure_c, "contractile")),
+                ],
+                vec![
+                    Panel::Line(msd_plot("MSD, the mixture's extensile cells", MIXTURE_MSD, "extensile")),
+                    Panel::Line(msd_plot(
+                        "MSD, the mixture's contractile cells",
+                        MIXTURE_MSD,
+                        "contractile",
+                    )),
+                ],
+            ],
+        )
+    }
+    /// Replicate 0 of the showcase mixture under the last pair (the smallest thresholds,
+    /// the one furthest from Fig. 1's runs); the default pair's runs are Fig. 1's and
+    /// Fig. 2's, which their own spot checks re-simulate.
+    fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {
+        let probe = mixture_run(s, PAIRS[3], fig1::SHOWCASE, 0);
+        plan.iter().position(|c| *c == probe).into_iter().collect()
+    }
+    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
+        let rows: Vec<S10Row> = table.records(source)?;
+        let threshold = 0.5 + fig1::WELL_ABOVE;
+        let parts = pairs_present(&rows)
+            .into_iter()
+            .map(|pair| {
+                let points = all_cut_points(&rows, pair);
+                let named: Vec<(String, &Point)> = points.iter().map(|(n, p)| (n.clone(), p)).collect();
+                ClaimPart::of(pair_label(pair), some_named_at_least(&named, threshold))
+            })
+            .collect();
+        Ok(vec![Claim::from_parts(
+            "14",
+            CLAIM_14,
+            format!(
+                "per (ℓ_T1, ℓ'_T1) pair, over independent replicates: at some point of its two cuts (ζe = {CUT_ZETA_E} \
+                 over ζc, ζc = {CUT_ZETA_C} over ζe) SI at t_end (mean over the final fifth) has its one-sided lower \
+                 bound (2.5 % / points, Bonferroni over the cuts' points) at least {threshold}"
+            ),
+            parts,
+        )])
+    }
+}
