@@ -138,9 +138,28 @@ struct MsdRow {
     final_state_sha256: String,
 }
 
+/// A run's MSD from its t0 on: (population, t − t0, MSD) per sample after t0 — in a pure
+/// tissue all cells (`extensile` or `contractile`), in a mixture each type, extensile first.
+pub(super) fn msd_samples(run: &RunData) -> Vec<(&'static str, f64, f64)> {
+    let c = run.config();
+    let mut out = Vec::new();
+    for s in run.samples.iter().filter(|s| s.t > c.msd_t0) {
+        let lag = s.t - c.msd_t0;
+        match c.initial {
+            Initial::Extensile => out.push(("extensile", lag, s.msd)),
+            Initial::Contractile => out.push(("contractile", lag, s.msd)),
+            _ => {
+                out.push(("extensile", lag, s.msd_extensile));
+                out.push(("contractile", lag, s.msd_contractile));
+            }
+        }
+    }
+    out
+}
+
 fn rows(plan: &[RunConfig], index: usize, run: &RunData) -> Table {
     let per = plan.len() / TISSUES.len();
-    let (tissue, initial) = TISSUES[index / per];
+    let tissue = TISSUES[index / per].0;
     let c = run.config();
     let row = |population: &str, lag: f64, msd: f64| MsdRow {
         tissue: tissue.into(),
@@ -155,18 +174,10 @@ fn rows(plan: &[RunConfig], index: usize, run: &RunData) -> Table {
         msd,
         final_state_sha256: run.record.final_state_sha256.clone(),
     };
-    let mut out = Vec::new();
-    for s in run.samples.iter().filter(|s| s.t > c.msd_t0) {
-        let lag = s.t - c.msd_t0;
-        match initial {
-            Initial::Extensile => out.push(row("extensile", lag, s.msd)),
-            Initial::Contractile => out.push(row("contractile", lag, s.msd)),
-            _ => {
-                out.push(row("extensile", lag, s.msd_extensile));
-                out.push(row("contractile", lag, s.msd_contractile));
-            }
-        }
-    }
+    let out: Vec<MsdRow> = msd_samples(run)
+        .into_iter()
+        .map(|(population, lag, msd)| row(population, lag, msd))
+        .collect();
     Table::of(&out)
 }
 

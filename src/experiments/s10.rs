@@ -70,9 +70,9 @@ fn pair_text((threshold, new_length): (f64, f64)) -> String {
 }
 
 /// A run of Fig. 1 or Fig. 2 with the pair's thresholds, under `point`'s seed of its own
-/// (the default pair's run is the figure's own).
+/// (with the figure's own pair, the default, it is the figure's run).
 fn with_pair(base: RunConfig, pair: (f64, f64), point: &str, replicate: usize) -> RunConfig {
-    if pair == PAIRS[0] {
+    if (base.t1_threshold, base.t1_new_length) == pair {
         return base;
     }
     RunConfig {
@@ -140,20 +140,23 @@ fn pairs_present(rows: &[S10Row]) -> Vec<(f64, f64)> {
 
 /// SI at t_end of a pair's runs along one cut: vs ζc at ζe = 0.1, or vs ζe at ζc = −0.4.
 fn si_cut(rows: &[S10Row], pair: (f64, f64), versus_contractile: bool, value: fn(&S10Row) -> f64) -> Vec<Point> {
-    let cut = rows.iter().filter(|r| r.tissue == CUT && of_pair(r, pair));
-    if versus_contractile {
-        points_of(
-            cut.filter(|r| r.zeta_extensile == CUT_ZETA_E),
-            |r| r.zeta_contractile,
-            |r| value(r),
-        )
-    } else {
-        points_of(
-            cut.filter(|r| r.zeta_contractile == CUT_ZETA_C),
-            |r| r.zeta_extensile,
-            |r| value(r),
-        )
-    }
+    let on_cut = |r: &&S10Row| {
+        r.tissue == CUT
+            && of_pair(r, pair)
+            && if versus_contractile {
+                r.zeta_extensile == CUT_ZETA_E
+            } else {
+                r.zeta_contractile == CUT_ZETA_C
+            }
+    };
+    let x = |r: &&S10Row| {
+        if versus_contractile {
+            r.zeta_contractile
+        } else {
+            r.zeta_extensile
+        }
+    };
+    points_of(rows.iter().filter(on_cut), x, |r| value(r))
 }
 
 /// Every distinct point of a pair's two cuts, named by its (ζe, ζc): SI at t_end over
@@ -232,6 +235,7 @@ impl Experiment for T1Thresholds {
     }
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
+        let replicate = replicate_index(plan, index);
         let row = |tissue: &str, population: &str| S10Row {
             t1_threshold: c.t1_threshold,
             t1_new_length: c.t1_new_length,
@@ -239,7 +243,7 @@ impl Experiment for T1Thresholds {
             population: population.into(),
             zeta_extensile: c.zeta_extensile,
             zeta_contractile: c.zeta_contractile,
-            replicate: replicate_index(plan, index),
+            replicate,
             seed: c.seed,
             n_cells: c.lattice[0] * c.lattice[1],
             t_end: c.t_end,
@@ -252,7 +256,7 @@ impl Experiment for T1Thresholds {
         };
         if c.msd_t0 == 0.0 {
             // A cut's mixture: its SI, and whether it still moves over the last third.
-            let si = MixtureRow::of(FAMILY, run, replicate_index(plan, index), c.t_end);
+            let si = MixtureRow::of(FAMILY, run, replicate, c.t_end);
             let msd_at = |t: f64| {
                 let s = run
                     .samples
@@ -268,23 +272,19 @@ impl Experiment for T1Thresholds {
                 ..row(CUT, "")
             }]));
         }
-        let mut out = Vec::new();
-        for s in run.samples.iter().filter(|s| s.t > c.msd_t0) {
-            let lag = s.t - c.msd_t0;
-            let sample = |tissue: &str, population: &str, msd: f64| S10Row {
+        let tissue = match c.initial {
+            Initial::Extensile => fig2::TISSUES[0].0,
+            Initial::Contractile => fig2::TISSUES[1].0,
+            _ => MIXTURE_MSD,
+        };
+        let out: Vec<S10Row> = fig2::msd_samples(run)
+            .into_iter()
+            .map(|(population, lag, msd)| S10Row {
                 lag,
                 msd,
                 ..row(tissue, population)
-            };
-            match c.initial {
-                Initial::Extensile => out.push(sample(fig2::TISSUES[0].0, "extensile", s.msd)),
-                Initial::Contractile => out.push(sample(fig2::TISSUES[1].0, "contractile", s.msd)),
-                _ => {
-                    out.push(sample(MIXTURE_MSD, "extensile", s.msd_extensile));
-                    out.push(sample(MIXTURE_MSD, "contractile", s.msd_contractile));
-                }
-            }
-        }
+            })
+            .collect();
         Ok(Table::of(&out))
     }
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
