@@ -22,15 +22,20 @@
 //! whose scan reaches the scale's `max_alpha` unseparated makes the verdict FAIL,
 //! "undecided", with the α* of the points that did separate.
 //!
-//! The reduced scale: 144 cells (12 × 12), t_end = 5×10³ (the paper: 1024 cells,
+//! The reduced scale: 256 cells (16 × 16), t_end = 10⁴ (the paper: 1024 cells,
 //! 5×10⁴), 3 replicate scans per ζc, α up to 1 (as at the full scale). Scans are many
-//! short runs (one per α step), so the box and the time are cut further than in the
-//! cluster figures. Measured (README, "The cluster figures at the reduced scale"): in
-//! 256 cells to t = 10⁴, α* is the same step for ζc = 0, −0.1, −0.2, but at ζc = −0.8
-//! no replicate's pair separates up to α = 1 (0.05 steps), against α* = 0.57–0.67 in
-//! the reduced box; at the paper's 1024 cells and t = 5×10⁴, one replicate's pair
-//! separates at α = 0.65, one does not at 0.65, and one not at 0.65, 0.8 or 1. So at
-//! the end of the curve the reduced scale is not shown to judge the paper's tissue.
+//! short runs (one per α step), so the time is cut further than in the cluster
+//! figures. Measured (README, "The cluster figures at the reduced scale"): the same
+//! scans in 144 cells to t = 5×10³ give every ζc's α* within two steps of these (at
+//! ζc = −0.8: 0.57–0.67 against 0.58–0.64) and the same verdict; in the paper's 1024
+//! cells to t = 5×10⁴, the three ζc = −0.2 tissues separate first at α = 0.15–0.16,
+//! 0.17–0.18 and 0.17 (runs on both sides), against 0.17–0.18 here. At ζc = −0.8
+//! separation is sporadic in α at every size: above α* most α's pairs hold, stretched
+//! (144 cells: 3 of 41 runs in 0.56–0.80 separate; 256 cells: 4 of 36 in 0.56–0.72),
+//! so α* there is the first α whose pair separates, not a threshold above which all do.
+//! In 1024 cells one ζc = −0.8 tissue, scanned from α = 0.56, separates first at 0.59
+//! (against 0.58–0.64 here), and 5 of its 15 runs in 0.56–0.70 do; the other two are
+//! probed, not scanned (README), so α* at ζc = −0.8 is the curve's least checked point.
 
 use super::curves::mean_and_error;
 use super::stats::{least_squares_slope, mean, t_quantile, Point};
@@ -80,8 +85,8 @@ fn scale(s: Scale) -> S6Scale {
             max_alpha: 1.0,
         },
         Scale::Reduced => S6Scale {
-            lattice: [12, 12],
-            t_end: 5e3,
+            lattice: [16, 16],
+            t_end: 1e4,
             sample_every: 50.0,
             replicates: 3,
             max_alpha: 1.0,
@@ -325,7 +330,7 @@ impl Experiment for PairApart {
             p.max_alpha,
             match s {
                 Scale::Full => " — the paper's sizes and times",
-                Scale::Reduced => " — 1/7 the cells, 1/10 the time (README: the cluster figures at the reduced scale)",
+                Scale::Reduced => " — 1/4 the cells, 1/5 the time (README: the cluster figures at the reduced scale)",
                 Scale::Smoke => " — plumbing only",
             }
         )
