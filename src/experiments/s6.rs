@@ -26,16 +26,16 @@
 //! 5×10⁴), 3 replicate scans per ζc, α up to 1 (as at the full scale). Scans are many
 //! short runs (one per α step), so the time is cut further than in the cluster
 //! figures. Measured (README, "The cluster figures at the reduced scale"): the same
-//! scans in 144 cells to t = 5×10³ give every ζc's α* within two steps of these (at
-//! ζc = −0.8: 0.57–0.67 against 0.58–0.64) and the same verdict; in the paper's 1024
-//! cells to t = 5×10⁴, the three ζc = −0.2 tissues separate first at α = 0.15–0.16,
-//! 0.17–0.18 and 0.17 (runs on both sides), against 0.17–0.18 here. At ζc = −0.8
+//! scans in 144 cells to t = 5×10³ give the same α* at ζc = 0 and −0.1, within two
+//! steps at −0.2 and −0.4, 0.57–0.67 against 0.58–0.64 at −0.8, and the same verdict;
+//! in the paper's 1024 cells to t = 5×10⁴, run around these α*, the three ζc = −0.2
+//! tissues separate first at α = 0.16, 0.18, 0.17 (0.18, 0.17, 0.18 here) and the
+//! three ζc = −0.8 ones at 0.57, 0.57, 0.59 (0.59, 0.64, 0.58 here). At ζc = −0.8
 //! separation is sporadic in α at every size: above α* most α's pairs hold, stretched
-//! (144 cells: 3 of 41 runs in 0.56–0.80 separate; 256 cells: 4 of 36 in 0.56–0.72),
-//! so α* there is the first α whose pair separates, not a threshold above which all do.
-//! In 1024 cells one ζc = −0.8 tissue, scanned from α = 0.56, separates first at 0.59
-//! (against 0.58–0.64 here), and 5 of its 15 runs in 0.56–0.70 do; the other two are
-//! probed, not scanned (README), so α* at ζc = −0.8 is the curve's least checked point.
+//! (144 cells: 3 of 41 runs in 0.56–0.80 separate; 256 cells: 4 of 36 in 0.56–0.72;
+//! 1024 cells: 5 of one tissue's 15 in 0.56–0.70), so α* there is the first α whose
+//! pair separates, not a threshold above which all do. The 1024-cell runs start near
+//! the smaller boxes' onset, not at α = 0 (README).
 
 use super::curves::mean_and_error;
 use super::stats::{least_squares_slope, mean, t_quantile, Point};
