@@ -88,6 +88,20 @@ enum Command {
         #[arg(long, default_value = "figures")]
         figures: PathBuf,
     },
+    /// Re-judge committed figures' claims from their committed tables under the current
+    /// rules and rewrite their claims files (and the plots drawn from the table alone),
+    /// simulating nothing; refuses if a figure's runs are not the current code's.
+    Rejudge {
+        /// Experiment name (see `cellsort list`), or `all`.
+        #[arg(default_value = "all")]
+        name: String,
+        /// The scale the committed figures were made at.
+        #[arg(long, value_enum, default_value_t = Scale::Reduced)]
+        scale: Scale,
+        /// Where the committed figures are [default: where `figure` writes at that scale].
+        #[arg(long)]
+        figures: Option<PathBuf>,
+    },
     /// Run one simulation from a TOML config; writes timeseries.csv, final_state.json, run.json.
     Simulate {
         /// The run config (TOML). Every key has a default; omit to run the paper's baseline.
@@ -313,6 +327,17 @@ fn dispatch(cli: Cli) -> Result<()> {
             let path = figures.join("README.md");
             run::write_atomic(&path, experiments::review_page(&figures)?.as_bytes())?;
             eprintln!("wrote {}", path.display());
+            Ok(())
+        }
+        Command::Rejudge { name, scale, figures } => {
+            let figures = figures.unwrap_or_else(|| default_figures(scale));
+            let files = experiments::rejudge_committed(&chosen(&name)?, scale, &figures)?;
+            print!("{}", experiments::claims_table(&files));
+            eprintln!(
+                "rejudged {} figure(s) in {} from their tables; no run simulated",
+                files.len(),
+                figures.display()
+            );
             Ok(())
         }
         Command::Validate { opts, expected, update } => validate(opts.resolve()?, expected, update),

@@ -45,19 +45,23 @@
 //! - claim 1 (fig1c): over the replicates of (0.1, −0.4), SI(0) is ≈ 0.5 (95 % interval
 //!   within 0.5 ± 0.05) and SI at t_end is well above it (95 % interval above 0.65: at
 //!   least 30 % of the way to full separation);
-//! - claim 2 (fig1d): for every ζe > 0, SI rises with |ζc| (`stats::rising`: the trend
-//!   over the whole curve is positive, and no step to the next larger |ζc| falls
-//!   significantly). A flat curve does not pass: the paper's claim is that sorting is
-//!   monotonic in |ζc|, and a flat curve is evidence of no effect, not of that;
-//! - claim 3 (fig1e): at the strongest contractility of the grid, SI vs ζe has an interior
-//!   maximum (`stats::interior_maximum`); and at ζe = 0 there is no sorting: for every
+//! - claim 2 (fig1d): for every ζe > 0, SI is non-decreasing in |ζc|, the paper's "better
+//!   (or equal)" (`stats::non_decreasing`): FAIL on evidence of a decrease (the whole-curve
+//!   trend significantly negative, or a step to the next larger |ζc| significantly lower),
+//!   PASS when the trend's interval excludes a decline of [`SI_DECLINE_THAT_MATTERS`] per
+//!   step and no step is reversed, UNDECIDED otherwise. (Until session 28 the rule was
+//!   "rises", which failed flat curves the paper's words allow.)
+//! - claim 3 (fig1e): on every curve with ζc < 0, SI vs ζe has an interior maximum
+//!   (`stats::interior_maximum`, each curve its own part: PASS on a significant interior
+//!   peak, FAIL when the maximum is significantly at an end, UNDECIDED otherwise; until
+//!   session 28 only the strongest ζc was judged); and at ζe = 0 there is no sorting: for every
 //!   ζc, SI does not rise from each run's own random start (95 % interval of
 //!   SI_end − SI(0) within ±0.05; a paired measure, so the seed-to-seed spread of the
 //!   random start, ≈ 0.025, does not blur it).
 
 use super::curves::mean_and_error;
 use super::snapshot::{cell_rows, tissue_of};
-use super::stats::{at_least, final_window, interior_maximum, rising, within, Point};
+use super::stats::{at_least, final_window, interior_maximum, non_decreasing, within, Point};
 use super::sweep::{curve, distinct, mixture_rows, replicate_index, MixtureRow, MixtureSweep, FINAL_WINDOW};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
@@ -159,7 +163,14 @@ pub(super) fn showcase_check(s: Scale, plan: &[RunConfig]) -> Vec<usize> {
     plan.iter().position(|c| *c == probe).into_iter().collect()
 }
 /// "≈ 0.5": a random mixture's SI lies within this of 0.5.
-const MIXED_BAND: f64 = 0.05;
+pub(super) const MIXED_BAND: f64 = 0.05;
+/// δ of "better (or equal)": the smallest decline of SI at t_end per step of a curve
+/// that would matter. Fixed before the rule's verdicts were looked at: over Fig. 1's
+/// four steps of |ζc| it adds up to 0.04, more than the seed-to-seed standard deviation
+/// of one run's SI at t_end (about 0.025, the scale study's pooled value), so a decline
+/// of δ per step is one a figure of single runs, like the paper's, would show; a smaller
+/// one it could not.
+pub(super) const SI_DECLINE_THAT_MATTERS: f64 = 0.01;
 /// "Well above 0.5": at least this far above.
 pub(super) const WELL_ABOVE: f64 = 0.15;
 
@@ -301,6 +312,9 @@ impl Experiment for SiTrace {
             })
             .collect();
         Ok(Table::of(&rows))
+    }
+    fn draws_from_table_alone(&self) -> bool {
+        true
     }
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<TraceRow> = table.records(&out.join("fig1c.csv"))?;
@@ -467,6 +481,9 @@ impl Experiment for SiGrid {
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         Ok(mixture_rows(FAMILY, plan, index, run))
     }
+    fn draws_from_table_alone(&self) -> bool {
+        true
+    }
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let name = self.name();
         let rows: Vec<MixtureRow> = table.records(&out.join(format!("{name}.csv")))?;
@@ -488,6 +505,20 @@ impl Experiment for SiGrid {
     }
 }
 
+pub(super) const CLAIM_2: &str =
+    "at each ζe > 0, a higher |ζc| gives better (or equal) sorting: SI at t_end does not decrease as |ζc| grows";
+
+/// The rule of claim 2 in words.
+pub(super) fn non_decreasing_rule() -> String {
+    format!(
+        "per ζe > 0, SI at t_end is non-decreasing in |ζc|: FAIL on evidence of a decrease (the 95 % interval of the \
+         least-squares trend of the replicate values against the rank of |ζc| below 0, or a step to the next larger \
+         |ζc| significantly lower: one-sided Welch t tests, Holm over the curve's steps at 2.5 %); PASS when no step is \
+         significantly lower and the trend's interval lies above −δ = −{SI_DECLINE_THAT_MATTERS} per step (the smallest \
+         decline that would matter: over four steps more than one run's seed-to-seed spread); UNDECIDED otherwise"
+    )
+}
+
 /// Claim 2 on a grid's rows, one part per ζe > 0.
 pub(super) fn monotonic_in_contractility(rows: &[MixtureRow]) -> Claim {
     let parts = distinct(rows, |r| r.zeta_extensile)
@@ -495,21 +526,22 @@ pub(super) fn monotonic_in_contractility(rows: &[MixtureRow]) -> Claim {
         .filter(|&ze| ze > 0.0)
         .map(|ze| {
             let c = curve(rows, |r| r.zeta_extensile == ze, |r| r.zeta_contractile.abs());
-            ClaimPart::of(format!("ζe = {ze}"), rising(&c, "|ζc|"))
+            ClaimPart::of(
+                format!("ζe = {ze}"),
+                non_decreasing(&c, SI_DECLINE_THAT_MATTERS, "|ζc|"),
+            )
         })
         .collect();
-    Claim::from_parts(
-        "2",
-        "at each ζe > 0, SI at t_end does not decrease as |ζc| grows (within noise)",
-        "per ζe > 0, SI rises with |ζc|: the 95 % interval of the least-squares trend of the replicate values against the rank of |ζc| lies above 0, and no step to the next larger |ζc| falls significantly (one-sided Welch t tests, Holm over the curve's steps at 2.5 %); a flat curve does not pass".into(),
-        parts,
-    )
+    Claim::from_parts("2", CLAIM_2, non_decreasing_rule(), parts)
 }
 
-/// Claim 3 on a grid's rows: the interior maximum at the strongest ζc, and no sorting at
-/// ζe = 0 (one part per ζc).
+pub(super) const CLAIM_3: &str =
+    "SI depends on ζe non-monotonically (above an optimal ζe sorting falls); with ζe = 0 there is no sorting";
+
+/// Claim 3 on a grid's rows: an interior maximum in ζe on every curve with ζc < 0 that
+/// the grid covers, and no sorting at ζe = 0 (one part per ζc).
 pub(super) fn interior_maximum_in_extensility(rows: &[MixtureRow]) -> Claim {
-    let mut parts = vec![peak_in_extensility(rows)];
+    let mut parts = peaks_in_extensility(rows);
     // Without extensile activity: SI does not rise from each run's own start.
     for zc in distinct(rows, |r| r.zeta_contractile).into_iter().rev() {
         let rise: Vec<f64> = rows
@@ -527,19 +559,35 @@ pub(super) fn interior_maximum_in_extensility(rows: &[MixtureRow]) -> Claim {
     }
     Claim::from_parts(
         "3",
-        "at strong contractility SI vs ζe has an interior maximum; with ζe = 0 there is no sorting",
+        CLAIM_3,
         format!(
-            "at the strongest ζc some interior ζe stands above both ends (one-sided Welch t tests at 2.5 %, Bonferroni over the interior points); at ζe = 0, for every ζc, the 95 % interval of the rise SI_end − SI(0) (each run from its own random start) lies within 0 ± {MIXED_BAND}"
+            "{}; at ζe = 0, for every ζc, the 95 % interval of the rise SI_end − SI(0) (each run from its own random start) lies within 0 ± {MIXED_BAND}",
+            peak_rule()
         ),
         parts,
     )
 }
 
-/// Claim 3's first part: at the strongest ζc, SI vs ζe has an interior maximum.
-pub(super) fn peak_in_extensility(rows: &[MixtureRow]) -> ClaimPart {
-    let strongest = distinct(rows, |r| r.zeta_contractile)[0];
-    let peak = curve(rows, |r| r.zeta_contractile == strongest, |r| r.zeta_extensile);
-    ClaimPart::of(format!("peak at ζc = {strongest}"), interior_maximum(&peak, "ζe"))
+/// The rule of claim 3's peak parts in words.
+pub(super) fn peak_rule() -> String {
+    "on every curve of SI vs ζe with ζc < 0 that the grid covers, each its own part: PASS when some interior ζe stands \
+     above both ends (one-sided Welch t tests at 2.5 %, Bonferroni over the interior points); FAIL when the higher end \
+     stands above every interior point (at 2.5 % / 2: the maximum is at an end); UNDECIDED otherwise"
+        .into()
+}
+
+/// Claim 3's peak parts: on every curve of SI vs ζe with ζc < 0 that has every ζe of
+/// the grid, an interior maximum, strongest ζc first.
+pub(super) fn peaks_in_extensility(rows: &[MixtureRow]) -> Vec<ClaimPart> {
+    let zes = distinct(rows, |r| r.zeta_extensile);
+    distinct(rows, |r| r.zeta_contractile)
+        .into_iter()
+        .filter(|&zc| zc < 0.0)
+        .filter_map(|zc| {
+            let peak = curve(rows, |r| r.zeta_contractile == zc, |r| r.zeta_extensile);
+            (peak.len() == zes.len()).then(|| ClaimPart::of(format!("peak at ζc = {zc}"), interior_maximum(&peak, "ζe")))
+        })
+        .collect()
 }
 
 static FIG1A: Snapshot = Snapshot {

@@ -62,6 +62,9 @@ impl Experiment for SiMap {
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         Ok(mixture_rows(FAMILY, plan, index, run))
     }
+    fn draws_from_table_alone(&self) -> bool {
+        true
+    }
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<MixtureRow> = table.records(&out.join("fig1-map.csv"))?;
         let zes = distinct(&rows, |r| r.zeta_extensile);
@@ -108,9 +111,12 @@ impl Experiment for SiMap {
             .map(|p| p.scope.as_str())
             .collect();
         let verdict = if failing.is_empty() {
-            "claim 2's rule (SI rises with |ζc|) holds on every row".to_string()
+            "claim 2's rule (SI non-decreasing in |ζc|) passes on every row".to_string()
         } else {
-            format!("claim 2's rule (SI rises with |ζc|) fails at {}", failing.join(", "))
+            format!(
+                "claim 2's rule (SI non-decreasing in |ζc|) does not pass at {}",
+                failing.join(", ")
+            )
         };
         heat_map(
             &out.join("fig1-map.svg"),

@@ -293,6 +293,9 @@ impl Experiment for ScaleStudy {
         let probe = longer(s).run(SHOWCASE, 0);
         plan.iter().position(|c| *c == probe).into_iter().collect()
     }
+    fn draws_from_table_alone(&self) -> bool {
+        true
+    }
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<MixtureRow> = table.records(&out.join("fig1-scale.csv"))?;
         let (top_e, top_c) = (

@@ -337,6 +337,9 @@ impl Experiment for Motility {
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         Ok(rows(plan, index, run))
     }
+    fn draws_from_table_alone(&self) -> bool {
+        true
+    }
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let name = self.name();
         let rows: Vec<MsdRow> = table.records(&out.join(format!("{name}.csv")))?;

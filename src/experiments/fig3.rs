@@ -297,6 +297,9 @@ impl Experiment for Curves {
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         Ok(cluster_rows(plan, index, run))
     }
+    fn draws_from_table_alone(&self) -> bool {
+        true
+    }
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let name = self.name();
         let rows: Vec<ClusterRow> = table.records(&out.join(format!("{name}.csv")))?;
@@ -376,6 +379,9 @@ impl Experiment for Map {
     }
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         Ok(cluster_rows(plan, index, run))
+    }
+    fn draws_from_table_alone(&self) -> bool {
+        true
     }
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<ClusterRow> = table.records(&out.join("fig3d.csv"))?;

@@ -60,12 +60,15 @@ impl Scale {
     }
 }
 
-/// PASS or FAIL.
+/// PASS, FAIL, or UNDECIDED: the data can neither show the claim nor refute it (too few
+/// replicates, too much spread, a grid too coarse, or a part only a longer or larger run
+/// can judge), with the reason in its numbers. UNDECIDED is never counted as PASS.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "UPPERCASE")]
 pub enum Verdict {
     Pass,
     Fail,
+    Undecided,
 }
 
 impl std::fmt::Display for Verdict {
@@ -73,6 +76,7 @@ impl std::fmt::Display for Verdict {
         f.write_str(match self {
             Verdict::Pass => "PASS",
             Verdict::Fail => "FAIL",
+            Verdict::Undecided => "UNDECIDED",
         })
     }
 }
@@ -113,19 +117,24 @@ pub struct ClaimPart {
 }
 
 impl ClaimPart {
-    /// A part from a rule's finding (undecided counts as FAIL, and says why).
+    /// A part from a rule's finding (an undecided finding says why in its numbers).
     pub fn of(scope: impl Into<String>, finding: stats::Finding) -> ClaimPart {
         ClaimPart {
             scope: scope.into(),
-            verdict: Verdict::from_bool(finding.holds()),
+            verdict: match finding.outcome {
+                stats::Outcome::Holds => Verdict::Pass,
+                stats::Outcome::Fails => Verdict::Fail,
+                stats::Outcome::Undecided => Verdict::Undecided,
+            },
             numbers: finding.numbers,
         }
     }
 }
 
 impl Claim {
-    /// A claim judged part by part: PASS if every part passes; the summary says where it
-    /// holds and gives the numbers of every part that fails.
+    /// A claim judged part by part: PASS if every part passes, FAIL if any fails, and
+    /// otherwise UNDECIDED (nothing to judge is UNDECIDED too); the summary says where it
+    /// holds and gives the numbers of every part that fails or is undecided.
     pub fn from_parts(id: &str, statement: &str, rule: String, parts: Vec<ClaimPart>) -> Claim {
         let scopes = |v: Verdict| -> Vec<&str> {
             parts
@@ -134,29 +143,49 @@ impl Claim {
                 .map(|p| p.scope.as_str())
                 .collect()
         };
-        let (holds, fails) = (scopes(Verdict::Pass), scopes(Verdict::Fail));
+        let (holds, fails, open) = (
+            scopes(Verdict::Pass),
+            scopes(Verdict::Fail),
+            scopes(Verdict::Undecided),
+        );
+        let listed = |v: Verdict| -> String {
+            parts
+                .iter()
+                .filter(|p| p.verdict == v)
+                .map(|p| format!("at {}: {}", p.scope, p.numbers))
+                .collect::<Vec<_>>()
+                .join("; ")
+        };
         let numbers = if parts.is_empty() {
             "nothing to judge: no curve of the claim is in the data".to_string()
-        } else if fails.is_empty() {
+        } else if fails.is_empty() && open.is_empty() {
             format!("holds for {}", holds.join("; "))
         } else {
-            let failing: Vec<String> = parts
-                .iter()
-                .filter(|p| p.verdict == Verdict::Fail)
-                .map(|p| format!("at {}: {}", p.scope, p.numbers))
-                .collect();
-            let held = if holds.is_empty() {
+            let mut text = if holds.is_empty() {
                 "holds nowhere".to_string()
             } else {
                 format!("holds for {}", holds.join("; "))
             };
-            format!("{held}; fails {}", failing.join("; "))
+            if !fails.is_empty() {
+                text += &format!("; fails {}", listed(Verdict::Fail));
+            }
+            if !open.is_empty() {
+                text += &format!("; undecided {}", listed(Verdict::Undecided));
+            }
+            text
+        };
+        let verdict = if !fails.is_empty() {
+            Verdict::Fail
+        } else if parts.is_empty() || !open.is_empty() {
+            Verdict::Undecided
+        } else {
+            Verdict::Pass
         };
         Claim {
             id: id.into(),
             statement: statement.into(),
             rule,
-            verdict: Verdict::from_bool(!parts.is_empty() && fails.is_empty()),
+            verdict,
             numbers,
             parts,
         }
@@ -184,9 +213,6 @@ pub trait Experiment: Sync {
     fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()>;
     /// The claims, judged from the table alone (`source` names it in errors).
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>>;
-    /// The runs (indices into `plan`) that `verify` simulates afresh to show that a
-    /// committed table comes from the current code: by default the middle one and the
-    /// last (in a sweep the first is usually a passive point, which tests little).
     /// For a scan, whose runs depend on what earlier ones found: the runs to add to
     /// `plan` (what `runs` gave, plus what earlier calls added) now that its runs have
     /// given `table` (their rows, in plan order). Asked again after each addition until
@@ -196,6 +222,14 @@ pub trait Experiment: Sync {
     fn more_runs(&self, _scale: Scale, _seeds: Option<usize>, _plan: &[RunConfig], _table: &Table) -> Vec<RunConfig> {
         Vec::new()
     }
+    /// Whether `plot` reads the table alone (no run's files), so that `rejudge` can draw
+    /// it again without the runs.
+    fn draws_from_table_alone(&self) -> bool {
+        false
+    }
+    /// The runs (indices into `plan`) that `verify` simulates afresh to show that a
+    /// committed table comes from the current code: by default the middle one and the
+    /// last (in a sweep the first is usually a passive point, which tests little).
     fn spot_checks(&self, _scale: Scale, plan: &[RunConfig]) -> Vec<usize> {
         let mut v = vec![plan.len() / 2, plan.len().saturating_sub(1)];
         v.dedup();
@@ -523,6 +557,18 @@ fn identity_columns(config: &RunConfig, run: &RunRef) -> [(&'static str, String)
 /// whose seed, activities, size and final-state sha256 (where the table has them) are
 /// those runs'; and its claims are what the table gives.
 fn read_committed(exp: &dyn Experiment, scale: Scale, dir: &Path) -> Result<Committed> {
+    read_committed_as(exp, scale, dir, Reading::Verify)
+}
+
+/// How strictly [`read_committed_as`] reads: `verify` demands that the description and the
+/// claims are the current code's; `rejudge` only that the runs are, since it rewrites both.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Reading {
+    Verify,
+    Rejudge,
+}
+
+fn read_committed_as(exp: &dyn Experiment, scale: Scale, dir: &Path, reading: Reading) -> Result<Committed> {
     let name = exp.name();
     let claims_path = dir.join(format!("{name}.claims.json"));
     let csv_path = dir.join(format!("{name}.csv"));
@@ -543,7 +589,9 @@ fn read_committed(exp: &dyn Experiment, scale: Scale, dir: &Path) -> Result<Comm
             ),
         ));
     }
-    if file.experiment != name || file.caption != exp.caption() || file.scale_note != exp.scale_note(scale) {
+    if file.experiment != name
+        || (reading == Reading::Verify && (file.caption != exp.caption() || file.scale_note != exp.scale_note(scale)))
+    {
         return Err(stale(
             &claims_path,
             "its experiment name, caption or scale note is not the current code's".into(),
@@ -611,7 +659,7 @@ fn read_committed(exp: &dyn Experiment, scale: Scale, dir: &Path) -> Result<Comm
         }
     }
     let claims = exp.judge(&table, &csv_path)?;
-    if claims != file.claims {
+    if reading == Reading::Verify && claims != file.claims {
         return Err(stale(
             &claims_path,
             "its claims are not what its table gives under the current rules".into(),
@@ -624,6 +672,36 @@ fn read_committed(exp: &dyn Experiment, scale: Scale, dir: &Path) -> Result<Comm
         table,
         plan,
     })
+}
+
+/// Re-judges experiments' committed claims from their committed tables in `dir` under the
+/// current rules, without simulating: each claims file is rewritten with the current
+/// caption, scale note and claims, its runs unchanged, and a plot drawn from the table
+/// alone is drawn again. Refuses (changing nothing) when a committed file's runs or table
+/// are not what the current code asks for — that takes `figure`. Returns the new files.
+pub fn rejudge_committed(experiments: &[&dyn Experiment], scale: Scale, dir: &Path) -> Result<Vec<ClaimsFile>> {
+    let committed: Vec<Committed> = experiments
+        .iter()
+        .map(|e| read_committed_as(*e, scale, dir, Reading::Rejudge))
+        .collect::<Result<_>>()?;
+    let mut files = Vec::new();
+    for (exp, c) in experiments.iter().zip(committed) {
+        let file = ClaimsFile {
+            caption: exp.caption().into(),
+            scale_note: exp.scale_note(scale),
+            claims: exp.judge(&c.table, &c.csv_path)?,
+            ..c.file
+        };
+        write_atomic(
+            &c.claims_path,
+            serde_json::to_string_pretty(&file).expect("serialisable").as_bytes(),
+        )?;
+        if exp.draws_from_table_alone() {
+            exp.plot(&[], &c.table, dir)?;
+        }
+        files.push(file);
+    }
+    Ok(files)
 }
 
 /// Judges experiments from their committed files in `dir` (made at `scale`) and proves
@@ -816,7 +894,26 @@ mod tests {
         assert_eq!(c.verdict, Verdict::Pass);
         // Nothing judged is not a pass.
         let c = Claim::from_parts("2", "s", "r".into(), vec![]);
-        assert_eq!(c.verdict, Verdict::Fail);
+        assert_eq!(c.verdict, Verdict::Undecided);
         assert!(c.numbers.contains("nothing to judge"));
+        // An undecided part leaves the claim undecided, a failing one fails it.
+        let c = Claim::from_parts(
+            "2",
+            "s",
+            "r".into(),
+            vec![part("ζe = 0.1", Verdict::Pass), part("ζe = 0.2", Verdict::Undecided)],
+        );
+        assert_eq!(c.verdict, Verdict::Undecided);
+        assert_eq!(
+            c.numbers,
+            "holds for ζe = 0.1; undecided at ζe = 0.2: numbers of ζe = 0.2"
+        );
+        let c = Claim::from_parts(
+            "2",
+            "s",
+            "r".into(),
+            vec![part("ζe = 0.8", Verdict::Fail), part("ζe = 0.2", Verdict::Undecided)],
+        );
+        assert_eq!(c.verdict, Verdict::Fail);
     }
 }

@@ -29,6 +29,7 @@ fn badge(v: Verdict) -> &'static str {
     match v {
         Verdict::Pass => "**PASS**",
         Verdict::Fail => "**FAIL**",
+        Verdict::Undecided => "**UNDECIDED**",
     }
 }
 

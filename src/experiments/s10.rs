@@ -287,6 +287,9 @@ impl Experiment for T1Thresholds {
             .collect();
         Ok(Table::of(&out))
     }
+    fn draws_from_table_alone(&self) -> bool {
+        true
+    }
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<S10Row> = table.records(&out.join("s10.csv"))?;
         let rows = &rows;

@@ -29,7 +29,7 @@
 //! have no check of their own at a larger scale yet.
 
 use super::curves::{mean_and_error, mean_trace, point, traces_of, Trace};
-use super::fig1;
+use super::fig1::{self, MIXED_BAND};
 use super::fig2;
 use super::snapshot::final_at;
 use super::stats::{rising, some_at_least, within, Point};
@@ -46,9 +46,6 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 const FAMILY: &str = "s4";
-/// "Does not sort" / "sorts somewhat": SI's rise from the run's own start within /
-/// beyond this (the band within which fig1c calls a mixture's SI "≈ 0.5").
-const MIXED_BAND: f64 = 0.05;
 
 const CLAIM_8: &str = "contractile–contractile and contractile–passive mixtures do not sort; extensile–extensile and \
      extensile–passive mixtures sort somewhat; pure extensile MSD grows with ζe";

@@ -275,7 +275,7 @@ fn judge_rows(rows: &[PairRow]) -> ClaimPart {
     if !unseparated.is_empty() {
         return ClaimPart {
             scope: scope.into(),
-            verdict: super::Verdict::Fail,
+            verdict: super::Verdict::Undecided,
             numbers: format!(
                 "undecided: some replicate's pair did not separate up to α = {max_alpha} at {}; α* where every \
                  replicate separated, by |ζc|: {}",
@@ -287,7 +287,7 @@ fn judge_rows(rows: &[PairRow]) -> ClaimPart {
     match fit(&points) {
         None => ClaimPart {
             scope: scope.into(),
-            verdict: super::Verdict::Fail,
+            verdict: super::Verdict::Undecided,
             numbers: "undecided: fewer than three α* to fit".into(),
         },
         Some(f) => ClaimPart {

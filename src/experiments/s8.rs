@@ -147,6 +147,9 @@ impl Experiment for AreaElasticity {
             final_state_sha256: run.record.final_state_sha256.clone(),
         }]))
     }
+    fn draws_from_table_alone(&self) -> bool {
+        true
+    }
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<AreaRow> = table.records(&out.join("s8.csv"))?;
         let n = distinct(&rows, |r| r.replicate as f64).len();

@@ -8,8 +8,15 @@
 //!   against the points' rank, with a Welch–Satterthwaite t interval) lies above zero,
 //!   and no step from one point to the next is significantly reversed (one-sided Welch
 //!   t tests, Holm-corrected over the curve's steps).
+//! - [`non_decreasing`] ("better (or equal)"): fails only on evidence of a decrease (the
+//!   trend's interval below zero, or a significantly reversed step); holds when no step
+//!   is reversed and the trend's interval excludes a decline of δ per step, the smallest
+//!   that would matter (the caller fixes δ and says why); undecided otherwise, since then
+//!   the data could not have seen a decline that matters.
 //! - [`interior_maximum`]: some interior point stands significantly above both ends
-//!   (Bonferroni-corrected over the interior points it could have been).
+//!   (Bonferroni-corrected over the interior points it could have been); fails only when
+//!   an end stands significantly above every interior point (the curve peaks at an end);
+//!   undecided otherwise.
 //! - [`within`]: a point's 95 % interval lies inside target ± tolerance.
 //! - [`at_least`], [`at_most`]: a point's 95 % interval lies above (below) a threshold.
 //!
@@ -176,7 +183,8 @@ impl Contrast {
 pub enum Outcome {
     Holds,
     Fails,
-    /// The data cannot decide (too few replicates); a claim reports this as FAIL.
+    /// The data cannot decide (too few replicates, or too much spread to tell); a claim
+    /// reports this as UNDECIDED, never as PASS.
     Undecided,
 }
 
@@ -193,6 +201,14 @@ impl Finding {
             outcome: if holds { Outcome::Holds } else { Outcome::Fails },
             numbers,
         }
+    }
+    fn three_way(holds: bool, fails: bool, numbers: String) -> Finding {
+        let outcome = match (holds, fails) {
+            (true, _) => Outcome::Holds,
+            (false, true) => Outcome::Fails,
+            (false, false) => Outcome::Undecided,
+        };
+        Finding { outcome, numbers }
     }
     pub fn holds(&self) -> bool {
         self.outcome == Outcome::Holds
@@ -335,6 +351,64 @@ pub fn rising(curve: &[Point], x_name: &str) -> Finding {
     Finding::new(rises && reversed.is_empty(), format!("{trend_text}; {pair_text}"))
 }
 
+/// "The curve does not fall" (the paper's "better (or equal)"): a FAIL needs evidence of
+/// a decrease — the trend's 95 % interval lies below zero, or some step to the next point
+/// falls significantly (Holm over the steps, as in [`rising`]); a PASS needs the power to
+/// have seen one — no step significantly reversed and the trend's interval above
+/// −`delta`, the smallest decline per step that would matter; anything else is
+/// undecided. A flat curve with a tight interval passes; a flat curve with a wide one is
+/// undecided.
+pub fn non_decreasing(curve: &[Point], delta: f64, x_name: &str) -> Finding {
+    let refs: Vec<&Point> = curve.iter().collect();
+    if let Some(f) = too_few(&refs, 3) {
+        return f;
+    }
+    let t = trend(curve);
+    let (lo, hi) = t.interval();
+    let steps = steps(curve);
+    let reversed = significant_reversals(&steps);
+    let describe = |r: &Reversal| {
+        format!(
+            "{} ({x_name} = {}) → {} ({x_name} = {}), one-sided p = {:.3}",
+            curve[r.from].describe(),
+            curve[r.from].x,
+            curve[r.to].describe(),
+            curve[r.to].x,
+            r.p
+        )
+    };
+    let pair_text = if reversed.is_empty() {
+        format!(
+            "no significant reversal (weakest step: {}; Holm threshold {:.4})",
+            describe(&steps[0]),
+            ONE_SIDED / steps.len() as f64
+        )
+    } else {
+        format!(
+            "{} significant reversal(s), worst {}",
+            reversed.len(),
+            describe(reversed[0])
+        )
+    };
+    let decrease = hi < 0.0 || !reversed.is_empty();
+    let excluded = lo > -delta && reversed.is_empty();
+    let verdict_text = if decrease {
+        "a decrease is shown"
+    } else if excluded {
+        "a decline of δ per step is excluded"
+    } else {
+        "undecided: no decrease shown, but a decline of δ per step is not excluded"
+    };
+    Finding::three_way(
+        excluded,
+        decrease,
+        format!(
+            "{verdict_text}: trend {:+.4} per step [{lo:+.4}, {hi:+.4}] vs δ = {delta}; {pair_text}",
+            t.estimate
+        ),
+    )
+}
+
 /// "The curve stays about level": the change over its whole length that its trend
 /// gives (the trend per step times the steps, first point to last) has its 95 %
 /// interval inside ±tolerance. (Too few replicates to pin the trend down fails it too:
@@ -365,7 +439,10 @@ pub fn level(curve: &[Point], tolerance: f64, x_name: &str) -> Finding {
 /// "The curve has an interior maximum": some interior point stands above both ends, each
 /// difference's one-sided test at 2.5 % / (number of interior points) (Bonferroni over
 /// which interior point it is). Reports the interior point that comes closest to (or
-/// best) passing: the largest of the smaller of its two lower bounds.
+/// best) passing: the largest of the smaller of its two lower bounds. It fails only on
+/// evidence against a peak: the higher end stands above every interior point, each
+/// one-sided test at 2.5 % / 2 (Bonferroni over which end), i.e. the curve's maximum is
+/// at an end; otherwise it is undecided.
 pub fn interior_maximum(curve: &[Point], x_name: &str) -> Finding {
     let refs: Vec<&Point> = curve.iter().collect();
     if let Some(f) = too_few(&refs, 3) {
@@ -393,10 +470,30 @@ pub fn interior_maximum(curve: &[Point], x_name: &str) -> Finding {
         .expect("points");
     let (d_first, lo_first) = lower(best, first);
     let (d_last, lo_last) = lower(best, last);
-    Finding::new(
+    // Evidence against a peak: the higher end above every interior point.
+    let end = if first.mean() >= last.mean() { first } else { last };
+    let end_level = ONE_SIDED / 2.0;
+    let end_margin = interior
+        .iter()
+        .map(|p| {
+            let d = Contrast::difference(p, end);
+            d.estimate - t_quantile(1.0 - end_level, d.df) * d.se
+        })
+        .fold(f64::INFINITY, f64::min);
+    let at_an_end = end_margin > 0.0;
+    let conclusion = if significant {
+        "an interior maximum"
+    } else if at_an_end {
+        "the maximum is at an end"
+    } else {
+        "undecided: no interior point significantly above both ends, no end significantly above every interior point"
+    };
+    Finding::three_way(
         significant,
+        at_an_end,
         format!(
-            "highest mean at {x_name} = {} ({}); best interior point {} at {x_name} = {}: above {x_name} = {} ({}) by {:+.3} (lower bound {:+.3}), above {x_name} = {} ({}) by {:+.3} (lower bound {:+.3})",
+            "{conclusion} (the end {x_name} = {} above every interior point by lower bound {end_margin:+.3}); highest mean at {x_name} = {} ({}); best interior point {} at {x_name} = {}: above {x_name} = {} ({}) by {:+.3} (lower bound {:+.3}), above {x_name} = {} ({}) by {:+.3} (lower bound {:+.3})",
+            end.x,
             top.x,
             if std::ptr::eq(top, first) || std::ptr::eq(top, last) { "an end" } else { "interior" },
             best.describe(),
@@ -822,6 +919,49 @@ mod tests {
         assert!(holds_rate(peak, &[0.6; 5], 5, 0.03) < 0.03);
         // A peak that rises above only one end is not an interior maximum.
         assert!(holds_rate(peak, &[0.5, 0.7, 0.75, 0.78, 0.8], 5, 0.02) < 0.03);
+    }
+
+    /// How often `rule` reaches `outcome` over 200 synthetic curves.
+    fn outcome_rate(rule: impl Fn(&[Point]) -> Finding, outcome: Outcome, means: &[f64], n: usize, sd: f64) -> f64 {
+        (0..200)
+            .filter(|&s| rule(&curve(means, n, sd, s)).outcome == outcome)
+            .count() as f64
+            / 200.0
+    }
+
+    #[test]
+    fn non_decreasing_passes_a_tight_flat_curve_leaves_a_wide_one_undecided_and_fails_a_decline() {
+        let nd = |c: &[Point]| non_decreasing(c, 0.01, "x");
+        // Flat, 5 replicates, spread 0.005: the trend's half-width (≈ 0.0015) is far
+        // inside δ = 0.01, so a decline that matters is excluded.
+        assert!(outcome_rate(nd, Outcome::Holds, &[0.6; 5], 5, 0.005) > 0.9);
+        // Flat, spread 0.1: the half-width (≈ 0.03) reaches past −δ, and nothing falls.
+        assert!(outcome_rate(nd, Outcome::Undecided, &[0.6; 5], 5, 0.1) > 0.85);
+        // A decline of 0.05 per step, spread 0.01: a decrease is shown.
+        let decline = [0.8, 0.75, 0.7, 0.65, 0.6];
+        assert!(outcome_rate(nd, Outcome::Fails, &decline, 5, 0.01) > 0.99);
+        // A clear rise passes, as "rising" would.
+        assert!(outcome_rate(nd, Outcome::Holds, &[0.5, 0.55, 0.6, 0.65, 0.7], 5, 0.02) > 0.95);
+        // Rising overall, but one step falls far: a decrease is shown.
+        let f = nd(&curve(&[0.5, 0.6, 0.7, 0.8, 0.55], 5, 0.01, 1));
+        assert_eq!(f.outcome, Outcome::Fails);
+        assert!(f.numbers.contains("significant reversal"), "{}", f.numbers);
+        // A flat curve, whatever its spread, is almost never called a decrease (the
+        // trend's and the steps' tests are at 2.5 % each).
+        assert!(outcome_rate(nd, Outcome::Fails, &[0.6; 5], 5, 0.03) < 0.06);
+    }
+
+    #[test]
+    fn interior_maximum_fails_only_when_the_maximum_is_at_an_end() {
+        let peak = |c: &[Point]| interior_maximum(c, "x");
+        // Rising to the last point: the end is above every interior point.
+        assert!(outcome_rate(peak, Outcome::Fails, &[0.5, 0.55, 0.6, 0.65, 0.7], 5, 0.01) > 0.95);
+        // Flat and noisy: neither a peak nor an end above the rest.
+        assert!(outcome_rate(peak, Outcome::Undecided, &[0.6; 5], 5, 0.03) > 0.9);
+        // A plateau at the top (the last two points equal): not an interior maximum,
+        // but not evidence against one either.
+        assert!(outcome_rate(peak, Outcome::Undecided, &[0.5, 0.6, 0.7, 0.8, 0.8], 5, 0.01) > 0.9);
+        assert!(outcome_rate(peak, Outcome::Holds, &[0.5, 0.7, 0.8, 0.7, 0.55], 3, 0.03) > 0.95);
     }
 
     #[test]

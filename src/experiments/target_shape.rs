@@ -46,11 +46,11 @@
 //! could only get further from passing. No larger runs of s3's own (README: "A solid
 //! target shape at the reduced scale (s3)").
 
-use super::fig1::{self, grid_plot, interior_maximum_in_extensility, monotonic_in_contractility};
+use super::fig1::{self, grid_plot, MIXED_BAND, interior_maximum_in_extensility, monotonic_in_contractility};
 use super::snapshot::final_at;
 use super::stats::{all_within, some_at_least, Point};
 use super::sweep::{distinct, mixture_rows, points_of, MixtureRow, MixtureSweep};
-use super::{Claim, ClaimPart, Experiment, Scale, Table};
+use super::{Claim, ClaimPart, Experiment, Scale, Table, Verdict};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -60,9 +60,9 @@ use std::path::Path;
 
 /// The fluidisation threshold of a pure extensile tissue at p0 = 1 (Lin et al. 2023).
 const THRESHOLD: f64 = 0.37;
-/// "Does not sort" / "sorts": SI's rise from the run's own start within / beyond this
-/// (the band within which fig1c calls a mixture's SI "≈ 0.5").
-const MIXED_BAND: f64 = 0.05;
+/// "Approximately matching" the threshold: the onset of sorting lies within this of it
+/// (a quarter of its value; fixed before the onset was judged).
+const ONSET_TOLERANCE: f64 = 0.1;
 
 const S3_ZETA_E: &[f64] = &[0.0, 0.1, 0.2, 0.4, 0.6, 0.8, 1.0];
 const S3_ZETA_C: &[f64] = &[0.0, -0.2, -0.4, -0.8, -1.2];
@@ -160,13 +160,13 @@ fn sorting_above_the_threshold(rows: &[MixtureRow]) -> Claim {
         format!("ζc = {strongest}: sorts at some ζe above {THRESHOLD}"),
         some_at_least(&above, MIXED_BAND, "ζe"),
     ));
+    parts.push(onset(rows));
     let fluid: Vec<MixtureRow> = rows.iter().filter(|r| r.zeta_extensile > THRESHOLD).cloned().collect();
     parts.extend(prefixed(monotonic_in_contractility(&fluid), "monotonic in |ζc|, "));
-    let peak = fig1::peak_in_extensility(rows);
-    parts.push(ClaimPart {
-        scope: format!("non-monotonic in ζe, {}", peak.scope),
-        ..peak
-    });
+    parts.extend(fig1::peaks_in_extensility(rows).into_iter().map(|p| ClaimPart {
+        scope: format!("non-monotonic in ζe, {}", p.scope),
+        ..p
+    }));
     Claim::from_parts(
         "7",
         CLAIM_7,
@@ -174,11 +174,53 @@ fn sorting_above_the_threshold(rows: &[MixtureRow]) -> Claim {
             "with SI's rise SI_end − SI(0) per run from its own start: for every ζe below the threshold {THRESHOLD}, \
              the rise's 95 % interval lies within 0 ± {MIXED_BAND} at every ζc; at the strongest ζc some ζe above \
              the threshold has its rise above {MIXED_BAND} (one-sided lower bound at 2.5 % / points, Bonferroni); \
-             claim 2's rule (SI rises with |ζc|) on every ζe above the threshold; claim 3's interior-maximum rule \
-             (SI vs ζe) at the strongest ζc"
+             the onset of sorting, between the last grid ζe at which no ζc sorts (and none below it does) and the \
+             first at which some ζc sorts (its rise's lower bound above {MIXED_BAND}, Bonferroni over ζc), lies \
+             within {THRESHOLD} ± {ONSET_TOLERANCE}: PASS when both ends do, FAIL when neither end is within and the \
+             threshold is not between them, UNDECIDED when the bracket is wider than that; claim 2's rule \
+             ({}) on every ζe above the threshold; claim 3's peak rule ({})",
+            fig1::non_decreasing_rule(),
+            fig1::peak_rule()
         ),
         parts,
     )
+}
+
+/// Claim 7's onset part: where along ζe sorting starts, against the threshold.
+fn onset(rows: &[MixtureRow]) -> ClaimPart {
+    let scope = format!("onset of sorting in ζe vs {THRESHOLD}");
+    let along = |ze: f64| rises(rows, |r| r.zeta_extensile == ze, |r| r.zeta_contractile);
+    let zes = distinct(rows, |r| r.zeta_extensile);
+    let mut ascending = zes.clone();
+    ascending.sort_by(f64::total_cmp);
+    let still = |ze: f64| all_within(&along(ze), 0.0, MIXED_BAND, "ζc").holds();
+    let sorts = |ze: f64| some_at_least(&along(ze), MIXED_BAND, "ζc").holds();
+    let below = ascending.iter().take_while(|&&ze| still(ze)).last().copied();
+    let first = ascending.iter().find(|&&ze| sorts(ze)).copied();
+    let (Some(a), Some(b)) = (below, first) else {
+        return ClaimPart {
+            scope,
+            verdict: Verdict::Undecided,
+            numbers: format!(
+                "undecided: no onset located (last ζe without sorting from ζe = 0 up: {below:?}; first ζe with sorting: {first:?})"
+            ),
+        };
+    };
+    let near = |ze: f64| (ze - THRESHOLD).abs() <= ONSET_TOLERANCE + 1e-12;
+    let (verdict, reading) = if near(a) && near(b) {
+        (Verdict::Pass, "within")
+    } else if !near(a) && !near(b) && !(a < THRESHOLD && THRESHOLD < b) {
+        (Verdict::Fail, "away from")
+    } else {
+        (Verdict::Undecided, "undecided: the grid's bracket is wider than")
+    };
+    ClaimPart {
+        scope,
+        verdict,
+        numbers: format!(
+            "onset between ζe = {a} (no ζc sorts there or below) and ζe = {b} (the first ζe at which some ζc sorts); {reading} {THRESHOLD} ± {ONSET_TOLERANCE}"
+        ),
+    }
 }
 
 impl Experiment for TargetShape {
