@@ -258,6 +258,10 @@ struct TraceRow {
     seed: u64,
     t: f64,
     si: f64,
+    n_cells: usize,
+    /// Cells in the largest connected cluster of extensile (contractile) cells.
+    largest_extensile: usize,
+    largest_contractile: usize,
 }
 
 /// The rows of a table grouped by replicate, in order.
@@ -309,6 +313,9 @@ impl Experiment for SiTrace {
                 seed: c.seed,
                 t: s.t,
                 si: s.si,
+                n_cells: c.lattice[0] * c.lattice[1],
+                largest_extensile: s.largest_cluster_extensile,
+                largest_contractile: s.largest_cluster_contractile,
             })
             .collect();
         Ok(Table::of(&rows))
@@ -375,7 +382,59 @@ impl Experiment for SiTrace {
                 })
                 .collect(),
         };
-        Ok(vec![sorts(&start, &end)])
+        let mut claim = sorts(&start, &end);
+        let last: Vec<&TraceRow> = groups.iter().map(|g| g[g.len() - 1]).collect();
+        let fractions = |largest: fn(&TraceRow) -> usize, of_type: fn(usize) -> usize| Point {
+            x: 0.0,
+            values: last
+                .iter()
+                .map(|r| largest(r) as f64 / of_type(r.n_cells) as f64)
+                .collect(),
+        };
+        let t_end = last.iter().map(|r| r.t).fold(f64::INFINITY, f64::min);
+        let parts = [
+            ("extensile", fractions(|r| r.largest_extensile, |n| n / 2)),
+            ("contractile", fractions(|r| r.largest_contractile, |n| n - n / 2)),
+        ]
+        .map(|(kind, f)| contiguous(kind, &f, t_end));
+        claim = Claim::from_parts(
+            &claim.id,
+            &claim.statement,
+            format!("{}; {}", claim.rule, contiguity_rule()),
+            claim.parts.into_iter().chain(parts).collect(),
+        );
+        Ok(vec![claim])
+    }
+}
+
+/// "Almost all" cells of a type in one contiguous region: at least this fraction of them
+/// in its largest connected cluster (fixed before the part was judged).
+const ALMOST_ALL: f64 = 0.9;
+
+fn contiguity_rule() -> String {
+    format!(
+        "and at t_end the fraction of each type's cells in that type's largest connected cluster has its 95 % \
+         interval above {ALMOST_ALL} (\"almost all\"): PASS when it does; otherwise FAIL only in runs that reach the \
+         paper's t = {}, since contiguity is reached late, and UNDECIDED in shorter ones",
+        scale(Scale::Full).t_end
+    )
+}
+
+/// Claim 1's contiguity part for one type, from each replicate's fraction at `t_end`.
+fn contiguous(kind: &str, fraction: &Point, t_end: f64) -> ClaimPart {
+    let scope = format!("{kind} cells contiguous at t_end");
+    let finding = at_least(fraction, ALMOST_ALL);
+    let paper = scale(Scale::Full).t_end;
+    if finding.holds() || t_end >= paper {
+        return ClaimPart::of(scope, finding);
+    }
+    ClaimPart {
+        scope,
+        verdict: super::Verdict::Undecided,
+        numbers: format!(
+            "undecided at t_end = {t_end}: the fraction in the largest cluster is {} (too low here, but contiguity is reached late: a FAIL needs runs to t = {paper})",
+            finding.numbers
+        ),
     }
 }
 

@@ -43,7 +43,7 @@ const ZETA_E: f64 = 0.1;
 const ZETA_C: f64 = -0.4;
 const FAMILY: &str = "fig2";
 /// The slope is fitted over the lags from this fraction of the window on.
-const FIT_FROM: f64 = 0.1;
+pub(super) const FIT_FROM: f64 = 0.1;
 /// "≈ 1": the slope's interval within 1 ± this.
 const SLOPE_TOLERANCE: f64 = 0.25;
 /// "Far more motile": at least this many decades more MSD.

@@ -16,7 +16,12 @@
 //! one part per pair, fixed before any s10 run was made: at some point of the pair's two
 //! cuts SI at t_end is well above 0.5 — its one-sided lower bound (2.5 % / points,
 //! Bonferroni over the cuts' points) is at least 0.5 + `fig1::WELL_ABOVE` (0.65, claim
-//! 1's "well above").
+//! 1's "well above"). And, fixed before it was judged (session 28), one part per ℓ_T1
+//! for "for the cases where ℓT1 = ℓ'T1, motion in the extensile-contractile mixture
+//! more often arrests over time at some lower activity magnitudes": the cuts' runs
+//! whose own MSD change is below [`ARRESTED`] are counted under (ℓ, ℓ) and (ℓ, 1.1 ℓ),
+//! and Fisher's one-sided exact test at 2.5 % decides (the reverse direction at 2.5 %
+//! fails it; neither leaves it undecided).
 //!
 //! The reduced scale is Fig. 1's and Fig. 2's: 256 cells (16 × 16), t_end = 3×10⁴, 5
 //! replicates per point (the paper: 1024 cells, 6×10⁵). Fig. 1's scale study and Fig. 2's
@@ -30,7 +35,7 @@
 use super::curves::{mean_and_error, mean_series, traces_of, Trace};
 use super::fig1;
 use super::fig2;
-use super::stats::{mean, some_named_at_least, Point};
+use super::stats::{mean, more_often, some_named_at_least, Point};
 use super::sweep::{distinct, mixture_point, points_of, replicate_index, replicate_seed, MixtureRow};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
@@ -187,6 +192,31 @@ fn msd_traces(rows: &[S10Row], pair: (f64, f64), tissue: &str, population: &str)
         |r| r.replicate,
         |r| (r.lag, r.msd),
     )
+}
+
+/// Claim 14's arrest parts: for each ℓ_T1 with both its pairs present, whether the cuts'
+/// runs arrest more often with ℓ'_T1 = ℓ_T1 than with ℓ'_T1 = 1.1 ℓ_T1 ("for the cases
+/// where ℓT1 = ℓ'T1, motion in the extensile-contractile mixture more often arrests").
+/// Each run counts once (the showcase point is on both cuts).
+fn arrests_more_often(rows: &[S10Row]) -> Vec<ClaimPart> {
+    let count = |pair: (f64, f64)| {
+        let runs: Vec<&S10Row> = rows.iter().filter(|r| r.tissue == CUT && of_pair(r, pair)).collect();
+        let arrested = runs.iter().filter(|r| r.msd_change < ARRESTED).count();
+        (arrested as u64, runs.len() as u64)
+    };
+    let present = pairs_present(rows);
+    present
+        .iter()
+        .filter(|p| p.0 == p.1)
+        .filter_map(|&equal| {
+            let longer = *present.iter().find(|p| p.0 == equal.0 && p.1 > p.0)?;
+            let ((a, n_a), (b, n_b)) = (count(equal), count(longer));
+            Some(ClaimPart::of(
+                format!("ℓ_T1 = {}: arrests more often with ℓ'_T1 = ℓ_T1", equal.0),
+                more_often(a, n_a, b, n_b, &pair_label(equal), &pair_label(longer)),
+            ))
+        })
+        .collect()
 }
 
 fn pair_label((threshold, new_length): (f64, f64)) -> String {
@@ -372,6 +402,7 @@ impl Experiment for T1Thresholds {
                 let named: Vec<(String, &Point)> = points.iter().map(|(n, p)| (n.clone(), p)).collect();
                 ClaimPart::of(pair_label(pair), some_named_at_least(&named, threshold))
             })
+            .chain(arrests_more_often(&rows))
             .collect();
         Ok(vec![Claim::from_parts(
             "14",
@@ -379,7 +410,10 @@ impl Experiment for T1Thresholds {
             format!(
                 "per (ℓ_T1, ℓ'_T1) pair, over independent replicates: at some point of its two cuts (ζe = {CUT_ZETA_E} \
                  over ζc, ζc = {CUT_ZETA_C} over ζe) SI at t_end (mean over the final fifth) has its one-sided lower \
-                 bound (2.5 % / points, Bonferroni over the cuts' points) at least {threshold}"
+                 bound (2.5 % / points, Bonferroni over the cuts' points) at least {threshold}; and for each ℓ_T1, \
+                 the cuts' runs under ℓ'_T1 = ℓ_T1 arrest (MSD change over the last third below {ARRESTED}) more often \
+                 than those under ℓ'_T1 = 1.1 ℓ_T1: PASS when Fisher's one-sided exact test on the counts of arrested \
+                 runs says so at 2.5 %, FAIL when it says the reverse, UNDECIDED otherwise"
             ),
             parts,
         )])

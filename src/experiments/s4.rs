@@ -19,8 +19,12 @@
 //!   lies within 0 ± [`MIXED_BAND`] (claim 3's rule at ζe = 0);
 //! - sorts somewhat: on each extensile curve, at some point the rise stands above
 //!   [`MIXED_BAND`] (one-sided lower bound at 2.5 % / points, Bonferroni over which point);
-//! - MSD grows: log₁₀ MSD at the last lag rises with ζe (stats::rising: the whole-curve
-//!   trend above 0 and no step significantly reversed, Holm).
+//! - "a higher activity in a purely extensile system corresponds to a higher diffusion
+//!   coefficient": D per run (MSD = 4 D (t − t0), a quarter of the least-squares slope of
+//!   MSD against lag over the lags where fig2 finds the motion diffusive), as log₁₀ D,
+//!   rises with ζe (stats::rising: the whole-curve trend above 0 and no step
+//!   significantly reversed, Holm). Until session 28 this part read log₁₀ MSD at the last
+//!   lag, not a diffusion coefficient.
 //!
 //! The reduced scale is Fig. 1's and Fig. 2's: 256 cells (16 × 16), t_end = 3×10⁴, 5
 //! replicates per point (the paper: 1024 cells, 6×10⁵). Fig. 1's scale study measures
@@ -32,7 +36,7 @@ use super::curves::{mean_and_error, mean_trace, point, traces_of, Trace};
 use super::fig1::{self, MIXED_BAND};
 use super::fig2;
 use super::snapshot::final_at;
-use super::stats::{rising, some_at_least, within, Point};
+use super::stats::{least_squares_slope, rising, some_at_least, within, Point};
 use super::sweep::{distinct, points_of, replicate_index, replicate_seed, MixtureRow, MixtureSweep};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
@@ -48,7 +52,7 @@ use std::path::Path;
 const FAMILY: &str = "s4";
 
 const CLAIM_8: &str = "contractile–contractile and contractile–passive mixtures do not sort; extensile–extensile and \
-     extensile–passive mixtures sort somewhat; pure extensile MSD grows with ζe";
+     extensile–passive mixtures sort somewhat; in a pure extensile tissue a higher activity gives a higher diffusion coefficient";
 
 /// A curve of mixtures: one population at `partner`, the other at each of `varied`.
 struct Mixtures {
@@ -190,6 +194,15 @@ fn si_curve(rows: &[S4Row], curve: &Mixtures) -> Vec<Point> {
 }
 
 /// The pure tissues' MSD curves at `zeta`, one per replicate: (lag, msd).
+/// A run's diffusion coefficient D: MSD = 4 D (t − t0) in two dimensions, so a quarter
+/// of the least-squares slope of MSD against lag, over the lags from `fig2::FIT_FROM` of
+/// the window on (where fig2 finds MSD ∝ lag).
+fn diffusion_coefficient(c: &Trace) -> f64 {
+    let window = c.points.last().map_or(0.0, |p| p.0);
+    let (lag, msd): (Vec<f64>, Vec<f64>) = c.points.iter().filter(|p| p.0 >= fig2::FIT_FROM * window).copied().unzip();
+    least_squares_slope(&lag, &msd).map_or(f64::NAN, |s| s / 4.0)
+}
+
 fn msd_traces(rows: &[S4Row], zeta: f64) -> Vec<Trace> {
     traces_of(
         rows.iter().filter(|r| r.curve == PURE && r.zeta == zeta),
@@ -376,17 +389,13 @@ impl Experiment for SameSign {
                 }
             }
         }
-        let msd: Vec<Point> = pure_present(&rows)
+        let diffusion: Vec<Point> = pure_present(&rows)
             .into_iter()
-            .map(|z| {
-                point(&msd_traces(&rows, z), z, |t| {
-                    t.points.last().map_or(f64::NAN, |p| p.1.log10())
-                })
-            })
+            .map(|z| point(&msd_traces(&rows, z), z, |t| diffusion_coefficient(t).log10()))
             .collect();
         parts.push(ClaimPart::of(
-            "pure extensile: log₁₀ MSD at the last lag grows with ζe",
-            rising(&msd, "ζe"),
+            "pure extensile: log₁₀ D grows with ζe",
+            rising(&diffusion, "ζe"),
         ));
         Ok(vec![Claim::from_parts(
             "8",
@@ -396,8 +405,10 @@ impl Experiment for SameSign {
                  point of the contractile–passive and contractile–contractile curves its 95 % interval lies within \
                  0 ± {MIXED_BAND}; on each of the extensile–passive and extensile–extensile curves some point's rise \
                  has its one-sided lower bound (2.5 % / points, Bonferroni) at least {MIXED_BAND}; and the pure \
-                 extensile tissues' log₁₀ MSD at the last lag rises with ζe (whole-curve trend above 0, no step \
-                 significantly reversed, Holm)"
+                 extensile tissues' diffusion coefficient D (per run, a quarter of the least-squares slope of MSD \
+                 against lag over the lags from {} of the window on, where fig2 finds the motion diffusive), as \
+                 log₁₀ D, rises with ζe (whole-curve trend above 0, no step significantly reversed, Holm)",
+                fig2::FIT_FROM
             ),
             parts,
         )])

@@ -20,6 +20,9 @@
 //!   over the fifth after the onset (t_end/10 … 3 t_end/10), paired per run, has its 95 %
 //!   interval above 0; the same change in the stripes start, which stays sorted, is
 //!   given beside it for comparison;
+//! - and it rises by more than the stripes start's (the control for the drift every
+//!   start shares; fixed in session 28 before it was judged): Welch, 95 % interval of
+//!   the mixed start's change less the stripes start's above 0;
 //! - and the mixed start sorts over those same windows: SI's change, paired per run,
 //!   has its 95 % interval above 0.
 //!
@@ -334,6 +337,15 @@ impl Experiment for PassiveEnergy {
             change(&traces(&rows, Start::Stripes, energy)).describe()
         );
         parts.push(rise);
+        parts.push(ClaimPart::of(
+            "mixed: e_VM rises more than the stripes' (the drift every start shares)",
+            exceeds(
+                &change(&traces(&rows, Start::Stripes, energy)),
+                &change(&traces(&rows, Start::Mixed, energy)),
+                0.0,
+                "10³ e_VM/N change, mixed − stripes",
+            ),
+        ));
         let mut sorts = ClaimPart::of(
             "mixed: SI rises meanwhile",
             at_least(&change(&traces(&rows, Start::Mixed, si)), 0.0),
@@ -347,8 +359,9 @@ impl Experiment for PassiveEnergy {
                 "over independent replicates, windows after the onset of activity (the first {ONSET} of the run left \
                  out): each separated start's e_VM per cell, averaged over the rest of the run, exceeds the mixed \
                  start's (Welch, 95 % interval of the difference above 0); the mixed start's e_VM per cell rises from \
-                 the fifth after the onset to the final fifth (paired per run, 95 % interval above 0), and so does its \
-                 SI over the same windows"
+                 the fifth after the onset to the final fifth (paired per run, 95 % interval above 0), and by more than \
+                 the stripes start's over the same windows, the control for the drift every start shares (Welch, 95 % \
+                 interval of the difference of the changes above 0); and its SI rises over the same windows"
             ),
             parts,
         )])

@@ -7,8 +7,10 @@
 //! Claim 13, each part over independent replicates (distinct seeds, distinct tissues) of
 //! its points, on the size at t_end (each run's largest cluster of the cluster's cells,
 //! mean over the final fifth of the run):
-//! - "an extensile cluster in an extensile bulk disperses": at (0.1, 0.4) the size's
-//!   95 % interval lies below half the cluster (32 cells);
+//! - "an extensile cluster in an extensile bulk always disperses": at every
+//!   extensile-in-extensile point of the map — (0.1, 0.1), (0.1, 0.4), (0.4, 0.1),
+//!   (0.4, 0.4), each with replicates and its own part (until session 28 only (0.1, 0.4)
+//!   was judged) — the size's 95 % interval lies below half the cluster (32 cells);
 //! - "a contractile cluster in a contractile bulk stays": at (−0.1, −0.8) it lies above
 //!   three quarters of the cluster (48 cells);
 //! - "for an extensile cluster in a contractile bulk, a more contractile bulk holds it":
@@ -21,7 +23,7 @@
 //! heat map shows the sizes they cut.)
 //!
 //! The reduced scale keeps the paper's cluster and reduces the tissue to 256 cells
-//! (16 × 16) and t_end to 5×10⁴ (the paper: 10⁵), with 4 replicates at the claim's five
+//! (16 × 16) and t_end to 5×10⁴ (the paper: 10⁵), with 4 replicates at the claim's eight
 //! points and one run at every other point of the map. Measured at the paper's 1024
 //! cells (2 replicates of (−0.1, 0.4), (−0.8, 0.4), (−0.1, 0.1); README, "The cluster
 //! figures at the reduced scale"): the last two parts' contrasts keep their sign but
@@ -47,8 +49,18 @@ const FAMILY: &str = "s9";
 const GRID: &[f64] = &[-0.8, -0.1, 0.1, 0.4];
 /// The snapshots' (ζbu, ζcl).
 const SHOWN: [(f64, f64); 4] = [(0.1, 0.4), (-0.1, -0.8), (-0.1, 0.4), (-0.8, 0.4)];
-/// The points claim 13 compares, with replicates: the snapshots' and (−0.1, 0.1).
-const CLAIM_POINTS: [(f64, f64); 5] = [(0.1, 0.4), (-0.1, -0.8), (-0.1, 0.4), (-0.8, 0.4), (-0.1, 0.1)];
+/// The points claim 13 compares, with replicates: the snapshots', (−0.1, 0.1), and the
+/// map's other extensile-in-extensile points ("always disperses").
+const CLAIM_POINTS: [(f64, f64); 8] = [
+    (0.1, 0.4),
+    (-0.1, -0.8),
+    (-0.1, 0.4),
+    (-0.8, 0.4),
+    (-0.1, 0.1),
+    (0.1, 0.1),
+    (0.4, 0.1),
+    (0.4, 0.4),
+];
 /// "Disperses": the size at t_end below this fraction of the cluster.
 const DISPERSED: f64 = 0.5;
 /// "Stays": above this fraction.
@@ -112,11 +124,19 @@ fn size_at(rows: &[ClusterRow], p: (f64, f64)) -> super::stats::Point {
 fn parts(rows: &[ClusterRow]) -> Vec<ClaimPart> {
     let cells = rows.first().map_or(0, |r| r.cluster_cells) as f64;
     let what = |a: (f64, f64), b: (f64, f64)| format!("size at {b:?} − at {a:?}");
-    vec![
-        ClaimPart::of(
-            "(0.1, 0.4) extensile in extensile: disperses",
-            at_most(&size_at(rows, (0.1, 0.4)), DISPERSED * cells),
-        ),
+    // "Always disperses": every extensile-in-extensile point of the map, each its own part.
+    let mut parts: Vec<ClaimPart> = GRID
+        .iter()
+        .filter(|&&bulk| bulk > 0.0)
+        .flat_map(|&bulk| GRID.iter().filter(|&&c| c > 0.0).map(move |&c| (bulk, c)))
+        .map(|point| {
+            ClaimPart::of(
+                format!("({}, {}) extensile in extensile: disperses", point.0, point.1),
+                at_most(&size_at(rows, point), DISPERSED * cells),
+            )
+        })
+        .collect();
+    parts.extend([
         ClaimPart::of(
             "(-0.1, -0.8) contractile in contractile: stays",
             at_least(&size_at(rows, (-0.1, -0.8)), STAYS * cells),
@@ -139,7 +159,8 @@ fn parts(rows: &[ClusterRow]) -> Vec<ClaimPart> {
                 &what((-0.1, 0.4), (-0.1, 0.1)),
             ),
         ),
-    ]
+    ]);
+    parts
 }
 
 impl Experiment for Dispersion {
@@ -232,8 +253,8 @@ impl Experiment for Dispersion {
             CLAIM_13,
             format!(
                 "over independent replicates, on the size at t_end (each run's largest cluster of the cluster's cells, \
-                 mean over its final fifth): at (ζbu, ζcl) = (0.1, 0.4) its 95 % interval lies below {DISPERSED} of \
-                 the cluster's cells; at (−0.1, −0.8) above {STAYS} of them; the size at (−0.8, 0.4) exceeds that at \
+                 mean over its final fifth): at every (ζbu, ζcl) of the map with both activities extensile its 95 % \
+                 interval lies below {DISPERSED} of the cluster's cells; at (−0.1, −0.8) above {STAYS} of them; the size at (−0.8, 0.4) exceeds that at \
                  (−0.1, 0.4), and the size at (−0.1, 0.1) exceeds that at (−0.1, 0.4) (95 % intervals of the \
                  differences above 0)"
             ),

@@ -632,6 +632,54 @@ pub fn exceeds(a: &Point, b: &Point, threshold: f64, what: &str) -> Finding {
     )
 }
 
+/// ln C(n, k), exactly summed (n is a count of runs: small).
+fn ln_choose(n: u64, k: u64) -> f64 {
+    (0..k).map(|i| ((n - i) as f64).ln() - ((i + 1) as f64).ln()).sum()
+}
+
+/// Fisher's exact test, one-sided: of two groups of runs with `hits_a` of `n_a` and
+/// `hits_b` of `n_b` showing something, the probability, with the hits placed at random
+/// among all the runs, that group a gets `hits_a` or more.
+pub fn fisher_at_least(hits_a: u64, n_a: u64, hits_b: u64, n_b: u64) -> f64 {
+    let (n, k) = (n_a + n_b, hits_a + hits_b);
+    let total = ln_choose(n, n_a);
+    (hits_a..=k.min(n_a))
+        .filter(|&x| k - x <= n_b)
+        .map(|x| (ln_choose(k, x) + ln_choose(n - k, n_a - x) - total).exp())
+        .sum::<f64>()
+        .min(1.0)
+}
+
+/// "Group a shows it more often than group b" on counts of runs: PASS when Fisher's
+/// one-sided test says so at 2.5 %, FAIL when it says the reverse at 2.5 %, undecided
+/// otherwise.
+pub fn more_often(hits_a: u64, n_a: u64, hits_b: u64, n_b: u64, a: &str, b: &str) -> Finding {
+    if n_a == 0 || n_b == 0 {
+        return Finding {
+            outcome: Outcome::Undecided,
+            numbers: format!("undecided: no runs ({a}: {n_a}, {b}: {n_b})"),
+        };
+    }
+    let (more, less) = (
+        fisher_at_least(hits_a, n_a, hits_b, n_b),
+        fisher_at_least(hits_b, n_b, hits_a, n_a),
+    );
+    let conclusion = if more <= ONE_SIDED {
+        "more often"
+    } else if less <= ONE_SIDED {
+        "less often"
+    } else {
+        "undecided: neither more nor less often at 2.5 %"
+    };
+    Finding::three_way(
+        more <= ONE_SIDED,
+        less <= ONE_SIDED,
+        format!(
+            "{conclusion}: {a} {hits_a} of {n_a} runs, {b} {hits_b} of {n_b}; Fisher one-sided p = {more:.3} (more), {less:.3} (less)"
+        ),
+    )
+}
+
 /// Kendall's rank correlation τ-a of two equally long lists (1: same order, −1: reversed).
 /// Ties count 0; NaN for fewer than two entries.
 pub fn kendall_tau(a: &[f64], b: &[f64]) -> f64 {
@@ -962,6 +1010,19 @@ mod tests {
         // but not evidence against one either.
         assert!(outcome_rate(peak, Outcome::Undecided, &[0.5, 0.6, 0.7, 0.8, 0.8], 5, 0.01) > 0.9);
         assert!(outcome_rate(peak, Outcome::Holds, &[0.5, 0.7, 0.8, 0.7, 0.55], 3, 0.03) > 0.95);
+    }
+
+    #[test]
+    fn fisher_matches_the_tea_tasting_table_and_more_often_reads_both_tails() {
+        // Fisher's lady tasting tea: 3 of 4 right against 1 of 4, p = 17/70.
+        assert!((fisher_at_least(3, 4, 1, 4) - 17.0 / 70.0).abs() < 1e-12);
+        // All of one group against none of the other: 1 / C(8, 4).
+        assert!((fisher_at_least(4, 4, 0, 4) - 1.0 / 70.0).abs() < 1e-12);
+        assert!((fisher_at_least(0, 4, 4, 4) - 1.0).abs() < 1e-12);
+        assert_eq!(more_often(12, 20, 2, 20, "a", "b").outcome, Outcome::Holds);
+        assert_eq!(more_often(2, 20, 12, 20, "a", "b").outcome, Outcome::Fails);
+        assert_eq!(more_often(5, 20, 4, 20, "a", "b").outcome, Outcome::Undecided);
+        assert_eq!(more_often(0, 0, 4, 20, "a", "b").outcome, Outcome::Undecided);
     }
 
     #[test]
