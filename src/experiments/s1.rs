@@ -1,7 +1,9 @@
 //! Reproduces Fig. S1, the T1 schematic: a patch of the regular hexagonal lattice before
 //! and after one neighbour exchange made by the simulator's own T1 (`tissue::T1Demo`,
-//! the junction nearest the box centre): cells 1 and 2 shared the junction (red) and
-//! stop touching; cells 3 and 4, at its ends, become neighbours across the new junction.
+//! the junction nearest the box centre), numbered as the paper's caption numbers them:
+//! cells 1 and 2, at the junction's ends, were not in contact and become neighbours
+//! across the new junction; cells 3 and 4 shared the junction (red) and are now
+//! separated.
 //! The new junction is drawn NEW_LENGTH long; the model's ℓ'_T1 (0.011) would be
 //! invisible at this scale. The table holds the four cells' vertices before and after.
 //! One "run" of no steps gives the lattice (so the schematic's tissue is the project's
@@ -42,9 +44,11 @@ fn demo(run: &RunData) -> Result<T1Demo> {
     })
 }
 
-/// The four cells, in label order 1–4.
+/// The four cells, in label order 1–4, as the paper's caption numbers them: "the two
+/// previously unconnected cells [1 and 2 on panel (a)] come into contact, whereas the
+/// two previously connected cells [3 and 4 on panel (a)] are now separated" (Fig. S1).
 fn labelled(d: &T1Demo) -> [u32; 4] {
-    [d.parted[0], d.parted[1], d.joined[0], d.joined[1]]
+    [d.joined[0], d.joined[1], d.parted[0], d.parted[1]]
 }
 
 /// One panel: the four cells in full colour and labelled, the junction in red.
@@ -114,8 +118,8 @@ impl Experiment for T1Schematic {
     fn plot(&self, runs: &[RunData], _: &Table, out: &Path) -> Result<()> {
         let d = demo(&runs[0])?;
         let row = vec![
-            Panel::Tissue(panel(&d, &d.before, "before: cells 1 and 2 share the junction")),
-            Panel::Tissue(panel(&d, &d.after, "after the T1: cells 3 and 4 share the new one")),
+            Panel::Tissue(panel(&d, &d.before, "before: cells 3 and 4 share the junction")),
+            Panel::Tissue(panel(&d, &d.after, "after the T1: cells 1 and 2 share the new one")),
         ];
         panels(&out.join("s1.svg"), &[row])
     }

@@ -151,9 +151,9 @@ pub struct T1Demo {
     pub after: Tissue,
     /// The junction's two vertices (the new junction joins the same two).
     pub junction: [u32; 2],
-    /// The cells that shared the junction (they stop touching): the schematic's 1 and 2.
+    /// The cells that shared the junction (they stop touching): the schematic's 3 and 4.
     pub parted: [u32; 2],
-    /// The cells at its ends (they become neighbours): 3 and 4.
+    /// The cells at its ends (they become neighbours): the schematic's 1 and 2.
     pub joined: [u32; 2],
 }
 
