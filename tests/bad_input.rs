@@ -316,6 +316,36 @@ fn cases() -> Vec<Case> {
             Error("fig1d.claims.json: not a claims file"),
         ),
         case(
+            "report into a docs directory that is not there",
+            &[],
+            &["report", "--figures", "@", "--docs", "@/nowhere"],
+            Error("`--docs`"),
+        ),
+        case(
+            "rejudge of an experiment that does not exist",
+            &[],
+            &["rejudge", "fig9", "--figures", "@"],
+            Error("fig9"),
+        ),
+        case(
+            "rejudge of a figure not made",
+            &[],
+            &["rejudge", "fig1d", "--figures", "@"],
+            Error("fig1d"),
+        ),
+        case(
+            "rejudge of a claims file made by other code",
+            &[
+                ("fig1c.csv", "run\n"),
+                (
+                    "fig1c.claims.json",
+                    "{\"experiment\": \"fig1c\", \"caption\": \"\", \"scale\": \"reduced\", \"scale_note\": \"\",                      \"claims\": [], \"runs\": []}",
+                ),
+            ],
+            &["rejudge", "fig1c", "--figures", "@"],
+            Error("fig1c"),
+        ),
+        case(
             "a diverging run",
             &[(
                 "c.toml",

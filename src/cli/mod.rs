@@ -56,15 +56,8 @@ enum Command {
     /// tables give, and a sample of their runs, simulated afresh, gives the same rows and
     /// final states bit for bit. What CI runs.
     Verify {
-        /// Experiment name (see `cellsort list`), or `all`.
-        #[arg(default_value = "all")]
-        name: String,
-        /// The scale the committed figures were made at.
-        #[arg(long, value_enum, default_value_t = Scale::Reduced)]
-        scale: Scale,
-        /// Where the committed figures are [default: where `figure` writes at that scale].
-        #[arg(long)]
-        figures: Option<PathBuf>,
+        #[command(flatten)]
+        committed: CommittedArgs,
         /// Simulations run in parallel [default: the number of cores].
         #[arg(long)]
         jobs: Option<usize>,
@@ -81,26 +74,24 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
-    /// Write the review page, DIR/README.md: every experiment's caption, figure, command,
-    /// scale and claims (each part's verdict and numbers), from its committed claims file.
+    /// Write the review page, FIGURES/README.md, and the claims document, DOCS/CLAIMS.md:
+    /// every claim with the paper's words and each part's verdict and numbers, the paper's
+    /// numbers beside ours, and every figure, from the committed claims files and tables.
     Report {
         /// The figures' directory.
         #[arg(long, default_value = "figures")]
         figures: PathBuf,
+        /// Where the claims document CLAIMS.md goes [default: `docs/` beside the figures'
+        /// directory, if there is one].
+        #[arg(long)]
+        docs: Option<PathBuf>,
     },
     /// Re-judge committed figures' claims from their committed tables under the current
     /// rules and rewrite their claims files (and the plots drawn from the table alone),
     /// simulating nothing; refuses if a figure's runs are not the current code's.
     Rejudge {
-        /// Experiment name (see `cellsort list`), or `all`.
-        #[arg(default_value = "all")]
-        name: String,
-        /// The scale the committed figures were made at.
-        #[arg(long, value_enum, default_value_t = Scale::Reduced)]
-        scale: Scale,
-        /// Where the committed figures are [default: where `figure` writes at that scale].
-        #[arg(long)]
-        figures: Option<PathBuf>,
+        #[command(flatten)]
+        committed: CommittedArgs,
     },
     /// Run one simulation from a TOML config; writes timeseries.csv, final_state.json, run.json.
     Simulate {
@@ -178,6 +169,26 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
     },
+}
+
+/// Committed figures: which, made at what scale, where (for `verify` and `rejudge`).
+#[derive(Debug, clap::Args)]
+struct CommittedArgs {
+    /// Experiment name (see `cellsort list`), or `all`.
+    #[arg(default_value = "all")]
+    name: String,
+    /// The scale the committed figures were made at.
+    #[arg(long, value_enum, default_value_t = Scale::Reduced)]
+    scale: Scale,
+    /// Where the committed figures are [default: where `figure` writes at that scale].
+    #[arg(long)]
+    figures: Option<PathBuf>,
+}
+
+impl CommittedArgs {
+    fn figures(&self) -> PathBuf {
+        self.figures.clone().unwrap_or_else(|| default_figures(self.scale))
+    }
 }
 
 /// An experiment's runs at a scale, in a cache (for `slurm` and `status`).
@@ -317,21 +328,35 @@ fn dispatch(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Report { figures } => {
+        Command::Report { figures, docs } => {
             if !figures.is_dir() {
                 return Err(Error::invalid(
                     "--figures",
                     format!("{} is not a directory", figures.display()),
                 ));
             }
+            if let Some(d) = docs.as_ref().filter(|d| !d.is_dir()) {
+                return Err(Error::invalid("--docs", format!("{} is not a directory", d.display())));
+            }
+            // Both pages are made before either is written, so an error leaves neither half-new.
+            let page = experiments::review_page(&figures)?;
+            let beside = figures.parent().map(|p| p.join("docs")).filter(|d| d.is_dir());
+            let document = match docs.or(beside) {
+                Some(docs) => Some((docs.join("CLAIMS.md"), experiments::claims_document(&figures)?)),
+                None => None,
+            };
             let path = figures.join("README.md");
-            run::write_atomic(&path, experiments::review_page(&figures)?.as_bytes())?;
+            run::write_atomic(&path, page.as_bytes())?;
             eprintln!("wrote {}", path.display());
+            if let Some((path, text)) = document {
+                run::write_atomic(&path, text.as_bytes())?;
+                eprintln!("wrote {}", path.display());
+            }
             Ok(())
         }
-        Command::Rejudge { name, scale, figures } => {
-            let figures = figures.unwrap_or_else(|| default_figures(scale));
-            let files = experiments::rejudge_committed(&chosen(&name)?, scale, &figures)?;
+        Command::Rejudge { committed } => {
+            let figures = committed.figures();
+            let files = experiments::rejudge_committed(&chosen(&committed.name)?, committed.scale, &figures)?;
             print!("{}", experiments::claims_table(&files));
             eprintln!(
                 "rejudged {} figure(s) in {} from their tables; no run simulated",
@@ -346,12 +371,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             out,
             checkpoint_every,
         } => simulate(config, out, checkpoint_every),
-        Command::Verify {
-            name,
-            scale,
-            figures,
-            jobs,
-        } => verify(&name, scale, &figures.unwrap_or_else(|| default_figures(scale)), jobs),
+        Command::Verify { committed, jobs } => verify(&committed.name, committed.scale, &committed.figures(), jobs),
         Command::Slurm {
             plan,
             partition,

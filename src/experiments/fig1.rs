@@ -49,17 +49,18 @@
 //!   (or equal)" (`stats::non_decreasing`): FAIL on evidence of a decrease (the whole-curve
 //!   trend significantly negative, or a step to the next larger |ζc| significantly lower),
 //!   PASS when the trend's interval excludes a decline of [`SI_DECLINE_THAT_MATTERS`] per
-//!   step and no step is reversed, UNDECIDED otherwise. (Until session 28 the rule was
+//!   step and no step is reversed, UNDECIDED otherwise. (Until December 2026 the rule was
 //!   "rises", which failed flat curves the paper's words allow.)
 //! - claim 3 (fig1e): on every curve with ζc < 0, SI vs ζe has an interior maximum
 //!   (`stats::interior_maximum`, each curve its own part: PASS on a significant interior
 //!   peak, FAIL when the maximum is significantly at an end, UNDECIDED otherwise; until
-//!   session 28 only the strongest ζc was judged); and at ζe = 0 there is no sorting: for every
+//!   December 2026 only the strongest ζc was judged); and at ζe = 0 there is no sorting: for every
 //!   ζc, SI does not rise from each run's own random start (95 % interval of
 //!   SI_end − SI(0) within ±0.05; a paired measure, so the seed-to-seed spread of the
 //!   random start, ≈ 0.025, does not blur it).
 
 use super::curves::mean_and_error;
+use super::paper::{ClaimText, Quote};
 use super::snapshot::{cell_rows, tissue_of};
 use super::stats::{at_least, final_window, interior_maximum, non_decreasing, within, Point};
 use super::sweep::{curve, distinct, mixture_rows, replicate_index, MixtureRow, MixtureSweep, FINAL_WINDOW};
@@ -644,7 +645,8 @@ pub(super) fn peaks_in_extensility(rows: &[MixtureRow]) -> Vec<ClaimPart> {
         .filter(|&zc| zc < 0.0)
         .filter_map(|zc| {
             let peak = curve(rows, |r| r.zeta_contractile == zc, |r| r.zeta_extensile);
-            (peak.len() == zes.len()).then(|| ClaimPart::of(format!("peak at ζc = {zc}"), interior_maximum(&peak, "ζe")))
+            (peak.len() == zes.len())
+                .then(|| ClaimPart::of(format!("peak at ζc = {zc}"), interior_maximum(&peak, "ζe")))
         })
         .collect()
 }
@@ -670,3 +672,101 @@ static FIG1E: SiGrid = SiGrid {
 pub(super) fn experiments() -> Vec<&'static dyn Experiment> {
     vec![&FIG1A, &FIG1B, &FIG1C, &FIG1D, &FIG1E]
 }
+
+/// Claim 1 as the paper states it (judged by [`sorts`] and [`contiguous`]).
+pub(super) static CLAIM_TEXT_1: ClaimText = ClaimText {
+    id: "1",
+    title: "a 50:50 extensile–contractile mixture sorts",
+    words: &[
+        Quote {
+            place: "Results",
+            words: "The extensile and contractile cells phase separate over time [Fig. 1(b) and Movie S1].",
+        },
+        Quote {
+            place: "Results",
+            words: "While the speed of the sorting slows down over time, almost all extensile cells form a single \
+                    contiguous region by the end of the simulation [Fig. 1(b)]. The same is also true for the \
+                    contractile cells.",
+        },
+        Quote {
+            place: "Fig. 1 caption",
+            words: "(c) Segregation index SI as a function of time for the simulation shown on panels (a),(b).",
+        },
+    ],
+    judged_by: &["fig1c"],
+    reading: "\"Phase separate\" is read as SI rising from a random mixture's ≈ 0.5 (SI(0) within 0.5 ± 0.05) to \
+              well above it (SI at t_end above 0.65, 30 % of the way to full separation); the paper prints no SI for \
+              Fig. 1(c), so 0.65 is this project's threshold. \"Almost all … a single contiguous region\" is read as \
+              at least 90 % of each type's cells in that type's largest connected cluster. The paper shows one run \
+              (ζe = 0.1, ζc = −0.4); the rules ask it of the mean over 10 replicates, with its 95 % interval \
+              (stricter). Contiguity is reached late: short of the paper's t = 6×10⁵ a low fraction is UNDECIDED, \
+              not FAIL.",
+    scale_checks: "fig1-scale: SI at t_end of the showcase point passes at every horizon from 2×10⁴ to 5×10⁴ in \
+                   256 cells (it fails at 10⁴, a horizon shorter than the reduced scale's; README, \"The scale \
+                   study\"). The contiguity parts have no larger or longer check yet.",
+    deviations: "Fig. 1(c) shows one run; fig1c draws replicate 0 (the fig1a/b run) over the other replicates, pale.",
+};
+
+/// Claim 2 as the paper states it (judged by [`monotonic_in_contractility`]).
+pub(super) static CLAIM_TEXT_2: ClaimText = ClaimText {
+    id: "2",
+    title: "sorting is monotonic in |ζc|",
+    words: &[
+        Quote {
+            place: "Results",
+            words: "we find that the SI at the end of the simulation depends monotonically on ζc so that a higher \
+                    magnitude of contractile activity results in better (or equal) phase separation [Fig. 1(d)].",
+        },
+        Quote {
+            place: "Discussion",
+            words: "the magnitude of the phase ordering at the end of the simulation depends monotonically on \
+                    contractile activity with increasing magnitude of contractile activity leading to better (or \
+                    equal) sorting.",
+        },
+    ],
+    judged_by: &["fig1d"],
+    reading: "\"Better (or equal)\" allows flat stretches, so the rule is non-decreasing, not rising: a curve FAILs \
+              only on evidence of a decrease (its whole-curve trend significantly negative, or one step \
+              significantly reversed), PASSes when it has the power to have seen a decline that matters (the \
+              trend's interval above −δ, δ = 0.01 per step: over the four steps of fig1d's grid (this project's; the paper does not state its own) more than one run's \
+              seed-to-seed spread of 0.025, so a decline a figure of single runs would show), and is UNDECIDED \
+              otherwise. It is judged on every ζe > 0 curve of the grid, each its own part (the paper does not say \
+              at which ζe it holds; ζe = 0 is claim 3's \"no sorting\"). Until December 2026 the rule was \"rises\", \
+              which failed flat curves the paper's words allow.",
+    scale_checks: "fig1-scale: every curve's verdict is the reduced scale's at every horizon from 10⁴ to 5×10⁴ in \
+                   256 cells, and the ζe = 0.8 curve's FAIL is the same in the paper's 1024 cells at 3×10⁴ (the \
+                   larger arm runs only the ζe = 0.8 and ζc = −0.8 curves). fig1-map applies the rule on a finer \
+                   grid (ζe 0–0.8 by 0.1, 3 replicates): it fails at ζe = 0.8 only.",
+    deviations: "The paper does not list its grid; fig1d uses ζe ∈ {0, 0.05, 0.1, 0.2, 0.4, 0.8}, ζc ∈ {0, −0.1, \
+                 −0.2, −0.4, −0.8}.",
+};
+
+/// Claim 3 as the paper states it (judged by [`interior_maximum_in_extensility`]).
+pub(super) static CLAIM_TEXT_3: ClaimText = ClaimText {
+    id: "3",
+    title: "sorting is non-monotonic in ζe and needs it",
+    words: &[
+        Quote {
+            place: "Results",
+            words: "However, although extensile activity is required for phase separation, the SI depends on it \
+                    non-monotonically. Increasing ζe above an optimal value reduces sorting [Fig. 1(e)].",
+        },
+        Quote {
+            place: "Discussion",
+            words: "the dependence on extensile activity is non-monotonic, with an optimal extensile activity \
+                    magnitude for phase separation at a given set of parameters (Fig. 1).",
+        },
+    ],
+    judged_by: &["fig1e"],
+    reading: "\"Non-monotonic … above an optimal value\" is read as an interior maximum of SI vs ζe, on every curve \
+              with ζc < 0, each its own part: PASS when some interior ζe stands significantly above both ends \
+              (Bonferroni over the interior points), FAIL when the higher end stands significantly above every \
+              interior point (the maximum at an end), UNDECIDED otherwise. At ζc = 0 the mixture is \
+              extensile–passive (claim 8's), so that curve is not judged here. \"Extensile activity is required\" is \
+              read as no sorting at ζe = 0: for every ζc, the rise SI_end − SI(0) within 0 ± 0.05. Until December 2026 \
+              only the strongest ζc's curve was judged.",
+    scale_checks: "fig1-scale: the peak parts pass at every horizon from 2×10⁴ to 5×10⁴ (at 10⁴ the ζc = −0.1 \
+                   curve's peak is UNDECIDED: sorting has barely started there), and the ζc = −0.8 peak passes in \
+                   the paper's 1024 cells at 3×10⁴, at the same ζe (0.2); the ζe = 0 parts pass everywhere.",
+    deviations: "As claim 2: the grid is this project's.",
+};

@@ -28,6 +28,7 @@
 //! extensile tissue moves slightly super-diffusively over this window.
 
 use super::curves::{mean_and_error, mean_trace, traces_of, Trace};
+use super::paper::{ClaimText, Quote};
 use super::stats::{at_least, exceeds, least_squares_slope, mean, within, Point};
 use super::sweep::replicate_seed;
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
@@ -412,6 +413,28 @@ impl Experiment for Motility {
         vec![if self.pure { 0 } else { plan.len() - 1 }]
     }
 }
+
+/// Claim 4 as the paper states it (judged in fig2a and fig2b).
+pub(super) static CLAIM_TEXT_4: ClaimText = ClaimText {
+    id: "4",
+    title: "extensile cells are the motile ones",
+    words: &[Quote {
+        place: "Results",
+        words: "As expected, cells in a purely extensile system move diffusively and are much more motile than \
+                    cells in a purely contractile system [Fig. 2(a)]. In a mixture, contractile cells become more \
+                    motile, but still move less than their extensile counterparts [Fig. 2(b)].",
+    }],
+    judged_by: &["fig2a", "fig2b"],
+    reading: "\"Much more motile\" is read as more than one decade more MSD at the last lag (log₁₀ MSD, pure \
+              extensile minus pure contractile, 95 % interval above 1); \"diffusively\" as the log–log slope of MSD \
+              against lag within 1 ± 0.25; \"become more motile\" as the mixture's contractile cells' log₁₀ MSD \
+              above the pure contractile tissue's; \"still move less\" as below the mixture's extensile cells' \
+              (paired per run). The paper's MSD starts at t0 = 3×10⁵ of 6×10⁵; here at half the run too.",
+    scale_checks: "Runs twice as long (256 cells to 6×10⁴) and four times as large (1024 cells to 3×10⁴) pass every \
+                   part with the same numbers within their errors (made in session 18 with a copy of the module; \
+                   README, \"Fig. 2 at the reduced scale\"; not yet a command).",
+    deviations: "None beyond the scale.",
+};
 
 #[cfg(test)]
 mod tests {

@@ -16,12 +16,16 @@
 //! - "breaks up faster with larger ζe": at each ζc, the mean size at ζe = 0.4 is below
 //!   that at ζe = 0.2 (95 % interval of the difference above zero).
 //!
-//! The reduced scale keeps the paper's cluster (64 cells) and time (t_end = 5×10⁴) and
-//! reduces the tissue to 256 cells (16 × 16), with 4 replicates per point; the map is
-//! read at the curves' t_end (5×10⁴, the paper 10⁵) so that it shares their runs. A
-//! 256-cell tissue holds the cluster at a quarter of its cells (the paper's: a
-//! sixteenth), so fragments meet again sooner: the broken-up sizes are larger than in
-//! the paper's box. Shorter runs would judge less: in a probe at ζe = 0.2, ζc = −0.1
+//! fig3a is the paper's own: 1024 cells (32 × 32) to t = 5×10⁴, replicate 0 of each
+//! point (three runs of 5–9 CPU-minutes here), at every scale but smoke: at (0.4, −0.1)
+//! its largest component has 5 cells, the paper's "only a few". The curves and the map
+//! keep the paper's cluster (64 cells) and fig3a's time (t_end = 5×10⁴), half the paper's
+//! 10⁵ (the full scale runs them to 10⁵), and reduce the tissue to 256 cells (16 × 16),
+//! with 4 replicates per point (the paper: 10); the map is read at the curves' t_end, so
+//! that it shares their runs. A 256-cell tissue holds the cluster at a quarter of its
+//! cells (the paper's: a sixteenth), so fragments meet again sooner: the broken-up sizes
+//! are larger than in the paper's box (at (0.4, −0.1), 48 cells in replicate 0 at 256
+//! cells, against fig3a's 5 at 1024). Shorter runs would judge less: in a probe at ζe = 0.2, ζc = −0.1
 //! the cluster still held 61 of its 64 cells at t = 3×10⁴.
 //!
 //! Measured (session 19, a copy of this module with the reduced scale's lattice 32 × 32
@@ -35,6 +39,7 @@
 
 use super::cluster::{cluster_rows, final_curve, size_plot, traces, ClusterRow};
 use super::curves::{mean_series, point, Trace};
+use super::paper::{ClaimText, Quote};
 use super::snapshot::{cell_rows, cluster_panel, tissue_of};
 use super::stats::{exceeds, rising};
 use super::sweep::{distinct, MixtureSweep};
@@ -63,11 +68,15 @@ pub(super) const CLAIM_5: &str =
     "a contractile cluster in an extensile bulk stays larger with larger |ζc| and breaks up faster with larger ζe";
 
 struct Fig3Scale {
+    /// fig3b–d's tissue.
     lattice: [usize; 2],
-    /// fig3a–c's t_end (the paper's 5×10⁴).
+    /// fig3a's: the paper's, at every scale but smoke, so that the panels show the
+    /// paper's story (a smaller box lets a broken cluster's fragments meet again).
+    snapshot_lattice: [usize; 2],
+    /// fig3a's t_end (the paper reads its panel at 5×10⁴).
     t_end: f64,
-    /// fig3d's (the paper's 10⁵).
-    t_end_map: f64,
+    /// fig3b–d's (the paper runs the cluster to 10⁵ and reads its map there).
+    t_end_curves: f64,
     sample_every: f64,
     replicates: usize,
 }
@@ -76,35 +85,39 @@ fn scale(s: Scale) -> Fig3Scale {
     match s {
         Scale::Full => Fig3Scale {
             lattice: [32, 32],
+            snapshot_lattice: [32, 32],
             t_end: 5e4,
-            t_end_map: 1e5,
+            t_end_curves: 1e5,
             sample_every: 500.0,
             replicates: 10,
         },
         Scale::Reduced => Fig3Scale {
             lattice: [16, 16],
+            snapshot_lattice: [32, 32],
             t_end: 5e4,
-            t_end_map: 5e4,
+            t_end_curves: 5e4,
             sample_every: 500.0,
             replicates: 4,
         },
         Scale::Smoke => Fig3Scale {
             lattice: [12, 12],
+            snapshot_lattice: [12, 12],
             t_end: 20.0,
-            t_end_map: 20.0,
+            t_end_curves: 20.0,
             sample_every: 5.0,
             replicates: 3,
         },
     }
 }
 
-/// The cluster runs of Fig. 3 at a scale, to `t_end` (`seeds` overrides the replicates).
-fn sweep(s: Scale, seeds: Option<usize>, t_end: f64, points: Vec<(f64, f64)>) -> MixtureSweep {
+/// The cluster runs of Fig. 3 at a scale, in `lattice` to `t_end` (`seeds` overrides
+/// the replicates).
+fn sweep(s: Scale, seeds: Option<usize>, lattice: [usize; 2], t_end: f64, points: Vec<(f64, f64)>) -> MixtureSweep {
     let p = scale(s);
     MixtureSweep {
         family: FAMILY,
         base: RunConfig {
-            lattice: p.lattice,
+            lattice,
             t_end,
             sample_every: p.sample_every,
             initial: Initial::Cluster,
@@ -117,7 +130,8 @@ fn sweep(s: Scale, seeds: Option<usize>, t_end: f64, points: Vec<(f64, f64)>) ->
 
 /// One ζe's curves: every ζc, with replicates.
 fn curve_runs(s: Scale, seeds: Option<usize>, ze: f64) -> Vec<RunConfig> {
-    sweep(s, seeds, scale(s).t_end, MixtureSweep::grid(&[ze], ZETA_C)).runs()
+    let p = scale(s);
+    sweep(s, seeds, p.lattice, p.t_end_curves, MixtureSweep::grid(&[ze], ZETA_C)).runs()
 }
 
 /// The position of the run of `point`, replicate 0, in a plan.
@@ -181,11 +195,10 @@ pub(super) fn experiments() -> Vec<&'static dyn Experiment> {
     vec![&Snapshots, &FIG3B, &FIG3C, &Map]
 }
 
-fn base_note(s: Scale) -> String {
-    let p = scale(s);
+fn base_note(lattice: [usize; 2]) -> String {
     format!(
         "{} cells, a 64-cell contractile cluster at the centre",
-        p.lattice[0] * p.lattice[1]
+        lattice[0] * lattice[1]
     )
 }
 
@@ -193,8 +206,8 @@ fn why(s: Scale) -> &'static str {
     match s {
         Scale::Full => "the paper's sizes, times and repeats",
         Scale::Reduced => {
-            "1/4 the cells, the paper's cluster and time; the README's section on Fig. 3 measures that 1024-cell runs \
-             judge claim 5 alike"
+            "1/4 the cells, the paper's cluster, and fig3a's time 5×10⁴ for every panel (the paper runs the curves \
+             and the map to 10⁵); the README's section on Fig. 3 measures that 1024-cell runs judge claim 5 alike"
         }
         Scale::Smoke => "plumbing only",
     }
@@ -209,15 +222,23 @@ impl Experiment for Snapshots {
          (0.4, −0.1), (0.4, −0.8)"
     }
     fn scale_note(&self, s: Scale) -> String {
+        let p = scale(s);
+        let why = match s {
+            Scale::Reduced => {
+                "the paper's tissue, cluster and time, so that the broken cluster's fragments do not meet again as \
+                 they do in fig3b–d's 256 cells"
+            }
+            _ => why(s),
+        };
         format!(
-            "{}, t_end = {}, replicate 0 of each point — {}",
-            base_note(s),
-            scale(s).t_end,
-            why(s)
+            "{}, t_end = {}, replicate 0 of each point — {why}",
+            base_note(p.snapshot_lattice),
+            p.t_end,
         )
     }
     fn runs(&self, s: Scale, _: Option<usize>) -> Vec<RunConfig> {
-        let sw = sweep(s, None, scale(s).t_end, SNAPSHOTS.to_vec());
+        let p = scale(s);
+        let sw = sweep(s, None, p.snapshot_lattice, p.t_end, SNAPSHOTS.to_vec());
         SNAPSHOTS.iter().map(|&p| sw.run(p, 0)).collect()
     }
     fn rows(&self, _: Scale, _: &[RunConfig], _: usize, run: &RunData) -> Result<Table> {
@@ -249,10 +270,10 @@ impl Experiment for Snapshots {
     fn judge(&self, _: &Table, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![])
     }
-    /// The (0.4, −0.8) snapshot, which fig3c's and fig3d's plans hold too (and the
-    /// cheapest of the three: its cluster makes the fewest T1s).
+    /// The (0.1, −0.1) snapshot, the cheapest of the three at 1024 cells (the fewest
+    /// T1s: 316 s against 506 and 520 s on one core here).
     fn spot_checks(&self, _: Scale, plan: &[RunConfig]) -> Vec<usize> {
-        position(plan, SNAPSHOTS[2])
+        position(plan, SNAPSHOTS[0])
     }
 }
 
@@ -276,8 +297,8 @@ impl Experiment for Curves {
         let p = scale(s);
         format!(
             "{}, t_end = {}, ζc ∈ {ZETA_C:?}, {} replicates per point{} — {}",
-            base_note(s),
-            p.t_end,
+            base_note(p.lattice),
+            p.t_end_curves,
             p.replicates,
             if self.zeta_e == ZETA_E_C {
                 " (and fig3b's runs, for the comparison)"
@@ -365,8 +386,8 @@ impl Experiment for Map {
         format!(
             "{}, t_end = {}, ζe ∈ {MAP_ZETA_E:?} × ζc ∈ {ZETA_C:?}, one run per point (replicate 0; the paper's \
              single runs; claim 5 is judged with replicates in fig3b/fig3c) — {}",
-            base_note(s),
-            scale(s).t_end_map,
+            base_note(scale(s).lattice),
+            scale(s).t_end_curves,
             match s {
                 Scale::Reduced => "1/4 the cells, t_end that of the curves (the paper: 10⁵), so the runs are theirs",
                 _ => why(s),
@@ -374,7 +395,14 @@ impl Experiment for Map {
         )
     }
     fn runs(&self, s: Scale, _: Option<usize>) -> Vec<RunConfig> {
-        let sw = sweep(s, None, scale(s).t_end_map, MixtureSweep::grid(MAP_ZETA_E, ZETA_C));
+        let p = scale(s);
+        let sw = sweep(
+            s,
+            None,
+            p.lattice,
+            p.t_end_curves,
+            MixtureSweep::grid(MAP_ZETA_E, ZETA_C),
+        );
         sw.points.iter().map(|&p| sw.run(p, 0)).collect()
     }
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
@@ -425,6 +453,43 @@ impl Experiment for Map {
     }
 }
 
+/// Claim 5 as the paper states it (judged in fig3b and fig3c).
+pub(super) static CLAIM_TEXT_5: ClaimText = ClaimText {
+    id: "5",
+    title: "a contractile cluster: held by |ζc|, broken by ζe",
+    words: &[
+        Quote {
+            place: "Results",
+            words: "This shows that while a higher extensile activity aids in breaking the cluster apart, a higher \
+                    magnitude of contractile activity holds the cluster together better, suggesting an effective \
+                    attraction between contractile cells. This is also supported by Figs. 3(b),(c), which show how \
+                    the average size of the largest cluster of connected contractile cells changes over time for \
+                    different extensile and contractile activities …",
+        },
+        Quote {
+            place: "Results",
+            words: "First selecting ζc = −0.1 for the cluster and ζe = 0.1 for the bulk, we find that the majority of \
+                    the contractile cells remain connected over time. However, if extensile activity is increased to \
+                    ζe = 0.4, the cluster no longer remains connected and its largest component at t = 5×10⁴ only \
+                    has a few cells.",
+        },
+    ],
+    judged_by: &["fig3b", "fig3c"],
+    reading: "\"Holds the cluster together better\" is read as the size at t_end (the largest cluster's mean over \
+              the final fifth) rising with |ζc| along each ζe's curve; \"aids in breaking the cluster apart\" as a \
+              smaller mean size over the run at ζe = 0.4 than at 0.2, at each ζc (the sooner it breaks up, the \
+              smaller). The fig3a snapshots' sentences are shown, not judged.",
+    scale_checks: "In the paper's 1024 cells (points (0.4, −0.1), (0.4, −0.8), (0.2, −0.1), 3 replicates; session \
+                   19, a copy of the module, README \"Fig. 3 at the reduced scale\"; not yet a command) both parts \
+                   pass with larger contrasts.",
+    deviations: "The paper runs the clusters to t = 10⁵ and reads Fig. 3(a) at 5×10⁴ and Fig. 3(d) at 10⁵; here \
+                 fig3a is the paper's (1024 cells to 5×10⁴: at (0.4, −0.1) its largest component has 5 cells, \
+                 \"only a few\"), while fig3b–d's cluster runs are 256 cells and end at 5×10⁴, half the paper's \
+                 time, and fig3d is read there. In 256 cells the broken cluster's fragments meet again (at (0.4, \
+                 −0.1) dozens of cells stay connected), so fig3b–d's broken-up sizes are larger than the paper's; \
+                 the claim is judged on the ordering, which the 1024-cell check keeps.",
+};
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -446,19 +511,29 @@ mod tests {
             );
         }
         // At the reduced scale the map reads the curves' t_end: its ζe = 0.2 and 0.4 rows
-        // are the curves' replicate 0, and every snapshot is a map or curve run.
+        // are the curves' replicate 0. The snapshots are the paper's 1024 cells, their own
+        // runs, with the seeds of the same points' replicate 0.
         for run in map.iter().filter(|r| [ZETA_E_B, ZETA_E_C].contains(&r.zeta_extensile)) {
             assert!(b.contains(run) || c.contains(run));
         }
+        assert_eq!(a.len(), SNAPSHOTS.len());
         for run in &a {
-            assert!(map.contains(run) || c.contains(run));
+            assert_eq!((run.lattice, run.t_end), ([32, 32], 5e4));
+            let twin = map
+                .iter()
+                .chain(&c)
+                .find(|r| (r.zeta_extensile, r.zeta_contractile) == (run.zeta_extensile, run.zeta_contractile));
+            assert!(twin.is_some_and(|r| r.lattice == [16, 16] && r.t_end == run.t_end));
         }
         // Distinct seeds for distinct replicates.
         let mut seeds: Vec<u64> = c.iter().map(|r| r.seed).collect();
         seeds.sort_unstable();
         seeds.dedup();
         assert_eq!(seeds.len(), c.len());
-        // At full scale the map runs to 10⁵ (its own runs).
+        // At full scale the curves and the map run to the paper's 10⁵ (sharing runs), the
+        // snapshots to 5×10⁴ (their own runs).
         assert!(Map.runs(Scale::Full, None).iter().all(|r| r.t_end == 1e5));
+        assert!(FIG3B.runs(Scale::Full, None).iter().all(|r| r.t_end == 1e5));
+        assert!(Snapshots.runs(Scale::Full, None).iter().all(|r| r.t_end == 5e4));
     }
 }

@@ -13,6 +13,8 @@ mod fig1_scale;
 mod fig2;
 mod fig3;
 mod movie_s1;
+mod paper;
+mod paper_numbers;
 mod report;
 mod s1;
 mod s10;
@@ -31,7 +33,7 @@ mod target_shape;
 use crate::error::{Error, Result};
 use crate::jobs::{Cache, RunData};
 use crate::run::{write_atomic, RunConfig};
-pub use report::review_page;
+pub use report::{claims_document, review_page};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 pub use table::Table;
@@ -143,11 +145,7 @@ impl Claim {
                 .map(|p| p.scope.as_str())
                 .collect()
         };
-        let (holds, fails, open) = (
-            scopes(Verdict::Pass),
-            scopes(Verdict::Fail),
-            scopes(Verdict::Undecided),
-        );
+        let (holds, fails, open) = (scopes(Verdict::Pass), scopes(Verdict::Fail), scopes(Verdict::Undecided));
         let listed = |v: Verdict| -> String {
             parts
                 .iter()

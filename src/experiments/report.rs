@@ -1,9 +1,14 @@
-//! The review page, `figures/README.md`: every experiment's caption, its figure, the
-//! command that makes it, its scale and its claims with every part's verdict and
-//! numbers — the whole reproduction at a glance, from the committed claims files alone.
+//! The review page, `figures/README.md`, and the claims document, `docs/CLAIMS.md`: every
+//! claim with the paper's words and every part's verdict and numbers, the paper's
+//! numbers beside the project's, and every experiment's figure, command, scale and how
+//! that scale differs from the paper's — from the committed claims files and tables and
+//! the claim texts beside the code.
 
-use super::{registry, ClaimsFile, Verdict};
+use super::paper::{all as claim_texts, ClaimText};
+use super::paper_numbers::paper_numbers;
+use super::{find, registry, ClaimsFile, Experiment, Scale, Verdict};
 use crate::error::{Error, Result};
+use crate::run::RunConfig;
 use std::path::Path;
 
 /// A table cell: `|` escaped, on one line.
@@ -33,35 +38,242 @@ fn badge(v: Verdict) -> &'static str {
     }
 }
 
-/// The page for the figures in `dir`, in the registry's order.
-pub fn review_page(dir: &Path) -> Result<String> {
-    let files: Vec<(&'static str, &'static str, Option<ClaimsFile>)> = registry()
-        .into_iter()
-        .map(|e| Ok((e.name(), e.caption(), read(dir, e.name())?)))
-        .collect::<Result<_>>()?;
-    let mut s = String::from(
-        "# The reproduction at a glance\n\n\
-         Written by `cargo run --release -- report` from the claims files in this directory (do not edit by \
-         hand). Each figure below is made by the command under it; `cargo run --release -- verify` proves the \
-         committed files come from the current code (it re-judges every claim from its table and re-simulates a \
-         sample of the runs, bit for bit). The model and the claims: `../shared/SPEC.md`; how each reduced scale \
-         was shown to judge what the paper's would: the repository's README.\n\n\
-         ## Claims\n\nAt the smoke scale a verdict judges nothing (plumbing only).\n\n| experiment | scale | claim | verdict | \
-         statement |\n|---|---|---|---|---|\n",
+/// The verdict of claim `id` over the experiments that judge it: FAIL if any fails,
+/// UNDECIDED if any is undecided (or none is made), PASS otherwise.
+fn overall(files: &[(&'static str, Option<ClaimsFile>)], text: &ClaimText) -> Verdict {
+    let verdicts: Vec<Verdict> = text
+        .judged_by
+        .iter()
+        .filter_map(|name| files.iter().find(|(n, _)| n == name))
+        .filter_map(|(_, f)| f.as_ref())
+        .flat_map(|f| f.claims.iter().filter(|c| c.id == text.id).map(|c| c.verdict))
+        .collect();
+    if verdicts.contains(&Verdict::Fail) {
+        Verdict::Fail
+    } else if verdicts.is_empty() || verdicts.contains(&Verdict::Undecided) {
+        Verdict::Undecided
+    } else {
+        Verdict::Pass
+    }
+}
+
+/// How a figure's reduced scale differs from its full one (the paper's sizes and times,
+/// and its run counts where it states them), from the two plans: cells, t_end, points
+/// and runs per point; generated, so it cannot drift from the code.
+pub fn differs_from_paper(exp: &dyn Experiment) -> String {
+    struct Shape {
+        cells: Vec<usize>,
+        t_end: Vec<f64>,
+        points: usize,
+        per_point: usize,
+    }
+    let shape = |scale: Scale| {
+        let plan = exp.runs(scale, None);
+        let mut cells: Vec<usize> = plan.iter().map(|c| c.lattice[0] * c.lattice[1]).collect();
+        cells.sort_unstable();
+        cells.dedup();
+        let mut t_end: Vec<f64> = plan.iter().map(|c| c.t_end).collect();
+        t_end.sort_by(f64::total_cmp);
+        t_end.dedup();
+        let mut groups: std::collections::BTreeMap<String, usize> = Default::default();
+        for c in &plan {
+            *groups
+                .entry(RunConfig { seed: 0, ..c.clone() }.canonical_json())
+                .or_default() += 1;
+        }
+        Shape {
+            cells,
+            t_end,
+            points: groups.len(),
+            per_point: groups.values().copied().max().unwrap_or(0),
+        }
+    };
+    let list = |v: &[String]| v.join(", ");
+    let (r, f) = (shape(Scale::Reduced), shape(Scale::Full));
+    let mut d = Vec::new();
+    if r.cells != f.cells {
+        let show = |v: &[usize]| list(&v.iter().map(|c| c.to_string()).collect::<Vec<_>>());
+        d.push(format!("{} cells (paper: {})", show(&r.cells), show(&f.cells)));
+    }
+    if r.t_end != f.t_end {
+        let show = |v: &[f64]| list(&v.iter().map(|t| t.to_string()).collect::<Vec<_>>());
+        d.push(format!("t_end = {} (paper: {})", show(&r.t_end), show(&f.t_end)));
+    }
+    if r.points != f.points {
+        d.push(format!("{} parameter points (full scale: {})", r.points, f.points));
+    }
+    if r.per_point != f.per_point {
+        d.push(format!(
+            "up to {} runs per point (full scale: {})",
+            r.per_point, f.per_point
+        ));
+    }
+    if d.is_empty() {
+        "nothing: its reduced scale is its full one".into()
+    } else {
+        d.join("; ")
+    }
+}
+
+/// Where the links of a page point: the review page sits beside the figures, the claims
+/// document in `docs/`.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Page {
+    Review,
+    Document,
+}
+
+impl Page {
+    fn figure(self, name: &str, file: &str) -> String {
+        match self {
+            Page::Review => file.to_string(),
+            Page::Document => format!("../figures/{file}"),
+        }
+        .replace("{name}", name)
+    }
+}
+
+/// One claim's section: the paper's words, the verdict and rule of each experiment that
+/// judges it with every part's numbers, the scale checks, and (in the claims document)
+/// how the rule reads the words and where the figures depart from the captions.
+fn claim_section(page: Page, files: &[(&'static str, Option<ClaimsFile>)], t: &ClaimText) -> String {
+    let mut s = format!(
+        "\n<a id=\"claim-{}\"></a>\n### Claim {} — {}: {}\n\n",
+        t.id,
+        t.id,
+        t.title,
+        badge(overall(files, t))
     );
-    for (name, _, file) in &files {
-        for (f, c) in file.iter().flat_map(|f| f.claims.iter().map(move |c| (f, c))) {
+    for q in t.words {
+        s += &format!("> {}\n>\n> — {}\n\n", q.words, q.place);
+    }
+    if page == Page::Document {
+        s += &format!("**How the rule reads the words.** {}\n\n", t.reading);
+    }
+    for name in t.judged_by {
+        let file = files.iter().find(|(n, _)| n == name).and_then(|(_, f)| f.as_ref());
+        let Some(f) = file else {
+            s += &format!("**{name}**: not made yet (`cargo run --release -- figure {name}`).\n\n");
+            continue;
+        };
+        let link = match page {
+            Page::Review => format!("[{name}](#{name})"),
+            Page::Document => format!("[{name}](../figures/README.md#{name})"),
+        };
+        for c in f.claims.iter().filter(|c| c.id == t.id) {
             s += &format!(
-                "| [{name}](#{name}) | {} | {} | {} | {} |\n",
+                "**{link}** at scale {}: {} — figure [{name}.svg]({}), data [{name}.csv]({}), claims \
+                 [{name}.claims.json]({}).\n\nRule: {}\n\n| part | verdict | numbers |\n|---|---|---|\n",
                 f.scale.name(),
-                c.id,
                 badge(c.verdict),
-                cell(&c.statement)
+                page.figure(name, "{name}.svg"),
+                page.figure(name, "{name}.csv"),
+                page.figure(name, "{name}.claims.json"),
+                c.rule
             );
+            for p in &c.parts {
+                s += &format!("| {} | {} | {} |\n", cell(&p.scope), badge(p.verdict), cell(&p.numbers));
+            }
+            s += "\n";
         }
     }
-    for (name, caption, file) in &files {
-        s += &format!("\n## {name}\n\n{}\n\n", cell(caption));
+    s += &format!("**Scale checks.** {}\n\n", t.scale_checks);
+    if page == Page::Document {
+        let differs: Vec<String> = t
+            .judged_by
+            .iter()
+            .filter_map(|name| find(name).ok())
+            .map(|e| format!("{}: {}", e.name(), differs_from_paper(e)))
+            .collect();
+        s += &format!(
+            "**Deviations from the paper.** Scale — {}. Captions — {}\n",
+            differs.join("; "),
+            t.deviations
+        );
+    }
+    s
+}
+
+/// The table of the paper's numbers beside this project's.
+fn numbers_table(page: Page, dir: &Path) -> Result<String> {
+    let mut s =
+        String::from("| what | where in the paper | the paper | this project | from |\n|---|---|---|---|---|\n");
+    for n in paper_numbers(dir)? {
+        s += &format!(
+            "| {} | {} | {} | {} | [{}]({}) |\n",
+            cell(n.what),
+            cell(n.place),
+            cell(n.paper),
+            cell(&n.ours),
+            n.experiment,
+            page.figure(n.experiment, "{name}.csv")
+        );
+    }
+    s += "\nThe paper's values are single runs of 1024 cells at t = 6×10⁵; this project's are at the reduced scale \
+          (256 cells, t = 3×10⁴), mean ± standard error over its replicates unless said. No full-scale value is made \
+          yet (the issue \"every scale check a command\" adds the paper's own runs).\n";
+    Ok(s)
+}
+
+/// Everything a page needs: the registry's experiments with their committed claims files.
+fn committed(dir: &Path) -> Result<Vec<(&'static str, &'static str, Option<ClaimsFile>)>> {
+    registry()
+        .into_iter()
+        .map(|e| Ok((e.name(), e.caption(), read(dir, e.name())?)))
+        .collect()
+}
+
+const VERDICTS: &str = "**PASS**: the claim's rule holds on the data, with every part. **FAIL**: the data show \
+     it does not hold, with the numbers (a claim that fails at a scale is reported so, never tuned). **UNDECIDED**: \
+     the data can neither show nor refute it — too much spread, a grid too coarse, or a part only a longer or larger \
+     run can judge — with the reason; never counted as a pass.";
+
+const HORIZONS: &str = "The studies `fig1-scale` and `fig1-map` judge claims 1–3 again, beyond the paper: \
+     fig1-scale on other setups (the reduced runs read at horizons from 10⁴ to 5×10⁴, and the paper's 1024 cells \
+     at 3×10⁴), fig1-map on a finer grid. A verdict at a horizon shorter than the reduced t_end (10⁴, 2×10⁴) that \
+     is not the reduced scale's says the tissue had not sorted far enough by then — the reason the reduced scale \
+     runs to 3×10⁴ — and is not a verdict on the paper's claim; so fig1-scale's overall verdicts (its claim 3 \
+     UNDECIDED and `settled` FAIL, both at 10⁴) are read part by part, in its section below.";
+
+/// The review page for the figures in `dir`: the claims with the paper's words, the
+/// paper's numbers, then every figure in the registry's order.
+pub fn review_page(dir: &Path) -> Result<String> {
+    let all = committed(dir)?;
+    let files: Vec<(&'static str, Option<ClaimsFile>)> = all.iter().map(|(n, _, f)| (*n, f.clone())).collect();
+    let texts = claim_texts();
+    let tally = |v: Verdict| texts.iter().filter(|t| overall(&files, t) == v).count();
+    let mut s = format!(
+        "# The reproduction at a glance\n\n\
+         Written by `cargo run --release -- report` from the claims files and tables in this directory (do not edit \
+         by hand). It reproduces J. Rozman and J. M. Yeomans, *Cell Sorting in an Active Nematic Vertex Model* \
+         (arXiv 2407.19591). Of the paper's 14 claims, at the reduced scale: **{} PASS, {} FAIL, {} UNDECIDED**. \
+         Each claim below quotes the paper, gives the rule each figure applies and every part's verdict with its \
+         numbers; [docs/CLAIMS.md](../docs/CLAIMS.md) adds how each rule reads the paper's words and where the \
+         figures depart from its captions. `cargo run --release -- verify` proves the committed files come from the \
+         current code (it re-judges every claim from its table and re-simulates a sample of the runs, bit for \
+         bit).\n\n{VERDICTS}\n\n{HORIZONS}\n\n## The claims\n\n| claim | verdict | judged in |\n|---|---|---|\n",
+        tally(Verdict::Pass),
+        tally(Verdict::Fail),
+        tally(Verdict::Undecided)
+    );
+    for t in &texts {
+        let judged: Vec<String> = t.judged_by.iter().map(|n| format!("[{n}](#{n})")).collect();
+        s += &format!(
+            "| [{} — {}](#claim-{}) | {} | {} |\n",
+            t.id,
+            cell(t.title),
+            t.id,
+            badge(overall(&files, t)),
+            judged.join(", ")
+        );
+    }
+    for t in &texts {
+        s += &claim_section(Page::Review, &files, t);
+    }
+    s += &format!("\n## The paper's numbers\n\n{}", numbers_table(Page::Review, dir)?);
+    s += "\n## The figures\n\nAt the smoke scale a verdict judges nothing (plumbing only).\n";
+    for (name, caption, file) in &all {
+        s += &format!("\n<a id=\"{name}\"></a>\n### {name}\n\n{}\n\n", cell(caption));
         let Some(f) = file else {
             s += &format!("Not made yet: `cargo run --release -- figure {name}`.\n");
             continue;
@@ -73,27 +285,72 @@ pub fn review_page(dir: &Path) -> Result<String> {
         };
         s += &format!(
             "![{name}]({name}.svg)\n\n`{command}` — scale {}: {}. {} runs; data [{name}.csv]({name}.csv), claims \
-             [{name}.claims.json]({name}.claims.json).\n",
+             [{name}.claims.json]({name}.claims.json).\n\nDiffers from the paper in: {}.\n",
             f.scale.name(),
             f.scale_note,
-            f.runs.len()
+            f.runs.len(),
+            differs_from_paper(find(name)?)
         );
         if dir.join(format!("{name}.gif")).exists() {
             s += &format!("\n![{name}, animated]({name}.gif)\n");
         }
+        let studies = super::paper::STUDIES.contains(name);
         for c in &f.claims {
-            s += &format!(
-                "\n**Claim {}** {}: {}\n\nRule: {}\n\n| part | verdict | numbers |\n|---|---|---|\n",
-                c.id,
-                badge(c.verdict),
-                c.statement,
-                c.rule
-            );
-            for p in &c.parts {
-                s += &format!("| {} | {} | {} |\n", cell(&p.scope), badge(p.verdict), cell(&p.numbers));
+            if studies {
+                // A study's claims have no section of their own: their parts are here.
+                s += &format!(
+                    "\n**Claim {}** {}: {}\n\nRule: {}\n\n| part | verdict | numbers |\n|---|---|---|\n",
+                    c.id,
+                    badge(c.verdict),
+                    c.statement,
+                    c.rule
+                );
+                for p in &c.parts {
+                    s += &format!("| {} | {} | {} |\n", cell(&p.scope), badge(p.verdict), cell(&p.numbers));
+                }
+            } else {
+                s += &format!(
+                    "\nJudges [claim {}](#claim-{}): {} — {}\n",
+                    c.id,
+                    c.id,
+                    badge(c.verdict),
+                    c.statement
+                );
             }
         }
     }
+    Ok(s)
+}
+
+/// `docs/CLAIMS.md`: every claim with the paper's words, how the rule reads them, the
+/// verdicts with their numbers, the scale checks and the deviations from the captions,
+/// then the paper's numbers — from the committed files in `dir` and the claim texts.
+pub fn claims_document(dir: &Path) -> Result<String> {
+    let files: Vec<(&'static str, Option<ClaimsFile>)> = committed(dir)?.into_iter().map(|(n, _, f)| (n, f)).collect();
+    let texts = claim_texts();
+    let mut s = String::from(
+        "# The paper's claims, and how cellsort judges them\n\n\
+         Written by `cargo run --release -- report` (do not edit by hand) from the committed claims files in \
+         `figures/` and from each claim's text, which lives beside the code that applies its rule \
+         (`src/experiments/`, the `CLAIM_TEXT_*` statics). The paper: J. Rozman and J. M. Yeomans, *Cell Sorting in \
+         an Active Nematic Vertex Model*, arXiv 2407.19591; quotes are its sentences with its LaTeX symbols written \
+         out. The review page, with every figure: [figures/README.md](../figures/README.md).\n\n",
+    );
+    s += &format!("{VERDICTS}\n\n{HORIZONS}\n\n## Contents\n\n");
+    for t in &texts {
+        s += &format!(
+            "- [Claim {} — {}](#claim-{}): {}\n",
+            t.id,
+            t.title,
+            t.id,
+            badge(overall(&files, t))
+        );
+    }
+    s += "- [The paper's numbers](#the-papers-numbers)\n\n## The claims\n";
+    for t in &texts {
+        s += &claim_section(Page::Document, &files, t);
+    }
+    s += &format!("\n## The paper's numbers\n\n{}", numbers_table(Page::Document, dir)?);
     Ok(s)
 }
 
@@ -111,8 +368,18 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("cellsort-report-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let page = review_page(&dir).unwrap();
-        assert!(page.contains("## fig1d\n"));
+        assert!(page.contains("### fig1d\n"));
         assert!(page.contains("Not made yet: `cargo run --release -- figure fig1d`"));
+        // With no figure made, no claim has a verdict, and none is counted as passing.
+        assert!(page.contains("**0 PASS, 0 FAIL, 14 UNDECIDED**"), "{page}");
+        let doc = claims_document(&dir).unwrap();
+        for k in 1..=14 {
+            assert!(doc.contains(&format!("<a id=\"claim-{k}\"></a>")), "claim {k}");
+        }
+        assert!(
+            doc.contains("not made yet"),
+            "the paper's numbers say which tables are missing"
+        );
         std::fs::write(dir.join("fig1d.claims.json"), "{").unwrap();
         let e = review_page(&dir).unwrap_err().to_string();
         assert!(

@@ -16,7 +16,7 @@
 //! one part per pair, fixed before any s10 run was made: at some point of the pair's two
 //! cuts SI at t_end is well above 0.5 — its one-sided lower bound (2.5 % / points,
 //! Bonferroni over the cuts' points) is at least 0.5 + `fig1::WELL_ABOVE` (0.65, claim
-//! 1's "well above"). And, fixed before it was judged (session 28), one part per ℓ_T1
+//! 1's "well above"). And, fixed before it was judged (December 2026), one part per ℓ_T1
 //! for "for the cases where ℓT1 = ℓ'T1, motion in the extensile-contractile mixture
 //! more often arrests over time at some lower activity magnitudes": the cuts' runs
 //! whose own MSD change is below [`ARRESTED`] are counted under (ℓ, ℓ) and (ℓ, 1.1 ℓ),
@@ -35,6 +35,7 @@
 use super::curves::{mean_and_error, mean_series, traces_of, Trace};
 use super::fig1;
 use super::fig2;
+use super::paper::{ClaimText, Quote};
 use super::stats::{mean, more_often, some_named_at_least, Point};
 use super::sweep::{distinct, mixture_point, points_of, replicate_index, replicate_seed, MixtureRow};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
@@ -419,3 +420,37 @@ impl Experiment for T1Thresholds {
         )])
     }
 }
+
+/// Claim 14 as the paper states it (judged in [`T1Thresholds`]'s `judge`).
+pub(super) static CLAIM_TEXT_14: ClaimText = ClaimText {
+    id: "14",
+    title: "the T1 thresholds",
+    words: &[
+        Quote {
+            place: "Supplement, Sec. II",
+            words: "The qualitative results remain similar for all four combinations and extensile-contractile \
+                    phase separation always takes place for appropriate activities.",
+        },
+        Quote {
+            place: "Supplement, Sec. II",
+            words: "In particular, for the cases where ℓT1 = ℓ'T1, motion in the extensile-contractile mixture more \
+                    often arrests over time at some lower activity magnitudes.",
+        },
+    ],
+    judged_by: &["s10"],
+    reading: "\"Phase separation always takes place for appropriate activities\" is read, per pair, as some point \
+              of Fig. 1's two cuts through the showcase point with SI at t_end well above 0.5 (lower bound at least \
+              0.65, Bonferroni over the cuts' points); \"more often arrests\" as more of the cuts' runs arrested \
+              (MSD change over the last third of the run below 0.001) under ℓ'T1 = ℓT1 than under ℓ'T1 = 1.1 ℓT1, \
+              by Fisher's one-sided exact test at 2.5 % (counts over all the cuts' activities, not only the lower \
+              ones: weaker than the words' \"at some lower activity magnitudes\" in where it looks, stricter in \
+              asking it of the counts). \"The qualitative results remain similar\" — claims 2–4 under each pair — \
+              is not judged yet.",
+    scale_checks: "Within its runs only: read as if they had ended at 2×10⁴ or 2.5×10⁴, the sorting part passes \
+                   for every pair (README, \"T1 thresholds at the reduced scale\"). The non-default pairs have no \
+                   larger check yet.",
+    deviations: "The paper repeats Figs. 1(d),(e) and 2 in full for each pair (its text says \"Figs. 1(e),(f)\", \
+                 a slip: Fig. 1 has no panel (f), and the Fig. S10 caption plots SI against each activity, Fig. \
+                 1(d),(e)'s content); here Fig. 1's two cuts through the showcase point and Fig. 2's tissues. The arrest threshold 0.001 is the paper's, over the last third \
+                 of a 20 times shorter run.",
+};

@@ -23,7 +23,7 @@
 //!   coefficient": D per run (MSD = 4 D (t − t0), a quarter of the least-squares slope of
 //!   MSD against lag over the lags where fig2 finds the motion diffusive), as log₁₀ D,
 //!   rises with ζe (stats::rising: the whole-curve trend above 0 and no step
-//!   significantly reversed, Holm). Until session 28 this part read log₁₀ MSD at the last
+//!   significantly reversed, Holm). Until December 2026 this part read log₁₀ MSD at the last
 //!   lag, not a diffusion coefficient.
 //!
 //! The reduced scale is Fig. 1's and Fig. 2's: 256 cells (16 × 16), t_end = 3×10⁴, 5
@@ -35,6 +35,7 @@
 use super::curves::{mean_and_error, mean_trace, point, traces_of, Trace};
 use super::fig1::{self, MIXED_BAND};
 use super::fig2;
+use super::paper::{ClaimText, Quote};
 use super::snapshot::final_at;
 use super::stats::{least_squares_slope, rising, some_at_least, within, Point};
 use super::sweep::{distinct, points_of, replicate_index, replicate_seed, MixtureRow, MixtureSweep};
@@ -199,7 +200,12 @@ fn si_curve(rows: &[S4Row], curve: &Mixtures) -> Vec<Point> {
 /// the window on (where fig2 finds MSD ∝ lag).
 fn diffusion_coefficient(c: &Trace) -> f64 {
     let window = c.points.last().map_or(0.0, |p| p.0);
-    let (lag, msd): (Vec<f64>, Vec<f64>) = c.points.iter().filter(|p| p.0 >= fig2::FIT_FROM * window).copied().unzip();
+    let (lag, msd): (Vec<f64>, Vec<f64>) = c
+        .points
+        .iter()
+        .filter(|p| p.0 >= fig2::FIT_FROM * window)
+        .copied()
+        .unzip();
     least_squares_slope(&lag, &msd).map_or(f64::NAN, |s| s / 4.0)
 }
 
@@ -427,6 +433,35 @@ fn pure_present(rows: &[S4Row]) -> Vec<f64> {
     let pure: Vec<&S4Row> = rows.iter().filter(|r| r.curve == PURE).collect();
     distinct(&pure, |r| r.zeta)
 }
+
+/// Claim 8 as the paper states it (judged in [`SameSign`]'s `judge`).
+pub(super) static CLAIM_TEXT_8: ClaimText = ClaimText {
+    id: "8",
+    title: "same-sign mixtures",
+    words: &[
+        Quote {
+            place: "Results",
+            words: "Moreover, an extensile-passive or extensile-extensile mixture also features some phase \
+                    separation, whereas a contractile-passive or contractile-contractile one does not (Fig. S4).",
+        },
+        Quote {
+            place: "Results",
+            words: "noting that a higher activity in a purely extensile system corresponds to a higher diffusion \
+                    coefficient [Fig. S4(e)].",
+        },
+    ],
+    judged_by: &["s4"],
+    reading: "\"Does not\" phase separate is read as the rise SI_end − SI(0) within 0 ± 0.05 at every point of the \
+              two contractile curves; \"some phase separation\" as a rise above 0.05 at some point of each extensile \
+              curve (Bonferroni over its points); \"a higher diffusion coefficient\" as log₁₀ D rising with ζe, D a \
+              quarter of the slope of MSD against lag over the lags where Fig. 2's motion is diffusive. Until \
+              December 2026 the last part read the MSD at the last lag instead of a diffusion coefficient.",
+    scale_checks: "None beyond the reduced scale yet: the mixtures with a passive half are Fig. 1's runs, whose \
+                   ranking the scale study checks; the same-sign mixtures and the pure tissues other than Fig. 2's \
+                   have no larger or longer runs of their own.",
+    deviations: "None beyond the scale; the SI the captions print for S4(a) and (b) are in the table of the \
+                 paper's numbers.",
+};
 
 #[cfg(test)]
 mod tests {

@@ -21,6 +21,7 @@
 
 use super::cluster::{cluster_rows, final_curve, size_plot, traces, ClusterRow};
 use super::curves::mean_series;
+use super::paper::{ClaimText, Quote};
 use super::snapshot::{cluster_panel, polar_arrows, tissue_of};
 use super::stats::rising;
 use super::sweep::MixtureSweep;
@@ -194,6 +195,25 @@ impl Experiment for PolarCluster {
             .collect()
     }
 }
+
+/// Claim 9 as the paper states it (judged in [`PolarCluster`]'s `judge`).
+pub(super) static CLAIM_TEXT_9: ClaimText = ClaimText {
+    id: "9",
+    title: "a polar contractile cluster in a passive bulk",
+    words: &[Quote {
+        place: "Results",
+        words: "we simulate an alternative model in which the contractile cluster is surrounded by passive \
+                    cells, but each contractile cell also experiences a polar force pointing in a constant random \
+                    direction … Increasing contractile activity again improves the stability of the cluster (Fig. \
+                    S5).",
+    }],
+    judged_by: &["s5"],
+    reading: "\"Improves the stability of the cluster\" is read as the size at t_end (the largest cluster's mean \
+              over the final fifth) rising with |ζc| over ζc ∈ {0, −0.2, −0.4, −0.8}.",
+    scale_checks: "In the paper's 1024 cells (3 replicates per ζc; README, \"The cluster figures at the reduced \
+                   scale\"; not yet a command) the verdict and the curve's shape are the same.",
+    deviations: "None beyond the scale.",
+};
 
 #[cfg(test)]
 mod tests {

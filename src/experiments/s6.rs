@@ -38,6 +38,7 @@
 //! the smaller boxes' onset, not at α = 0 (README).
 
 use super::curves::mean_and_error;
+use super::paper::{ClaimText, Quote};
 use super::stats::{least_squares_slope, mean, t_quantile, Point};
 use super::sweep::{mixture_point, replicate_seed};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
@@ -496,3 +497,33 @@ impl Experiment for PairApart {
         vec![0]
     }
 }
+
+/// Claim 10 as the paper states it (judged by [`judge_rows`]).
+pub(super) static CLAIM_TEXT_10: ClaimText = ClaimText {
+    id: "10",
+    title: "the force that separates a contractile pair grows linearly with |ζc|",
+    words: &[
+        Quote {
+            place: "Results",
+            words: "To quantify the effective attraction, we measure the threshold force necessary to pull apart a \
+                    pair of adjacent contractile cells in an otherwise passive tissue. This force increases \
+                    approximately linearly with the magnitude of contractile activity.",
+        },
+        Quote {
+            place: "Supplement, Sec. IV",
+            words: "Simulations run until t = 5×10⁴, and we scan over polar activities in increments of 0.01 from 0. \
+                    Figure S6(a) shows the lowest polar activity α* at which the two cells are separated by the end \
+                    of the simulation for different ζc.",
+        },
+    ],
+    judged_by: &["s6"],
+    reading: "\"Increases\" is read as the least-squares slope of α* against |ζc| above 0 (95 % interval); \
+              \"approximately linearly\" as the line explaining at least 90 % of the variance of the per-ζc means \
+              (R² ≥ 0.9).",
+    scale_checks: "The same scans in 144 cells give the same verdict and α* within two steps; in the paper's 1024 \
+                   cells to t = 5×10⁴, run around these α* with `cellsort simulate`, the ζc = −0.2 and −0.8 \
+                   tissues first separate at α = 0.16–0.18 and 0.57–0.59, against 0.17–0.18 and 0.58–0.64 here \
+                   (README, \"The cluster figures at the reduced scale\"; not yet a command). At ζc = −0.8 \
+                   separation is sporadic in α at every size.",
+    deviations: "The reduced scans run to t = 10⁴, a fifth of the paper's time.",
+};

@@ -21,7 +21,7 @@
 //!   interval above 0; the same change in the stripes start, which stays sorted, is
 //!   given beside it for comparison;
 //! - and it rises by more than the stripes start's (the control for the drift every
-//!   start shares; fixed in session 28 before it was judged): Welch, 95 % interval of
+//!   start shares; fixed in December 2026 before it was judged): Welch, 95 % interval of
 //!   the mixed start's change less the stripes start's above 0;
 //! - and the mixed start sorts over those same windows: SI's change, paired per run,
 //!   has its 95 % interval above 0.
@@ -38,6 +38,7 @@
 
 use super::curves::{mean_series, traces_of, Trace};
 use super::fig1::{self, SHOWCASE};
+use super::paper::{ClaimText, Quote};
 use super::snapshot::tissue_of;
 use super::stats::{at_least, exceeds, Point};
 use super::sweep::{mixture_point, replicate_seed, FINAL_WINDOW};
@@ -372,16 +373,45 @@ impl Experiment for PassiveEnergy {
     }
 }
 
+/// Claim 11 as the paper states it (judged in [`PassiveEnergy`]'s `judge`).
+pub(super) static CLAIM_TEXT_11: ClaimText = ClaimText {
+    id: "11",
+    title: "sorting is not driven by the passive energy",
+    words: &[Quote {
+        place: "Results",
+        words: "For, e.g., the parameter set shown in Fig. 1(b), a system that starts out fully phase separated \
+                    has a higher passive energy after the start of the simulation when compared to an initially \
+                    mixed system. Moreover, as the mixed system phase separates at that set of parameters, its \
+                    passive energy increases (Fig. S7). This indicates that the phase separation is not primarily \
+                    driven by the passive contributions of the model.",
+    }],
+    judged_by: &["s7"],
+    reading: "\"Higher passive energy after the start\" is read as each separated start's e_VM per cell, averaged \
+              after the first tenth of the run, above the mixed start's; \"its passive energy increases\" as the \
+              mixed start's e_VM per cell rising from the fifth after that onset to the final fifth, by more than \
+              the stripes start's over the same windows (the control for the drift every start shares, added in \
+              December 2026), while its SI rises.",
+    scale_checks: "In the paper's 1024 cells to the reduced time (8 replicates of the mixed and stripes starts, 5 \
+                   of the disks; README, \"Passive energy at the reduced scale\"; not yet a command) every part \
+                   then judged passes with the reduced scale's signs, the effects about half as large; there the \
+                   stripes' own energy drifts by +0.020 ± 0.016 ×10⁻³. The paper's 6×10⁵ is not checked.",
+    deviations: "The paper averages 20 runs per start; the reduced scale 10.",
+};
+
 #[cfg(test)]
 mod tests {
     use super::super::Verdict::{Fail, Pass};
     use super::*;
 
     /// Ten replicates of each start sampled every 100 to t = 1000: e_VM / N (×10³) at
-    /// `levels` per start plus `rise` × t / t_end for the mixed start, SI from 0.6 up by
-    /// `sorts`; a replicate-dependent wobble (of the level and of the slope) gives the
-    /// spread.
+    /// `levels` per start plus `rise` × t / t_end for the mixed start (and
+    /// `stripes_drift` × t / t_end for the stripes), SI from 0.6 up by `sorts`; a
+    /// replicate-dependent wobble (of the level and of the slope) gives the spread.
     fn table(levels: [f64; 4], rise: f64, sorts: f64) -> Table {
+        drifting(levels, rise, sorts, 0.0)
+    }
+
+    fn drifting(levels: [f64; 4], rise: f64, sorts: f64, stripes_drift: f64) -> Table {
         let mut rows = Vec::new();
         for (k, start) in STARTS.iter().enumerate() {
             for r in 0..10 {
@@ -403,7 +433,13 @@ mod tests {
                         } else {
                             0.9 + wobble
                         },
-                        energy_per_cell_e3: levels[k] + if mixed { rise * f * (1.0 + wobble) } else { 0.0 } + wobble,
+                        energy_per_cell_e3: levels[k]
+                            + match start {
+                                Start::Mixed => rise * f * (1.0 + wobble),
+                                Start::Stripes => stripes_drift * f * (1.0 + wobble),
+                                _ => 0.0,
+                            }
+                            + wobble,
                         final_state_sha256: String::new(),
                     });
                 }
@@ -419,16 +455,24 @@ mod tests {
 
     #[test]
     fn each_separated_start_must_lie_above_the_mixed_one_which_must_rise_as_it_sorts() {
-        assert_eq!(verdicts(&table([3.0, 3.5, 3.5, 3.5], 0.3, 0.2)), [Pass; 5]);
+        // Parts: stripes, contractile disk, extensile disk above mixed; mixed rises; more
+        // than the stripes' drift; SI rises.
+        assert_eq!(verdicts(&table([3.0, 3.5, 3.5, 3.5], 0.3, 0.2)), [Pass; 6]);
         // The extensile disk no higher than the mixed start: that part alone fails.
         assert_eq!(
             verdicts(&table([3.0, 3.5, 3.5, 3.0], 0.3, 0.2)),
-            [Pass, Pass, Fail, Pass, Pass]
+            [Pass, Pass, Fail, Pass, Pass, Pass]
         );
         // A mixed start whose energy and SI drift down a little.
         assert_eq!(
             verdicts(&table([3.0, 3.5, 3.5, 3.5], -0.05, -0.05)),
-            [Pass, Pass, Pass, Fail, Fail]
+            [Pass, Pass, Pass, Fail, Fail, Fail]
+        );
+        // The stripes' energy drifts up as much as the mixed start's: the rise alone is
+        // no evidence, so the control fails while the rise passes.
+        assert_eq!(
+            verdicts(&drifting([3.0, 3.5, 3.5, 3.5], 0.3, 0.2, 0.3)),
+            [Pass, Pass, Pass, Pass, Fail, Pass]
         );
     }
 

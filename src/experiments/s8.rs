@@ -18,6 +18,7 @@
 
 use super::curves::mean_and_error;
 use super::fig1::{self, SHOWCASE};
+use super::paper::{ClaimText, Quote};
 use super::stats::{final_window, level, rising, Point};
 use super::sweep::{distinct, mixture_point, points_of, replicate_index, replicate_seed, FINAL_WINDOW};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
@@ -210,6 +211,30 @@ impl Experiment for AreaElasticity {
         fig1::showcase_check(s, plan)
     }
 }
+
+/// Claim 12 as the paper states it (judged in [`AreaElasticity`]'s `judge`).
+pub(super) static CLAIM_TEXT_12: ClaimText = ClaimText {
+    id: "12",
+    title: "area differences do not drive sorting",
+    words: &[Quote {
+        place: "Supplement, Sec. V",
+        words: "Increasing the area elasticity modulus to kA = 5 reduces the difference in area so that the mean \
+                    and standard deviation are 0.996±0.003 for extensile vs 1.004±0.003 for contractile cells [Fig. \
+                    S8(a)]. However, the final segregation index SI remains approximately the same in this range of \
+                    kA [Fig. S8(b)], suggesting that differences in cell area are not the main factor behind cell \
+                    sorting.",
+    }],
+    judged_by: &["s8"],
+    reading: "\"Reduces the difference in area\" is read as |Ā_e − Ā_c| at t_end falling with kA over 1 … 5; \
+              \"remains approximately the same\" as SI at t_end level: the change over the range that its trend \
+              gives within ±0.05 (95 % interval).",
+    scale_checks: "In the paper's 1024 cells at the reduced time (kA = 1 and 5, 3 replicates each; README, \"Area \
+                   elasticity at the reduced scale (s8)\"; made with a copy of the module, not yet a command): \
+                   |Ā_e − Ā_c| 0.0401 ± 0.0002 and 0.0080 ± 0.0001 (256 cells: 0.0397, 0.0080), SI's change from \
+                   kA = 1 to 5 +0.006 ± 0.005 [−0.007, +0.019], inside ±0.05: the same verdicts. The paper's time \
+                   6×10⁵ is not checked.",
+    deviations: "None beyond the scale; the areas the supplement prints are in the table of the paper's numbers.",
+};
 
 #[cfg(test)]
 mod tests {

@@ -9,7 +9,7 @@
 //! mean over the final fifth of the run):
 //! - "an extensile cluster in an extensile bulk always disperses": at every
 //!   extensile-in-extensile point of the map — (0.1, 0.1), (0.1, 0.4), (0.4, 0.1),
-//!   (0.4, 0.4), each with replicates and its own part (until session 28 only (0.1, 0.4)
+//!   (0.4, 0.4), each with replicates and its own part (until December 2026 only (0.1, 0.4)
 //!   was judged) — the size's 95 % interval lies below half the cluster (32 cells);
 //! - "a contractile cluster in a contractile bulk stays": at (−0.1, −0.8) it lies above
 //!   three quarters of the cluster (48 cells);
@@ -33,6 +33,7 @@
 
 use super::cluster::{cluster_rows, traces, ClusterRow};
 use super::curves::{point, Trace};
+use super::paper::{ClaimText, Quote};
 use super::snapshot::{cluster_panel, final_at};
 use super::stats::{at_least, at_most, exceeds};
 use super::sweep::{mixture_point, replicate_seed};
@@ -269,6 +270,30 @@ impl Experiment for Dispersion {
             .collect()
     }
 }
+
+/// Claim 13 as the paper states it (judged by [`parts`]).
+pub(super) static CLAIM_TEXT_13: ClaimText = ClaimText {
+    id: "13",
+    title: "cluster dispersion by activity",
+    words: &[Quote {
+        place: "Supplement, Sec. VI",
+        words: "We find that an extensile cluster in an extensile bulk always disperses on the simulation \
+                    timescale [Fig. S9(a)]. Inversely, a contractile cluster in a contractile bulk remains stable \
+                    [Fig. S9(b)]. For extensile clusters in a contractile bulk, increasing the contractility of the \
+                    bulk aids cluster stability, whereas increasing extensile activity aids dispersion [Figs. \
+                    S9(c)-(e)].",
+    }],
+    judged_by: &["s9"],
+    reading: "\"Disperses\" is read as the size at t_end below half the cluster's 64 cells, \"remains stable\" as \
+              above three quarters, each with its 95 % interval over replicates; \"always\" as at every \
+              extensile-in-extensile point of the map (each with replicates; until December 2026 only (0.1, 0.4) was \
+              judged); \"aids\" as a significant difference of the size at t_end between the two points compared.",
+    scale_checks: "In the paper's 1024 cells (2 replicates of (−0.1, 0.4), (−0.8, 0.4), (−0.1, 0.1); README, \"The \
+                   cluster figures at the reduced scale\"; not yet a command) the last two parts keep their sign, \
+                   half as large. The first two parts and the paper's time are not checked.",
+    deviations: "The paper runs to t = 10⁵ and draws panels (a)–(d) at 5×10⁴; here every run ends at 5×10⁴ and the \
+                 map is read there. The paper's map is one run per point; here the claim's points have 4.",
+};
 
 #[cfg(test)]
 mod tests {

@@ -323,7 +323,14 @@ pub fn rising(curve: &[Point], x_name: &str) -> Finding {
     let rises = lo > 0.0;
     let steps = steps(curve);
     let reversed = significant_reversals(&steps);
-    let worst = &steps[0];
+    let trend_text = format!("trend {:+.4} per step [{lo:+.4}, {hi:+.4}]", t.estimate);
+    let pair_text = steps_text(curve, &steps, &reversed, x_name);
+    Finding::new(rises && reversed.is_empty(), format!("{trend_text}; {pair_text}"))
+}
+
+/// The steps' verdict in words: the weakest step when none is significantly reversed
+/// (with Holm's threshold), else how many are and the worst.
+fn steps_text(curve: &[Point], steps: &[Reversal], reversed: &[&Reversal], x_name: &str) -> String {
     let describe = |r: &Reversal| {
         format!(
             "{} ({x_name} = {}) → {} ({x_name} = {}), one-sided p = {:.3}",
@@ -334,11 +341,10 @@ pub fn rising(curve: &[Point], x_name: &str) -> Finding {
             r.p
         )
     };
-    let trend_text = format!("trend {:+.4} per step [{lo:+.4}, {hi:+.4}]", t.estimate);
-    let pair_text = if reversed.is_empty() {
+    if reversed.is_empty() {
         format!(
             "no significant reversal (weakest step: {}; Holm threshold {:.4})",
-            describe(worst),
+            describe(&steps[0]),
             ONE_SIDED / steps.len() as f64
         )
     } else {
@@ -347,8 +353,7 @@ pub fn rising(curve: &[Point], x_name: &str) -> Finding {
             reversed.len(),
             describe(reversed[0])
         )
-    };
-    Finding::new(rises && reversed.is_empty(), format!("{trend_text}; {pair_text}"))
+    }
 }
 
 /// "The curve does not fall" (the paper's "better (or equal)"): a FAIL needs evidence of
@@ -367,29 +372,7 @@ pub fn non_decreasing(curve: &[Point], delta: f64, x_name: &str) -> Finding {
     let (lo, hi) = t.interval();
     let steps = steps(curve);
     let reversed = significant_reversals(&steps);
-    let describe = |r: &Reversal| {
-        format!(
-            "{} ({x_name} = {}) → {} ({x_name} = {}), one-sided p = {:.3}",
-            curve[r.from].describe(),
-            curve[r.from].x,
-            curve[r.to].describe(),
-            curve[r.to].x,
-            r.p
-        )
-    };
-    let pair_text = if reversed.is_empty() {
-        format!(
-            "no significant reversal (weakest step: {}; Holm threshold {:.4})",
-            describe(&steps[0]),
-            ONE_SIDED / steps.len() as f64
-        )
-    } else {
-        format!(
-            "{} significant reversal(s), worst {}",
-            reversed.len(),
-            describe(reversed[0])
-        )
-    };
+    let pair_text = steps_text(curve, &steps, &reversed, x_name);
     let decrease = hi < 0.0 || !reversed.is_empty();
     let excluded = lo > -delta && reversed.is_empty();
     let verdict_text = if decrease {
@@ -632,6 +615,65 @@ pub fn exceeds(a: &Point, b: &Point, threshold: f64, what: &str) -> Finding {
     )
 }
 
+/// "b ≈ a at every x" for pairs of independent points (a curve `b` against a reference
+/// curve `a` at the same x): PASS when every difference's 95 % interval (Welch) lies
+/// within ± tolerance (an equivalence test per point; each must hold, so no correction
+/// for their number); FAIL when some difference lies beyond ± tolerance, one-sided at
+/// 2.5 % with Bonferroni over the points; UNDECIDED otherwise. Reports the point whose
+/// interval reaches farthest from zero.
+pub fn similar(pairs: &[(&Point, &Point)], tolerance: f64, x_name: &str) -> Finding {
+    let all: Vec<&Point> = pairs.iter().flat_map(|(a, b)| [*a, *b]).collect();
+    if let Some(f) = too_few(&all, 2) {
+        return f;
+    }
+    let m = pairs.len() as f64;
+    let diffs: Vec<(f64, Contrast)> = pairs.iter().map(|(a, b)| (b.x, Contrast::difference(a, b))).collect();
+    let reach = |c: &Contrast| {
+        let (lo, hi) = c.interval();
+        lo.abs().max(hi.abs())
+    };
+    let (x, worst) = diffs
+        .iter()
+        .max_by(|p, q| reach(&p.1).total_cmp(&reach(&q.1)))
+        .expect("at least one pair");
+    let (lo, hi) = worst.interval();
+    // Beyond the tolerance: the one-sided bound at 2.5 % / m excludes it.
+    let beyond = |c: &Contrast| {
+        let half = t_quantile(1.0 - ONE_SIDED / m, c.df) * c.se;
+        c.estimate - half > tolerance || c.estimate + half < -tolerance
+    };
+    let shown: Vec<String> = diffs
+        .iter()
+        .filter(|(_, c)| beyond(c))
+        .map(|(x, _)| format!("{x}"))
+        .collect();
+    Finding::three_way(
+        diffs.iter().all(|(_, c)| reach(c) <= tolerance),
+        !shown.is_empty(),
+        format!(
+            "{}farthest at {x_name} = {x}: {:+.3} ± {:.3}, 95 % interval [{lo:+.3}, {hi:+.3}] vs ± {tolerance} ({} \
+             points){}",
+            if shown.is_empty() {
+                ""
+            } else {
+                "a difference beyond the tolerance is shown; "
+            },
+            worst.estimate,
+            worst.se,
+            pairs.len(),
+            if shown.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; beyond ± {tolerance} at {x_name} = {} (Bonferroni over {} points)",
+                    shown.join(", "),
+                    pairs.len()
+                )
+            }
+        ),
+    )
+}
+
 /// ln C(n, k), exactly summed (n is a count of runs: small).
 fn ln_choose(n: u64, k: u64) -> f64 {
     (0..k).map(|i| ((n - i) as f64).ln() - ((i + 1) as f64).ln()).sum()
@@ -858,6 +900,55 @@ mod tests {
     }
 
     #[test]
+    fn similar_passes_close_curves_fails_a_shown_gap_and_corrects_for_the_points() {
+        // Five replicates m − 2s … m + 2s: se = s/√2 each, a difference's se = s, df = 8,
+        // t(0.975, 8) = 2.306, t(1 − 0.025/2, 8) ≈ 2.75, t(1 − 0.025/10, 8) ≈ 3.83.
+        let p = |x: f64, m: f64, s: f64| Point {
+            x,
+            values: (-2..=2).map(|k| m + k as f64 * s).collect(),
+        };
+        let verdict = |pairs: &[(Point, Point)]| {
+            let refs: Vec<(&Point, &Point)> = pairs.iter().map(|(a, b)| (a, b)).collect();
+            similar(&refs, 0.05, "x")
+        };
+        let close = [
+            (p(0.0, 0.7, 0.01), p(0.0, 0.7, 0.01)),
+            (p(1.0, 0.7, 0.01), p(1.0, 0.72, 0.01)),
+        ];
+        let f = verdict(&close);
+        assert_eq!(f.outcome, Outcome::Holds, "{}", f.numbers);
+        assert!(f.numbers.contains("farthest at x = 1: +0.020"), "{}", f.numbers);
+        // 0.04 ± 0.023: neither inside ± 0.05 nor shown beyond it.
+        let near = [
+            (p(0.0, 0.7, 0.01), p(0.0, 0.7, 0.01)),
+            (p(1.0, 0.7, 0.01), p(1.0, 0.74, 0.01)),
+        ];
+        assert_eq!(verdict(&near).outcome, Outcome::Undecided);
+        // A wide spread cannot show similarity, however close the means.
+        assert_eq!(
+            verdict(&[(p(0.0, 0.7, 0.05), p(0.0, 0.7, 0.05))]).outcome,
+            Outcome::Undecided
+        );
+        // A gap of 0.12: shown beyond 0.05 even after the correction.
+        let apart = [
+            (p(0.0, 0.7, 0.01), p(0.0, 0.7, 0.01)),
+            (p(1.0, 0.7, 0.01), p(1.0, 0.58, 0.01)),
+        ];
+        let f = verdict(&apart);
+        assert_eq!(f.outcome, Outcome::Fails, "{}", f.numbers);
+        assert!(f.numbers.contains("beyond ± 0.05 at x = 1"), "{}", f.numbers);
+        // A gap of 0.08 alone is shown (0.08 − 0.023 > 0.05); among ten points it is not
+        // (0.08 − 0.038 < 0.05).
+        let gap = (p(0.0, 0.7, 0.01), p(0.0, 0.78, 0.01));
+        assert_eq!(verdict(std::slice::from_ref(&gap)).outcome, Outcome::Fails);
+        let mut ten: Vec<(Point, Point)> = (1..10)
+            .map(|k| (p(k as f64, 0.7, 0.01), p(k as f64, 0.7, 0.01)))
+            .collect();
+        ten.push(gap);
+        assert_eq!(verdict(&ten).outcome, Outcome::Undecided);
+    }
+
+    #[test]
     fn a_contrast_exceeds_a_threshold_only_when_its_interval_does() {
         let p = |values: &[f64]| Point {
             x: 0.0,
@@ -983,8 +1074,12 @@ mod tests {
         // Flat, 5 replicates, spread 0.005: the trend's half-width (≈ 0.0015) is far
         // inside δ = 0.01, so a decline that matters is excluded.
         assert!(outcome_rate(nd, Outcome::Holds, &[0.6; 5], 5, 0.005) > 0.9);
-        // Flat, spread 0.1: the half-width (≈ 0.03) reaches past −δ, and nothing falls.
-        assert!(outcome_rate(nd, Outcome::Undecided, &[0.6; 5], 5, 0.1) > 0.85);
+        // Flat, spread 0.1: the trend's se is 0.1/√50 ≈ 0.014, its half-width ≈ 0.029
+        // reaches past −δ unless the estimate happens to exceed +0.019 (≈ 9 % of curves),
+        // and a decrease is shown in ≈ 5 % (trend and steps at 2.5 % each): undecided in
+        // ≈ 85 % (± 2.5 % over 200 curves).
+        assert!(outcome_rate(nd, Outcome::Undecided, &[0.6; 5], 5, 0.1) > 0.75);
+        assert!(outcome_rate(nd, Outcome::Holds, &[0.6; 5], 5, 0.1) < 0.2);
         // A decline of 0.05 per step, spread 0.01: a decrease is shown.
         let decline = [0.8, 0.75, 0.7, 0.65, 0.6];
         assert!(outcome_rate(nd, Outcome::Fails, &decline, 5, 0.01) > 0.99);
@@ -994,9 +1089,12 @@ mod tests {
         let f = nd(&curve(&[0.5, 0.6, 0.7, 0.8, 0.55], 5, 0.01, 1));
         assert_eq!(f.outcome, Outcome::Fails);
         assert!(f.numbers.contains("significant reversal"), "{}", f.numbers);
-        // A flat curve, whatever its spread, is almost never called a decrease (the
-        // trend's and the steps' tests are at 2.5 % each).
-        assert!(outcome_rate(nd, Outcome::Fails, &[0.6; 5], 5, 0.03) < 0.06);
+        // A flat curve, whatever its spread, is seldom called a decrease: the trend's and
+        // the steps' tests are at 2.5 % each, so ≈ 5 % (over 2000 curves, ± 0.5 %).
+        let fails = (0..2000)
+            .filter(|&s| nd(&curve(&[0.6; 5], 5, 0.03, s)).outcome == Outcome::Fails)
+            .count();
+        assert!(fails < 130, "{fails} of 2000 flat curves called a decrease");
     }
 
     #[test]

@@ -13,9 +13,12 @@
 //! value is mean ± standard error over replicates of SI at t_end (the mean over the
 //! final fifth of each run).
 //!
-//! Claim 6 (s2), "claims 2–3 still hold at p0 = 3.85", is judged with claims 2 and 3's
-//! own rules (`fig1::monotonic_in_contractility`, `fig1::interior_maximum_in_extensility`)
-//! on s2's grid, each of their parts reported.
+//! Claim 6 (s2), "the sorting remains similar at p0 = 3.85", is judged with claims 2 and
+//! 3's own rules (`fig1::monotonic_in_contractility`, `fig1::interior_maximum_in_extensility`)
+//! on s2's grid, each of their parts reported, and point by point against Fig. 1: per ζe
+//! curve, s2's SI at t_end within ±[`SIMILAR`] of Fig. 1's at every ζc (`stats::similar`),
+//! Fig. 1's values read from fig1d's committed table beside s2's (the one judge that reads
+//! a table other than its own; that table is itself verified run by run).
 //!
 //! Claim 7 (s3), "at p0 = 1, sorting needs ζe above the fluidisation threshold;
 //! monotonic in |ζc|, non-monotonic in ζe", in parts fixed before any s3 run was made,
@@ -46,10 +49,11 @@
 //! could only get further from passing. No larger runs of s3's own (README: "A solid
 //! target shape at the reduced scale (s3)").
 
-use super::fig1::{self, grid_plot, MIXED_BAND, interior_maximum_in_extensility, monotonic_in_contractility};
+use super::fig1::{self, grid_plot, interior_maximum_in_extensility, monotonic_in_contractility, MIXED_BAND};
+use super::paper::{ClaimText, Quote};
 use super::snapshot::final_at;
-use super::stats::{all_within, some_at_least, Point};
-use super::sweep::{distinct, mixture_rows, points_of, MixtureRow, MixtureSweep};
+use super::stats::{all_within, similar, some_at_least, Point};
+use super::sweep::{curve, distinct, mixture_rows, points_of, MixtureRow, MixtureSweep};
 use super::{Claim, ClaimPart, Experiment, Scale, Table, Verdict};
 use crate::error::Result;
 use crate::jobs::RunData;
@@ -80,7 +84,9 @@ pub(super) struct TargetShape {
     shown: (f64, f64),
     /// A dashed line on the ζe axis.
     threshold: Option<f64>,
-    judge: fn(&[MixtureRow]) -> Claim,
+    /// The claim, from the figure's rows and its table's path (s2 reads Fig. 1's table
+    /// beside it).
+    judge: fn(&[MixtureRow], &Path) -> Result<Claim>,
 }
 
 impl TargetShape {
@@ -111,7 +117,18 @@ fn s3_grid(s: Scale) -> (&'static [f64], &'static [f64]) {
     }
 }
 
-const CLAIM_6: &str = "claims 2–3 still hold at p0 = 3.85";
+const CLAIM_6: &str = "the sorting remains similar at p0 = 3.85: claims 2–3 still hold, and SI at t_end is close to \
+                       Fig. 1's (p0 = 3.95) at every point";
+
+/// "Remains similar": SI at t_end at p0 = 3.85 within this of Fig. 1's at the same point.
+/// The tolerance the project reads SI's "approximately the same" with (claim 12, s8) and
+/// "no sorting" (claim 3): a tenth of the way from a random mix (0.5) to full separation,
+/// twice one run's seed-to-seed spread of SI at t_end (about 0.025). Fixed before the
+/// comparison was judged.
+const SIMILAR: f64 = 0.05;
+
+/// The experiment whose committed table holds Fig. 1's grid (read beside s2's own).
+const FIG1_TABLE: &str = "fig1d";
 const CLAIM_7: &str =
     "at p0 = 1, sorting needs ζe above the fluidisation threshold; monotonic in |ζc|, non-monotonic in ζe";
 
@@ -123,12 +140,100 @@ fn prefixed(claim: Claim, prefix: &str) -> impl Iterator<Item = ClaimPart> + '_ 
     })
 }
 
-/// Claim 6: claims 2 and 3 on the grid's rows, every part of each.
-fn claims_2_and_3_hold(rows: &[MixtureRow]) -> Claim {
+/// Fig. 1's rows from fig1d's committed table beside `source` (the same directory), or
+/// why they cannot be compared with `rows`: not made there, or another tissue or time.
+fn fig1_beside(source: &Path, rows: &[MixtureRow]) -> Result<std::result::Result<Vec<MixtureRow>, String>> {
+    let path = source.with_file_name(format!("{FIG1_TABLE}.csv"));
+    if !path.exists() {
+        return Ok(Err(format!(
+            "undecided: {} is not made (`cargo run --release -- figure {FIG1_TABLE}`)",
+            path.display()
+        )));
+    }
+    let fig1: Vec<MixtureRow> = Table::read(&path)?.records(&path)?;
+    let setup = |r: &MixtureRow| (r.n_cells, r.t_end);
+    match (fig1.first(), rows.first()) {
+        (Some(a), Some(b)) if setup(a) == setup(b) => Ok(Ok(fig1)),
+        (Some(a), Some(b)) => Ok(Err(format!(
+            "undecided: {} has {} cells to t = {}, s2 {} to {}",
+            path.display(),
+            a.n_cells,
+            a.t_end,
+            b.n_cells,
+            b.t_end
+        ))),
+        _ => Ok(Err(format!("undecided: no rows to compare in {}", path.display()))),
+    }
+}
+
+/// "Remains similar", per ζe curve: at every ζc of the curve, s2's SI at t_end against
+/// Fig. 1's (`stats::similar` with [`SIMILAR`]).
+fn similar_to_fig1(rows: &[MixtureRow], fig1: &std::result::Result<Vec<MixtureRow>, String>) -> Vec<ClaimPart> {
+    distinct(rows, |r| r.zeta_extensile)
+        .into_iter()
+        .map(|ze| {
+            let scope = format!("similar to Fig. 1, ζe = {ze}");
+            let fig1 = match fig1 {
+                Ok(f) => f,
+                Err(why) => {
+                    return ClaimPart {
+                        scope,
+                        verdict: Verdict::Undecided,
+                        numbers: why.clone(),
+                    }
+                }
+            };
+            let on = |rs: &[MixtureRow]| curve(rs, |r| r.zeta_extensile == ze, |r| r.zeta_contractile.abs());
+            let (ours, theirs) = (on(rows), on(fig1));
+            let pairs: Vec<(&Point, &Point)> = ours
+                .iter()
+                .filter_map(|b| theirs.iter().find(|a| a.x == b.x).map(|a| (a, b)))
+                .collect();
+            if pairs.len() < ours.len() {
+                return ClaimPart {
+                    scope,
+                    verdict: Verdict::Undecided,
+                    numbers: format!(
+                        "undecided: Fig. 1's table lacks some of the curve's {} points",
+                        ours.len()
+                    ),
+                };
+            }
+            ClaimPart::of(scope, similar(&pairs, SIMILAR, "|ζc|"))
+        })
+        .collect()
+}
+
+fn similarity_rule() -> String {
+    format!(
+        "per ζe, at every ζc: SI at t_end at p0 = 3.85 minus Fig. 1's at p0 = 3.95 ({FIG1_TABLE}'s committed table of \
+         the same grid, tissue and time; Welch over the replicates of each): PASS when every point's 95 % interval \
+         lies within ±{SIMILAR}; FAIL when some point's difference lies beyond ±{SIMILAR} (one-sided at 2.5 %, \
+         Bonferroni over the curve's points); UNDECIDED otherwise"
+    )
+}
+
+/// Claim 6: claims 2 and 3 on the grid's rows, every part of each, and the comparison
+/// with Fig. 1's grid point by point.
+fn claims_2_and_3_hold_and_similar(rows: &[MixtureRow], source: &Path) -> Result<Claim> {
     let (two, three) = (monotonic_in_contractility(rows), interior_maximum_in_extensility(rows));
-    let rule = format!("claim 2's rule: {}; claim 3's rule: {}", two.rule, three.rule);
-    let parts = prefixed(two, "claim 2, ").chain(prefixed(three, "claim 3, ")).collect();
-    Claim::from_parts("6", CLAIM_6, rule, parts)
+    let rule = format!(
+        "claim 2's rule: {}; claim 3's rule: {}; similar: {}",
+        two.rule,
+        three.rule,
+        similarity_rule()
+    );
+    let fig1 = fig1_beside(source, rows)?;
+    let parts = prefixed(two, "claim 2, ")
+        .chain(prefixed(three, "claim 3, "))
+        .chain(similar_to_fig1(rows, &fig1))
+        .collect();
+    Ok(Claim::from_parts("6", CLAIM_6, rule, parts))
+}
+
+/// Claim 7 has no sibling table to read.
+fn sorting_above_the_threshold_from(rows: &[MixtureRow], _: &Path) -> Result<Claim> {
+    Ok(sorting_above_the_threshold(rows))
 }
 
 /// The rise SI_end − SI(0) over ζe (or ζc) along the rows that `keep` selects.
@@ -186,17 +291,32 @@ fn sorting_above_the_threshold(rows: &[MixtureRow]) -> Claim {
     )
 }
 
-/// Claim 7's onset part: where along ζe sorting starts, against the threshold.
-fn onset(rows: &[MixtureRow]) -> ClaimPart {
-    let scope = format!("onset of sorting in ζe vs {THRESHOLD}");
+/// Where along ζe sorting starts: the last grid ζe at which no ζc sorts (nor at any
+/// smaller ζe), and the first at which some ζc does, by the rises' rules (None for either
+/// if there is none).
+fn onset_ends(rows: &[MixtureRow]) -> (Option<f64>, Option<f64>) {
     let along = |ze: f64| rises(rows, |r| r.zeta_extensile == ze, |r| r.zeta_contractile);
-    let zes = distinct(rows, |r| r.zeta_extensile);
-    let mut ascending = zes.clone();
+    let mut ascending = distinct(rows, |r| r.zeta_extensile);
     ascending.sort_by(f64::total_cmp);
     let still = |ze: f64| all_within(&along(ze), 0.0, MIXED_BAND, "ζc").holds();
     let sorts = |ze: f64| some_at_least(&along(ze), MIXED_BAND, "ζc").holds();
     let below = ascending.iter().take_while(|&&ze| still(ze)).last().copied();
     let first = ascending.iter().find(|&&ze| sorts(ze)).copied();
+    (below, first)
+}
+
+/// The onset of sorting along ζe as a bracket of two grid ζe (see [`onset_ends`]).
+pub(super) fn onset_bracket(rows: &[MixtureRow]) -> Option<(f64, f64)> {
+    match onset_ends(rows) {
+        (Some(a), Some(b)) => Some((a, b)),
+        _ => None,
+    }
+}
+
+/// Claim 7's onset part: where along ζe sorting starts, against the threshold.
+fn onset(rows: &[MixtureRow]) -> ClaimPart {
+    let scope = format!("onset of sorting in ζe vs {THRESHOLD}");
+    let (below, first) = onset_ends(rows);
     let (Some(a), Some(b)) = (below, first) else {
         return ClaimPart {
             scope,
@@ -209,7 +329,7 @@ fn onset(rows: &[MixtureRow]) -> ClaimPart {
     let near = |ze: f64| (ze - THRESHOLD).abs() <= ONSET_TOLERANCE + 1e-12;
     let (verdict, reading) = if near(a) && near(b) {
         (Verdict::Pass, "within")
-    } else if !near(a) && !near(b) && !(a < THRESHOLD && THRESHOLD < b) {
+    } else if !(near(a) || near(b) || (a < THRESHOLD && THRESHOLD < b)) {
         (Verdict::Fail, "away from")
     } else {
         (Verdict::Undecided, "undecided: the grid's bracket is wider than")
@@ -285,7 +405,7 @@ impl Experiment for TargetShape {
     }
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
         let rows: Vec<MixtureRow> = table.records(source)?;
-        Ok(vec![(self.judge)(&rows)])
+        Ok(vec![(self.judge)(&rows, source)?])
     }
 }
 
@@ -298,7 +418,7 @@ static S2: TargetShape = TargetShape {
     grid: fig1_grid,
     shown: fig1::SHOWCASE,
     threshold: None,
-    judge: claims_2_and_3_hold,
+    judge: claims_2_and_3_hold_and_similar,
 };
 
 static S3: TargetShape = TargetShape {
@@ -310,9 +430,75 @@ static S3: TargetShape = TargetShape {
     grid: s3_grid,
     shown: (0.6, -1.2),
     threshold: Some(THRESHOLD),
-    judge: sorting_above_the_threshold,
+    judge: sorting_above_the_threshold_from,
 };
 
 pub(super) fn experiments() -> Vec<&'static dyn Experiment> {
     vec![&S2, &S3]
 }
+
+/// Claim 6 as the paper states it (judged by [`claims_2_and_3_hold_and_similar`]).
+pub(super) static CLAIM_TEXT_6: ClaimText = ClaimText {
+    id: "6",
+    title: "sorting at p0 = 3.85",
+    words: &[
+        Quote {
+            place: "Results",
+            words: "The sorting remains similar at p0 = 3.85, closer to the originally reported threshold of the \
+                    passive vertex model rigidity transition p* = 3.81 (Fig. S2).",
+        },
+        Quote {
+            place: "Fig. S2 caption",
+            words: "(a) Model tissue at t = 6×10⁵ with p0 = 3.85 for ζe = 0.1 (blue) and ζc = −0.4 (orange); \
+                    segregation index, SI = 0.90.",
+        },
+    ],
+    judged_by: &["s2"],
+    reading: "\"Remains similar\" is read two ways, each part reported: claims 2 and 3 hold on s2's own grid \
+              under their own rules; and, point by point, SI at t_end at p0 = 3.85 is within ±0.05 of Fig. 1's at \
+              the same (ζe, ζc) (Fig. 1's runs from fig1d's committed table; one part per ζe curve: PASS when every \
+              point's 95 % interval of the difference lies within ±0.05, FAIL when some difference is shown beyond \
+              it, Bonferroni over the curve's points, UNDECIDED otherwise). ±0.05 is the tolerance the project \
+              reads SI's \"approximately the same\" with (claim 12): a tenth of the way from a random mix to full \
+              separation, twice one run's seed-to-seed spread; fixed before the comparison was judged.",
+    scale_checks: "Within its runs only: read as if they had ended at 2×10⁴, every part's verdict is the same \
+                   (Kendall τ of the 25 active points' means 0.83; README, \"A stiffer target shape\"). No larger \
+                   or longer runs of its own yet.",
+    deviations: "None beyond the scale; the SI the caption prints (0.90) is in the table of the paper's numbers.",
+};
+
+/// Claim 7 as the paper states it (judged by [`sorting_above_the_threshold`]).
+pub(super) static CLAIM_TEXT_7: ClaimText = ClaimText {
+    id: "7",
+    title: "sorting in a solid tissue (p0 = 1) above a threshold",
+    words: &[
+        Quote {
+            place: "Results",
+            words: "Moreover, the extensile-contractile mixture still separates if p0 is below p* (Fig. S3): the \
+                    dependence on contractile activity remains monotonic and the dependence on extensile activity \
+                    non-monotonic.",
+        },
+        Quote {
+            place: "Results",
+            words: "Correspondingly, sorting only takes place if ζe is sufficiently high, approximately matching the \
+                    reported value for active tissue fluidisation.",
+        },
+        Quote {
+            place: "Fig. S3 caption",
+            words: "Dashed line on panel (c) shows ζe = 0.37, the reported threshold activity for tissue \
+                    fluidisation at p0 = 1",
+        },
+    ],
+    judged_by: &["s3"],
+    reading: "\"Sorting only takes place if ζe is sufficiently high\" is read as no sorting at any ζc for every ζe \
+              below 0.37 (rise within 0 ± 0.05) and sorting at some ζe above it at the strongest ζc; \"approximately \
+              matching\" as the onset of sorting — between the last grid ζe at which nothing sorts and the first at \
+              which something does — lying within 0.37 ± 0.1 (UNDECIDED when the grid's bracket is wider than \
+              that). \"Monotonic\" and \"non-monotonic\" are claims 2's and 3's rules (on the ζe above the \
+              threshold, and on every ζc < 0 curve).",
+    scale_checks: "Within its runs only: read as if they had ended at 2×10⁴ or 2.5×10⁴, every part's verdict is \
+                   the same (README, \"A solid target shape\"). At ζe = 0.4 the mixture jams by t ≈ 10⁴, and \
+                   halving Δt does not change that. No larger runs of its own yet.",
+    deviations: "The grid is this project's (ζe to 1.0, ζc to −1.2, as the caption's snapshot point 0.6 / −1.2 \
+                 needs); it steps from ζe = 0.2 to 0.4, so it brackets the onset only to 0.2.",
+};

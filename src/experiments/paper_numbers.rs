@@ -1,0 +1,242 @@
+//! The paper's explicit numbers beside this project's, each read from a committed table:
+//! the cell areas of the Fig. 1(b) tissue and at kA = 5, the SI its supplementary
+//! captions print, and the fluidisation threshold at p0 = 1 against where sorting starts.
+//! Each value says the scale it was measured at and its uncertainty over replicates (or,
+//! for one tissue, over its cells, as the paper gives it).
+
+use super::stats::{mean, sample_std, Point};
+use super::Table;
+use crate::error::Result;
+use std::path::Path;
+
+/// One number of the paper and this project's value of it.
+pub struct PaperNumber {
+    /// What is measured.
+    pub what: &'static str,
+    /// Where the paper gives it.
+    pub place: &'static str,
+    /// The paper's value, as printed.
+    pub paper: &'static str,
+    /// The experiment whose table gives the project's value.
+    pub experiment: &'static str,
+    /// The project's value with its uncertainty and the scale it was measured at, or why
+    /// there is none.
+    pub ours: String,
+}
+
+/// The rows of `table` whose cells `keep` accepts (`keep` gets a row's cell by column).
+fn rows(table: &Table, keep: impl Fn(&dyn Fn(&str) -> String) -> bool) -> Vec<usize> {
+    (0..table.len())
+        .filter(|&i| keep(&|column: &str| table.value(i, column).unwrap_or("").to_string()))
+        .collect()
+}
+
+fn number(table: &Table, row: usize, column: &str) -> f64 {
+    table
+        .value(row, column)
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(f64::NAN)
+}
+
+/// "where: N cells, t = T".
+fn scale_of(table: &Table, row: usize, t_column: &str) -> String {
+    format!(
+        "{} cells, t = {}",
+        table.value(row, "n_cells").unwrap_or("?"),
+        number(table, row, t_column)
+    )
+}
+
+/// Mean ± standard error over the replicate rows, and where they were measured.
+fn over_replicates(table: &Table, picked: &[usize], column: &str, decimals: usize) -> String {
+    let Some(&first) = picked.first() else {
+        return "not in the table".into();
+    };
+    let p = Point {
+        x: 0.0,
+        values: picked.iter().map(|&i| number(table, i, column)).collect(),
+    };
+    format!(
+        "{:.decimals$} ± {:.decimals$} (mean ± s.e. over {} replicates; {})",
+        p.mean(),
+        p.se(),
+        p.n(),
+        scale_of(table, first, "t_end")
+    )
+}
+
+/// A mixture point's SI at t_end over its replicates in a sweep's table.
+fn si_at(table: &Table, ze: &str, zc: &str) -> String {
+    let picked = rows(table, |v| v("zeta_extensile") == ze && v("zeta_contractile") == zc);
+    over_replicates(table, &picked, "si_end", 3)
+}
+
+/// Every number, from the committed tables in `dir` (a table not made yet says so).
+pub fn paper_numbers(dir: &Path) -> Result<Vec<PaperNumber>> {
+    let read = |name: &str| -> Result<Option<Table>> {
+        let path = dir.join(format!("{name}.csv"));
+        if path.exists() {
+            Table::read(&path).map(Some)
+        } else {
+            Ok(None)
+        }
+    };
+    let (fig1b, s8, s2, s3, s4) = (read("fig1b")?, read("s8")?, read("s2")?, read("s3")?, read("s4")?);
+    let missing = |name: &str| format!("not made yet (`cargo run --release -- figure {name}`)");
+    // The Fig. 1(b) tissue itself: mean ± s.d. over its cells of a type.
+    let cells = |extensile: bool| {
+        let Some(fig1b) = &fig1b else {
+            return missing("fig1b");
+        };
+        let picked = rows(fig1b, |v| (v("zeta").parse::<f64>().unwrap_or(0.0) > 0.0) == extensile);
+        let areas: Vec<f64> = picked.iter().map(|&i| number(fig1b, i, "area")).collect();
+        match picked.first() {
+            Some(&first) => format!(
+                "{:.3} ± {:.3} (mean ± s.d. over its {} cells, the fig1b run; {} cells, t = {})",
+                mean(&areas),
+                sample_std(&areas),
+                areas.len(),
+                fig1b.len(),
+                number(fig1b, first, "t")
+            ),
+            None => "not in the table".into(),
+        }
+    };
+    let area = |k: &str, column: &str| match &s8 {
+        None => missing("s8"),
+        Some(s8) => over_replicates(s8, &rows(s8, |v| v("k_area") == k), column, 4),
+    };
+    let si = |table: &Option<Table>, name: &str, ze: &str, zc: &str| match table {
+        None => missing(name),
+        Some(t) => si_at(t, ze, zc),
+    };
+    let s4_si = |curve: &str, zeta: &str| match &s4 {
+        None => missing("s4"),
+        Some(s4) => over_replicates(s4, &rows(s4, |v| v("curve") == curve && v("zeta") == zeta), "si_end", 3),
+    };
+    let onset = match &s3 {
+        None => missing("s3"),
+        Some(s3) => {
+            let s3_rows: Vec<super::sweep::MixtureRow> = s3.records(&dir.join("s3.csv"))?;
+            match super::target_shape::onset_bracket(&s3_rows) {
+                Some((a, b)) => format!(
+                    "sorting starts between ζe = {a} and {b} (neighbours on the grid; {} cells, t = {})",
+                    s3_rows[0].n_cells, s3_rows[0].t_end
+                ),
+                None => "no onset located on the grid".into(),
+            }
+        }
+    };
+    Ok(vec![
+        PaperNumber {
+            what: "mean cell area, extensile, the Fig. 1(b) tissue (0.1 / −0.4)",
+            place: "Supplement, Sec. V",
+            paper: "0.981 ± 0.008",
+            experiment: "fig1b",
+            ours: cells(true),
+        },
+        PaperNumber {
+            what: "mean cell area, contractile, the Fig. 1(b) tissue",
+            place: "Supplement, Sec. V",
+            paper: "1.019 ± 0.007",
+            experiment: "fig1b",
+            ours: cells(false),
+        },
+        PaperNumber {
+            what: "mean cell area, extensile, kA = 1 (the Fig. 1(b) point)",
+            place: "Supplement, Sec. V",
+            paper: "0.981 ± 0.008",
+            experiment: "s8",
+            ours: area("1.0", "area_extensile"),
+        },
+        PaperNumber {
+            what: "mean cell area, contractile, kA = 1",
+            place: "Supplement, Sec. V",
+            paper: "1.019 ± 0.007",
+            experiment: "s8",
+            ours: area("1.0", "area_contractile"),
+        },
+        PaperNumber {
+            what: "mean cell area, extensile, kA = 5",
+            place: "Supplement, Sec. V; Fig. S8(a)",
+            paper: "0.996 ± 0.003",
+            experiment: "s8",
+            ours: area("5.0", "area_extensile"),
+        },
+        PaperNumber {
+            what: "mean cell area, contractile, kA = 5",
+            place: "Supplement, Sec. V; Fig. S8(a)",
+            paper: "1.004 ± 0.003",
+            experiment: "s8",
+            ours: area("5.0", "area_contractile"),
+        },
+        PaperNumber {
+            what: "SI, p0 = 3.85, (ζe, ζc) = (0.1, −0.4)",
+            place: "Fig. S2(a) caption",
+            paper: "0.90",
+            experiment: "s2",
+            ours: si(&s2, "s2", "0.1", "-0.4"),
+        },
+        PaperNumber {
+            what: "SI, p0 = 1, (ζe, ζc) = (0.6, −1.2)",
+            place: "Fig. S3(a) caption",
+            paper: "0.82",
+            experiment: "s3",
+            ours: si(&s3, "s3", "0.6", "-1.2"),
+        },
+        PaperNumber {
+            what: "SI, contractile–contractile mixture −0.4 / −0.1",
+            place: "Fig. S4(a) caption",
+            paper: "0.49",
+            experiment: "s4",
+            ours: s4_si("contractile–contractile", "-0.4"),
+        },
+        PaperNumber {
+            what: "SI, extensile–passive mixture 0.1 / 0",
+            place: "Fig. S4(b) caption",
+            paper: "0.66",
+            experiment: "s4",
+            ours: s4_si("extensile–passive", "0.1"),
+        },
+        PaperNumber {
+            what: "fluidisation threshold at p0 = 1 (pure extensile tissue, Lin et al. 2023) vs the onset of sorting",
+            place: "Fig. S3 caption; Results",
+            paper: "ζe = 0.37",
+            experiment: "s3",
+            ours: onset,
+        },
+    ])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_number_of_the_paper_is_found_in_the_committed_tables() {
+        let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures");
+        let numbers = paper_numbers(&committed).unwrap();
+        assert_eq!(numbers.len(), 11);
+        for n in &numbers {
+            // A renamed column or a changed point would leave a number unread.
+            assert!(
+                !n.ours.contains("not made yet") && !n.ours.contains("not in the table") && !n.ours.contains("NaN"),
+                "{}: {}",
+                n.what,
+                n.ours
+            );
+            assert!(super::super::find(n.experiment).is_ok(), "{}", n.experiment);
+        }
+    }
+
+    #[test]
+    fn a_missing_table_names_the_command_that_makes_it() {
+        let dir = std::env::temp_dir().join(format!("cellsort-paper-numbers-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let numbers = paper_numbers(&dir).unwrap();
+        assert!(numbers.iter().all(|n| n
+            .ours
+            .contains(&format!("cargo run --release -- figure {}", n.experiment))));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
