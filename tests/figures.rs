@@ -121,8 +121,14 @@ fn verify_catches_tables_claims_and_runs_that_are_not_the_codes() {
     std::fs::write(&csv, lines.join("\n") + "\n").unwrap();
     assert!(verify_error(fig, &opts.out).contains("out of order"));
     restore();
-    // A verdict edited by hand.
-    std::fs::write(&claims, claims_text.replacen("\"FAIL\"", "\"PASS\"", 1)).unwrap();
+    // A verdict edited by hand (to one it is not).
+    let edited = {
+        let mut j: serde_json::Value = serde_json::from_str(&claims_text).unwrap();
+        let verdict = &mut j["claims"][0]["verdict"];
+        *verdict = if verdict == "PASS" { "FAIL" } else { "PASS" }.into();
+        serde_json::to_string_pretty(&j).unwrap()
+    };
+    std::fs::write(&claims, edited).unwrap();
     assert!(verify_error(fig, &opts.out).contains("not what its table gives"));
     restore();
     // A run missing from the table.
