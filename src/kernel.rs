@@ -20,7 +20,7 @@ pub enum Kernel {
     /// 512-bit vectors: the force pass eight cells to a register; ring edits and slot
     /// updates as permutes and scatters. Needs avx512f and avx512vl (and avx2, fma).
     Avx512,
-    /// The eight-lane code in 256-bit vectors with fused multiply-adds. Needs avx2 and fma.
+    /// Eight lanes as two 256-bit registers (`lanes::avx2`) with fused multiply-adds. Needs avx2 and fma.
     Avx2,
     /// The eight-lane code for any CPU (on x86-64 without FMA hardware, the fused
     /// multiply-adds are done in software: correct and slow).

@@ -581,6 +581,235 @@ pub mod avx512 {
     }
 }
 
+/// Eight f64 lanes in two AVX2 registers (lanes 0–3, 4–7), with the gathers the force
+/// pass makes written for AVX2: a vertex's (x, y) is one 128-bit load, and eight of them
+/// are shuffled into the x and y halves.
+///
+/// SAFETY (for every `unsafe` block below that only does register arithmetic): a value
+/// of this type is made only by code generic over `Lanes` instantiated with it, and that
+/// code runs only inside the AVX2 kernel (`Simulation`'s step for `Kernel::Avx2`, which
+/// is chosen only when the CPU has avx2 and fma, and the tests' AVX2 checks, which run
+/// only then), so the intrinsics' target features are present.
+#[cfg(target_arch = "x86_64")]
+pub mod avx2 {
+    use super::Lanes;
+    use crate::tissue::{Cells, Vec2, MAX_SIDES};
+    use std::arch::x86_64::*;
+    use std::ops::{Add, Div, Mul, Sub};
+
+    #[derive(Debug, Clone, Copy)]
+    pub struct F64x8(__m256d, __m256d);
+
+    macro_rules! op {
+        ($trait:ident, $method:ident, $intrinsic:ident) => {
+            impl $trait for F64x8 {
+                type Output = F64x8;
+                #[inline(always)]
+                fn $method(self, o: F64x8) -> F64x8 {
+                    unsafe { F64x8($intrinsic(self.0, o.0), $intrinsic(self.1, o.1)) }
+                }
+            }
+        };
+    }
+    op!(Add, add, _mm256_add_pd);
+    op!(Sub, sub, _mm256_sub_pd);
+    op!(Mul, mul, _mm256_mul_pd);
+    op!(Div, div, _mm256_div_pd);
+
+    /// Lanes 0–3 and 4–7 of a comparison: all ones where it holds.
+    #[derive(Debug, Clone, Copy)]
+    pub struct Mask(__m256d, __m256d);
+
+    impl Lanes for F64x8 {
+        const WIDTH: usize = 8;
+        type Mask = Mask;
+        type Index = [u32; 8];
+
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            unsafe { F64x8(_mm256_set1_pd(x), _mm256_set1_pd(x)) }
+        }
+        #[inline(always)]
+        fn mul_add(self, b: Self, c: Self) -> Self {
+            unsafe { F64x8(_mm256_fmadd_pd(self.0, b.0, c.0), _mm256_fmadd_pd(self.1, b.1, c.1)) }
+        }
+        #[inline(always)]
+        fn neg_mul_add(self, b: Self, c: Self) -> Self {
+            unsafe { F64x8(_mm256_fnmadd_pd(self.0, b.0, c.0), _mm256_fnmadd_pd(self.1, b.1, c.1)) }
+        }
+        #[inline(always)]
+        fn inv_sqrt_seed(self) -> Self {
+            F64x8(seed(self.0), seed(self.1))
+        }
+        #[inline(always)]
+        fn lt(self, o: Self) -> Mask {
+            unsafe {
+                Mask(
+                    _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, o.0),
+                    _mm256_cmp_pd::<_CMP_LT_OQ>(self.1, o.1),
+                )
+            }
+        }
+        #[inline(always)]
+        fn gt(self, o: Self) -> Mask {
+            unsafe {
+                Mask(
+                    _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, o.0),
+                    _mm256_cmp_pd::<_CMP_GT_OQ>(self.1, o.1),
+                )
+            }
+        }
+        #[inline(always)]
+        fn select(mask: Mask, yes: Self, no: Self) -> Self {
+            unsafe {
+                F64x8(
+                    _mm256_blendv_pd(no.0, yes.0, mask.0),
+                    _mm256_blendv_pd(no.1, yes.1, mask.1),
+                )
+            }
+        }
+        #[inline(always)]
+        fn max(self, o: Self) -> Self {
+            Self::select(Self::gt(o, self), o, self)
+        }
+        #[inline(always)]
+        fn abs(self) -> Self {
+            unsafe {
+                let magnitude = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX));
+                F64x8(_mm256_and_pd(self.0, magnitude), _mm256_and_pd(self.1, magnitude))
+            }
+        }
+        #[inline(always)]
+        fn max_lane(self) -> f64 {
+            let mut out = [0.0; 8];
+            self.store(&mut out);
+            out.into_iter().fold(f64::NEG_INFINITY, <f64 as Lanes>::max)
+        }
+        #[inline(always)]
+        fn load(values: &[f64]) -> Self {
+            let a: [f64; 8];
+            let p = if values.len() >= 8 {
+                values.as_ptr()
+            } else {
+                a = std::array::from_fn(|i| values.get(i).copied().unwrap_or(0.0));
+                a.as_ptr()
+            };
+            // SAFETY: `p` points at eight readable f64.
+            unsafe { F64x8(_mm256_loadu_pd(p), _mm256_loadu_pd(p.add(4))) }
+        }
+        #[inline(always)]
+        fn store(self, out: &mut [f64]) {
+            assert!(out.len() >= 8);
+            // SAFETY: `out` has room for eight f64 (checked above).
+            unsafe {
+                _mm256_storeu_pd(out.as_mut_ptr(), self.0);
+                _mm256_storeu_pd(out.as_mut_ptr().add(4), self.1);
+            }
+        }
+        #[inline(always)]
+        fn vertex_at(cells: Cells, k: usize) -> [u32; 8] {
+            cells.slots.slots[k]
+        }
+        #[inline(always)]
+        fn vertex_in_lane(cells: Cells, k: usize, lane: usize) -> u32 {
+            cells.slots.slots[k][lane]
+        }
+        #[inline(always)]
+        fn bits(mask: Mask) -> u8 {
+            unsafe { (_mm256_movemask_pd(mask.0) | _mm256_movemask_pd(mask.1) << 4) as u8 }
+        }
+        #[inline(always)]
+        fn ordered_bits(mask: Mask, from: [u32; 8], to: [u32; 8]) -> u8 {
+            let ordered = (0..8).fold(0u8, |bits, i| bits | ((from[i] < to[i]) as u8) << i);
+            Self::bits(mask) & ordered
+        }
+        #[inline(always)]
+        fn side_counts(cells: Cells) -> [u32; 8] {
+            cells.slots.sides
+        }
+        #[inline(always)]
+        fn gather(positions: &[Vec2], index: [u32; 8]) -> (Self, Self) {
+            let (x0, y0) = gather4(positions, [index[0], index[1], index[2], index[3]]);
+            let (x1, y1) = gather4(positions, [index[4], index[5], index[6], index[7]]);
+            (F64x8(x0, x1), F64x8(y0, y1))
+        }
+        #[inline(always)]
+        fn last_slots(cells: Cells) -> [u32; 8] {
+            cells.slots.sides.map(|n| n.max(1) - 1)
+        }
+        #[inline(always)]
+        fn pick(rows: &[Self; MAX_SIDES], index: [u32; 8]) -> Self {
+            let mut out = [0.0; 8];
+            for (i, o) in out.iter_mut().enumerate() {
+                let mut row = [0.0; 8];
+                rows[(index[i] as usize).min(MAX_SIDES - 1)].store(&mut row);
+                *o = row[i];
+            }
+            Self::load(&out)
+        }
+        #[inline(always)]
+        fn load_index(values: &[u32]) -> [u32; 8] {
+            values[..8].try_into().unwrap()
+        }
+        #[inline(always)]
+        unsafe fn gather_values(values: &[f64], index: [u32; 8]) -> Self {
+            // SAFETY: the caller guarantees that every index is inside `values`.
+            let v: [f64; 8] = std::array::from_fn(|i| unsafe { *values.get_unchecked(index[i] as usize) });
+            Self::load(&v)
+        }
+        #[inline(always)]
+        fn store_vec2(x: Self, y: Self, out: &mut [Vec2]) {
+            store4(x.0, y.0, &mut out[..4]);
+            store4(x.1, y.1, &mut out[4..8]);
+        }
+    }
+
+    // Helpers are functions, not closures: a closure is not sure to be inlined into the
+    // kernel, and outside it these intrinsics would be calls without AVX2.
+
+    /// `INV_SQRT_MAGIC − (bits(x) >> 1)` in each of four lanes.
+    #[inline(always)]
+    fn seed(x: __m256d) -> __m256d {
+        unsafe {
+            let bits = _mm256_srli_epi64::<1>(_mm256_castpd_si256(x));
+            _mm256_castsi256_pd(_mm256_sub_epi64(_mm256_set1_epi64x(super::INV_SQRT_MAGIC as i64), bits))
+        }
+    }
+
+    /// One vertex's (x, y) as one 128-bit load (bounds-checked).
+    #[inline(always)]
+    fn vertex(positions: &[Vec2], i: u32) -> __m128d {
+        let r: &Vec2 = &positions[i as usize];
+        // SAFETY: a Vec2 is two contiguous f64.
+        unsafe { _mm_loadu_pd(r as *const Vec2 as *const f64) }
+    }
+
+    /// x and y of four vertices: their (x, y) pairs, 0 and 2, 1 and 3, side by side in
+    /// two registers, unpacked.
+    #[inline(always)]
+    fn gather4(positions: &[Vec2], index: [u32; 4]) -> (__m256d, __m256d) {
+        unsafe {
+            let even = _mm256_set_m128d(vertex(positions, index[2]), vertex(positions, index[0]));
+            let odd = _mm256_set_m128d(vertex(positions, index[3]), vertex(positions, index[1]));
+            (_mm256_unpacklo_pd(even, odd), _mm256_unpackhi_pd(even, odd))
+        }
+    }
+
+    /// Four lanes of x and y as four Vec2.
+    #[inline(always)]
+    fn store4(x: __m256d, y: __m256d, out: &mut [Vec2]) {
+        assert!(out.len() >= 4);
+        // SAFETY: four Vec2 (eight contiguous f64) are writable (checked above).
+        unsafe {
+            let p = out.as_mut_ptr() as *mut f64;
+            // (x0 y0 x2 y2), (x1 y1 x3 y3) → (x0 y0 x1 y1), (x2 y2 x3 y3).
+            let (lo, hi) = (_mm256_unpacklo_pd(x, y), _mm256_unpackhi_pd(x, y));
+            _mm256_storeu_pd(p, _mm256_permute2f128_pd::<0x20>(lo, hi));
+            _mm256_storeu_pd(p.add(4), _mm256_permute2f128_pd::<0x31>(lo, hi));
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -628,5 +857,87 @@ mod tests {
             assert!((0.0..3.0).contains(&p.x) && (0.0..2.0).contains(&p.y));
         }
         assert!((a - std::f64::consts::SQRT_2 * 0.4).abs() < 1e-12);
+    }
+
+    /// The AVX2 lanes against the portable ones, operation by operation, bit for bit
+    /// (the whole step is checked under every kernel by the determinism guard's test).
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx2_lanes_give_the_portable_bits() {
+        if !crate::kernel::Kernel::Avx2.available() {
+            eprintln!("skipped: this CPU has no AVX2 and FMA");
+            return;
+        }
+        // SAFETY: the CPU has avx2 and fma (checked above).
+        unsafe { avx2_matches_portable() }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn avx2_matches_portable() {
+        use avx2::F64x8 as A;
+        use portable::F64x8 as P;
+        let bits = |a: A| {
+            let mut out = [0.0; 8];
+            a.store(&mut out);
+            out.map(f64::to_bits)
+        };
+        let same = |a: A, p: P, what: &str| assert_eq!(bits(a), p.0.map(f64::to_bits), "{what}");
+        let u = [0.3, -1.7, 2.5e-9, 0.0, -0.0, 7.25, -3.0e5, 1.0];
+        let v = [1.1, 0.4, -2.5e-9, -0.0, 0.0, 7.25, 2.0, -1.0];
+        let (a, b, p, q) = (A::load(&u), A::load(&v), P::load(&u), P::load(&v));
+        same(a + b, p + q, "+");
+        same(a - b, p - q, "−");
+        same(a * b, p * q, "×");
+        same(a / b, p / q, "÷");
+        same(a.mul_add(b, a), p.mul_add(q, p), "fma");
+        same(a.neg_mul_add(b, a), p.neg_mul_add(q, p), "−fma");
+        same((a * a).inv_sqrt(), (p * p).inv_sqrt(), "1/√x");
+        same(a.max(b), p.max(q), "max");
+        same(a.abs(), p.abs(), "abs");
+        same(A::select(A::lt(a, b), a, b), P::select(P::lt(p, q), p, q), "select");
+        assert_eq!(A::bits(A::gt(a, b)), P::bits(P::gt(p, q)));
+        let (from, to) = ([3, 1, 4, 1, 5, 9, 2, 6], [2, 7, 1, 8, 2, 8, 1, 8]);
+        assert_eq!(
+            A::ordered_bits(A::lt(a, b), from, to),
+            P::ordered_bits(P::lt(p, q), from, to)
+        );
+        assert_eq!(a.max_lane().to_bits(), p.max_lane().to_bits());
+        same(A::load(&u[..5]), P::load(&u[..5]), "short load");
+        // Gathers of vertices and values, and the interleaved store.
+        let positions: Vec<Vec2> = (0..20).map(|i| Vec2::new(0.1 * i as f64, -0.3 * i as f64)).collect();
+        let index = [19, 0, 7, 7, 3, 12, 1, 18];
+        let ((ax, ay), (px, py)) = (A::gather(&positions, index), P::gather(&positions, index));
+        same(ax, px, "gather x");
+        same(ay, py, "gather y");
+        let (mut one, mut two) = (vec![Vec2::zeros(); 8], vec![Vec2::zeros(); 8]);
+        A::store_vec2(ax, ay, &mut one);
+        P::store_vec2(px, py, &mut two);
+        assert_eq!(one, two);
+        let values: Vec<f64> = (0..20).map(|i| i as f64 * 0.5).collect();
+        // SAFETY: every index is below 20.
+        same(
+            unsafe { A::gather_values(&values, index) },
+            unsafe { P::gather_values(&values, index) },
+            "values",
+        );
+        let rows_a: [A; MAX_SIDES] = std::array::from_fn(|k| A::splat(k as f64) + a);
+        let rows_p: [P; MAX_SIDES] = std::array::from_fn(|k| P::splat(k as f64) + p);
+        same(A::pick(&rows_a, index), P::pick(&rows_p, index), "pick");
+        // The move, with its scalar tail.
+        let bbox = PeriodicBox { lx: 3.0, ly: 2.0 };
+        let start: Vec<Vec2> = (0..11)
+            .map(|i| Vec2::new(0.29 * i as f64 % 3.0, 0.37 * i as f64 % 2.0))
+            .collect();
+        let forces: Vec<Vec2> = (0..11)
+            .map(|i| Vec2::new(40.0 * ((i % 3) as f64 - 1.0), -30.0))
+            .collect();
+        let (mut one, mut two) = (start.clone(), start);
+        let moved = (
+            euler_move::<A>(&mut one, &forces, 0.01, &bbox),
+            euler_move::<P>(&mut two, &forces, 0.01, &bbox),
+        );
+        assert_eq!(moved.0.to_bits(), moved.1.to_bits());
+        assert_eq!(one, two);
     }
 }

@@ -167,7 +167,7 @@ impl Simulation {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn step_avx2(&mut self, mark: impl FnMut(Stage)) {
-        self.step_in::<lanes::F64x8>(mark)
+        self.step_in::<lanes::avx2::F64x8>(mark)
     }
 
     /// The step in lane type `L`, inlined into the kernel that calls it.

@@ -85,6 +85,13 @@ impl<L: Lanes> Junctions<L> {
 /// `short` to `short_out`, and returns the shapes. With `WRAP` the junction vectors
 /// are minimum images; without, raw differences, which are the same bits for cells
 /// that do not cross the box edge.
+/// The minimum image of a difference d along an axis of length l (h = l/2, mh = −l/2).
+/// A function, not a closure, so that it is surely inlined into the kernel it runs in.
+#[inline(always)]
+fn minimum_image<L: Lanes>(d: L, l: L, h: L, mh: L) -> L {
+    L::select(L::gt(d, h), d - l, L::select(L::lt(d, mh), d + l, d))
+}
+
 #[inline(always)]
 pub(crate) fn trace_cells<L: Lanes, const WRAP: bool>(
     bbox: &PeriodicBox,
@@ -99,7 +106,6 @@ pub(crate) fn trace_cells<L: Lanes, const WRAP: bool>(
     let (lx, ly) = (L::splat(bbox.lx), L::splat(bbox.ly));
     let (hx, hy) = (L::splat(0.5 * bbox.lx), L::splat(0.5 * bbox.ly));
     let (mhx, mhy) = (L::splat(-0.5 * bbox.lx), L::splat(-0.5 * bbox.ly));
-    let minimum_image = |d: L, l: L, h: L, mh: L| L::select(L::gt(d, h), d - l, L::select(L::lt(d, mh), d + l, d));
     let short = L::splat(short);
     let mut from = L::vertex_at(cells, 0);
     let (mut px, mut py) = L::gather(positions, from);
