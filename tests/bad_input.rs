@@ -316,6 +316,12 @@ fn cases() -> Vec<Case> {
             Error("fig1d.claims.json: not a claims file"),
         ),
         case(
+            "a misspelt experiment",
+            &[],
+            &["figure", "fig1x", "--scale", "smoke", "--out", "@/o"],
+            Error("did you mean `fig1a`?"),
+        ),
+        case(
             "report into a docs directory that is not there",
             &[],
             &["report", "--figures", "@", "--docs", "@/nowhere"],

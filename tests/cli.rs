@@ -331,3 +331,14 @@ fn export_of_a_run_with_snapshots_writes_one_vtp_per_snapshot_and_the_later_fina
     assert!(!run.join("vtk/initial.vtp").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_bare_invocation_prints_the_usage_with_every_command() {
+    let o = cellsort(&[]);
+    assert_eq!(o.status.code(), Some(1));
+    let text = format!("{}{}", String::from_utf8_lossy(&o.stdout), stderr(&o));
+    assert!(text.contains("Usage: cellsort"), "{text}");
+    for command in ["figure", "list", "verify", "rejudge", "report", "simulate", "bench"] {
+        assert!(text.contains(command), "{command} missing from:\n{text}");
+    }
+}

@@ -16,6 +16,7 @@ use std::time::Instant;
 #[command(
     name = "cellsort",
     version,
+    arg_required_else_help = true,
     about = "Active nematic vertex model: cell sorting (Rozman & Yeomans)"
 )]
 struct Cli {
@@ -277,6 +278,11 @@ pub fn main() -> ExitCode {
             // --help, --version.
             let _ = e.print();
             return ExitCode::SUCCESS;
+        }
+        Err(e) if e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            // A bare `cellsort`: the usage, not one line.
+            let _ = e.print();
+            return ExitCode::FAILURE;
         }
         Err(e) => {
             eprintln!("{}", one_line(&e.to_string()));

@@ -260,9 +260,17 @@ pub fn registry() -> Vec<&'static dyn Experiment> {
 pub fn find(name: &str) -> Result<&'static dyn Experiment> {
     registry().into_iter().find(|e| e.name() == name).ok_or_else(|| {
         let known: Vec<&str> = registry().iter().map(|e| e.name()).collect();
+        // The nearest name, if a typo away (two edits at most).
+        let near = known
+            .iter()
+            .map(|k| (strsim::levenshtein(name, k), k))
+            .min()
+            .filter(|(d, _)| *d <= 2)
+            .map(|(_, k)| format!(" (did you mean `{k}`?)"))
+            .unwrap_or_default();
         Error::invalid(
             "experiment",
-            format!("unknown experiment `{name}`; known: {}, all", known.join(", ")),
+            format!("unknown experiment `{name}`{near}; known: {}, all", known.join(", ")),
         )
     })
 }
