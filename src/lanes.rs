@@ -48,10 +48,21 @@ pub trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = S
     fn gt(self, other: Self) -> Self::Mask;
     fn select(mask: Self::Mask, yes: Self, no: Self) -> Self;
     /// Lane-wise maximum (`other` where other > self).
-    fn max(self, other: Self) -> Self;
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        Self::select(Self::gt(other, self), other, self)
+    }
     fn abs(self) -> Self;
     /// The largest lane.
-    fn max_lane(self) -> f64;
+    #[inline(always)]
+    fn max_lane(self) -> f64 {
+        let mut out = [0.0; 8];
+        self.store(&mut out);
+        out[..Self::WIDTH]
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, <f64 as Lanes>::max)
+    }
     /// Loads up to WIDTH consecutive values (missing lanes read 0).
     fn load(values: &[f64]) -> Self;
     /// Stores the WIDTH lanes into `out[..WIDTH]`.
@@ -259,6 +270,29 @@ pub fn euler_move<L: Lanes>(
     std::f64::consts::SQRT_2 * largest
 }
 
+/// The index methods of an eight-lane type whose `Index` is `[u32; 8]` (the portable and
+/// AVX2 types: their indices are read lane by lane).
+macro_rules! array_indices {
+    () => {
+        #[inline(always)]
+        fn vertex_at(cells: Cells, k: usize) -> [u32; 8] {
+            cells.slots.slots[k]
+        }
+        #[inline(always)]
+        fn side_counts(cells: Cells) -> [u32; 8] {
+            cells.slots.sides
+        }
+        #[inline(always)]
+        fn last_slots(cells: Cells) -> [u32; 8] {
+            cells.slots.sides.map(|n| n.max(1) - 1)
+        }
+        #[inline(always)]
+        fn load_index(values: &[u32]) -> [u32; 8] {
+            values[..8].try_into().unwrap()
+        }
+    };
+}
+
 /// The eight-lane type every CPU can run.
 pub use portable::F64x8;
 
@@ -294,6 +328,7 @@ pub mod portable {
         const WIDTH: usize = 8;
         type Mask = [bool; 8];
         type Index = [u32; 8];
+        array_indices!();
 
         #[inline(always)]
         fn splat(x: f64) -> Self {
@@ -348,10 +383,6 @@ pub mod portable {
             out[..8].copy_from_slice(&self.0);
         }
         #[inline(always)]
-        fn vertex_at(cells: Cells, k: usize) -> [u32; 8] {
-            cells.slots.slots[k]
-        }
-        #[inline(always)]
         fn vertex_in_lane(cells: Cells, k: usize, lane: usize) -> u32 {
             cells.slots.slots[k][lane]
         }
@@ -364,28 +395,16 @@ pub mod portable {
             (0..8).fold(0, |bits, i| bits | ((mask[i] && from[i] < to[i]) as u8) << i)
         }
         #[inline(always)]
-        fn side_counts(cells: Cells) -> [u32; 8] {
-            cells.slots.sides
-        }
-        #[inline(always)]
         fn gather(positions: &[Vec2], index: [u32; 8]) -> (Self, Self) {
             let x = std::array::from_fn(|i| positions[index[i] as usize].x);
             let y = std::array::from_fn(|i| positions[index[i] as usize].y);
             (F64x8(x), F64x8(y))
         }
         #[inline(always)]
-        fn last_slots(cells: Cells) -> [u32; 8] {
-            cells.slots.sides.map(|n| n.max(1) - 1)
-        }
-        #[inline(always)]
         fn pick(rows: &[Self; MAX_SIDES], index: [u32; 8]) -> Self {
             F64x8(std::array::from_fn(|i| {
                 rows[(index[i] as usize).min(MAX_SIDES - 1)].0[i]
             }))
-        }
-        #[inline(always)]
-        fn load_index(values: &[u32]) -> [u32; 8] {
-            values[..8].try_into().unwrap()
         }
         #[inline(always)]
         unsafe fn gather_values(values: &[f64], index: [u32; 8]) -> Self {
@@ -472,18 +491,8 @@ pub mod avx512 {
             F64x8(unsafe { _mm512_mask_blend_pd(mask, no.0, yes.0) })
         }
         #[inline(always)]
-        fn max(self, o: Self) -> Self {
-            Self::select(Self::gt(o, self), o, self)
-        }
-        #[inline(always)]
         fn abs(self) -> Self {
             F64x8(unsafe { _mm512_abs_pd(self.0) })
-        }
-        #[inline(always)]
-        fn max_lane(self) -> f64 {
-            let mut out = [0.0; 8];
-            self.store(&mut out);
-            out.into_iter().fold(f64::NEG_INFINITY, <f64 as Lanes>::max)
         }
         #[inline(always)]
         fn load(values: &[f64]) -> Self {
@@ -624,6 +633,7 @@ pub mod avx2 {
         const WIDTH: usize = 8;
         type Mask = Mask;
         type Index = [u32; 8];
+        array_indices!();
 
         #[inline(always)]
         fn splat(x: f64) -> Self {
@@ -643,21 +653,11 @@ pub mod avx2 {
         }
         #[inline(always)]
         fn lt(self, o: Self) -> Mask {
-            unsafe {
-                Mask(
-                    _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, o.0),
-                    _mm256_cmp_pd::<_CMP_LT_OQ>(self.1, o.1),
-                )
-            }
+            compare::<_CMP_LT_OQ>(self, o)
         }
         #[inline(always)]
         fn gt(self, o: Self) -> Mask {
-            unsafe {
-                Mask(
-                    _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, o.0),
-                    _mm256_cmp_pd::<_CMP_GT_OQ>(self.1, o.1),
-                )
-            }
+            compare::<_CMP_GT_OQ>(self, o)
         }
         #[inline(always)]
         fn select(mask: Mask, yes: Self, no: Self) -> Self {
@@ -669,21 +669,11 @@ pub mod avx2 {
             }
         }
         #[inline(always)]
-        fn max(self, o: Self) -> Self {
-            Self::select(Self::gt(o, self), o, self)
-        }
-        #[inline(always)]
         fn abs(self) -> Self {
             unsafe {
                 let magnitude = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX));
                 F64x8(_mm256_and_pd(self.0, magnitude), _mm256_and_pd(self.1, magnitude))
             }
-        }
-        #[inline(always)]
-        fn max_lane(self) -> f64 {
-            let mut out = [0.0; 8];
-            self.store(&mut out);
-            out.into_iter().fold(f64::NEG_INFINITY, <f64 as Lanes>::max)
         }
         #[inline(always)]
         fn load(values: &[f64]) -> Self {
@@ -707,10 +697,6 @@ pub mod avx2 {
             }
         }
         #[inline(always)]
-        fn vertex_at(cells: Cells, k: usize) -> [u32; 8] {
-            cells.slots.slots[k]
-        }
-        #[inline(always)]
         fn vertex_in_lane(cells: Cells, k: usize, lane: usize) -> u32 {
             cells.slots.slots[k][lane]
         }
@@ -724,18 +710,10 @@ pub mod avx2 {
             Self::bits(mask) & ordered
         }
         #[inline(always)]
-        fn side_counts(cells: Cells) -> [u32; 8] {
-            cells.slots.sides
-        }
-        #[inline(always)]
         fn gather(positions: &[Vec2], index: [u32; 8]) -> (Self, Self) {
             let (x0, y0) = gather4(positions, [index[0], index[1], index[2], index[3]]);
             let (x1, y1) = gather4(positions, [index[4], index[5], index[6], index[7]]);
             (F64x8(x0, x1), F64x8(y0, y1))
-        }
-        #[inline(always)]
-        fn last_slots(cells: Cells) -> [u32; 8] {
-            cells.slots.sides.map(|n| n.max(1) - 1)
         }
         #[inline(always)]
         fn pick(rows: &[Self; MAX_SIDES], index: [u32; 8]) -> Self {
@@ -746,10 +724,6 @@ pub mod avx2 {
                 *o = row[i];
             }
             Self::load(&out)
-        }
-        #[inline(always)]
-        fn load_index(values: &[u32]) -> [u32; 8] {
-            values[..8].try_into().unwrap()
         }
         #[inline(always)]
         unsafe fn gather_values(values: &[f64], index: [u32; 8]) -> Self {
@@ -766,6 +740,17 @@ pub mod avx2 {
 
     // Helpers are functions, not closures: a closure is not sure to be inlined into the
     // kernel, and outside it these intrinsics would be calls without AVX2.
+
+    /// Lane-wise `a PREDICATE b` (an `_CMP_*` predicate).
+    #[inline(always)]
+    fn compare<const PREDICATE: i32>(a: F64x8, b: F64x8) -> Mask {
+        unsafe {
+            Mask(
+                _mm256_cmp_pd::<PREDICATE>(a.0, b.0),
+                _mm256_cmp_pd::<PREDICATE>(a.1, b.1),
+            )
+        }
+    }
 
     /// `INV_SQRT_MAGIC − (bits(x) >> 1)` in each of four lanes.
     #[inline(always)]

@@ -91,6 +91,26 @@ impl Verdict {
             Verdict::Fail
         }
     }
+
+    /// The verdict of several together (a claim's parts, or the experiments that judge
+    /// a claim): FAIL if any fails, UNDECIDED if any is undecided or there are none,
+    /// PASS otherwise.
+    pub fn of_all(verdicts: impl IntoIterator<Item = Verdict>) -> Verdict {
+        let (mut any, mut open) = (false, false);
+        for v in verdicts {
+            match v {
+                Verdict::Fail => return Verdict::Fail,
+                Verdict::Undecided => open = true,
+                Verdict::Pass => {}
+            }
+            any = true;
+        }
+        if any && !open {
+            Verdict::Pass
+        } else {
+            Verdict::Undecided
+        }
+    }
 }
 
 /// One claim of the paper, checked on this experiment's data.
@@ -172,18 +192,11 @@ impl Claim {
             }
             text
         };
-        let verdict = if !fails.is_empty() {
-            Verdict::Fail
-        } else if parts.is_empty() || !open.is_empty() {
-            Verdict::Undecided
-        } else {
-            Verdict::Pass
-        };
         Claim {
             id: id.into(),
             statement: statement.into(),
             rule,
-            verdict,
+            verdict: Verdict::of_all(parts.iter().map(|p| p.verdict)),
             numbers,
             parts,
         }
@@ -374,6 +387,17 @@ pub struct ClaimsFile {
     pub claims: Vec<Claim>,
     /// The runs behind the figure, in the order of the table's `run` column.
     pub runs: Vec<RunRef>,
+}
+
+impl ClaimsFile {
+    /// A claims file from disk (an error naming the file if it is not one).
+    pub fn read(path: &Path) -> Result<ClaimsFile> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        serde_json::from_str(&text).map_err(|e| Error::BadData {
+            path: path.into(),
+            message: format!("not a claims file: {e}"),
+        })
+    }
 }
 
 /// An experiment's table from its finished runs (in the order of `plan`).
@@ -579,11 +603,7 @@ fn read_committed_as(exp: &dyn Experiment, scale: Scale, dir: &Path, reading: Re
     let claims_path = dir.join(format!("{name}.claims.json"));
     let csv_path = dir.join(format!("{name}.csv"));
     let stale = |path: &Path, message: String| mismatch(path, name, scale, message);
-    let text = std::fs::read_to_string(&claims_path).map_err(|e| Error::io(&claims_path, e))?;
-    let file: ClaimsFile = serde_json::from_str(&text).map_err(|e| Error::BadData {
-        path: claims_path.clone(),
-        message: format!("not a claims file: {e}"),
-    })?;
+    let file = ClaimsFile::read(&claims_path)?;
     if file.scale != scale || file.seeds.is_some() {
         return Err(stale(
             &claims_path,
@@ -664,8 +684,8 @@ fn read_committed_as(exp: &dyn Experiment, scale: Scale, dir: &Path, reading: Re
             }
         }
     }
-    let claims = exp.judge(&table, &csv_path)?;
-    if reading == Reading::Verify && claims != file.claims {
+    // `rejudge` judges the table itself, once, to rewrite the claims.
+    if reading == Reading::Verify && exp.judge(&table, &csv_path)? != file.claims {
         return Err(stale(
             &claims_path,
             "its claims are not what its table gives under the current rules".into(),

@@ -70,8 +70,7 @@ mod tests {
         let texts = all();
         let committed = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("figures");
         let ids_of = |name: &str| -> Vec<String> {
-            let text = std::fs::read_to_string(committed.join(format!("{name}.claims.json"))).unwrap();
-            let file: super::super::ClaimsFile = serde_json::from_str(&text).unwrap();
+            let file = super::super::ClaimsFile::read(&committed.join(format!("{name}.claims.json"))).unwrap();
             file.claims.into_iter().map(|c| c.id).collect()
         };
         for (k, t) in texts.iter().enumerate() {

@@ -7,7 +7,7 @@
 use super::paper::{all as claim_texts, ClaimText};
 use super::paper_numbers::paper_numbers;
 use super::{find, registry, ClaimsFile, Experiment, Scale, Verdict};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::run::RunConfig;
 use std::path::Path;
 
@@ -23,11 +23,7 @@ fn read(dir: &Path, name: &str) -> Result<Option<ClaimsFile>> {
     if !path.exists() {
         return Ok(None);
     }
-    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
-    serde_json::from_str(&text).map(Some).map_err(|e| Error::BadData {
-        path,
-        message: format!("not a claims file: {e}"),
-    })
+    ClaimsFile::read(&path).map(Some)
 }
 
 fn badge(v: Verdict) -> &'static str {
@@ -38,23 +34,16 @@ fn badge(v: Verdict) -> &'static str {
     }
 }
 
-/// The verdict of claim `id` over the experiments that judge it: FAIL if any fails,
-/// UNDECIDED if any is undecided (or none is made), PASS otherwise.
+/// The verdict of a claim over the experiments that judge it ([`Verdict::of_all`]: one
+/// not made yet leaves it UNDECIDED only if none is made).
 fn overall(files: &[(&'static str, Option<ClaimsFile>)], text: &ClaimText) -> Verdict {
-    let verdicts: Vec<Verdict> = text
-        .judged_by
-        .iter()
-        .filter_map(|name| files.iter().find(|(n, _)| n == name))
-        .filter_map(|(_, f)| f.as_ref())
-        .flat_map(|f| f.claims.iter().filter(|c| c.id == text.id).map(|c| c.verdict))
-        .collect();
-    if verdicts.contains(&Verdict::Fail) {
-        Verdict::Fail
-    } else if verdicts.is_empty() || verdicts.contains(&Verdict::Undecided) {
-        Verdict::Undecided
-    } else {
-        Verdict::Pass
-    }
+    Verdict::of_all(
+        text.judged_by
+            .iter()
+            .filter_map(|name| files.iter().find(|(n, _)| n == name))
+            .filter_map(|(_, f)| f.as_ref())
+            .flat_map(|f| f.claims.iter().filter(|c| c.id == text.id).map(|c| c.verdict)),
+    )
 }
 
 /// How a figure's reduced scale differs from its full one (the paper's sizes and times,
@@ -124,12 +113,12 @@ enum Page {
 }
 
 impl Page {
-    fn figure(self, name: &str, file: &str) -> String {
+    /// The link to a file of the figures' directory.
+    fn figure(self, file: String) -> String {
         match self {
-            Page::Review => file.to_string(),
+            Page::Review => file,
             Page::Document => format!("../figures/{file}"),
         }
-        .replace("{name}", name)
     }
 }
 
@@ -166,9 +155,9 @@ fn claim_section(page: Page, files: &[(&'static str, Option<ClaimsFile>)], t: &C
                  [{name}.claims.json]({}).\n\nRule: {}\n\n| part | verdict | numbers |\n|---|---|---|\n",
                 f.scale.name(),
                 badge(c.verdict),
-                page.figure(name, "{name}.svg"),
-                page.figure(name, "{name}.csv"),
-                page.figure(name, "{name}.claims.json"),
+                page.figure(format!("{name}.svg")),
+                page.figure(format!("{name}.csv")),
+                page.figure(format!("{name}.claims.json")),
                 c.rule
             );
             for p in &c.parts {
@@ -206,7 +195,7 @@ fn numbers_table(page: Page, dir: &Path) -> Result<String> {
             cell(n.paper),
             cell(&n.ours),
             n.experiment,
-            page.figure(n.experiment, "{name}.csv")
+            page.figure(format!("{}.csv", n.experiment))
         );
     }
     s += "\nThe paper's values are single runs of 1024 cells at t = 6×10⁵; this project's are at the reduced scale \
