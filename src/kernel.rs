@@ -44,7 +44,7 @@ impl Kernel {
         match self {
             #[cfg(target_arch = "x86_64")]
             Kernel::Avx512 => {
-                // Everything `Simulation::step_avx512` enables (a VM may mask any of them).
+                // Everything `lanes::run_avx512` enables (a VM may mask any of them).
                 is_x86_feature_detected!("avx512f")
                     && is_x86_feature_detected!("avx512vl")
                     && is_x86_feature_detected!("avx2")

@@ -5,17 +5,90 @@
 //! (`portable::F64x8`, the AVX2 and portable kernels), or in one AVX-512 register
 //! (`avx512::F64x8`, the AVX-512 kernel). See `crate::kernel` for how one is chosen.
 //!
+//! **Soundness by construction:** the AVX2 and AVX-512 lane types are private to this
+//! module, and code generic over [`Lanes`] runs with them only through [`Entry::run`],
+//! whose `Entry` is made only by checking the CPU ([`Entry::of`]). So safe code
+//! elsewhere in the crate cannot make one of their values (nor reach `L::AVX512`'s
+//! unsafe paths) on a CPU without their instructions: such code does not compile.
+//!
 //! **Invariant:** every operation is lane-wise IEEE arithmetic in the same order for
 //! every width and type, so a batch of eight gives bit-identical results to eight
 //! single cells, whichever kernel runs it.
 
+use crate::error::Result;
+use crate::kernel::Kernel;
 use crate::tissue::{Cells, Vec2, MAX_SIDES};
 use std::ops::{Add, Div, Mul, Sub};
 
-pub trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> {
+/// Code written once for every lane type (the step; tests that hold one kernel to
+/// another), run in a kernel by [`Entry::run`].
+pub(crate) trait LaneJob {
+    type Output;
+    /// The work in lane type `L`. Mark it `#[inline(always)]`, so that it is compiled
+    /// into the kernel's entry with that entry's instructions.
+    fn run<L: Lanes>(self) -> Self::Output;
+}
+
+/// A kernel this CPU has been checked to run: the only way into the AVX2 and AVX-512
+/// lane types (its field is private, and [`Entry::of`] checks the CPU).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Entry {
+    kernel: Kernel,
+}
+
+impl Entry {
+    /// The entry of `kernel`, or an error naming what this CPU lacks.
+    pub fn of(kernel: Kernel) -> Result<Entry> {
+        Ok(Entry {
+            kernel: kernel.check()?,
+        })
+    }
+
+    pub fn kernel(self) -> Kernel {
+        self.kernel
+    }
+
+    /// Runs `job` in this kernel: through a `#[target_feature]` function for AVX2 and
+    /// AVX-512 (the job is inlined into it), directly for the portable lanes.
+    #[inline(always)]
+    pub fn run<J: LaneJob>(self, job: J) -> J::Output {
+        match self.kernel {
+            // SAFETY: an `Entry` holds only a kernel this CPU has (`Entry::of`).
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx512 => unsafe { run_avx512(job) },
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx2 => unsafe { run_avx2(job) },
+            _ => job.run::<F64x8>(),
+        }
+    }
+}
+
+/// `job` with AVX-512 throughout: everything it calls on the hot path is
+/// `#[inline(always)]`, so it is compiled with these features.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512vl,avx2,fma")]
+fn run_avx512<J: LaneJob>(job: J) -> J::Output {
+    job.run::<avx512::F64x8>()
+}
+
+/// `job` in two 256-bit registers per eight lanes, with fused multiply-adds.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn run_avx2<J: LaneJob>(job: J) -> J::Output {
+    job.run::<avx2::F64x8>()
+}
+
+/// # Safety
+/// An implementation whose operations need CPU features (intrinsics), or that sets
+/// `AVX512`, must be private to this module and run only through [`Entry::run`], which
+/// checks the CPU first.
+pub unsafe trait Lanes:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
+{
     const WIDTH: usize;
-    /// Values of this type exist only inside the AVX-512 kernel, so code generic over
-    /// it may use AVX-512 for its integer work too (ring edits, slot-table updates).
+    /// Values of this type exist only inside the AVX-512 kernel (the trait's safety
+    /// contract), so code generic over it may use AVX-512 for its integer work too (ring
+    /// edits, slot-table updates).
     const AVX512: bool = false;
     type Mask: Copy;
     type Index: Copy;
@@ -105,7 +178,8 @@ pub trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = S
 /// analogue of the well-known 0x5f3759df).
 const INV_SQRT_MAGIC: u64 = 0x5FE6_EB50_C7B5_37A9;
 
-impl Lanes for f64 {
+// SAFETY: plain f64 arithmetic, no CPU features.
+unsafe impl Lanes for f64 {
     const WIDTH: usize = 1;
     type Mask = bool;
     type Index = u32;
@@ -324,7 +398,9 @@ pub mod portable {
     lanewise!(Mul, mul, *);
     lanewise!(Div, div, /);
 
-    impl Lanes for F64x8 {
+    // SAFETY: arrays of f64, no CPU features (the compiler vectorises them for the
+    // kernel they are compiled into).
+    unsafe impl Lanes for F64x8 {
         const WIDTH: usize = 8;
         type Mask = [bool; 8];
         type Index = [u32; 8];
@@ -421,13 +497,13 @@ pub mod portable {
 
 /// Eight f64 lanes in one AVX-512 register.
 ///
-/// SAFETY (for every `unsafe` block below that only does register arithmetic): a value
-/// of this type is made only by code generic over `Lanes` instantiated with it, and that
-/// code runs only inside the AVX-512 kernel (`Simulation`'s step for `Kernel::Avx512`,
-/// which is chosen only when the CPU has avx512f and avx512vl, and the tests' AVX-512
-/// checks, which run only then), so the intrinsics' target features are present.
+/// SAFETY (for every `unsafe` block below that only does register arithmetic): the type
+/// is private to `lanes`, and code generic over `Lanes` runs with it only through
+/// `Entry::run` for `Kernel::Avx512`, which exists only where the CPU has avx512f,
+/// avx512vl, avx2 and fma (and this module's tests, which check the CPU first), so the
+/// intrinsics' target features are present.
 #[cfg(target_arch = "x86_64")]
-pub mod avx512 {
+mod avx512 {
     use super::Lanes;
     use crate::tissue::{Cells, Vec2, MAX_SIDES};
     use std::arch::x86_64::*;
@@ -452,7 +528,8 @@ pub mod avx512 {
     op!(Mul, mul, _mm512_mul_pd);
     op!(Div, div, _mm512_div_pd);
 
-    impl Lanes for F64x8 {
+    // SAFETY: private to `lanes` and run only through `Entry::run` (see above).
+    unsafe impl Lanes for F64x8 {
         const WIDTH: usize = 8;
         const AVX512: bool = true;
         type Mask = __mmask8;
@@ -594,13 +671,13 @@ pub mod avx512 {
 /// pass makes written for AVX2: a vertex's (x, y) is one 128-bit load, and eight of them
 /// are shuffled into the x and y halves.
 ///
-/// SAFETY (for every `unsafe` block below that only does register arithmetic): a value
-/// of this type is made only by code generic over `Lanes` instantiated with it, and that
-/// code runs only inside the AVX2 kernel (`Simulation`'s step for `Kernel::Avx2`, which
-/// is chosen only when the CPU has avx2 and fma, and the tests' AVX2 checks, which run
-/// only then), so the intrinsics' target features are present.
+/// SAFETY (for every `unsafe` block below that only does register arithmetic): the type
+/// is private to `lanes`, and code generic over `Lanes` runs with it only through
+/// `Entry::run` for `Kernel::Avx2`, which exists only where the CPU has avx2 and fma
+/// (and this module's tests, which check the CPU first), so the intrinsics' target
+/// features are present.
 #[cfg(target_arch = "x86_64")]
-pub mod avx2 {
+mod avx2 {
     use super::Lanes;
     use crate::tissue::{Cells, Vec2, MAX_SIDES};
     use std::arch::x86_64::*;
@@ -629,7 +706,8 @@ pub mod avx2 {
     #[derive(Debug, Clone, Copy)]
     pub struct Mask(__m256d, __m256d);
 
-    impl Lanes for F64x8 {
+    // SAFETY: private to `lanes` and run only through `Entry::run` (see above).
+    unsafe impl Lanes for F64x8 {
         const WIDTH: usize = 8;
         type Mask = Mask;
         type Index = [u32; 8];
@@ -706,7 +784,18 @@ pub mod avx2 {
         }
         #[inline(always)]
         fn ordered_bits(mask: Mask, from: [u32; 8], to: [u32; 8]) -> u8 {
-            let ordered = (0..8).fold(0u8, |bits, i| bits | ((from[i] < to[i]) as u8) << i);
+            // One unsigned compare of eight u32 (a signed compare after flipping the sign
+            // bits), not eight scalar ones: this runs for every junction of every batch.
+            // SAFETY: `from` and `to` are eight u32 each.
+            let ordered = unsafe {
+                let flip = _mm256_set1_epi32(i32::MIN);
+                let (from, to) = (
+                    _mm256_loadu_si256(from.as_ptr() as *const __m256i),
+                    _mm256_loadu_si256(to.as_ptr() as *const __m256i),
+                );
+                let to_above = _mm256_cmpgt_epi32(_mm256_xor_si256(to, flip), _mm256_xor_si256(from, flip));
+                _mm256_movemask_ps(_mm256_castsi256_ps(to_above)) as u8
+            };
             Self::bits(mask) & ordered
         }
         #[inline(always)]
@@ -882,11 +971,24 @@ mod tests {
         same(a.abs(), p.abs(), "abs");
         same(A::select(A::lt(a, b), a, b), P::select(P::lt(p, q), p, q), "select");
         assert_eq!(A::bits(A::gt(a, b)), P::bits(P::gt(p, q)));
-        let (from, to) = ([3, 1, 4, 1, 5, 9, 2, 6], [2, 7, 1, 8, 2, 8, 1, 8]);
-        assert_eq!(
-            A::ordered_bits(A::lt(a, b), from, to),
-            P::ordered_bits(P::lt(p, q), from, to)
-        );
+        // Equal pairs, and indices past i32::MAX (the AVX2 compare is signed inside).
+        for (from, to) in [
+            ([3, 1, 4, 1, 5, 9, 2, 6], [2, 7, 1, 8, 2, 8, 1, 8]),
+            (
+                [u32::MAX, 0, 1 << 31, 7, (1 << 31) - 1, 1 << 31, 0, 5],
+                [0, u32::MAX, 7, 7, 1 << 31, (1 << 31) - 1, 0, 6],
+            ),
+        ] {
+            for (ours, theirs) in [
+                (A::lt(a, b), P::lt(p, q)),
+                (
+                    A::lt(a, a + a.abs() + A::splat(1.0)),
+                    P::lt(p, p + p.abs() + P::splat(1.0)),
+                ),
+            ] {
+                assert_eq!(A::ordered_bits(ours, from, to), P::ordered_bits(theirs, from, to));
+            }
+        }
         assert_eq!(a.max_lane().to_bits(), p.max_lane().to_bits());
         same(A::load(&u[..5]), P::load(&u[..5]), "short load");
         // Gathers of vertices and values, and the interleaved store.

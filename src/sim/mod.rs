@@ -9,7 +9,7 @@
 use crate::error::{Error, Result};
 use crate::forces::{compute_forces_in, ForceBuffers};
 use crate::kernel::Kernel;
-use crate::lanes::{self, Lanes};
+use crate::lanes::{self, Entry, LaneJob, Lanes};
 use crate::params::ModelParams;
 use crate::tissue::{cell_shape, T1Refusal, Tissue, Vec2};
 
@@ -54,6 +54,20 @@ pub struct T1Stats {
     pub short: u64,
 }
 
+/// One step as a job for a kernel's entry (`lanes::Entry::run`).
+struct Step<'a, M> {
+    sim: &'a mut Simulation,
+    mark: M,
+}
+
+impl<M: FnMut(Stage)> LaneJob for Step<'_, M> {
+    type Output = ();
+    #[inline(always)]
+    fn run<L: Lanes>(self) {
+        self.sim.step_in::<L>(self.mark)
+    }
+}
+
 /// A tissue with its parameters and clock; advances by explicit Euler steps.
 #[derive(Debug, Clone)]
 pub struct Simulation {
@@ -68,8 +82,8 @@ pub struct Simulation {
     /// The largest vertex move of the last step.
     last_max_move: f64,
     /// The instruction set the steps run in (speed only: every kernel gives the same
-    /// bits).
-    kernel: Kernel,
+    /// bits), checked against this CPU.
+    kernel: Entry,
 }
 
 impl Simulation {
@@ -85,18 +99,18 @@ impl Simulation {
             t1_stamp: vec![0; n],
             t1_queue: Vec::new(),
             last_max_move: f64::INFINITY,
-            kernel: crate::kernel::chosen(),
+            kernel: Entry::of(crate::kernel::chosen())?,
         })
     }
 
     /// The kernel the steps run in: [`crate::kernel::chosen`] unless set here.
     pub fn kernel(&self) -> Kernel {
-        self.kernel
+        self.kernel.kernel()
     }
 
     /// Runs the steps in `kernel` (an error if this CPU cannot).
     pub fn set_kernel(&mut self, kernel: Kernel) -> Result<()> {
-        self.kernel = kernel.check()?;
+        self.kernel = Entry::of(kernel)?;
         Ok(())
     }
 
@@ -145,29 +159,8 @@ impl Simulation {
     /// breakdown; a no-op `mark` compiles away), in the simulation's kernel.
     #[inline(always)]
     pub fn step_marked(&mut self, mark: impl FnMut(Stage)) {
-        match self.kernel {
-            // SAFETY: `kernel` is only ever a kernel this CPU has (`Kernel::check`).
-            #[cfg(target_arch = "x86_64")]
-            Kernel::Avx512 => unsafe { self.step_avx512(mark) },
-            #[cfg(target_arch = "x86_64")]
-            Kernel::Avx2 => unsafe { self.step_avx2(mark) },
-            _ => self.step_in::<lanes::F64x8>(mark),
-        }
-    }
-
-    /// The step with AVX-512 throughout: everything it calls on the hot path is
-    /// `#[inline(always)]`, so it is compiled with these features.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f,avx512vl,avx2,fma")]
-    fn step_avx512(&mut self, mark: impl FnMut(Stage)) {
-        self.step_in::<lanes::avx512::F64x8>(mark)
-    }
-
-    /// The eight-lane step compiled for AVX2 with fused multiply-adds.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    fn step_avx2(&mut self, mark: impl FnMut(Stage)) {
-        self.step_in::<lanes::avx2::F64x8>(mark)
+        let kernel = self.kernel;
+        kernel.run(Step { sim: self, mark });
     }
 
     /// The step in lane type `L`, inlined into the kernel that calls it.

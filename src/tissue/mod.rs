@@ -177,7 +177,7 @@ impl Ring {
         assert!(at < n && n > 1);
         if L::AVX512 {
             #[cfg(target_arch = "x86_64")]
-            // SAFETY: in the AVX-512 kernel (see `Lanes::AVX512`).
+            // SAFETY: `L::AVX512` holds only in the AVX-512 kernel (`Lanes`' contract).
             unsafe {
                 self.remove_at_avx512(at, n)
             }
@@ -200,7 +200,7 @@ impl Ring {
         assert!(n < MAX_SIDES && at <= n);
         if L::AVX512 {
             #[cfg(target_arch = "x86_64")]
-            // SAFETY: in the AVX-512 kernel (see `Lanes::AVX512`).
+            // SAFETY: `L::AVX512` holds only in the AVX-512 kernel (`Lanes`' contract).
             unsafe {
                 self.insert_at_avx512(at, n, vertex, rank)
             }
@@ -763,15 +763,17 @@ mod tests {
 
     #[test]
     fn ring_edits_match_vec_insert_and_remove_with_padding_and_ranks() {
-        check_ring_edits::<F64x8>();
-        #[cfg(target_arch = "x86_64")]
-        if crate::kernel::Kernel::Avx512.available() {
-            #[target_feature(enable = "avx512f,avx512vl")]
-            fn in_avx512() {
-                check_ring_edits::<crate::lanes::avx512::F64x8>();
+        // In every kernel this CPU has (the AVX-512 one edits with permutes).
+        struct RingEdits;
+        impl crate::lanes::LaneJob for RingEdits {
+            type Output = ();
+            #[inline(always)]
+            fn run<L: Lanes>(self) {
+                check_ring_edits::<L>()
             }
-            // SAFETY: the CPU has the features (checked above).
-            unsafe { in_avx512() }
+        }
+        for kernel in crate::kernel::Kernel::available_here() {
+            crate::lanes::Entry::of(kernel).unwrap().run(RingEdits);
         }
     }
 
