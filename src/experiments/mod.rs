@@ -421,32 +421,37 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
         checkpoint_every: opts.checkpoint_every,
         ..Default::default()
     });
-    // Every experiment's runs at once; then a scan's next stage, until none asks for more.
-    let (data, tables) = loop {
-        let all: Vec<RunConfig> = plans.iter().flatten().cloned().collect();
-        let data = cache.ensure(&all, opts.jobs, opts.progress)?;
-        let mut offset = 0;
-        let mut grew = false;
-        let mut tables = Vec::new();
-        for (exp, plan) in experiments.iter().zip(plans.iter_mut()) {
-            let runs = &data[offset..offset + plan.len()];
-            offset += plan.len();
-            let table = table_of(*exp, opts.scale, plan, runs)?;
-            let more = exp.more_runs(opts.scale, opts.seeds, plan, &table);
-            grew |= !more.is_empty();
+    // Every experiment's runs at once; then a scan's next stage, until none asks for
+    // more. Each stage asks the cache for that stage's new runs only, and tabulates
+    // again only the experiments that grew (an experiment that asked for nothing more
+    // is done: its plan and table no longer change).
+    let n = experiments.len();
+    let mut runs: Vec<Vec<RunData>> = (0..n).map(|_| Vec::new()).collect();
+    let mut tables: Vec<Table> = (0..n).map(|_| Table::default()).collect();
+    let mut growing = vec![true; n];
+    while growing.contains(&true) {
+        let new: Vec<RunConfig> = plans
+            .iter()
+            .zip(&runs)
+            .flat_map(|(plan, done)| plan[done.len()..].iter().cloned())
+            .collect();
+        let mut fresh = cache.ensure(&new, opts.jobs, opts.progress)?.into_iter();
+        for (i, exp) in experiments.iter().enumerate() {
+            if !growing[i] {
+                continue;
+            }
+            let plan = &mut plans[i];
+            let new_here = plan.len() - runs[i].len();
+            runs[i].extend(fresh.by_ref().take(new_here));
+            tables[i] = table_of(*exp, opts.scale, plan, &runs[i])?;
+            let more = exp.more_runs(opts.scale, opts.seeds, plan, &tables[i]);
+            growing[i] = !more.is_empty();
             plan.extend(more);
-            tables.push(table);
         }
-        if !grew {
-            break (data, tables);
-        }
-    };
+    }
     std::fs::create_dir_all(&opts.out).map_err(|e| Error::io(&opts.out, e))?;
-    let mut offset = 0;
     let mut files = Vec::new();
-    for ((exp, plan), table) in experiments.iter().zip(&plans).zip(tables) {
-        let runs = &data[offset..offset + plan.len()];
-        offset += plan.len();
+    for ((exp, runs), table) in experiments.iter().zip(&runs).zip(tables) {
         let csv_path = opts.out.join(format!("{}.csv", exp.name()));
         write_atomic(&csv_path, &table.to_csv())?;
         exp.plot(runs, &table, &opts.out)?;
