@@ -5,12 +5,15 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// What a case expects on stderr: an error (exit 1) or a note on a run that goes on.
+/// What a case expects on stderr: invalid input (exit 2: the command line, a config or
+/// a parameter the program cannot run with), a failure doing what was asked (exit 1),
+/// or a note on a run that goes on.
 enum Expect {
+    Usage(&'static str),
     Error(&'static str),
     Recovers(&'static str),
 }
-use Expect::{Error, Recovers};
+use Expect::{Error, Recovers, Usage};
 
 struct Case {
     name: &'static str,
@@ -146,98 +149,98 @@ fn cases() -> Vec<Case> {
             "unknown experiment",
             &[],
             &["figure", "fig9z"],
-            Error("unknown experiment `fig9z`"),
+            Usage("unknown experiment `fig9z`"),
         ),
         case(
             "unknown scale",
             &[],
             &["figure", "fig1d", "--scale", "huge"],
-            Error("invalid value 'huge'"),
+            Usage("invalid value 'huge'"),
         ),
-        case("unknown command", &[], &["simulat"], Error("unrecognized subcommand")),
+        case("unknown command", &[], &["simulat"], Usage("unrecognized subcommand")),
         case(
             "unknown flag",
             &[],
             &["simulate", "--out", "@/o", "--bogus"],
-            Error("'--bogus'"),
+            Usage("'--bogus'"),
         ),
         case(
             "unknown config key",
             &[("c.toml", "zeta_extensil = 0.2\n")],
             &["simulate", "--config", "@/c.toml", "--out", "@/o"],
-            Error("unknown field `zeta_extensil`"),
+            Usage("unknown field `zeta_extensil`"),
         ),
         case(
             "config value of the wrong type",
             &[("c.toml", "lattice = \"big\"\n")],
             &["simulate", "--config", "@/c.toml", "--out", "@/o"],
-            Error("invalid type"),
+            Usage("invalid type"),
         ),
         case(
             "a number given as text",
             &[("c.toml", "t_end = \"long\"\n")],
             &["simulate", "--config", "@/c.toml", "--out", "@/o"],
-            Error("`t_end = \"long\"`"),
+            Usage("`t_end = \"long\"`"),
         ),
         case(
             "config not TOML",
             &[("c.toml", "lattice = [6, 6\n")],
             &["simulate", "--config", "@/c.toml", "--out", "@/o"],
-            Error("c.toml"),
+            Usage("c.toml"),
         ),
         case(
             "dt = 0",
             &[("c.toml", "dt = 0\n")],
             &["simulate", "--config", "@/c.toml", "--out", "@/o"],
-            Error("`dt`"),
+            Usage("`dt`"),
         ),
         case(
             "dt < 0",
             &[("c.toml", "dt = -0.01\n")],
             &["simulate", "--config", "@/c.toml", "--out", "@/o"],
-            Error("`dt`"),
+            Usage("`dt`"),
         ),
         case(
             "p0 = 0",
             &[("c.toml", "p0 = 0\n")],
             &["simulate", "--config", "@/c.toml", "--out", "@/o"],
-            Error("`p0`"),
+            Usage("`p0`"),
         ),
         case(
             "ℓ'_T1 < ℓ_T1",
             &[("c.toml", "t1_new_length = 0.005\n")],
             &["simulate", "--config", "@/c.toml", "--out", "@/o"],
-            Error("`t1_new_length`"),
+            Usage("`t1_new_length`"),
         ),
         case(
             "odd lattice rows",
             &[("c.toml", "lattice = [8, 7]\n")],
             &["simulate", "--config", "@/c.toml", "--out", "@/o"],
-            Error("must be even"),
+            Usage("must be even"),
         ),
         case(
             "t_end < 0",
             &[("c.toml", "t_end = -5\n")],
             &["simulate", "--config", "@/c.toml", "--out", "@/o"],
-            Error("`t_end`"),
+            Usage("`t_end`"),
         ),
         case(
             "sample_every = 0",
             &[("c.toml", "sample_every = 0\n")],
             &["simulate", "--config", "@/c.toml", "--out", "@/o"],
-            Error("`sample_every`"),
+            Usage("`sample_every`"),
         ),
         case(
             "non-finite activity",
             &[("c.toml", "zeta_extensile = nan\n")],
             &["simulate", "--config", "@/c.toml", "--out", "@/o"],
-            Error("`zeta_extensile`: NaN is not a finite number"),
+            Usage("`zeta_extensile`: NaN is not a finite number"),
         ),
         case(
             "perturbation out of range",
             &[("c.toml", "perturbation = 0.7\n")],
             &["simulate", "--config", "@/c.toml", "--out", "@/o"],
-            Error("`perturbation`"),
+            Usage("`perturbation`"),
         ),
         case(
             "unreadable config",
@@ -247,48 +250,48 @@ fn cases() -> Vec<Case> {
         ),
         case(
             "unwritable output",
-            &[("file", "")],
-            &["simulate", "--out", "@/file/o"],
+            &[("file", ""), ("c.toml", SMALL)],
+            &["simulate", "--config", "@/c.toml", "--out", "@/file/o"],
             Error("file/o"),
         ),
-        case("--jobs 0", &[], &["figure", "fig1c", "--jobs", "0"], Error("`--jobs`")),
+        case("--jobs 0", &[], &["figure", "fig1c", "--jobs", "0"], Usage("`--jobs`")),
         case(
             "--seeds 0",
             &[],
             &["figure", "fig1c", "--seeds", "0", "--cache", "@/c"],
-            Error("`--seeds`"),
+            Usage("`--seeds`"),
         ),
         case(
             "--checkpoint-every 0",
-            &[],
-            &["simulate", "--out", "@/o", "--checkpoint-every", "0"],
-            Error("`--checkpoint-every`"),
+            &[("c.toml", SMALL)],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o", "--checkpoint-every", "0"],
+            Usage("`--checkpoint-every`"),
         ),
-        case("bench --steps 0", &[], &["bench", "--steps", "0"], Error("`--steps`")),
+        case("bench --steps 0", &[], &["bench", "--steps", "0"], Usage("`--steps`")),
         case(
             "an unknown kernel",
             &[],
             &["--kernel", "sse9", "bench"],
-            Error("'sse9' for '--kernel"),
+            Usage("'sse9' for '--kernel"),
         ),
         case(
             "bench --repeats 0",
             &[],
             &["bench", "--repeats", "0"],
-            Error("`--repeats`"),
+            Usage("`--repeats`"),
         ),
         case(
             "verify an unknown experiment",
             &[],
             &["verify", "nosuch"],
-            Error("unknown experiment `nosuch`"),
+            Usage("unknown experiment `nosuch`"),
         ),
-        case("verify --jobs 0", &[], &["verify", "--jobs", "0"], Error("`--jobs`")),
+        case("verify --jobs 0", &[], &["verify", "--jobs", "0"], Usage("`--jobs`")),
         case(
             "bench with odd rows",
             &[],
             &["bench", "--side", "7"],
-            Error("must be even"),
+            Usage("must be even"),
         ),
         case(
             "verify without figures",
@@ -300,14 +303,32 @@ fn cases() -> Vec<Case> {
             "export of a directory that is no run",
             &[],
             &["export", "@", "--vtp"],
-            Error("is not a finished run"),
+            Usage("is not a finished run"),
         ),
-        case("export without a format", &[], &["export", "@"], Error("--vtp")),
+        case(
+            "export of no run, without a format (VTP is the default)",
+            &[],
+            &["export", "@"],
+            Usage("is not a finished run"),
+        ),
+        case("figure without a name", &[], &["figure"], Usage("`cellsort list` shows every experiment")),
+        case(
+            "simulate without a config",
+            &[],
+            &["simulate", "--out", "@/o"],
+            Usage("simulate needs a run config: --config FILE"),
+        ),
+        case(
+            "figure --out into a directory holding figure results",
+            &[("figs/fig1d.claims.json", "{}")],
+            &["figure", "fig1d", "--scale", "smoke", "--out", "@/figs"],
+            Usage("add --replace"),
+        ),
         case(
             "report without figures",
             &[],
             &["report", "--figures", "@/nowhere"],
-            Error("`--figures`"),
+            Usage("`--figures`"),
         ),
         case(
             "report over a torn claims file",
@@ -319,19 +340,19 @@ fn cases() -> Vec<Case> {
             "a misspelt experiment",
             &[],
             &["figure", "fig1x", "--scale", "smoke", "--out", "@/o"],
-            Error("did you mean `fig1a`?"),
+            Usage("did you mean `fig1a`?"),
         ),
         case(
             "report into a docs directory that is not there",
             &[],
             &["report", "--figures", "@", "--docs", "@/nowhere"],
-            Error("`--docs`"),
+            Usage("`--docs`"),
         ),
         case(
             "rejudge of an experiment that does not exist",
             &[],
             &["rejudge", "fig9", "--figures", "@"],
-            Error("fig9"),
+            Usage("fig9"),
         ),
         case(
             "rejudge of a figure not made",
@@ -396,7 +417,7 @@ fn cases() -> Vec<Case> {
                 "a manifest index out of range",
                 &[],
                 &["run-one", "--manifest", "@/m.json", "--index", "3"],
-                Error("3 is out of range: the manifest has 3 runs (indices 0 to 2)"),
+                Usage("3 is out of range: the manifest has 3 runs (indices 0 to 2)"),
             )
         },
         Case {
@@ -430,7 +451,7 @@ fn cases() -> Vec<Case> {
             "cluster_cells without a cluster",
             &[("c.toml", "cluster_cells = 10\n")],
             &["simulate", "--config", "@/c.toml", "--out", "@/o"],
-            Error("`cluster_cells`: needs initial = \"cluster\""),
+            Usage("`cluster_cells`: needs initial = \"cluster\""),
         ),
         case(
             "a file that is not a manifest",
@@ -451,7 +472,7 @@ fn cases() -> Vec<Case> {
             "an unknown initial condition",
             &[("c.toml", "initial = \"ring\"\n")],
             &["simulate", "--config", "@/c.toml", "--out", "@/o"],
-            Error("unknown variant `ring`, expected one of"),
+            Usage("unknown variant `ring`, expected one of"),
         ),
         case(
             "a cluster as big as the tissue",
@@ -460,31 +481,31 @@ fn cases() -> Vec<Case> {
                 "lattice = [8, 8]\ninitial = \"cluster\"\ncluster_cells = 64\n",
             )],
             &["simulate", "--config", "@/c.toml", "--out", "@/o"],
-            Error("`cluster_cells`"),
+            Usage("`cluster_cells`"),
         ),
         case(
             "polar cells pushed apart without a pair",
             &[("c.toml", "polar_alpha = 0.1\npolar_angle = \"apart\"\n")],
             &["simulate", "--config", "@/c.toml", "--out", "@/o"],
-            Error("`polar_angle`"),
+            Usage("`polar_angle`"),
         ),
         case(
             "a stop when apart without a pair",
             &[("c.toml", "initial = \"cluster\"\nstop_when_apart = true\n")],
             &["simulate", "--config", "@/c.toml", "--out", "@/o"],
-            Error("`stop_when_apart`: watches a pair: it needs initial = \"pair\""),
+            Usage("`stop_when_apart`: watches a pair: it needs initial = \"pair\""),
         ),
         case(
             "a bad Slurm time",
             &[],
             &["slurm", "fig1d", "--time", "1:2:3:4", "--cache", "@/c", "--dry-run"],
-            Error("`--time`"),
+            Usage("`--time`"),
         ),
         case(
             "status of a missing cache",
             &[],
             &["status", "fig1d", "--cache", "@/nowhere"],
-            Error("nowhere is not a directory"),
+            Error("nowhere: no run cache here (--cache)"),
         ),
         case(
             "a full-scale figure with runs missing",
@@ -517,7 +538,9 @@ fn every_bad_input_gets_one_line_naming_it() {
         let dir: PathBuf = root.join(i.to_string());
         std::fs::create_dir_all(&dir).unwrap();
         for (name, text) in case.files {
-            std::fs::write(dir.join(name), text).unwrap();
+            let path = dir.join(name);
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            std::fs::write(path, text).unwrap();
         }
         if let Some(setup) = case.setup {
             setup(&dir);
@@ -543,9 +566,12 @@ fn every_bad_input_gets_one_line_naming_it() {
         let lines: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
         let problem = match &case.expect {
             _ if stderr.contains("panicked") => Some("it panicked".to_string()),
+            Usage(text) if o.status.code() != Some(2) => Some(format!("exit {:?}, expected 2 ({text})", o.status)),
             Error(text) if o.status.code() != Some(1) => Some(format!("exit {:?}, expected 1 ({text})", o.status)),
-            Error(_) if lines.len() != 1 || !lines[0].starts_with("error: ") => Some("not one `error:` line".into()),
-            Error(text) if !stderr.contains(text) => Some(format!("does not say {text:?}")),
+            Usage(_) | Error(_) if lines.len() != 1 || !lines[0].starts_with("error: ") => {
+                Some("not one `error:` line".into())
+            }
+            Usage(text) | Error(text) if !stderr.contains(text) => Some(format!("does not say {text:?}")),
             Recovers(text) if !o.status.success() || !stderr.contains(text) => {
                 Some(format!("expected success saying {text:?}"))
             }

@@ -126,7 +126,7 @@ fn every_kernel_this_cpu_has_gives_the_same_bits_and_a_missing_one_is_refused() 
             "1",
         ]);
         if !kernel.available() {
-            assert_eq!(o.status.code(), Some(1));
+            assert_eq!(o.status.code(), Some(2));
             let err = stderr(&o);
             assert_eq!(err.lines().count(), 1, "{err}");
             assert!(err.contains(kernel.name()) && err.contains("needs a CPU with"), "{err}");
@@ -335,7 +335,7 @@ fn export_of_a_run_with_snapshots_writes_one_vtp_per_snapshot_and_the_later_fina
 #[test]
 fn a_bare_invocation_prints_the_usage_with_every_command() {
     let o = cellsort(&[]);
-    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(o.status.code(), Some(2));
     let text = format!("{}{}", String::from_utf8_lossy(&o.stdout), stderr(&o));
     assert!(text.contains("Usage: cellsort"), "{text}");
     for command in ["figure", "list", "verify", "rejudge", "report", "simulate", "bench"] {

@@ -1,5 +1,9 @@
 //! The command line: clap parses raw flags, each command validates them into a config
-//! and calls the library. Errors print once, with their chain, and exit non-zero.
+//! and calls the library. Errors print once, on one line, with their chain. Exit
+//! status: 0 done; 2 invalid input (the command line, or a config or parameter the
+//! program cannot run with: nothing was done); 1 a failure doing what was asked (a
+//! file, a run, the cache, a refusal to overwrite); 75 a run stopped with a checkpoint
+//! before its time limit (`run-one`, for Slurm's requeue).
 
 use crate::bench::{self, BenchOptions};
 use crate::error::{Error, Result};
@@ -17,14 +21,15 @@ use std::time::Instant;
     name = "cellsort",
     version,
     arg_required_else_help = true,
-    about = "Active nematic vertex model: cell sorting (Rozman & Yeomans)"
+    about = "Active nematic vertex model: cell sorting (Rozman & Yeomans)",
+    after_help = "Start with `cellsort list`, then `cellsort figure fig1d --scale smoke` (seconds) and `cellsort figure fig1d` (the reduced main job, about an hour on 2 cores).\nExit status: 0 done, 2 invalid input (nothing done), 1 a failure, 75 a run stopped for requeue."
 )]
 struct Cli {
     #[command(subcommand)]
     command: Command,
-    /// The instruction set the time steps run in [default: the fastest this CPU has].
-    /// Every kernel gives the same bits; the choice is speed only.
-    #[arg(long, global = true, value_enum)]
+    /// Instruction set of the time steps: avx512, avx2 or portable [default: the
+    /// fastest this CPU has]; all give the same bits.
+    #[arg(long, global = true, value_enum, hide_possible_values = true)]
     kernel: Option<Kernel>,
 }
 
@@ -36,7 +41,7 @@ enum Command {
     /// NAME.claims.json, and print each claim's verdict.
     Figure {
         /// Experiment name (see `cellsort list`), or `all`.
-        name: String,
+        name: Option<String>,
         #[command(flatten)]
         opts: FigureArgs,
     },
@@ -68,7 +73,7 @@ enum Command {
     Export {
         /// A finished run's directory (`simulate --out`, or an entry of the run cache).
         run_dir: PathBuf,
-        /// Write VTK XML PolyData (the one format so far).
+        /// Write VTK XML PolyData (the one format so far, and the default).
         #[arg(long)]
         vtp: bool,
         /// Where the files go [default: RUN_DIR/vtk].
@@ -96,7 +101,8 @@ enum Command {
     },
     /// Run one simulation from a TOML config; writes timeseries.csv, final_state.json, run.json.
     Simulate {
-        /// The run config (TOML). Every key has a default; omit to run the paper's baseline.
+        /// The run config (TOML). Every key has a default, so an empty file runs the
+        /// paper's baseline (1024 cells to t = 6×10⁵, about 50 CPU-minutes).
         #[arg(long)]
         config: Option<PathBuf>,
         /// Output directory. It must not hold a finished run; if it holds an unfinished
@@ -114,6 +120,9 @@ enum Command {
         /// The runs, and the shared cache (on a filesystem every node sees).
         #[command(flatten)]
         plan: PlanArgs,
+        /// The scale [default: full, the paper's: what a cluster is for].
+        #[arg(long, value_enum, default_value_t = Scale::Full)]
+        scale: Scale,
         /// Slurm partition [default: the cluster's].
         #[arg(long)]
         partition: Option<String>,
@@ -150,6 +159,9 @@ enum Command {
     Status {
         #[command(flatten)]
         plan: PlanArgs,
+        /// The scale [default: reduced, as for `figure` and `verify`].
+        #[arg(long, value_enum, default_value_t = Scale::Reduced)]
+        scale: Scale,
     },
     /// Measure the simulator's speed in ns per cell-step (single thread).
     Bench {
@@ -197,8 +209,6 @@ impl CommittedArgs {
 struct PlanArgs {
     /// Experiment name (see `cellsort list`), or `all`.
     name: String,
-    #[arg(long, value_enum, default_value_t = Scale::Full)]
-    scale: Scale,
     /// Repeats per parameter point (default: the experiment's, per scale).
     #[arg(long)]
     seeds: Option<usize>,
@@ -208,14 +218,14 @@ struct PlanArgs {
 }
 
 impl PlanArgs {
-    /// The experiments' names, their distinct runs and the cache.
-    fn resolve(&self) -> Result<(Vec<String>, Vec<RunConfig>, PathBuf)> {
+    /// The experiments' names, their distinct runs at `scale` and the cache.
+    fn resolve(&self, scale: Scale) -> Result<(Vec<String>, Vec<RunConfig>, PathBuf)> {
         let chosen = chosen(&self.name)?;
         if self.seeds == Some(0) {
             return Err(Error::invalid("--seeds", "must be at least 1"));
         }
         let names = chosen.iter().map(|e| e.name().to_string()).collect();
-        let runs = experiments::distinct_runs(&chosen, self.scale, self.seeds);
+        let runs = experiments::distinct_runs(&chosen, scale, self.seeds);
         Ok((
             names,
             runs,
@@ -226,7 +236,7 @@ impl PlanArgs {
 
 #[derive(Debug, clap::Args)]
 struct FigureArgs {
-    /// smoke (seconds, plumbing only), reduced (minutes, claims judged), full (the paper's).
+    /// smoke (seconds, plumbing only), reduced (claims judged; CPU-hours: `cellsort list`), full (the paper's).
     #[arg(long, value_enum, default_value_t = Scale::Reduced)]
     scale: Scale,
     /// Repeats per parameter point (default: the experiment's, per scale).
@@ -235,10 +245,16 @@ struct FigureArgs {
     /// Simulations run in parallel [default: the number of cores].
     #[arg(long)]
     jobs: Option<usize>,
-    /// Where the figure files go [default: figures/ at the reduced scale, the committed
-    /// record; figures/smoke/ or figures/full/ at the others, so they never replace it].
+    /// Where the figure files go [default: figures/ at the reduced scale with the
+    /// experiments' own replicates, the committed record; else figures/smoke/,
+    /// figures/full/ or figures/SCALE-seeds-K/, so that they never replace it]. A
+    /// directory given here that already holds figure results is refused unless
+    /// --replace.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Let --out replace the figure results already in it.
+    #[arg(long)]
+    replace: bool,
     /// The run cache [default: $CELLSORT_CACHE, else ./cache].
     #[arg(long)]
     cache: Option<PathBuf>,
@@ -258,11 +274,23 @@ impl FigureArgs {
         if self.checkpoint_every == Some(0) {
             return Err(Error::invalid("--checkpoint-every", "must be at least 1 step"));
         }
+        let out = match self.out {
+            Some(out) => {
+                if !self.replace {
+                    refuse_figure_results_in(&out)?;
+                }
+                out
+            }
+            None => match self.seeds {
+                Some(k) => PathBuf::from("figures").join(format!("{}-seeds-{k}", self.scale.name())),
+                None => default_figures(self.scale),
+            },
+        };
         Ok(FigureOptions {
             scale: self.scale,
             seeds: self.seeds,
             jobs,
-            out: self.out.unwrap_or_else(|| default_figures(self.scale)),
+            out,
             cache: self.cache.unwrap_or_else(crate::jobs::default_cache_dir),
             progress: true,
             checkpoint_every: self.checkpoint_every,
@@ -270,6 +298,38 @@ impl FigureArgs {
         })
     }
 }
+
+/// An error unless `out` holds no figure results (`*.claims.json`).
+fn refuse_figure_results_in(out: &std::path::Path) -> Result<()> {
+    let Ok(entries) = std::fs::read_dir(out) else {
+        return Ok(());
+    };
+    let mut held: Vec<String> = entries
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".claims.json"))
+        .collect();
+    if held.is_empty() {
+        return Ok(());
+    }
+    held.sort();
+    let more = if held.len() > 1 {
+        format!(" and {} more", held.len() - 1)
+    } else {
+        String::new()
+    };
+    Err(Error::invalid(
+        "--out",
+        format!(
+            "{} already holds figure results ({}{more}); choose another directory, or add --replace to replace them",
+            out.display(),
+            held[0]
+        ),
+    ))
+}
+
+/// Exit status 2: what was asked cannot be done as asked (nothing was done).
+const EXIT_INVALID_INPUT: u8 = 2;
 
 pub fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
@@ -282,11 +342,11 @@ pub fn main() -> ExitCode {
         Err(e) if e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
             // A bare `cellsort`: the usage, not one line.
             let _ = e.print();
-            return ExitCode::FAILURE;
+            return ExitCode::from(EXIT_INVALID_INPUT);
         }
         Err(e) => {
             eprintln!("{}", one_line(&e.to_string()));
-            return ExitCode::FAILURE;
+            return ExitCode::from(EXIT_INVALID_INPUT);
         }
     };
     match dispatch(cli) {
@@ -298,7 +358,10 @@ pub fn main() -> ExitCode {
         Err(e) => {
             // Every error's text already includes its cause.
             eprintln!("error: {e}");
-            ExitCode::FAILURE
+            match e {
+                Error::InvalidParameter { .. } | Error::Config { .. } => ExitCode::from(EXIT_INVALID_INPUT),
+                _ => ExitCode::FAILURE,
+            }
         }
     }
 }
@@ -323,11 +386,16 @@ fn dispatch(cli: Cli) -> Result<()> {
             print!("{}", experiments::list());
             Ok(())
         }
-        Command::Figure { name, opts } => figure(&name, opts.resolve()?),
-        Command::Export { run_dir, vtp, out } => {
-            if !vtp {
-                return Err(Error::invalid("export", "choose a format: --vtp (VTK XML PolyData)"));
-            }
+        Command::Figure { name, opts } => {
+            let name = name.ok_or_else(|| {
+                Error::invalid(
+                    "experiment",
+                    "name the figure to make, e.g. `cellsort figure fig1d`, or `all`; `cellsort list` shows every experiment",
+                )
+            })?;
+            figure(&name, opts.resolve()?)
+        }
+        Command::Export { run_dir, vtp: _, out } => {
             let out = out.unwrap_or_else(|| run_dir.join("vtk"));
             for path in run::vtk::export_run(&run_dir, &out)? {
                 eprintln!("wrote {}", path.display());
@@ -380,6 +448,7 @@ fn dispatch(cli: Cli) -> Result<()> {
         Command::Verify { committed, jobs } => verify(&committed.name, committed.scale, &committed.figures(), jobs),
         Command::Slurm {
             plan,
+            scale,
             partition,
             time,
             mem,
@@ -394,21 +463,28 @@ fn dispatch(cli: Cli) -> Result<()> {
                 throttle,
                 checkpoint_every,
             };
-            submit(&plan, &opts, dry_run)
+            submit(&plan, scale, &opts, dry_run)
         }
         Command::RunOne { manifest, index } => slurm::run_one(&manifest, index).map(|_| ()),
-        Command::Status { plan } => {
-            let (_, runs, cache) = plan.resolve()?;
+        Command::Status { plan, scale } => {
+            let (_, runs, cache) = plan.resolve(scale)?;
             if !cache.is_dir() {
-                return Err(Error::invalid(
-                    "--cache",
-                    format!("{} is not a directory", cache.display()),
-                ));
+                let said = if plan.cache.is_some() {
+                    "--cache"
+                } else if std::env::var_os("CELLSORT_CACHE").is_some() {
+                    "$CELLSORT_CACHE"
+                } else {
+                    "the default ./cache"
+                };
+                return Err(Error::BadData {
+                    path: cache,
+                    message: format!("no run cache here ({said}); give the cache with --cache DIR"),
+                });
             }
             let standing = slurm::Standing::of(&cache, &runs);
             print!(
                 "{}",
-                standing.report(&format!("{} at scale {}", plan.name, plan.scale.name()), &cache)
+                standing.report(&format!("{} at scale {}", plan.name, scale.name()), &cache)
             );
             Ok(())
         }
@@ -513,14 +589,14 @@ fn jobs_or_cores(jobs: Option<usize>) -> Result<usize> {
     }
 }
 
-fn submit(plan: &PlanArgs, opts: &slurm::SlurmOptions, dry_run: bool) -> Result<()> {
-    let (names, runs, cache) = plan.resolve()?;
-    let dir = slurm::write_job(&plan.name, names, (plan.scale, plan.seeds), &runs, &cache, opts)?;
+fn submit(plan: &PlanArgs, scale: Scale, opts: &slurm::SlurmOptions, dry_run: bool) -> Result<()> {
+    let (names, runs, cache) = plan.resolve(scale)?;
+    let dir = slurm::write_job(&plan.name, names, (scale, plan.seeds), &runs, &cache, opts)?;
     let script = dir.join("job.sbatch");
     let follow = experiments::plan_command(
         "status",
         &plan.name,
-        plan.scale,
+        scale,
         plan.seeds,
         dir.parent().and_then(|d| d.parent()).unwrap_or(&dir),
     );
@@ -563,10 +639,13 @@ fn verify(name: &str, scale: Scale, figures: &std::path::Path, jobs: Option<usiz
 }
 
 fn simulate(config: Option<PathBuf>, out: PathBuf, checkpoint_every: Option<u64>) -> Result<()> {
-    let config = match config {
-        Some(path) => RunConfig::load(&path)?,
-        None => RunConfig::default(),
+    let Some(path) = config else {
+        return Err(Error::invalid(
+            "--config",
+            "simulate needs a run config: --config FILE (TOML; every key has a default, so an empty file runs the paper's baseline, 1024 cells to t = 6×10⁵, about 50 CPU-minutes)",
+        ));
     };
+    let config = RunConfig::load(&path)?;
     config.validate()?;
     if checkpoint_every == Some(0) {
         return Err(Error::invalid("--checkpoint-every", "must be at least 1 step"));
@@ -601,4 +680,49 @@ fn simulate(config: Option<PathBuf>, out: PathBuf, checkpoint_every: Option<u64>
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(scale: Scale, seeds: Option<usize>, out: Option<&str>) -> FigureArgs {
+        FigureArgs {
+            scale,
+            seeds,
+            jobs: Some(1),
+            out: out.map(PathBuf::from),
+            replace: false,
+            cache: None,
+            checkpoint_every: None,
+            local: false,
+        }
+    }
+
+    #[test]
+    fn only_the_experiments_own_plan_at_the_reduced_scale_writes_the_committed_record() {
+        let out = |scale, seeds| args(scale, seeds, None).resolve().unwrap().out;
+        assert_eq!(out(Scale::Reduced, None), PathBuf::from("figures"));
+        assert_eq!(out(Scale::Reduced, Some(3)), PathBuf::from("figures/reduced-seeds-3"));
+        assert_eq!(out(Scale::Smoke, None), PathBuf::from("figures/smoke"));
+        assert_eq!(out(Scale::Full, Some(2)), PathBuf::from("figures/full-seeds-2"));
+    }
+
+    #[test]
+    fn an_out_directory_holding_figure_results_is_refused_unless_replace() {
+        let dir = std::env::temp_dir().join(format!("cellsort-cli-out-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let given = || args(Scale::Smoke, None, Some(dir.to_str().unwrap()));
+        assert!(given().resolve().is_ok(), "an empty directory is fine");
+        std::fs::write(dir.join("fig1d.claims.json"), "{}").unwrap();
+        let err = given().resolve().unwrap_err().to_string();
+        assert!(err.contains("fig1d.claims.json") && err.contains("--replace"), "{err}");
+        assert!(FigureArgs {
+            replace: true,
+            ..given()
+        }
+        .resolve()
+        .is_ok());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -44,7 +44,8 @@ pub use table::Table;
 pub enum Scale {
     /// Seconds; for testing the plumbing, never for judging a claim.
     Smoke,
-    /// The default: smaller and shorter, chosen so the claims can still be judged.
+    /// The default: smaller and shorter, chosen so the claims can still be judged
+    /// (CPU-hours per figure: `cellsort list`).
     Reduced,
     /// The paper's sizes, times and repeats (a cluster job).
     Full,
