@@ -537,6 +537,11 @@ fn figure(name: &str, opts: FigureOptions) -> Result<()> {
 
 fn validate(opts: FigureOptions, expected: Option<PathBuf>, update: bool) -> Result<()> {
     let path = expected.unwrap_or_else(|| PathBuf::from(format!("expected/claims-{}.snap", opts.scale.name())));
+    eprintln!(
+        "validate re-makes every experiment at scale {} ({} from an empty cache; cached runs are reused)",
+        opts.scale.name(),
+        experiments::plan_cost(&experiments::registry(), opts.scale)
+    );
     let files = experiments::make_figures(&experiments::registry(), &opts)?;
     print!("{}", experiments::claims_table(&files));
     let now = experiments::verdict_lines(&files);

@@ -507,14 +507,56 @@ pub fn claims_table(files: &[ClaimsFile]) -> String {
 
 /// `cellsort list`: every experiment with its caption and scales.
 pub fn list() -> String {
-    let mut s = String::new();
+    let mut s = format!(
+        "Each scale: what it runs, then [distinct runs, CPU-hours at {LIST_NS_PER_CELL_STEP} ns per cell-step \
+         (a 2-core AVX2 machine; strong activity costs more); a scan's first stage only, and \
+         runs that stop early counted in full].\n\n"
+    );
     for e in registry() {
         s += &format!("{:<8} {}\n", e.name(), e.caption());
         for scale in Scale::ALL {
-            s += &format!("{:<8}   {:<8} {}\n", "", scale.name(), e.scale_note(scale));
+            s += &format!(
+                "{:<8}   {:<8} {} [{}]\n",
+                "",
+                scale.name(),
+                e.scale_note(scale),
+                plan_cost(&[e], scale)
+            );
         }
     }
+    s += "all      every experiment, their shared runs once\n";
+    for scale in Scale::ALL {
+        s += &format!("{:<8}   {:<8} [{}]\n", "", scale.name(), plan_cost(&registry(), scale));
+    }
     s
+}
+
+/// "N runs, H CPU-h": the experiments' distinct runs at `scale` (a scan's first stage)
+/// and their CPU time at [`LIST_NS_PER_CELL_STEP`].
+pub fn plan_cost(experiments: &[&dyn Experiment], scale: Scale) -> String {
+    let runs = distinct_runs(experiments, scale, None);
+    let cell_steps: f64 = runs
+        .iter()
+        .map(|r| (r.lattice[0] * r.lattice[1]) as f64 * r.total_steps() as f64)
+        .sum();
+    let hours = cell_steps * LIST_NS_PER_CELL_STEP * 1e-9 / 3600.0;
+    let plural = if runs.len() == 1 { "" } else { "s" };
+    format!("{} run{plural}, {}", runs.len(), cpu_hours(hours))
+}
+
+/// The cost per cell-step `list` estimates with (`cellsort bench` on the development
+/// machine, AVX2, rounded up for the runs' mix of activities).
+const LIST_NS_PER_CELL_STEP: f64 = 45.0;
+
+/// "0.2 CPU-h", "12 CPU-h", "< 0.01 CPU-h".
+fn cpu_hours(h: f64) -> String {
+    if h < 0.01 {
+        "< 0.01 CPU-h".into()
+    } else if h < 10.0 {
+        format!("{h:.2} CPU-h")
+    } else {
+        format!("{h:.0} CPU-h")
+    }
 }
 
 /// Verdicts as `experiment claim N: VERDICT` lines, then one per part
@@ -854,6 +896,18 @@ mod tests {
                 _ => Vec::new(),
             }
         }
+    }
+
+    #[test]
+    fn list_costs_a_plan_as_its_cell_steps_at_the_stated_rate() {
+        // Fig. 1(d) reduced: 150 runs of 256 cells, 3×10⁴ / 0.01 = 3×10⁶ steps each.
+        let hours = 150.0 * 256.0 * 3e6 * LIST_NS_PER_CELL_STEP * 1e-9 / 3600.0;
+        let fig1d = find("fig1d").unwrap();
+        assert_eq!(
+            plan_cost(&[fig1d], Scale::Reduced),
+            format!("150 runs, {hours:.2} CPU-h")
+        );
+        assert!(list().contains(&format!("[150 runs, {hours:.2} CPU-h]")));
     }
 
     /// A spot check that finds no run re-simulates nothing of its experiment's table.
