@@ -61,6 +61,7 @@
 
 use super::curves::mean_and_error;
 use super::paper::{ClaimText, Quote};
+use super::scales::{PerScale, RunScale};
 use super::snapshot::{cell_rows, tissue_of};
 use super::stats::{at_least, final_window, interior_maximum, non_decreasing, within, Point};
 use super::sweep::{curve, distinct, mixture_rows, replicate_index, MixtureRow, MixtureSweep, FINAL_WINDOW};
@@ -74,12 +75,10 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// Everything that differs between scales.
+#[derive(Clone, Copy)]
 pub(super) struct Fig1Scale {
-    pub lattice: [usize; 2],
-    pub t_end: f64,
-    pub sample_every: f64,
-    pub replicates: usize,
-    /// Replicates of the showcase point for fig1c (its first `replicates` are the grid's).
+    pub run: RunScale,
+    /// Replicates of the showcase point for fig1c (its first `run.replicates` are the grid's).
     pub showcase_replicates: usize,
     pub zeta_extensile: &'static [f64],
     pub zeta_contractile: &'static [f64],
@@ -96,36 +95,44 @@ pub(super) const REDUCED_REPLICATES: usize = 5;
 /// 95 % interval of its mean is about ±0.018 wide, well inside "≈ 0.5" (±0.05).
 pub(super) const SHOWCASE_REPLICATES: usize = 10;
 
-pub(super) fn scale(scale: Scale) -> Fig1Scale {
-    match scale {
-        Scale::Full => Fig1Scale {
-            lattice: [32, 32],
-            t_end: 6e5,
-            sample_every: 2000.0,
-            replicates: REDUCED_REPLICATES,
-            showcase_replicates: SHOWCASE_REPLICATES,
-            zeta_extensile: PAPER_ZETA_E,
-            zeta_contractile: PAPER_ZETA_C,
-        },
-        Scale::Reduced => Fig1Scale {
-            lattice: [16, 16],
-            t_end: REDUCED_T_END,
-            sample_every: 250.0,
-            replicates: REDUCED_REPLICATES,
-            showcase_replicates: SHOWCASE_REPLICATES,
-            zeta_extensile: PAPER_ZETA_E,
-            zeta_contractile: PAPER_ZETA_C,
-        },
-        Scale::Smoke => Fig1Scale {
+const SCALES: PerScale<Fig1Scale> = PerScale {
+    smoke: Fig1Scale {
+        run: RunScale {
             lattice: [6, 6],
             t_end: 50.0,
             sample_every: 10.0,
             replicates: 3,
-            showcase_replicates: 3,
-            zeta_extensile: &[0.0, 0.1],
-            zeta_contractile: &[0.0, -0.4],
         },
-    }
+        showcase_replicates: 3,
+        zeta_extensile: &[0.0, 0.1],
+        zeta_contractile: &[0.0, -0.4],
+    },
+    reduced: Fig1Scale {
+        run: RunScale {
+            lattice: [16, 16],
+            t_end: REDUCED_T_END,
+            sample_every: 250.0,
+            replicates: REDUCED_REPLICATES,
+        },
+        showcase_replicates: SHOWCASE_REPLICATES,
+        zeta_extensile: PAPER_ZETA_E,
+        zeta_contractile: PAPER_ZETA_C,
+    },
+    full: Fig1Scale {
+        run: RunScale {
+            lattice: [32, 32],
+            t_end: 6e5,
+            sample_every: 2000.0,
+            replicates: REDUCED_REPLICATES,
+        },
+        showcase_replicates: SHOWCASE_REPLICATES,
+        zeta_extensile: PAPER_ZETA_E,
+        zeta_contractile: PAPER_ZETA_C,
+    },
+};
+
+pub(super) fn scale(scale: Scale) -> Fig1Scale {
+    SCALES.at(scale)
 }
 
 /// The seed family of Fig. 1's runs (shared by every experiment that reuses them).
@@ -136,14 +143,9 @@ pub(super) fn sweep_over(s: Scale, seeds: Option<usize>, points: Vec<(f64, f64)>
     let p = scale(s);
     MixtureSweep {
         family: FAMILY,
-        base: RunConfig {
-            lattice: p.lattice,
-            t_end: p.t_end,
-            sample_every: p.sample_every,
-            ..RunConfig::default()
-        },
+        base: p.run.config(),
         points,
-        replicates: seeds.unwrap_or(p.replicates),
+        replicates: p.run.replicates(seeds),
     }
 }
 
@@ -177,14 +179,14 @@ pub(super) const WELL_ABOVE: f64 = 0.15;
 
 fn note(s: Scale) -> String {
     let p = scale(s);
-    let cells = p.lattice[0] * p.lattice[1];
+    let cells = p.run.cells();
     format!(
         "{} cells, t_end = {}, {} × {} (ζe, ζc) grid, {} replicates per point{}",
         cells,
-        p.t_end,
+        p.run.t_end,
         p.zeta_extensile.len(),
         p.zeta_contractile.len(),
-        p.replicates,
+        p.run.replicates,
         match s {
             Scale::Full => " — the paper's sizes and times",
             Scale::Reduced => " — 1/4 the cells, 1/20 the time; the scale study fig1-scale shows the ranking of the points has settled by then",
@@ -220,8 +222,8 @@ impl Experiment for Snapshot {
         let p = scale(s);
         format!(
             "replicate 0 of the (ζe, ζc) = (0.1, −0.4) point of fig1d: {} cells, t_end = {}",
-            p.lattice[0] * p.lattice[1],
-            p.t_end
+            p.run.cells(),
+            p.run.t_end
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
@@ -291,9 +293,9 @@ impl Experiment for SiTrace {
         format!(
             "{} replicates of the (ζe, ζc) = (0.1, −0.4) point of fig1d ({} cells, t_end = {}; the first {} are the grid's); replicate 0 is the fig1a/b run",
             p.showcase_replicates,
-            p.lattice[0] * p.lattice[1],
-            p.t_end,
-            p.replicates
+            p.run.cells(),
+            p.run.t_end,
+            p.run.replicates
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
@@ -417,7 +419,7 @@ fn contiguity_rule() -> String {
         "and at t_end the fraction of each type's cells in that type's largest connected cluster has its 95 % \
          interval above {ALMOST_ALL} (\"almost all\"): PASS when it does; otherwise FAIL only in runs that reach the \
          paper's t = {}, since contiguity is reached late, and UNDECIDED in shorter ones",
-        scale(Scale::Full).t_end
+        scale(Scale::Full).run.t_end
     )
 }
 
@@ -425,7 +427,7 @@ fn contiguity_rule() -> String {
 fn contiguous(kind: &str, fraction: &Point, t_end: f64) -> ClaimPart {
     let scope = format!("{kind} cells contiguous at t_end");
     let finding = at_least(fraction, ALMOST_ALL);
-    let paper = scale(Scale::Full).t_end;
+    let paper = scale(Scale::Full).run.t_end;
     if finding.holds() || t_end >= paper {
         return ClaimPart::of(scope, finding);
     }

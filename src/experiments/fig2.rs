@@ -29,6 +29,7 @@
 
 use super::curves::{mean_and_error, mean_trace, traces_of, Trace};
 use super::paper::{ClaimText, Quote};
+use super::scales::{PerScale, RunScale};
 use super::stats::{at_least, exceeds, least_squares_slope, mean, within, Point};
 use super::sweep::replicate_seed;
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
@@ -61,38 +62,34 @@ pub(super) const TISSUES: [(&str, Initial); 3] = [
     ("mixture", Initial::Mixture),
 ];
 
-struct Fig2Scale {
-    lattice: [usize; 2],
-    t_end: f64,
-    sample_every: f64,
-    replicates: usize,
-}
+/// The tissues' runs at each scale.
+const SCALES: PerScale<RunScale> = PerScale {
+    smoke: RunScale {
+        lattice: [6, 6],
+        t_end: 50.0,
+        sample_every: 5.0,
+        replicates: 3,
+    },
+    reduced: RunScale {
+        lattice: [16, 16],
+        t_end: 3e4,
+        sample_every: 250.0,
+        replicates: 5,
+    },
+    full: RunScale {
+        lattice: [32, 32],
+        t_end: 6e5,
+        sample_every: 1000.0,
+        replicates: 5,
+    },
+};
 
-fn scale(s: Scale) -> Fig2Scale {
-    match s {
-        Scale::Full => Fig2Scale {
-            lattice: [32, 32],
-            t_end: 6e5,
-            sample_every: 1000.0,
-            replicates: 5,
-        },
-        Scale::Reduced => Fig2Scale {
-            lattice: [16, 16],
-            t_end: 3e4,
-            sample_every: 250.0,
-            replicates: 5,
-        },
-        Scale::Smoke => Fig2Scale {
-            lattice: [6, 6],
-            t_end: 50.0,
-            sample_every: 5.0,
-            replicates: 3,
-        },
-    }
+fn scale(s: Scale) -> RunScale {
+    SCALES.at(s)
 }
 
 fn plan(s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-    let n = seeds.unwrap_or(scale(s).replicates);
+    let n = scale(s).replicates(seeds);
     (0..TISSUES.len())
         .flat_map(|k| (0..n).map(move |r| run(s, k, r)))
         .collect()
@@ -103,15 +100,12 @@ pub(super) fn run(s: Scale, tissue: usize, replicate: usize) -> RunConfig {
     let p = scale(s);
     let (name, initial) = TISSUES[tissue];
     RunConfig {
-        lattice: p.lattice,
-        t_end: p.t_end,
-        sample_every: p.sample_every,
         msd_t0: p.t_end / 2.0,
         initial,
         zeta_extensile: ZETA_E,
         zeta_contractile: ZETA_C,
         seed: replicate_seed(FAMILY, name, replicate),
-        ..RunConfig::default()
+        ..p.config()
     }
 }
 
@@ -326,7 +320,7 @@ impl Experiment for Motility {
         format!(
             "{} cells, t_end = {}, MSD from t0 = {}, {} replicates of each of the pure extensile, pure contractile \
              and mixed tissues — {why}",
-            p.lattice[0] * p.lattice[1],
+            p.cells(),
             p.t_end,
             p.t_end / 2.0,
             p.replicates

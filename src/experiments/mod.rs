@@ -24,6 +24,7 @@ mod s6;
 mod s7;
 mod s8;
 mod s9;
+mod scales;
 mod snapshot;
 mod stats;
 mod sweep;

@@ -239,9 +239,9 @@ impl Experiment for T1Thresholds {
         let f = fig1::scale(s);
         format!(
             "{} cells, t_end = {}, {} replicates per point and pair — {}",
-            f.lattice[0] * f.lattice[1],
-            f.t_end,
-            f.replicates,
+            f.run.cells(),
+            f.run.t_end,
+            f.run.replicates,
             match s {
                 Scale::Full => "the paper's sizes and times",
                 Scale::Reduced => "Fig. 1's and Fig. 2's reduced scale (module doc)",
@@ -250,7 +250,7 @@ impl Experiment for T1Thresholds {
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-        let n = seeds.unwrap_or(fig1::scale(s).replicates);
+        let n = fig1::scale(s).run.replicates(seeds);
         let points = cut_points(s);
         PAIRS
             .iter()

@@ -109,7 +109,7 @@ const SHOWN: [(usize, f64); 2] = [(1, -0.4), (2, 0.1)];
 const PURE_ZETA: &[f64] = &[0.05, 0.1, 0.2, 0.4];
 
 fn replicates(s: Scale) -> usize {
-    fig1::scale(s).replicates
+    fig1::scale(s).run.replicates
 }
 
 /// The activities a curve's runs take at a scale. At smoke only the weakest of each
@@ -233,8 +233,8 @@ impl Experiment for SameSign {
         let f = fig1::scale(s);
         format!(
             "{} cells, t_end = {}, {} replicates per point; pure tissues with MSD from t0 = t_end / 2 — {}",
-            f.lattice[0] * f.lattice[1],
-            f.t_end,
+            f.run.cells(),
+            f.run.t_end,
             replicates(s),
             match s {
                 Scale::Full => "the paper's sizes and times",

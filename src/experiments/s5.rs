@@ -22,6 +22,7 @@
 use super::cluster::{cluster_rows, final_curve, size_plot, traces, ClusterRow};
 use super::curves::mean_series;
 use super::paper::{ClaimText, Quote};
+use super::scales::{PerScale, RunScale, CLUSTER_SMOKE};
 use super::snapshot::{cluster_panel, polar_arrows, tissue_of};
 use super::stats::rising;
 use super::sweep::MixtureSweep;
@@ -48,34 +49,25 @@ const ALPHA: f64 = 0.02;
 pub(super) const CLAIM_9: &str =
     "in a passive bulk, a polar contractile cluster holds together better with larger |ζc|";
 
-struct S5Scale {
-    lattice: [usize; 2],
-    t_end: f64,
-    sample_every: f64,
-    replicates: usize,
-}
+/// The cluster runs at each scale.
+const SCALES: PerScale<RunScale> = PerScale {
+    smoke: CLUSTER_SMOKE,
+    reduced: RunScale {
+        lattice: [16, 16],
+        t_end: 2.5e4,
+        sample_every: 250.0,
+        replicates: 4,
+    },
+    full: RunScale {
+        lattice: [32, 32],
+        t_end: 2.5e4,
+        sample_every: 250.0,
+        replicates: 10,
+    },
+};
 
-fn scale(s: Scale) -> S5Scale {
-    match s {
-        Scale::Full => S5Scale {
-            lattice: [32, 32],
-            t_end: 2.5e4,
-            sample_every: 250.0,
-            replicates: 10,
-        },
-        Scale::Reduced => S5Scale {
-            lattice: [16, 16],
-            t_end: 2.5e4,
-            sample_every: 250.0,
-            replicates: 4,
-        },
-        Scale::Smoke => S5Scale {
-            lattice: [12, 12],
-            t_end: 20.0,
-            sample_every: 5.0,
-            replicates: 3,
-        },
-    }
+fn scale(s: Scale) -> RunScale {
+    SCALES.at(s)
 }
 
 fn sweep(s: Scale, seeds: Option<usize>) -> MixtureSweep {
@@ -83,15 +75,12 @@ fn sweep(s: Scale, seeds: Option<usize>) -> MixtureSweep {
     MixtureSweep {
         family: FAMILY,
         base: RunConfig {
-            lattice: p.lattice,
-            t_end: p.t_end,
-            sample_every: p.sample_every,
             initial: Initial::Cluster,
             polar_alpha: ALPHA,
-            ..RunConfig::default()
+            ..p.config()
         },
         points: MixtureSweep::grid(&[ZETA_BULK], ZETA_C),
-        replicates: seeds.unwrap_or(p.replicates),
+        replicates: p.replicates(seeds),
     }
 }
 
@@ -110,7 +99,7 @@ impl Experiment for PolarCluster {
         let p = scale(s);
         format!(
             "{} cells, t_end = {}, ζc ∈ {ZETA_C:?}, {} replicates per ζc — {}",
-            p.lattice[0] * p.lattice[1],
+            p.cells(),
             p.t_end,
             p.replicates,
             match s {

@@ -39,6 +39,7 @@
 
 use super::curves::mean_and_error;
 use super::paper::{ClaimText, Quote};
+use super::scales::{PerScale, RunScale};
 use super::stats::{least_squares_slope, mean, t_quantile, Point};
 use super::sweep::{mixture_point, replicate_seed};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
@@ -67,48 +68,51 @@ const LONGEST_ARROW: f64 = 0.8;
 
 pub(super) const CLAIM_10: &str = "the separating polar activity α* grows roughly linearly with |ζc|";
 
+/// The pair's runs at each scale, and the α a scan that has not separated stops at.
+#[derive(Clone, Copy)]
 struct S6Scale {
-    lattice: [usize; 2],
-    t_end: f64,
-    sample_every: f64,
-    replicates: usize,
-    /// A scan that reaches this α without separating stops there.
+    run: RunScale,
     max_alpha: f64,
 }
 
-fn scale(s: Scale) -> S6Scale {
-    match s {
-        Scale::Full => S6Scale {
-            lattice: [32, 32],
-            t_end: 5e4,
-            sample_every: 100.0,
-            replicates: 3,
-            max_alpha: 1.0,
-        },
-        Scale::Reduced => S6Scale {
-            lattice: [16, 16],
-            t_end: 1e4,
-            sample_every: 50.0,
-            replicates: 3,
-            max_alpha: 1.0,
-        },
-        Scale::Smoke => S6Scale {
+const SCALES: PerScale<S6Scale> = PerScale {
+    smoke: S6Scale {
+        run: RunScale {
             lattice: [8, 8],
             t_end: 10.0,
             sample_every: 1.0,
             replicates: 3,
-            max_alpha: 0.02,
         },
-    }
+        max_alpha: 0.02,
+    },
+    reduced: S6Scale {
+        run: RunScale {
+            lattice: [16, 16],
+            t_end: 1e4,
+            sample_every: 50.0,
+            replicates: 3,
+        },
+        max_alpha: 1.0,
+    },
+    full: S6Scale {
+        run: RunScale {
+            lattice: [32, 32],
+            t_end: 5e4,
+            sample_every: 100.0,
+            replicates: 3,
+        },
+        max_alpha: 1.0,
+    },
+};
+
+fn scale(s: Scale) -> S6Scale {
+    SCALES.at(s)
 }
 
 /// Replicate `replicate` of ζc with polar activity α.
 fn run(s: Scale, zc: f64, alpha: f64, replicate: usize) -> RunConfig {
-    let p = scale(s);
+    let p = scale(s).run;
     RunConfig {
-        lattice: p.lattice,
-        t_end: p.t_end,
-        sample_every: p.sample_every,
         initial: Initial::Pair,
         zeta_extensile: 0.0,
         zeta_contractile: zc,
@@ -121,7 +125,7 @@ fn run(s: Scale, zc: f64, alpha: f64, replicate: usize) -> RunConfig {
         },
         seed: replicate_seed(FAMILY, &mixture_point(0.0, zc), replicate),
         stop_when_apart: true,
-        ..RunConfig::default()
+        ..p.config()
     }
 }
 
@@ -321,14 +325,14 @@ impl Experiment for PairApart {
          and contractile (blue) vertex forces"
     }
     fn scale_note(&self, s: Scale) -> String {
-        let p = scale(s);
+        let S6Scale { run: p, max_alpha } = scale(s);
         format!(
             "{} cells, t_end = {}, samples every {}, ζc ∈ {ZETA_C:?}, {} replicate scans per ζc, α up to {}{}",
-            p.lattice[0] * p.lattice[1],
+            p.cells(),
             p.t_end,
             p.sample_every,
             p.replicates,
-            p.max_alpha,
+            max_alpha,
             match s {
                 Scale::Full => " — the paper's sizes and times",
                 Scale::Reduced => " — 1/4 the cells, 1/5 the time (README: the cluster figures at the reduced scale)",
@@ -338,7 +342,7 @@ impl Experiment for PairApart {
     }
     /// The snapshot run, then every scan's first step (α = 0).
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-        let n = seeds.unwrap_or(scale(s).replicates);
+        let n = scale(s).run.replicates(seeds);
         std::iter::once(run(s, SNAPSHOT.1, SNAPSHOT.0, 0))
             .chain(ZETA_C.iter().flat_map(|&zc| (0..n).map(move |r| run(s, zc, 0.0, r))))
             .collect()

@@ -190,8 +190,8 @@ impl Experiment for PassiveEnergy {
         let f = fig1::scale(s);
         format!(
             "{} cells, t_end = {}, {} replicates per start — {}",
-            f.lattice[0] * f.lattice[1],
-            f.t_end,
+            f.run.cells(),
+            f.run.t_end,
             replicates(s),
             match s {
                 Scale::Full => "the paper's sizes, times and repeats",

@@ -109,8 +109,8 @@ impl Experiment for AreaElasticity {
         let (f, p) = (fig1::scale(s), scale(s));
         format!(
             "{} cells, t_end = {}, k_A ∈ {:?}, {} replicates per k_A — {}",
-            f.lattice[0] * f.lattice[1],
-            f.t_end,
+            f.run.cells(),
+            f.run.t_end,
             p.k_area,
             p.replicates,
             match s {

@@ -34,6 +34,7 @@
 use super::cluster::{cluster_rows, traces, ClusterRow};
 use super::curves::{point, Trace};
 use super::paper::{ClaimText, Quote};
+use super::scales::{PerScale, RunScale, CLUSTER_SMOKE};
 use super::snapshot::{cluster_panel, final_at};
 use super::stats::{at_least, at_most, exceeds};
 use super::sweep::{mixture_point, replicate_seed};
@@ -71,47 +72,35 @@ pub(super) const CLAIM_13: &str = "an extensile cluster in an extensile bulk dis
      contractile bulk stays; for an extensile cluster in a contractile bulk, a more contractile bulk holds it and a \
      more extensile cluster disperses";
 
-struct S9Scale {
-    lattice: [usize; 2],
-    t_end: f64,
-    sample_every: f64,
-    replicates: usize,
-}
+/// The cluster runs at each scale.
+const SCALES: PerScale<RunScale> = PerScale {
+    smoke: CLUSTER_SMOKE,
+    reduced: RunScale {
+        lattice: [16, 16],
+        t_end: 5e4,
+        sample_every: 500.0,
+        replicates: 4,
+    },
+    full: RunScale {
+        lattice: [32, 32],
+        t_end: 1e5,
+        sample_every: 1000.0,
+        replicates: 10,
+    },
+};
 
-fn scale(s: Scale) -> S9Scale {
-    match s {
-        Scale::Full => S9Scale {
-            lattice: [32, 32],
-            t_end: 1e5,
-            sample_every: 1000.0,
-            replicates: 10,
-        },
-        Scale::Reduced => S9Scale {
-            lattice: [16, 16],
-            t_end: 5e4,
-            sample_every: 500.0,
-            replicates: 4,
-        },
-        Scale::Smoke => S9Scale {
-            lattice: [12, 12],
-            t_end: 20.0,
-            sample_every: 5.0,
-            replicates: 3,
-        },
-    }
+fn scale(s: Scale) -> RunScale {
+    SCALES.at(s)
 }
 
 fn run(s: Scale, (bulk, cluster): (f64, f64), replicate: usize) -> RunConfig {
     let p = scale(s);
     RunConfig {
-        lattice: p.lattice,
-        t_end: p.t_end,
-        sample_every: p.sample_every,
         initial: Initial::Cluster,
         zeta_extensile: bulk,
         zeta_contractile: cluster,
         seed: replicate_seed(FAMILY, &mixture_point(bulk, cluster), replicate),
-        ..RunConfig::default()
+        ..p.config()
     }
 }
 
@@ -177,7 +166,7 @@ impl Experiment for Dispersion {
         format!(
             "{} cells, t_end = {}, ζbu, ζcl ∈ {GRID:?}: one run per point, {} replicates at the claim's points {:?} \
              — {}",
-            p.lattice[0] * p.lattice[1],
+            p.cells(),
             p.t_end,
             p.replicates,
             CLAIM_POINTS,
@@ -191,7 +180,7 @@ impl Experiment for Dispersion {
     }
     /// The map (ζbu outermost, replicate 0), then the claim points' other replicates.
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-        let n = seeds.unwrap_or(scale(s).replicates);
+        let n = scale(s).replicates(seeds);
         let map = GRID
             .iter()
             .flat_map(|&bu| GRID.iter().map(move |&cl| run(s, (bu, cl), 0)));

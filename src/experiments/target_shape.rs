@@ -356,11 +356,11 @@ impl Experiment for TargetShape {
         format!(
             "p0 = {}; {} cells, t_end = {}, {} × {} (ζe, ζc) grid, {} replicates per point — {}",
             self.p0,
-            p.lattice[0] * p.lattice[1],
-            p.t_end,
+            p.run.cells(),
+            p.run.t_end,
             ze.len(),
             zc.len(),
-            p.replicates,
+            p.run.replicates,
             match s {
                 Scale::Full => "the paper's sizes and times",
                 Scale::Reduced => "Fig. 1's reduced scale, whose scale study is at p0 = 3.95 (module doc)",
