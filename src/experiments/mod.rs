@@ -545,9 +545,10 @@ pub fn plan_cost(experiments: &[&dyn Experiment], scale: Scale) -> String {
     format!("{} run{plural}, {}", runs.len(), cpu_hours(hours))
 }
 
-/// The cost per cell-step `list` estimates with (`cellsort bench` on the development
-/// machine, AVX2, rounded up for the runs' mix of activities).
-const LIST_NS_PER_CELL_STEP: f64 = 45.0;
+/// The cost per cell-step `list` estimates with: 256-cell runs on the development
+/// machine (AVX2, two at a time on its two cores) took 39–48 ns per cell-step at
+/// moderate activity and 55 at (ζe, ζc) = (0.8, −0.8).
+const LIST_NS_PER_CELL_STEP: f64 = 48.0;
 
 /// "0.2 CPU-h", "12 CPU-h", "< 0.01 CPU-h".
 fn cpu_hours(h: f64) -> String {
