@@ -806,13 +806,12 @@ pub fn verify_committed(
         })
         .collect();
     let configs: Vec<RunConfig> = checks.iter().map(|&(k, i)| committed[k].plan[i].clone()).collect();
-    let stamp = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_nanos());
-    let scratch = std::env::temp_dir().join(format!("cellsort-verify-{}-{stamp}", std::process::id()));
-    let fresh = Cache::new(&scratch).ensure(&configs, jobs, progress);
-    let _ = std::fs::remove_dir_all(&scratch);
-    let fresh = fresh?;
+    // Removed when dropped.
+    let scratch = tempfile::Builder::new()
+        .prefix("cellsort-verify-")
+        .tempdir()
+        .map_err(|e| Error::io(std::env::temp_dir(), e))?;
+    let fresh = Cache::new(scratch.path()).ensure(&configs, jobs, progress)?;
     for (&(k, i), run) in checks.iter().zip(&fresh) {
         let c = &committed[k];
         let name = experiments[k].name();

@@ -18,7 +18,6 @@
 //! digest is recorded under the current version (the refusal message gives the row)
 //! and no cached run is lost. A part's recorded digest is never edited.
 
-use super::state::hex;
 use super::{random_mixture, run_in_dir, RunConfig, RunOptions, MODEL_VERSION};
 use crate::error::{Error, Result};
 use crate::kernel::Kernel;
@@ -168,12 +167,13 @@ pub fn guard_digest_in(kernel: Kernel) -> Result<Vec<(&'static str, String)>> {
 /// divides no sampling interval) and hashes their files into `h` (the snapshots after
 /// the data files, where there are any).
 fn hash_runs(h: &mut Sha256, configs: &[RunConfig], kernel: Kernel) -> Result<()> {
-    let stamp = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_nanos());
-    let scratch = std::env::temp_dir().join(format!("cellsort-guard-{}-{stamp}", std::process::id()));
+    // Removed when dropped, whether the runs succeed or not.
+    let scratch = tempfile::Builder::new()
+        .prefix("cellsort-guard-")
+        .tempdir()
+        .map_err(|e| Error::io(std::env::temp_dir(), e))?;
     for (i, config) in configs.iter().enumerate() {
-        let dir = scratch.join(i.to_string());
+        let dir = scratch.path().join(i.to_string());
         let options = RunOptions {
             checkpoint_every: Some(333),
             kernel: Some(kernel),
@@ -186,7 +186,6 @@ fn hash_runs(h: &mut Sha256, configs: &[RunConfig], kernel: Kernel) -> Result<()
             h.update(std::fs::read(&path).map_err(|e| Error::io(&path, e))?);
         }
     }
-    let _ = std::fs::remove_dir_all(&scratch);
     Ok(())
 }
 
@@ -194,7 +193,7 @@ fn hash_runs(h: &mut Sha256, configs: &[RunConfig], kernel: Kernel) -> Result<()
 fn digest_of(configs: &[RunConfig], kernel: Kernel) -> Result<String> {
     let mut h = Sha256::new();
     hash_runs(&mut h, configs, kernel)?;
-    Ok(hex(&h.finalize()))
+    Ok(format!("{:x}", h.finalize()))
 }
 
 /// The mixture runs, and a polar mixture made by hand (as before polar forces were
@@ -211,7 +210,7 @@ fn core(kernel: Kernel) -> Result<String> {
     sim.set_kernel(kernel)?;
     sim.advance(3000, 0)?;
     h.update(super::tissue_digest(sim.tissue()).as_bytes());
-    Ok(hex(&h.finalize()))
+    Ok(format!("{:x}", h.finalize()))
 }
 
 /// One row of the history.

@@ -88,14 +88,10 @@ pub fn tissue_digest(t: &Tissue) -> String {
         h.update(t.polar_activities()[c].to_le_bytes());
         h.update(t.polar_angles()[c].to_le_bytes());
     }
-    hex(&h.finalize())
+    format!("{:x}", h.finalize())
 }
 
+/// A sha256 digest in lower-case hex (how every digest is written).
 pub fn sha256_hex(bytes: &[u8]) -> String {
-    hex(&Sha256::digest(bytes))
-}
-
-/// Bytes as lower-case hex (how every digest is written).
-pub(super) fn hex(bytes: &[u8]) -> String {
-    bytes.iter().map(|b| format!("{b:02x}")).collect()
+    format!("{:x}", Sha256::digest(bytes))
 }
