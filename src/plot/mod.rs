@@ -97,12 +97,26 @@ pub enum Legend {
     LowerLeft,
 }
 
-/// A tick label of a logarithmic axis at log₁₀ value `v`: the value itself, with two
-/// significant digits below 100 and as a whole number above.
+/// A tick label of a logarithmic axis at log₁₀ value `v` (a tick of [`log_ticks`]): the
+/// value itself, e.g. 0.01, 0.5, 20, 1000.
 fn log_tick(v: f64) -> String {
     let x = 10f64.powf(v);
-    let digits = (1 - x.log10().floor() as i32).max(0) as usize;
+    let digits = (-(x.log10().floor() as i32)).max(0) as usize;
     format!("{x:.digits$}")
+}
+
+/// The ticks of a logarithmic axis over log₁₀ values [a, b]: the decades inside it,
+/// and 2 and 5 times each decade too when fewer than three decades fall inside.
+fn log_ticks(a: f64, b: f64) -> Vec<f64> {
+    let decades: Vec<f64> = (a.ceil() as i32..=b.floor() as i32).map(f64::from).collect();
+    if decades.len() >= 3 {
+        return decades;
+    }
+    let steps = [1.0f64, 2.0, 5.0].map(f64::log10);
+    (a.floor() as i32..=b.ceil() as i32)
+        .flat_map(|k| steps.map(|s| f64::from(k) + s))
+        .filter(|v| (a..=b).contains(v))
+        .collect()
 }
 
 /// The plot with every point, error bar and range in log₁₀ (for log–log axes).
@@ -220,16 +234,23 @@ fn draw_line_plot<DB: DrawingBackend>(
         .y_label_area_size(60)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| err(&e))?;
-    chart
-        .configure_mesh()
-        .x_desc(plot.x_label.as_str())
+    let (x_label, y_label) = (|x: &f64| label(*x), |y: &f64| label(*y));
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(plot.x_label.as_str())
         .y_desc(plot.y_label.as_str())
         .axis_desc_style(("sans-serif", 18))
-        .x_label_formatter(&|x| label(*x))
-        .y_label_formatter(&|y| label(*y))
-        .light_line_style(WHITE.mix(0.0))
-        .draw()
-        .map_err(|e| err(&e))?;
+        .x_label_formatter(&x_label)
+        .y_label_formatter(&y_label)
+        .light_line_style(WHITE.mix(0.0));
+    if log {
+        // Decades (and 2, 5 within a short range), drawn below, not plotters' linear
+        // steps in log space.
+        mesh.x_labels(0).y_labels(0).disable_mesh();
+    }
+    mesh.draw().map_err(|e| err(&e))?;
+    if log {
+        draw_log_ticks(root, &chart, (x0, x1), (y0, y1)).map_err(|e| err(&e))?;
+    }
     for &y in &plot.dotted_y {
         chart
             .draw_series(DashedLineSeries::new(
@@ -314,6 +335,40 @@ fn draw_line_plot<DB: DrawingBackend>(
             })
             .draw()
             .map_err(|e| err(&e))?;
+    }
+    Ok(())
+}
+
+/// The grid lines and labels of log–log axes at [`log_ticks`] (values in log₁₀).
+fn draw_log_ticks<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    chart: &ChartContext<
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (bx, by) = root.get_base_pixel();
+    let at = |p: (f64, f64)| {
+        let (px, py) = chart.backend_coord(&p);
+        (px - bx, py - by)
+    };
+    let grid = BLACK.mix(0.2);
+    let font = ("sans-serif", 12).into_font();
+    for x in log_ticks(x0, x1) {
+        root.draw(&PathElement::new(vec![at((x, y0)), at((x, y1))], grid))?;
+        let (px, py) = at((x, y0));
+        root.draw(&PathElement::new(vec![(px, py), (px, py + 5)], BLACK))?;
+        let style = font.clone().color(&BLACK).pos(Pos::new(HPos::Center, VPos::Top));
+        root.draw(&Text::new(log_tick(x), (px, py + 8), style))?;
+    }
+    for y in log_ticks(y0, y1) {
+        root.draw(&PathElement::new(vec![at((x0, y)), at((x1, y))], grid))?;
+        let (px, py) = at((x0, y));
+        root.draw(&PathElement::new(vec![(px - 5, py), (px, py)], BLACK))?;
+        let style = font.clone().color(&BLACK).pos(Pos::new(HPos::Right, VPos::Center));
+        root.draw(&Text::new(log_tick(y), (px - 8, py), style))?;
     }
     Ok(())
 }
@@ -810,8 +865,13 @@ mod tests {
         assert!((s.errors[1] - (0.5f64.log10() - 0.25f64.log10())).abs() < 1e-12);
         assert_eq!(logged.dotted_y, vec![1.0]);
         assert_eq!(log_tick(2.0), "100");
-        assert_eq!(log_tick(0.5), "3.2");
-        assert_eq!(log_tick(-2.0), "0.010");
+        assert_eq!(log_tick(2f64.log10()), "2");
+        assert_eq!(log_tick(-2.0), "0.01");
+        assert_eq!(log_tick(-2.0 + 5f64.log10()), "0.05");
+        // Decades when three or more fall inside, else 1, 2 and 5 per decade.
+        assert_eq!(log_ticks(-0.3, 3.2), vec![0.0, 1.0, 2.0, 3.0]);
+        let labels: Vec<String> = log_ticks(0.5, 2.1).into_iter().map(log_tick).collect();
+        assert_eq!(labels, ["5", "10", "20", "50", "100"]);
     }
 
     #[test]
