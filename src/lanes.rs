@@ -144,8 +144,11 @@ pub unsafe trait Lanes:
     /// The k-th vertex of each cell's ring (rings are padded with their first vertex,
     /// so any k ≤ MAX_SIDES is valid; missing lanes read vertex 0).
     fn vertex_at(cells: Cells, k: usize) -> Self::Index;
-    /// The k-th vertex of the cell in lane `lane` (< WIDTH).
-    fn vertex_in_lane(cells: Cells, k: usize, lane: usize) -> u32;
+    /// The k-th vertex of the cell in lane `lane` (< WIDTH). By default: a batch of eight.
+    #[inline(always)]
+    fn vertex_in_lane(cells: Cells, k: usize, lane: usize) -> u32 {
+        cells.slots.slots[k][lane]
+    }
     /// Bit i set where lane i of `mask` holds.
     fn bits(mask: Self::Mask) -> u8;
     /// Bit i set where lane i of `mask` holds and from_i < to_i.
@@ -459,10 +462,6 @@ pub mod portable {
             out[..8].copy_from_slice(&self.0);
         }
         #[inline(always)]
-        fn vertex_in_lane(cells: Cells, k: usize, lane: usize) -> u32 {
-            cells.slots.slots[k][lane]
-        }
-        #[inline(always)]
         fn bits(mask: [bool; 8]) -> u8 {
             (0..8).fold(0, |bits, i| bits | (mask[i] as u8) << i)
         }
@@ -593,10 +592,6 @@ mod avx512 {
             // SAFETY: a slot row is eight u32, 32-byte aligned (SlotBatch is align(64) and
             // its rows start at a multiple of 32 bytes).
             unsafe { _mm256_load_si256(cells.slots.slots[k].as_ptr() as *const __m256i) }
-        }
-        #[inline(always)]
-        fn vertex_in_lane(cells: Cells, k: usize, lane: usize) -> u32 {
-            cells.slots.slots[k][lane]
         }
         #[inline(always)]
         fn bits(mask: __mmask8) -> u8 {
@@ -773,10 +768,6 @@ mod avx2 {
                 _mm256_storeu_pd(out.as_mut_ptr(), self.0);
                 _mm256_storeu_pd(out.as_mut_ptr().add(4), self.1);
             }
-        }
-        #[inline(always)]
-        fn vertex_in_lane(cells: Cells, k: usize, lane: usize) -> u32 {
-            cells.slots.slots[k][lane]
         }
         #[inline(always)]
         fn bits(mask: Mask) -> u8 {

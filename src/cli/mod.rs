@@ -715,8 +715,8 @@ mod tests {
 
     #[test]
     fn an_out_directory_holding_figure_results_is_refused_unless_replace() {
-        let dir = std::env::temp_dir().join(format!("cellsort-cli-out-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let scratch = tempfile::tempdir().unwrap();
+        let dir = scratch.path();
         let given = || args(Scale::Smoke, None, Some(dir.to_str().unwrap()));
         assert!(given().resolve().is_ok(), "an empty directory is fine");
         std::fs::write(dir.join("fig1d.claims.json"), "{}").unwrap();
@@ -728,6 +728,5 @@ mod tests {
         }
         .resolve()
         .is_ok());
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -49,7 +49,7 @@ pub fn cluster_rows(plan: &[RunConfig], index: usize, run: &RunData) -> Table {
             polar_alpha: c.polar_alpha,
             replicate,
             seed: c.seed,
-            n_cells: c.lattice[0] * c.lattice[1],
+            n_cells: c.n_cells(),
             cluster_cells: c.cluster_cells,
             t: s.t,
             largest_cluster: s.largest_cluster_contractile,

@@ -316,7 +316,7 @@ impl Experiment for SiTrace {
                 seed: c.seed,
                 t: s.t,
                 si: s.si,
-                n_cells: c.lattice[0] * c.lattice[1],
+                n_cells: c.n_cells(),
                 largest_extensile: s.largest_cluster_extensile,
                 largest_contractile: s.largest_cluster_contractile,
             })

@@ -50,7 +50,7 @@ impl Experiment for SiMap {
         let sw = sweep(s, None);
         format!(
             "{} cells, t_end = {}, {} (ζe, ζc) points, {} replicates each (Fig. 1's scale and seeds)",
-            sw.base.lattice[0] * sw.base.lattice[1],
+            sw.base.n_cells(),
             sw.base.t_end,
             sw.points.len(),
             sw.replicates

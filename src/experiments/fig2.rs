@@ -161,7 +161,7 @@ fn rows(plan: &[RunConfig], index: usize, run: &RunData) -> Table {
         population: population.into(),
         replicate: index % per,
         seed: c.seed,
-        n_cells: c.lattice[0] * c.lattice[1],
+        n_cells: c.n_cells(),
         zeta_extensile: c.zeta_extensile,
         zeta_contractile: c.zeta_contractile,
         t0: c.msd_t0,

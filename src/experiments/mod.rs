@@ -536,10 +536,7 @@ pub fn list() -> String {
 /// and their CPU time at [`LIST_NS_PER_CELL_STEP`].
 pub fn plan_cost(experiments: &[&dyn Experiment], scale: Scale) -> String {
     let runs = distinct_runs(experiments, scale, None);
-    let cell_steps: f64 = runs
-        .iter()
-        .map(|r| (r.lattice[0] * r.lattice[1]) as f64 * r.total_steps() as f64)
-        .sum();
+    let cell_steps: f64 = runs.iter().map(|r| r.n_cells() as f64 * r.total_steps() as f64).sum();
     let hours = cell_steps * LIST_NS_PER_CELL_STEP * 1e-9 / 3600.0;
     let plural = if runs.len() == 1 { "" } else { "s" };
     format!("{} run{plural}, {}", runs.len(), cpu_hours(hours))
@@ -624,7 +621,7 @@ fn identity_columns(config: &RunConfig, run: &RunRef) -> [(&'static str, String)
         ("seed", config.seed.to_string()),
         ("zeta_extensile", Table::cell(config.zeta_extensile)),
         ("zeta_contractile", Table::cell(config.zeta_contractile)),
-        ("n_cells", (config.lattice[0] * config.lattice[1]).to_string()),
+        ("n_cells", config.n_cells().to_string()),
         ("final_state_sha256", run.final_state_sha256.clone()),
     ]
 }

@@ -79,7 +79,7 @@ impl Experiment for Movie {
         let c = run(s);
         format!(
             "the fig1a/b run ({} cells, t_end = {}) with a frame every {}",
-            c.lattice[0] * c.lattice[1],
+            c.n_cells(),
             c.t_end,
             c.snapshot_every
         )

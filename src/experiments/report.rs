@@ -58,7 +58,7 @@ pub fn differs_from_paper(exp: &dyn Experiment) -> String {
     }
     let shape = |scale: Scale| {
         let plan = exp.runs(scale, None);
-        let mut cells: Vec<usize> = plan.iter().map(|c| c.lattice[0] * c.lattice[1]).collect();
+        let mut cells: Vec<usize> = plan.iter().map(RunConfig::n_cells).collect();
         cells.sort_unstable();
         cells.dedup();
         let mut t_end: Vec<f64> = plan.iter().map(|c| c.t_end).collect();

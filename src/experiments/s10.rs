@@ -276,7 +276,7 @@ impl Experiment for T1Thresholds {
             zeta_contractile: c.zeta_contractile,
             replicate,
             seed: c.seed,
-            n_cells: c.lattice[0] * c.lattice[1],
+            n_cells: c.n_cells(),
             t_end: c.t_end,
             si_start: f64::NAN,
             si_end: f64::NAN,

@@ -372,7 +372,7 @@ impl Experiment for PairApart {
             polar_alpha: c.polar_alpha,
             replicate: replicate_of(c),
             seed: c.seed,
-            n_cells: c.lattice[0] * c.lattice[1],
+            n_cells: c.n_cells(),
             separated_at: run
                 .samples
                 .iter()

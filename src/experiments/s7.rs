@@ -94,7 +94,7 @@ impl Start {
     /// that the disk (the second population) is the extensile one.
     fn run(self, s: Scale, replicate: usize) -> RunConfig {
         let fig1 = fig1::sweep_over(s, None, vec![SHOWCASE]).run(SHOWCASE, replicate);
-        let half = fig1.lattice[0] * fig1.lattice[1] / 2;
+        let half = fig1.n_cells() / 2;
         let (initial, cluster_cells, (ze, zc)) = match self {
             Start::Mixed => return fig1,
             Start::Stripes => (Initial::Stripes, fig1.cluster_cells, SHOWCASE),
@@ -210,7 +210,7 @@ impl Experiment for PassiveEnergy {
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         let per = plan.len() / STARTS.len();
         let c = run.config();
-        let n_cells = c.lattice[0] * c.lattice[1];
+        let n_cells = c.n_cells();
         let rows: Vec<EnergyRow> = run
             .samples
             .iter()

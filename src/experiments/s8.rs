@@ -139,7 +139,7 @@ impl Experiment for AreaElasticity {
             k_area: c.k_area,
             replicate: replicate_index(plan, index),
             seed: c.seed,
-            n_cells: c.lattice[0] * c.lattice[1],
+            n_cells: c.n_cells(),
             t_end: c.t_end,
             si_end: at_end(&|s| s.si),
             area_extensile: e,

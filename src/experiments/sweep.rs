@@ -114,7 +114,7 @@ impl MixtureRow {
             zeta_contractile: c.zeta_contractile,
             replicate,
             seed: c.seed,
-            n_cells: c.lattice[0] * c.lattice[1],
+            n_cells: c.n_cells(),
             t_end: horizon,
             si_start: run.samples[0].si,
             si_end: end.value,

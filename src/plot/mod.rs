@@ -212,7 +212,6 @@ fn draw_line_plot<DB: DrawingBackend>(
     } else {
         plot
     };
-    let label = move |v: f64| if log { log_tick(v) } else { tick(v) };
     let xs = plot
         .series
         .iter()
@@ -234,13 +233,13 @@ fn draw_line_plot<DB: DrawingBackend>(
         .y_label_area_size(60)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| err(&e))?;
-    let (x_label, y_label) = (|x: &f64| label(*x), |y: &f64| label(*y));
+    let label = |v: &f64| tick(*v);
     let mut mesh = chart.configure_mesh();
     mesh.x_desc(plot.x_label.as_str())
         .y_desc(plot.y_label.as_str())
         .axis_desc_style(("sans-serif", 18))
-        .x_label_formatter(&x_label)
-        .y_label_formatter(&y_label)
+        .x_label_formatter(&label)
+        .y_label_formatter(&label)
         .light_line_style(WHITE.mix(0.0));
     if log {
         // Decades (and 2, 5 within a short range), drawn below, not plotters' linear

@@ -149,6 +149,11 @@ impl RunConfig {
         }
     }
 
+    /// The tissue's number of cells.
+    pub fn n_cells(&self) -> usize {
+        self.lattice[0] * self.lattice[1]
+    }
+
     /// Total number of steps.
     pub fn total_steps(&self) -> u64 {
         (self.t_end / self.dt).round() as u64

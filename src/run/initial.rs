@@ -64,7 +64,7 @@ impl PolarAngle {
 
 /// The checks of the initial condition's keys that need no tissue.
 pub(super) fn validate(c: &RunConfig) -> Result<()> {
-    let cells = c.lattice[0] * c.lattice[1];
+    let cells = c.n_cells();
     if c.initial == Initial::Cluster && !(1..cells).contains(&c.cluster_cells) {
         return Err(Error::invalid(
             "cluster_cells",

@@ -80,11 +80,6 @@ impl<L: Lanes> Junctions<L> {
     }
 }
 
-/// Walks the rings of a batch of cells (`sides` = the most sides among them): fills
-/// `junctions`, appends each junction [from, to] with from < to that is shorter than
-/// `short` to `short_out`, and returns the shapes. With `WRAP` the junction vectors
-/// are minimum images; without, raw differences, which are the same bits for cells
-/// that do not cross the box edge.
 /// The minimum image of a difference d along an axis of length l (h = l/2, mh = −l/2).
 /// A function, not a closure, so that it is surely inlined into the kernel it runs in.
 #[inline(always)]
@@ -92,6 +87,11 @@ fn minimum_image<L: Lanes>(d: L, l: L, h: L, mh: L) -> L {
     L::select(L::gt(d, h), d - l, L::select(L::lt(d, mh), d + l, d))
 }
 
+/// Walks the rings of a batch of cells (`sides` = the most sides among them): fills
+/// `junctions`, appends each junction [from, to] with from < to that is shorter than
+/// `short` to `short_out`, and returns the shapes. With `WRAP` the junction vectors
+/// are minimum images; without, raw differences, which are the same bits for cells
+/// that do not cross the box edge.
 #[inline(always)]
 pub(crate) fn trace_cells<L: Lanes, const WRAP: bool>(
     bbox: &PeriodicBox,
