@@ -20,7 +20,8 @@ mod tissue;
 pub use error::{Error, Result};
 pub use experiments::{
     find as find_experiment, make_figures, registry, rejudge_committed, verdict_lines, verdict_snapshot,
-    verify_committed, Claim, ClaimPart, ClaimsFile, Experiment, FigureOptions, RunRef, Scale, Table, Verdict,
+    verify_committed, Claim, ClaimPart, ClaimsFile, Experiment, FigureOptions, Resimulate, RunRef, Scale, Table,
+    Verdict,
 };
 pub use forces::elastic::Elastic;
 pub use forces::{compute_forces, ForceBuffers, ForceTerms};

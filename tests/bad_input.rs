@@ -157,6 +157,18 @@ fn cases() -> Vec<Case> {
             &["figure", "fig1d", "--scale", "huge"],
             Usage("invalid value 'huge'"),
         ),
+        case(
+            "an experiment with no check at the check scale",
+            &[],
+            &["figure", "s1", "--scale", "larger", "--cache", "@/c", "--out", "@/o"],
+            Usage("s1 has no runs at scale larger: no check: it judges no claim"),
+        ),
+        case(
+            "verify a check not declared",
+            &[],
+            &["verify", "s10", "--scale", "larger"],
+            Usage("s10 has no runs at scale larger"),
+        ),
         case("unknown command", &[], &["simulat"], Usage("unrecognized subcommand")),
         case(
             "unknown flag",

@@ -3,7 +3,7 @@
 //! committed reduced-scale figures: their claims judged from their tables (snapshot in
 //! `expected/claims-reduced.snap`) and a sample of their runs re-simulated bit for bit.
 
-use cellsort::{make_figures, registry, verdict_lines, verify_committed, Experiment, FigureOptions, Scale};
+use cellsort::{make_figures, registry, verdict_lines, verify_committed, Experiment, FigureOptions, Resimulate, Scale};
 use std::path::{Path, PathBuf};
 
 fn scratch(name: &str) -> PathBuf {
@@ -27,7 +27,7 @@ fn options(scale: Scale, dir: &Path) -> FigureOptions {
 
 /// The error `verify_committed` gives for one experiment's files in `dir` at smoke scale.
 fn verify_error(exp: &dyn Experiment, dir: &Path) -> String {
-    match verify_committed(&[exp], Scale::Smoke, dir, 2, false) {
+    match verify_committed(&[exp], Scale::Smoke, dir, 2, false, Resimulate::SpotChecks) {
         Ok(_) => panic!("{}: verify accepted tampered files", exp.name()),
         Err(e) => e.to_string(),
     }
@@ -66,7 +66,7 @@ fn every_experiment_runs_at_smoke_scale_and_its_files_verify() {
         again.iter().map(|f| &f.runs).collect::<Vec<_>>()
     );
     // The files verify: same runs, same claims, spot checks re-simulated bit for bit.
-    let (verified, rerun) = verify_committed(&all, Scale::Smoke, &opts.out, 2, false).unwrap();
+    let (verified, rerun) = verify_committed(&all, Scale::Smoke, &opts.out, 2, false, Resimulate::SpotChecks).unwrap();
     assert_eq!(verdict_lines(&verified), verdict_lines(&files));
     assert!(rerun >= 3, "{rerun} runs re-simulated");
     let _ = std::fs::remove_dir_all(&dir);
@@ -144,7 +144,7 @@ fn verify_catches_tables_claims_and_runs_that_are_not_the_codes() {
     make_figures(&[fig], &more).unwrap();
     assert!(verify_error(fig, &opts.out).contains("--seeds 4"));
     restore();
-    verify_committed(&[fig], Scale::Smoke, &opts.out, 2, false).unwrap();
+    verify_committed(&[fig], Scale::Smoke, &opts.out, 2, false, Resimulate::SpotChecks).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -174,12 +174,33 @@ fn a_corrupted_cache_entry_is_rerun_not_used() {
 #[test]
 fn committed_reduced_figures_verify_and_their_verdicts_are_the_snapshot() {
     let figures = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures");
-    let (files, rerun) =
-        verify_committed(&registry(), Scale::Reduced, &figures, 2, false).unwrap_or_else(|e| panic!("{e}"));
+    let (files, rerun) = verify_committed(&registry(), Scale::Reduced, &figures, 2, false, Resimulate::SpotChecks)
+        .unwrap_or_else(|e| panic!("{e}"));
     assert!(rerun >= 4, "{rerun} runs re-simulated");
     let report = verdict_lines(&files).join("\n");
     insta::with_settings!({ snapshot_path => "../expected", prepend_module_to_snapshot => false }, {
         insta::assert_snapshot!("claims-reduced", report);
+    });
+}
+
+/// The committed checks (`figures/checks/`, the check scale `larger`: 1024-cell runs)
+/// are judged here from their tables, their plans and rows proved to be the current
+/// code's without simulating (a spot check at 1024 cells takes minutes: `cellsort verify
+/// --scale larger` runs them); their verdicts are the snapshot.
+#[test]
+fn committed_checks_verify_without_resimulating_and_their_verdicts_are_the_snapshot() {
+    let checks = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures/checks");
+    let declared: Vec<&dyn Experiment> = registry()
+        .into_iter()
+        .filter(|e| !e.runs(Scale::Larger, None).is_empty())
+        .collect();
+    assert!(declared.len() >= 5, "{} checks declared", declared.len());
+    let (files, rerun) = verify_committed(&declared, Scale::Larger, &checks, 2, false, Resimulate::Nothing)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(rerun, 0);
+    let report = verdict_lines(&files).join("\n");
+    insta::with_settings!({ snapshot_path => "../expected", prepend_module_to_snapshot => false }, {
+        insta::assert_snapshot!("claims-larger", report);
     });
 }
 

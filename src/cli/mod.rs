@@ -220,7 +220,7 @@ struct PlanArgs {
 impl PlanArgs {
     /// The experiments' names, their distinct runs at `scale` and the cache.
     fn resolve(&self, scale: Scale) -> Result<(Vec<String>, Vec<RunConfig>, PathBuf)> {
-        let chosen = chosen(&self.name)?;
+        let chosen = chosen(&self.name, scale)?;
         if self.seeds == Some(0) {
             return Err(Error::invalid("--seeds", "must be at least 1"));
         }
@@ -236,7 +236,8 @@ impl PlanArgs {
 
 #[derive(Debug, clap::Args)]
 struct FigureArgs {
-    /// smoke (seconds, plumbing only), reduced (claims judged; CPU-hours: `cellsort list`), full (the paper's).
+    /// smoke (seconds, plumbing only), reduced (claims judged; CPU-hours: `cellsort list`), full (the paper's),
+    /// larger (the reduced scale's check: the paper's 32 × 32 tissue at the reduced t_end, seeds of its own).
     #[arg(long, value_enum, default_value_t = Scale::Reduced)]
     scale: Scale,
     /// Repeats per parameter point (default: the experiment's, per scale).
@@ -245,9 +246,10 @@ struct FigureArgs {
     /// Simulations run in parallel [default: the number of cores].
     #[arg(long)]
     jobs: Option<usize>,
-    /// Where the figure files go [default: figures/ at the reduced scale with the
-    /// experiments' own replicates, the committed record; else figures/smoke/,
-    /// figures/full/ or figures/SCALE-seeds-K/, so that they never replace it]. A
+    /// Where the figure files go [default: figures/ at the reduced scale and
+    /// figures/checks/ at larger, with the experiments' own replicates, the committed
+    /// record; else figures/smoke/, figures/full/ or figures/SCALE-seeds-K/, so that
+    /// they never replace it]. A
     /// directory given here that already holds figure results is refused unless
     /// --replace.
     #[arg(long)]
@@ -419,10 +421,13 @@ fn dispatch(cli: Cli) -> Result<()> {
                 Some(docs) => Some((docs.join("CLAIMS.md"), experiments::claims_document(&figures)?)),
                 None => None,
             };
-            let path = figures.join("README.md");
-            run::write_atomic(&path, page.as_bytes())?;
-            eprintln!("wrote {}", path.display());
-            if let Some((path, text)) = document {
+            let checks = figures.join("checks");
+            let checks = match checks.is_dir() {
+                true => Some((checks.join("README.md"), experiments::checks_page(&figures)?)),
+                false => None,
+            };
+            let pages = [Some((figures.join("README.md"), page)), document, checks];
+            for (path, text) in pages.into_iter().flatten() {
                 run::write_atomic(&path, text.as_bytes())?;
                 eprintln!("wrote {}", path.display());
             }
@@ -430,7 +435,8 @@ fn dispatch(cli: Cli) -> Result<()> {
         }
         Command::Rejudge { committed } => {
             let figures = committed.figures();
-            let files = experiments::rejudge_committed(&chosen(&committed.name)?, committed.scale, &figures)?;
+            let files =
+                experiments::rejudge_committed(&chosen(&committed.name, committed.scale)?, committed.scale, &figures)?;
             print!("{}", experiments::claims_table(&files));
             eprintln!(
                 "rejudged {} figure(s) in {} from their tables; no run simulated",
@@ -520,7 +526,7 @@ fn dispatch(cli: Cli) -> Result<()> {
 }
 
 fn figure(name: &str, opts: FigureOptions) -> Result<()> {
-    let chosen = chosen(name)?;
+    let chosen = chosen(name, opts.scale)?;
     let start = Instant::now();
     let files = experiments::make_figures(&chosen, &opts)?;
     print!("{}", experiments::claims_table(&files));
@@ -540,9 +546,9 @@ fn validate(opts: FigureOptions, expected: Option<PathBuf>, update: bool) -> Res
     eprintln!(
         "validate re-makes every experiment at scale {} ({} from an empty cache; cached runs are reused)",
         opts.scale.name(),
-        experiments::plan_cost(&experiments::registry(), opts.scale)
+        experiments::plan_cost(&chosen("all", opts.scale)?, opts.scale)
     );
-    let files = experiments::make_figures(&experiments::registry(), &opts)?;
+    let files = experiments::make_figures(&chosen("all", opts.scale)?, &opts)?;
     print!("{}", experiments::claims_table(&files));
     let now = experiments::verdict_lines(&files);
     if update {
@@ -568,21 +574,37 @@ fn validate(opts: FigureOptions, expected: Option<PathBuf>, update: bool) -> Res
     })
 }
 
-/// Where figures go by default: `figures/` at the reduced scale (the committed record),
-/// `figures/SCALE/` at the others, so that they never replace it.
+/// Where figures go by default: `figures/` at the reduced scale and `figures/checks/` at
+/// its check `larger` (the committed record), `figures/SCALE/` at the others, so that
+/// they never replace it.
 fn default_figures(scale: Scale) -> PathBuf {
     match scale {
         Scale::Reduced => PathBuf::from("figures"),
+        Scale::Larger => PathBuf::from("figures").join("checks"),
         other => PathBuf::from("figures").join(other.name()),
     }
 }
 
-fn chosen(name: &str) -> Result<Vec<&'static dyn experiments::Experiment>> {
-    Ok(if name == "all" {
-        experiments::registry()
-    } else {
-        vec![experiments::find(name)?]
-    })
+/// The experiments `name` means at `scale`: one, or with `all` every one that asks for
+/// runs there (at the check scale `larger`, only those whose check is declared; naming
+/// one that is not is an error saying so).
+fn chosen(name: &str, scale: Scale) -> Result<Vec<&'static dyn experiments::Experiment>> {
+    let has_runs = |e: &&dyn experiments::Experiment| !e.runs(scale, None).is_empty();
+    if name == "all" {
+        return Ok(experiments::registry().into_iter().filter(has_runs).collect());
+    }
+    let e = experiments::find(name)?;
+    if !has_runs(&e) {
+        return Err(Error::invalid(
+            "experiment",
+            format!(
+                "{name} has no runs at scale {}: {} (see `cellsort list`)",
+                scale.name(),
+                e.scale_note(scale)
+            ),
+        ));
+    }
+    Ok(vec![e])
 }
 
 fn jobs_or_cores(jobs: Option<usize>) -> Result<usize> {
@@ -596,7 +618,7 @@ fn jobs_or_cores(jobs: Option<usize>) -> Result<usize> {
 
 fn submit(plan: &PlanArgs, scale: Scale, opts: &slurm::SlurmOptions, dry_run: bool) -> Result<()> {
     let (names, runs, cache) = plan.resolve(scale)?;
-    let dir = slurm::write_job(&plan.name, names, (scale, plan.seeds), &runs, &cache, opts)?;
+    let dir = slurm::write_job(&plan.name, names, (scale.name(), plan.seeds), &runs, &cache, opts)?;
     let script = dir.join("job.sbatch");
     let follow = experiments::plan_command(
         "status",
@@ -630,9 +652,16 @@ fn submit(plan: &PlanArgs, scale: Scale, opts: &slurm::SlurmOptions, dry_run: bo
 }
 
 fn verify(name: &str, scale: Scale, figures: &std::path::Path, jobs: Option<usize>) -> Result<()> {
-    let chosen = chosen(name)?;
+    let chosen = chosen(name, scale)?;
     let start = Instant::now();
-    let (files, rerun) = experiments::verify_committed(&chosen, scale, figures, jobs_or_cores(jobs)?, true)?;
+    let (files, rerun) = experiments::verify_committed(
+        &chosen,
+        scale,
+        figures,
+        jobs_or_cores(jobs)?,
+        true,
+        experiments::Resimulate::SpotChecks,
+    )?;
     print!("{}", experiments::claims_table(&files));
     eprintln!(
         "verified {} experiment(s) in {}: runs and claims are the current code's, and {rerun} runs re-simulated gave the committed rows and final states bit for bit ({:.1} s)",
@@ -710,6 +739,8 @@ mod tests {
         assert_eq!(out(Scale::Reduced, None), PathBuf::from("figures"));
         assert_eq!(out(Scale::Reduced, Some(3)), PathBuf::from("figures/reduced-seeds-3"));
         assert_eq!(out(Scale::Smoke, None), PathBuf::from("figures/smoke"));
+        assert_eq!(out(Scale::Larger, None), PathBuf::from("figures/checks"));
+        assert_eq!(out(Scale::Larger, Some(5)), PathBuf::from("figures/larger-seeds-5"));
         assert_eq!(out(Scale::Full, Some(2)), PathBuf::from("figures/full-seeds-2"));
     }
 

@@ -61,7 +61,7 @@
 
 use super::curves::mean_and_error;
 use super::paper::{ClaimText, Quote};
-use super::scales::{PerScale, RunScale};
+use super::scales::{PerScale, RunScale, LARGER_NOTE, LARGER_REPLICATES, NO_CLAIM_NO_CHECK};
 use super::snapshot::{cell_rows, tissue_of};
 use super::stats::{at_least, final_window, interior_maximum, non_decreasing, within, Point};
 use super::sweep::{curve, distinct, mixture_rows, replicate_index, MixtureRow, MixtureSweep, FINAL_WINDOW};
@@ -95,6 +95,14 @@ pub(super) const REDUCED_REPLICATES: usize = 5;
 /// 95 % interval of its mean is about ±0.018 wide, well inside "≈ 0.5" (±0.05).
 pub(super) const SHOWCASE_REPLICATES: usize = 10;
 
+const REDUCED: RunScale = RunScale {
+    lattice: [16, 16],
+    t_end: REDUCED_T_END,
+    sample_every: 250.0,
+    replicates: REDUCED_REPLICATES,
+    first_replicate: 0,
+};
+
 const SCALES: PerScale<Fig1Scale> = PerScale {
     smoke: Fig1Scale {
         run: RunScale {
@@ -102,18 +110,14 @@ const SCALES: PerScale<Fig1Scale> = PerScale {
             t_end: 50.0,
             sample_every: 10.0,
             replicates: 3,
+            first_replicate: 0,
         },
         showcase_replicates: 3,
         zeta_extensile: &[0.0, 0.1],
         zeta_contractile: &[0.0, -0.4],
     },
     reduced: Fig1Scale {
-        run: RunScale {
-            lattice: [16, 16],
-            t_end: REDUCED_T_END,
-            sample_every: 250.0,
-            replicates: REDUCED_REPLICATES,
-        },
+        run: REDUCED,
         showcase_replicates: SHOWCASE_REPLICATES,
         zeta_extensile: PAPER_ZETA_E,
         zeta_contractile: PAPER_ZETA_C,
@@ -124,10 +128,19 @@ const SCALES: PerScale<Fig1Scale> = PerScale {
             t_end: 6e5,
             sample_every: 2000.0,
             replicates: REDUCED_REPLICATES,
+            first_replicate: 0,
         },
         showcase_replicates: SHOWCASE_REPLICATES,
         zeta_extensile: PAPER_ZETA_E,
         zeta_contractile: PAPER_ZETA_C,
+    },
+    // Claim 1's point only (fig1c; its runs are s8's at k_A = 1 too): the scale study
+    // fig1-scale is claims 2 and 3's check, on larger and longer runs.
+    larger: Fig1Scale {
+        run: REDUCED.larger(),
+        showcase_replicates: LARGER_REPLICATES,
+        zeta_extensile: &[],
+        zeta_contractile: &[],
     },
 };
 
@@ -146,6 +159,7 @@ pub(super) fn sweep_over(s: Scale, seeds: Option<usize>, points: Vec<(f64, f64)>
         base: p.run.config(),
         points,
         replicates: p.run.replicates(seeds),
+        first_replicate: p.run.first_replicate,
     }
 }
 
@@ -165,7 +179,12 @@ pub(super) fn showcase_check(s: Scale, plan: &[RunConfig]) -> Vec<usize> {
     let probe = sweep(s, None).run(SHOWCASE, 0);
     plan.iter().position(|c| *c == probe).into_iter().collect()
 }
-/// "≈ 0.5": a random mixture's SI lies within this of 0.5.
+/// The project's one tolerance on SI, with which it reads the paper's "≈ 0.5" (a random
+/// mixture's SI lies within this of 0.5), "no sorting" (claim 3: a rise within ± this),
+/// "approximately the same" (claim 12, s8) and "remains similar" (claim 6, s2): a tenth
+/// of the way from a random mix (0.5) to full separation (1), twice one run's
+/// seed-to-seed spread of SI at t_end (about 0.025). Fixed before any of those
+/// comparisons was judged.
 pub(super) const MIXED_BAND: f64 = 0.05;
 /// δ of "better (or equal)": the smallest decline of SI at t_end per step of a curve
 /// that would matter. Fixed before the rule's verdicts were looked at: over Fig. 1's
@@ -178,20 +197,26 @@ pub(super) const SI_DECLINE_THAT_MATTERS: f64 = 0.01;
 pub(super) const WELL_ABOVE: f64 = 0.15;
 
 fn note(s: Scale) -> String {
+    let why = match s {
+        Scale::Full => "the paper's sizes and times",
+        Scale::Reduced => {
+            "1/4 the cells, 1/20 the time; the scale study fig1-scale shows the ranking of the points has settled by then"
+        }
+        Scale::Smoke => "plumbing only",
+        Scale::Larger => {
+            return "no larger runs of the grid: the scale study fig1-scale is claims 2 and 3's check, on larger and \
+                    longer runs"
+                .into()
+        }
+    };
     let p = scale(s);
-    let cells = p.run.cells();
     format!(
-        "{} cells, t_end = {}, {} × {} (ζe, ζc) grid, {} replicates per point{}",
-        cells,
+        "{} cells, t_end = {}, {} × {} (ζe, ζc) grid, {} replicates per point — {why}",
+        p.run.cells(),
         p.run.t_end,
         p.zeta_extensile.len(),
         p.zeta_contractile.len(),
         p.run.replicates,
-        match s {
-            Scale::Full => " — the paper's sizes and times",
-            Scale::Reduced => " — 1/4 the cells, 1/20 the time; the scale study fig1-scale shows the ranking of the points has settled by then",
-            Scale::Smoke => " — plumbing only",
-        }
     )
 }
 
@@ -219,6 +244,9 @@ impl Experiment for Snapshot {
         self.caption
     }
     fn scale_note(&self, s: Scale) -> String {
+        if s == Scale::Larger {
+            return NO_CLAIM_NO_CHECK.into();
+        }
         let p = scale(s);
         format!(
             "replicate 0 of the (ζe, ζc) = (0.1, −0.4) point of fig1d: {} cells, t_end = {}",
@@ -227,6 +255,9 @@ impl Experiment for Snapshot {
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+        if s == Scale::Larger {
+            return Vec::new();
+        }
         vec![sweep(s, seeds).run(SHOWCASE, 0)]
     }
     fn rows(&self, _: Scale, _: &[RunConfig], _: usize, run: &RunData) -> Result<Table> {
@@ -290,12 +321,16 @@ impl Experiment for SiTrace {
     }
     fn scale_note(&self, s: Scale) -> String {
         let p = scale(s);
+        let shared = if s == Scale::Larger {
+            LARGER_NOTE.to_string()
+        } else {
+            format!("the first {} are the grid's", p.run.replicates)
+        };
         format!(
-            "{} replicates of the (ζe, ζc) = (0.1, −0.4) point of fig1d ({} cells, t_end = {}; the first {} are the grid's); replicate 0 is the fig1a/b run",
+            "{} replicates of the (ζe, ζc) = (0.1, −0.4) point of fig1d ({} cells, t_end = {}; {shared}); replicate 0 is the fig1a/b run",
             p.showcase_replicates,
             p.run.cells(),
             p.run.t_end,
-            p.run.replicates
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {

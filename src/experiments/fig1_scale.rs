@@ -46,7 +46,8 @@ struct StudyScale {
 fn scale(s: Scale) -> StudyScale {
     match s {
         // The study is defined against the reduced scale; at full scale it is the same.
-        Scale::Reduced | Scale::Full => StudyScale {
+        // (It is itself a check: at `larger` it asks for no runs.)
+        Scale::Reduced | Scale::Full | Scale::Larger => StudyScale {
             replicates: 3,
             longer_lattice: [16, 16],
             longer_t_end: 5e4,
@@ -88,6 +89,7 @@ fn study_sweep(s: Scale, lattice: [usize; 2], t_end: f64, points: Vec<(f64, f64)
         base: RunConfig { lattice, t_end, ..base },
         points,
         replicates: scale(s).replicates,
+        first_replicate: 0,
     }
 }
 
@@ -240,6 +242,9 @@ impl Experiment for ScaleStudy {
         "scale study: claims 1–3 judged on longer and larger runs than the reduced scale's (beyond the paper)"
     }
     fn scale_note(&self, s: Scale) -> String {
+        if s == Scale::Larger {
+            return "none: the study is itself the check of claims 1–3 on larger and longer runs".into();
+        }
         let p = scale(s);
         let n = |l: [usize; 2]| l[0] * l[1];
         format!(
@@ -259,6 +264,9 @@ impl Experiment for ScaleStudy {
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+        if s == Scale::Larger {
+            return Vec::new();
+        }
         let mut arms = [reduced(s), longer(s), larger(s)];
         if let Some(k) = seeds {
             arms.iter_mut().for_each(|sw| sw.replicates = k);

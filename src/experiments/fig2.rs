@@ -29,7 +29,7 @@
 
 use super::curves::{mean_and_error, mean_trace, traces_of, Trace};
 use super::paper::{ClaimText, Quote};
-use super::scales::{PerScale, RunScale};
+use super::scales::{PerScale, RunScale, LARGER_NOTE};
 use super::stats::{at_least, exceeds, least_squares_slope, mean, within, Point};
 use super::sweep::replicate_seed;
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
@@ -62,6 +62,14 @@ pub(super) const TISSUES: [(&str, Initial); 3] = [
     ("mixture", Initial::Mixture),
 ];
 
+const REDUCED: RunScale = RunScale {
+    lattice: [16, 16],
+    t_end: 3e4,
+    sample_every: 250.0,
+    replicates: 5,
+    first_replicate: 0,
+};
+
 /// The tissues' runs at each scale.
 const SCALES: PerScale<RunScale> = PerScale {
     smoke: RunScale {
@@ -69,18 +77,21 @@ const SCALES: PerScale<RunScale> = PerScale {
         t_end: 50.0,
         sample_every: 5.0,
         replicates: 3,
+        first_replicate: 0,
     },
-    reduced: RunScale {
-        lattice: [16, 16],
-        t_end: 3e4,
-        sample_every: 250.0,
-        replicates: 5,
-    },
+    reduced: REDUCED,
     full: RunScale {
         lattice: [32, 32],
         t_end: 6e5,
         sample_every: 1000.0,
         replicates: 5,
+        first_replicate: 0,
+    },
+    // 5 replicates, as at the reduced scale: with 3 the slope's interval is too wide to
+    // pass at either size (module doc).
+    larger: RunScale {
+        replicates: 5,
+        ..REDUCED.larger()
     },
 };
 
@@ -104,7 +115,7 @@ pub(super) fn run(s: Scale, tissue: usize, replicate: usize) -> RunConfig {
         initial,
         zeta_extensile: ZETA_E,
         zeta_contractile: ZETA_C,
-        seed: replicate_seed(FAMILY, name, replicate),
+        seed: replicate_seed(FAMILY, name, p.first_replicate + replicate),
         ..p.config()
     }
 }
@@ -316,6 +327,7 @@ impl Experiment for Motility {
                  and on 1024-cell runs (module doc)"
             }
             Scale::Smoke => "plumbing only",
+            Scale::Larger => LARGER_NOTE,
         };
         format!(
             "{} cells, t_end = {}, MSD from t0 = {}, {} replicates of each of the pure extensile, pure contractile \

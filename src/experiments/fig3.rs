@@ -40,6 +40,7 @@
 use super::cluster::{cluster_rows, final_curve, size_plot, traces, ClusterRow};
 use super::curves::{mean_series, point, Trace};
 use super::paper::{ClaimText, Quote};
+use super::scales::{LARGER_FIRST_REPLICATE, LARGER_REPLICATES};
 use super::snapshot::{cell_rows, cluster_panel, tissue_of};
 use super::stats::{exceeds, rising};
 use super::sweep::{distinct, MixtureSweep};
@@ -79,6 +80,8 @@ struct Fig3Scale {
     t_end_curves: f64,
     sample_every: f64,
     replicates: usize,
+    /// The seed index of replicate 0 (`RunScale::first_replicate`).
+    first_replicate: usize,
 }
 
 fn scale(s: Scale) -> Fig3Scale {
@@ -90,6 +93,7 @@ fn scale(s: Scale) -> Fig3Scale {
             t_end_curves: 1e5,
             sample_every: 500.0,
             replicates: 10,
+            first_replicate: 0,
         },
         Scale::Reduced => Fig3Scale {
             lattice: [16, 16],
@@ -98,6 +102,18 @@ fn scale(s: Scale) -> Fig3Scale {
             t_end_curves: 5e4,
             sample_every: 500.0,
             replicates: 4,
+            first_replicate: 0,
+        },
+        // Declared, not run yet (the experiments ask for nothing at `larger`): fig3b's
+        // and fig3c's curves at 1024 cells, about 2 CPU-hours.
+        Scale::Larger => Fig3Scale {
+            lattice: [32, 32],
+            snapshot_lattice: [32, 32],
+            t_end: 5e4,
+            t_end_curves: 5e4,
+            sample_every: 500.0,
+            replicates: LARGER_REPLICATES,
+            first_replicate: LARGER_FIRST_REPLICATE,
         },
         Scale::Smoke => Fig3Scale {
             lattice: [12, 12],
@@ -106,6 +122,7 @@ fn scale(s: Scale) -> Fig3Scale {
             t_end_curves: 20.0,
             sample_every: 5.0,
             replicates: 3,
+            first_replicate: 0,
         },
     }
 }
@@ -125,6 +142,7 @@ fn sweep(s: Scale, seeds: Option<usize>, lattice: [usize; 2], t_end: f64, points
         },
         points,
         replicates: seeds.unwrap_or(p.replicates),
+        first_replicate: p.first_replicate,
     }
 }
 
@@ -210,6 +228,7 @@ fn why(s: Scale) -> &'static str {
              and the map to 10⁵); the README's section on Fig. 3 measures that 1024-cell runs judge claim 5 alike"
         }
         Scale::Smoke => "plumbing only",
+        Scale::Larger => "not run yet: about 2 CPU-hours",
     }
 }
 
@@ -237,6 +256,9 @@ impl Experiment for Snapshots {
         )
     }
     fn runs(&self, s: Scale, _: Option<usize>) -> Vec<RunConfig> {
+        if s == Scale::Larger {
+            return Vec::new();
+        }
         let p = scale(s);
         let sw = sweep(s, None, p.snapshot_lattice, p.t_end, SNAPSHOTS.to_vec());
         SNAPSHOTS.iter().map(|&p| sw.run(p, 0)).collect()
@@ -309,6 +331,9 @@ impl Experiment for Curves {
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+        if s == Scale::Larger {
+            return Vec::new();
+        }
         let mut plan = curve_runs(s, seeds, self.zeta_e);
         if self.zeta_e == ZETA_E_C {
             plan.extend(curve_runs(s, seeds, ZETA_E_B));
@@ -395,6 +420,9 @@ impl Experiment for Map {
         )
     }
     fn runs(&self, s: Scale, _: Option<usize>) -> Vec<RunConfig> {
+        if s == Scale::Larger {
+            return Vec::new();
+        }
         let p = scale(s);
         let sw = sweep(
             s,

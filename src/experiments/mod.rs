@@ -34,7 +34,7 @@ mod target_shape;
 use crate::error::{Error, Result};
 use crate::jobs::{Cache, RunData};
 use crate::run::{write_atomic, RunConfig};
-pub use report::{claims_document, review_page};
+pub use report::{checks_page, claims_document, review_page};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 pub use table::Table;
@@ -50,16 +50,21 @@ pub enum Scale {
     Reduced,
     /// The paper's sizes, times and repeats (a cluster job).
     Full,
+    /// A check of the reduced scale (`figures/checks/`): the paper's 32 × 32 tissue at the
+    /// reduced t_end, with replicates of its own seeds, on the points that decide each
+    /// claim part — judged by the same rules and set beside the reduced verdicts.
+    Larger,
 }
 
 impl Scale {
-    pub const ALL: [Scale; 3] = [Scale::Smoke, Scale::Reduced, Scale::Full];
+    pub const ALL: [Scale; 4] = [Scale::Smoke, Scale::Reduced, Scale::Full, Scale::Larger];
 
     pub fn name(self) -> &'static str {
         match self {
             Scale::Smoke => "smoke",
             Scale::Reduced => "reduced",
             Scale::Full => "full",
+            Scale::Larger => "larger",
         }
     }
 }
@@ -389,6 +394,10 @@ pub struct ClaimsFile {
     pub claims: Vec<Claim>,
     /// The runs behind the figure, in the order of the table's `run` column.
     pub runs: Vec<RunRef>,
+    /// At the check scale `larger`: the CPU-hours its runs took (the sum of their
+    /// recorded wall times, each run on one core), for the checks page.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cpu_hours: Option<f64>,
 }
 
 impl ClaimsFile {
@@ -472,6 +481,8 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
                     final_state_sha256: r.record.final_state_sha256.clone(),
                 })
                 .collect(),
+            cpu_hours: (opts.scale == Scale::Larger)
+                .then(|| runs.iter().map(|r| r.record.wall_seconds).sum::<f64>() / 3600.0),
         };
         let path = opts.out.join(format!("{}.claims.json", exp.name()));
         write_atomic(
@@ -777,22 +788,38 @@ pub fn rejudge_committed(experiments: &[&dyn Experiment], scale: Scale, dir: &Pa
     Ok(files)
 }
 
+/// How much of a committed figure [`verify_committed`] re-simulates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Resimulate {
+    /// Every experiment's spot-check runs.
+    SpotChecks,
+    /// None: only what can be checked without simulating (the plan, the rows' identity
+    /// columns, the claims from the table) — for the checks' 1024-cell runs in CI, whose
+    /// spot checks take minutes each (`cellsort verify --scale larger` runs them).
+    Nothing,
+}
+
 /// Judges experiments from their committed files in `dir` (made at `scale`) and proves
-/// that those files come from the current code: [`read_committed`]'s checks, then every
-/// experiment's spot-check runs are simulated afresh (in a temporary cache, all at once,
-/// on `jobs` threads) and must give the committed table rows and final state bit for bit.
-/// Returns the committed claims files and the number of runs re-simulated.
+/// that those files come from the current code: [`read_committed`]'s checks, then (with
+/// [`Resimulate::SpotChecks`]) every experiment's spot-check runs are simulated afresh
+/// (in a temporary cache, all at once, on `jobs` threads) and must give the committed
+/// table rows and final state bit for bit. Returns the committed claims files and the
+/// number of runs re-simulated.
 pub fn verify_committed(
     experiments: &[&dyn Experiment],
     scale: Scale,
     dir: &Path,
     jobs: usize,
     progress: bool,
+    resimulate: Resimulate,
 ) -> Result<(Vec<ClaimsFile>, usize)> {
     let committed: Vec<Committed> = experiments
         .iter()
         .map(|e| read_committed(*e, scale, dir))
         .collect::<Result<_>>()?;
+    if resimulate == Resimulate::Nothing {
+        return Ok((committed.into_iter().map(|c| c.file).collect(), 0));
+    }
     let checks: Vec<(usize, usize)> = experiments
         .iter()
         .enumerate()
@@ -911,8 +938,12 @@ mod tests {
     /// A spot check that finds no run re-simulates nothing of its experiment's table.
     #[test]
     fn every_experiment_names_spot_checks_within_its_plan() {
-        for s in [Scale::Smoke, Scale::Reduced, Scale::Full] {
-            for e in registry() {
+        for s in Scale::ALL {
+            // At the check scale an experiment may ask for no runs (no check declared).
+            for e in registry()
+                .into_iter()
+                .filter(|e| s != Scale::Larger || !e.runs(s, None).is_empty())
+            {
                 let plan = e.runs(s, None);
                 let checks = e.spot_checks(s, &plan);
                 assert!(!checks.is_empty(), "{} at {s:?}: no spot check", e.name());
@@ -922,6 +953,27 @@ mod tests {
                     e.name()
                 );
             }
+        }
+    }
+
+    /// A check draws seeds of its own: no run of the `larger` plan has the seed of any
+    /// run at another scale (so none shares a tissue or, at the same size, a trajectory).
+    #[test]
+    fn the_larger_check_shares_no_seed_with_the_other_scales() {
+        let seeds = |s: Scale| -> std::collections::HashSet<u64> {
+            registry()
+                .iter()
+                .flat_map(|e| e.runs(s, None))
+                .map(|c| c.seed)
+                .collect()
+        };
+        let larger = seeds(Scale::Larger);
+        assert!(larger.len() >= 20, "{} seeds", larger.len());
+        for s in [Scale::Smoke, Scale::Reduced, Scale::Full] {
+            assert!(larger.is_disjoint(&seeds(s)), "{s:?}");
+        }
+        for c in distinct_runs(&registry(), Scale::Larger, None) {
+            assert_eq!(c.lattice, [32, 32]);
         }
     }
 
@@ -941,7 +993,7 @@ mod tests {
         };
         let files = make_figures(&[&Scan], &opts).unwrap();
         assert_eq!(files[0].runs.len(), 3);
-        let (_, rerun) = verify_committed(&[&Scan], Scale::Smoke, &opts.out, 2, false).unwrap();
+        let (_, rerun) = verify_committed(&[&Scan], Scale::Smoke, &opts.out, 2, false, Resimulate::SpotChecks).unwrap();
         assert_eq!(rerun, 2, "the default spot checks: the middle and the last run");
         // A committed table that stops after the second stage asks for a third run the
         // claims file lists, but whose rows are not there.
@@ -949,7 +1001,7 @@ mod tests {
         let text = std::fs::read_to_string(&csv).unwrap();
         let kept: Vec<&str> = text.lines().filter(|l| !l.starts_with("2,")).collect();
         std::fs::write(&csv, kept.join("\n") + "\n").unwrap();
-        let e = verify_committed(&[&Scan], Scale::Smoke, &opts.out, 2, false)
+        let e = verify_committed(&[&Scan], Scale::Smoke, &opts.out, 2, false, Resimulate::SpotChecks)
             .unwrap_err()
             .to_string();
         assert!(e.contains("rows of 2 runs, not of each of the 3"), "{e}");

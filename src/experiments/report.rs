@@ -240,7 +240,8 @@ pub fn review_page(dir: &Path) -> Result<String> {
          numbers; [docs/CLAIMS.md](../docs/CLAIMS.md) adds how each rule reads the paper's words and where the \
          figures depart from its captions. `cargo run --release -- verify` proves the committed files come from the \
          current code (it re-judges every claim from its table and re-simulates a sample of the runs, bit for \
-         bit).\n\n{VERDICTS}\n\n{HORIZONS}\n\n## The claims\n\n| claim | verdict | judged in |\n|---|---|---|\n",
+         bit). [checks/README.md](checks/README.md) sets every part's verdict beside its verdict on the paper's \
+         1024-cell tissue (the check scale `larger`), where that check is made.\n\n{VERDICTS}\n\n{HORIZONS}\n\n## The claims\n\n| claim | verdict | judged in |\n|---|---|---|\n",
         tally(Verdict::Pass),
         tally(Verdict::Fail),
         tally(Verdict::Undecided)
@@ -340,6 +341,88 @@ pub fn claims_document(dir: &Path) -> Result<String> {
         s += &claim_section(Page::Document, &files, t);
     }
     s += &format!("\n## The paper's numbers\n\n{}", numbers_table(Page::Document, dir)?);
+    Ok(s)
+}
+
+/// The checks page, `figures/checks/README.md`: every claim part judged both at the
+/// reduced scale (`dir`) and at its check `larger` (`dir/checks`), side by side and
+/// marked where the verdicts differ; the checks made, with their runs and CPU-hours; and
+/// the experiments without a larger check, with why.
+pub fn checks_page(dir: &Path) -> Result<String> {
+    let checks = dir.join("checks");
+    let mut made = Vec::new();
+    let mut not_made = Vec::new();
+    for e in registry() {
+        if e.runs(Scale::Larger, None).is_empty() {
+            not_made.push((e.name(), e.scale_note(Scale::Larger)));
+            continue;
+        }
+        match (read(dir, e.name())?, read(&checks, e.name())?) {
+            (Some(reduced), Some(larger)) => made.push((reduced, larger)),
+            _ => not_made.push((
+                e.name(),
+                format!(
+                    "declared, not made yet: `cargo run --release -- figure {} --scale larger`",
+                    e.name()
+                ),
+            )),
+        }
+    }
+    let mut s = String::from(
+        "# Checks of the reduced scale\n\n\
+         Written by `cargo run --release -- report` from the claims files here and in `..` (do not edit by hand).\n\n\
+         Every claim is judged at the reduced scale (most figures: 256 cells to t = 3×10⁴; the paper: 1024 cells to \
+         6×10⁵). A check judges the same claim parts by the same rules on runs the reduced scale does not have. \
+         **larger**: the paper's 32 × 32 tissue (1024 cells) at the reduced t_end, with replicates of seeds of their \
+         own (replicates 100, 101, … of each point, so no run shares a tissue with the reduced scale's), 3 per point \
+         unless the experiment needs as many as its reduced scale has. A part whose verdict differs between the \
+         scales is a finding, reported with its numbers.\n\n\
+         Make a check with `cargo run --release -- figure NAME --scale larger` (it writes here); \
+         `cargo run --release -- verify NAME --scale larger` proves it comes from the current code (its plan, its \
+         rows' runs and its claims from its table; then it re-simulates its spot-check runs, minutes each at 1024 \
+         cells — CI does all but the re-simulation). The scale study [fig1-scale](../README.md#fig1-scale) is \
+         claims 1–3's check on larger and longer runs.\n\n\
+         ## Verdicts side by side\n\n\
+         | claim | figure | part | reduced | larger | |\n|---|---|---|---|---|---|\n",
+    );
+    for (reduced, larger) in &made {
+        for c in &reduced.claims {
+            let there = larger.claims.iter().find(|l| l.id == c.id);
+            for p in &c.parts {
+                let q = there.and_then(|l| l.parts.iter().find(|q| q.scope == p.scope));
+                let (verdict, same) = match q {
+                    Some(q) => (
+                        format!("{}: {}", badge(q.verdict), cell(&q.numbers)),
+                        if q.verdict == p.verdict { "same" } else { "**differs**" },
+                    ),
+                    None => ("— (not judged)".to_string(), ""),
+                };
+                s += &format!(
+                    "| {} | {} | {} | {}: {} | {verdict} | {same} |\n",
+                    c.id,
+                    reduced.experiment,
+                    cell(&p.scope),
+                    badge(p.verdict),
+                    cell(&p.numbers)
+                );
+            }
+        }
+    }
+    s += "\n## The checks made\n\n| figure | larger | runs | CPU-hours |\n|---|---|---|---|\n";
+    for (_, larger) in &made {
+        s += &format!(
+            "| [{n}]({n}.svg) | {} | {} | {} |\n",
+            cell(&larger.scale_note),
+            larger.runs.len(),
+            larger.cpu_hours.map_or("?".into(), |h| format!("{h:.2}")),
+            n = larger.experiment
+        );
+    }
+    s += "\nCPU-hours: the runs' recorded wall times, each run on one core of the machine that made it (runs \
+          shared between figures are counted in each).\n\n## Not checked here\n\n| figure | why |\n|---|---|\n";
+    for (name, why) in &not_made {
+        s += &format!("| {name} | {} |\n", cell(why));
+    }
     Ok(s)
 }
 

@@ -76,7 +76,8 @@ fn pair_text((threshold, new_length): (f64, f64)) -> String {
 }
 
 /// A run of Fig. 1 or Fig. 2 with the pair's thresholds, under `point`'s seed of its own
-/// (with the figure's own pair, the default, it is the figure's run).
+/// (with the figure's own pair, the default, it is the figure's run); `replicate` counts
+/// from the scale's first (`RunScale::first_replicate`).
 fn with_pair(base: RunConfig, pair: (f64, f64), point: &str, replicate: usize) -> RunConfig {
     if (base.t1_threshold, base.t1_new_length) == pair {
         return base;
@@ -91,7 +92,8 @@ fn with_pair(base: RunConfig, pair: (f64, f64), point: &str, replicate: usize) -
 
 fn mixture_run(s: Scale, pair: (f64, f64), point: (f64, f64), replicate: usize) -> RunConfig {
     let fig1 = fig1::sweep_over(s, None, vec![point]).run(point, replicate);
-    with_pair(fig1, pair, &mixture_point(point.0, point.1), replicate)
+    let first = fig1::scale(s).run.first_replicate;
+    with_pair(fig1, pair, &mixture_point(point.0, point.1), first + replicate)
 }
 
 fn tissue_run(s: Scale, pair: (f64, f64), tissue: usize, replicate: usize) -> RunConfig {
@@ -99,7 +101,7 @@ fn tissue_run(s: Scale, pair: (f64, f64), tissue: usize, replicate: usize) -> Ru
         fig2::run(s, tissue, replicate),
         pair,
         fig2::TISSUES[tissue].0,
-        replicate,
+        fig1::scale(s).run.first_replicate + replicate,
     )
 }
 
@@ -246,10 +248,14 @@ impl Experiment for T1Thresholds {
                 Scale::Full => "the paper's sizes and times",
                 Scale::Reduced => "Fig. 1's and Fig. 2's reduced scale (module doc)",
                 Scale::Smoke => "plumbing only",
+                Scale::Larger => "not run yet: about 5 CPU-hours",
             }
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+        if s == Scale::Larger {
+            return Vec::new();
+        }
         let n = fig1::scale(s).run.replicates(seeds);
         let points = cut_points(s);
         PAIRS

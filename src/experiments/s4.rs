@@ -149,7 +149,11 @@ fn pure_run(s: Scale, zeta: f64, replicate: usize) -> RunConfig {
     }
     RunConfig {
         zeta_extensile: zeta,
-        seed: replicate_seed(FAMILY, &format!("pure extensile zeta_extensile={zeta}"), replicate),
+        seed: replicate_seed(
+            FAMILY,
+            &format!("pure extensile zeta_extensile={zeta}"),
+            fig1::scale(s).run.first_replicate + replicate,
+        ),
         ..fig2
     }
 }
@@ -240,10 +244,14 @@ impl Experiment for SameSign {
                 Scale::Full => "the paper's sizes and times",
                 Scale::Reduced => "Fig. 1's and Fig. 2's reduced scale (module doc)",
                 Scale::Smoke => "plumbing only",
+                Scale::Larger => "not run yet: about 1.8 CPU-hours",
             }
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+        if s == Scale::Larger {
+            return Vec::new();
+        }
         let n = seeds.unwrap_or(replicates(s));
         let mixtures = CURVES.iter().flat_map(|c| {
             varied(s, c)

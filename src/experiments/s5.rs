@@ -22,7 +22,7 @@
 use super::cluster::{cluster_rows, final_curve, size_plot, traces, ClusterRow};
 use super::curves::mean_series;
 use super::paper::{ClaimText, Quote};
-use super::scales::{PerScale, RunScale, CLUSTER_SMOKE};
+use super::scales::{PerScale, RunScale, CLUSTER_SMOKE, LARGER_NOTE};
 use super::snapshot::{cluster_panel, polar_arrows, tissue_of};
 use super::stats::rising;
 use super::sweep::MixtureSweep;
@@ -49,21 +49,26 @@ const ALPHA: f64 = 0.02;
 pub(super) const CLAIM_9: &str =
     "in a passive bulk, a polar contractile cluster holds together better with larger |ζc|";
 
+const REDUCED: RunScale = RunScale {
+    lattice: [16, 16],
+    t_end: 2.5e4,
+    sample_every: 250.0,
+    replicates: 4,
+    first_replicate: 0,
+};
+
 /// The cluster runs at each scale.
 const SCALES: PerScale<RunScale> = PerScale {
     smoke: CLUSTER_SMOKE,
-    reduced: RunScale {
-        lattice: [16, 16],
-        t_end: 2.5e4,
-        sample_every: 250.0,
-        replicates: 4,
-    },
+    reduced: REDUCED,
     full: RunScale {
         lattice: [32, 32],
         t_end: 2.5e4,
         sample_every: 250.0,
         replicates: 10,
+        first_replicate: 0,
     },
+    larger: REDUCED.larger(),
 };
 
 fn scale(s: Scale) -> RunScale {
@@ -81,6 +86,7 @@ fn sweep(s: Scale, seeds: Option<usize>) -> MixtureSweep {
         },
         points: MixtureSweep::grid(&[ZETA_BULK], ZETA_C),
         replicates: p.replicates(seeds),
+        first_replicate: p.first_replicate,
     }
 }
 
@@ -107,6 +113,7 @@ impl Experiment for PolarCluster {
                 Scale::Reduced =>
                     "1/4 the cells, the paper's cluster, α and time (README: the cluster figures at the reduced scale)",
                 Scale::Smoke => "plumbing only",
+                Scale::Larger => LARGER_NOTE,
             }
         )
     }

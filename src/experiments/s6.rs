@@ -75,6 +75,17 @@ struct S6Scale {
     max_alpha: f64,
 }
 
+const REDUCED: S6Scale = S6Scale {
+    run: RunScale {
+        lattice: [16, 16],
+        t_end: 1e4,
+        sample_every: 50.0,
+        replicates: 3,
+        first_replicate: 0,
+    },
+    max_alpha: 1.0,
+};
+
 const SCALES: PerScale<S6Scale> = PerScale {
     smoke: S6Scale {
         run: RunScale {
@@ -82,26 +93,26 @@ const SCALES: PerScale<S6Scale> = PerScale {
             t_end: 10.0,
             sample_every: 1.0,
             replicates: 3,
+            first_replicate: 0,
         },
         max_alpha: 0.02,
     },
-    reduced: S6Scale {
-        run: RunScale {
-            lattice: [16, 16],
-            t_end: 1e4,
-            sample_every: 50.0,
-            replicates: 3,
-        },
-        max_alpha: 1.0,
-    },
+    reduced: REDUCED,
     full: S6Scale {
         run: RunScale {
             lattice: [32, 32],
             t_end: 5e4,
             sample_every: 100.0,
             replicates: 3,
+            first_replicate: 0,
         },
         max_alpha: 1.0,
+    },
+    // Declared, but not run yet (`runs` asks for nothing at `larger`): a scan of
+    // 1024-cell runs, about 5 CPU-hours; claim 10's check is the README's, made run by run.
+    larger: S6Scale {
+        run: REDUCED.run.larger(),
+        ..REDUCED
     },
 };
 
@@ -123,7 +134,7 @@ fn run(s: Scale, zc: f64, alpha: f64, replicate: usize) -> RunConfig {
         } else {
             PolarAngle::Apart
         },
-        seed: replicate_seed(FAMILY, &mixture_point(0.0, zc), replicate),
+        seed: replicate_seed(FAMILY, &mixture_point(0.0, zc), p.first_replicate + replicate),
         stop_when_apart: true,
         ..p.config()
     }
@@ -155,11 +166,12 @@ impl PairRow {
     }
 }
 
-/// The replicate of a run: which seed of its ζc it has (usize::MAX: none of the first
-/// thousand).
-fn replicate_of(c: &RunConfig) -> usize {
+/// The replicate of a run at a scale: which of the scale's seeds of its ζc it has
+/// (usize::MAX: none of the first thousand).
+fn replicate_of(s: Scale, c: &RunConfig) -> usize {
+    let first = scale(s).run.first_replicate;
     (0..1000)
-        .find(|&r| replicate_seed(FAMILY, &mixture_point(0.0, c.zeta_contractile), r) == c.seed)
+        .find(|&r| replicate_seed(FAMILY, &mixture_point(0.0, c.zeta_contractile), first + r) == c.seed)
         .unwrap_or(usize::MAX)
 }
 
@@ -337,11 +349,15 @@ impl Experiment for PairApart {
                 Scale::Full => " — the paper's sizes and times",
                 Scale::Reduced => " — 1/4 the cells, 1/5 the time (README: the cluster figures at the reduced scale)",
                 Scale::Smoke => " — plumbing only",
+                Scale::Larger => " — not run yet: a scan of 1024-cell runs, about 5 CPU-hours",
             }
         )
     }
     /// The snapshot run, then every scan's first step (α = 0).
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+        if s == Scale::Larger {
+            return Vec::new();
+        }
         let n = scale(s).run.replicates(seeds);
         std::iter::once(run(s, SNAPSHOT.1, SNAPSHOT.0, 0))
             .chain(ZETA_C.iter().flat_map(|&zc| (0..n).map(move |r| run(s, zc, 0.0, r))))
@@ -364,13 +380,13 @@ impl Experiment for PairApart {
             })
             .collect()
     }
-    fn rows(&self, _: Scale, _: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, s: Scale, _: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
         Ok(Table::of(&[PairRow {
             role: if index == 0 { "snapshot" } else { "scan" }.into(),
             zeta_contractile: c.zeta_contractile,
             polar_alpha: c.polar_alpha,
-            replicate: replicate_of(c),
+            replicate: replicate_of(s, c),
             seed: c.seed,
             n_cells: c.n_cells(),
             separated_at: run

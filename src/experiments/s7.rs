@@ -39,6 +39,7 @@
 use super::curves::{mean_series, traces_of, Trace};
 use super::fig1::{self, SHOWCASE};
 use super::paper::{ClaimText, Quote};
+use super::scales::LARGER_NOTE;
 use super::snapshot::tissue_of;
 use super::stats::{at_least, exceeds, Point};
 use super::sweep::{mixture_point, replicate_seed, FINAL_WINDOW};
@@ -107,7 +108,7 @@ impl Start {
             cluster_cells,
             zeta_extensile: ze,
             zeta_contractile: zc,
-            seed: replicate_seed(FAMILY, &point, replicate),
+            seed: replicate_seed(FAMILY, &point, fig1::scale(s).run.first_replicate + replicate),
             ..fig1
         }
     }
@@ -116,7 +117,7 @@ impl Start {
 fn replicates(s: Scale) -> usize {
     match s {
         Scale::Full => 20,
-        Scale::Reduced => fig1::scale(s).showcase_replicates,
+        Scale::Reduced | Scale::Larger => fig1::scale(s).showcase_replicates,
         Scale::Smoke => 3,
     }
 }
@@ -197,6 +198,7 @@ impl Experiment for PassiveEnergy {
                 Scale::Full => "the paper's sizes, times and repeats",
                 Scale::Reduced => "Fig. 1's reduced scale (README: passive energy at the reduced scale)",
                 Scale::Smoke => "plumbing only",
+                Scale::Larger => LARGER_NOTE,
             }
         )
     }

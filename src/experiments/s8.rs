@@ -10,15 +10,16 @@
 //!   negated values: the whole-curve trend below zero and no step significantly
 //!   reversed, Holm);
 //! - SI at t_end stays level (stats::level): the change over k_A = 1 … 5 that the
-//!   whole-curve trend gives has its 95 % interval inside ±[`SAME_SI`].
+//!   whole-curve trend gives has its 95 % interval inside ±[`MIXED_BAND`].
 //!
 //! The reduced scale is Fig. 1's: 256 cells (16 × 16), t_end = 3×10⁴, 5 replicates per
 //! k_A (the paper: 1024 cells, 6×10⁵). What the scale changes is measured in the
 //! README's section "Area elasticity at the reduced scale (s8)".
 
 use super::curves::mean_and_error;
-use super::fig1::{self, SHOWCASE};
+use super::fig1::{self, MIXED_BAND, SHOWCASE};
 use super::paper::{ClaimText, Quote};
+use super::scales::{LARGER_NOTE, LARGER_REPLICATES};
 use super::stats::{final_window, level, rising, Point};
 use super::sweep::{distinct, mixture_point, points_of, replicate_index, replicate_seed, FINAL_WINDOW};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
@@ -32,10 +33,6 @@ use std::path::Path;
 const FAMILY: &str = "s8";
 /// The area stiffnesses.
 const K_AREA: &[f64] = &[1.0, 2.0, 3.0, 4.0, 5.0];
-/// "About the same": SI at t_end moves by less than this over the k_A range — the band
-/// within which fig1c calls a mixture's SI "≈ 0.5", a tenth of the way from a random
-/// mixture (0.5) to full separation (1).
-const SAME_SI: f64 = 0.05;
 
 const CLAIM_12: &str = "a larger kA shrinks the area difference between the types but leaves SI about the same";
 
@@ -48,6 +45,11 @@ fn scale(s: Scale) -> S8Scale {
     match s {
         Scale::Full | Scale::Reduced => S8Scale {
             replicates: 5,
+            k_area: K_AREA,
+        },
+        // At k_A = 1 these are fig1c's larger runs.
+        Scale::Larger => S8Scale {
+            replicates: LARGER_REPLICATES,
             k_area: K_AREA,
         },
         Scale::Smoke => S8Scale {
@@ -68,7 +70,7 @@ fn run(s: Scale, k_area: f64, replicate: usize) -> RunConfig {
     let point = format!("k_area={k_area} {}", mixture_point(SHOWCASE.0, SHOWCASE.1));
     RunConfig {
         k_area,
-        seed: replicate_seed(FAMILY, &point, replicate),
+        seed: replicate_seed(FAMILY, &point, fig1::scale(s).run.first_replicate + replicate),
         ..fig1
     }
 }
@@ -117,6 +119,7 @@ impl Experiment for AreaElasticity {
                 Scale::Full => "the paper's sizes and times",
                 Scale::Reduced => "Fig. 1's reduced scale (README: area elasticity at the reduced scale)",
                 Scale::Smoke => "plumbing only",
+                Scale::Larger => LARGER_NOTE,
             }
         )
     }
@@ -195,14 +198,14 @@ impl Experiment for AreaElasticity {
                 "over independent replicates, values at t_end (mean over the final fifth): the area difference \
                  |Ā_e − Ā_c| falls with k_A (whole-curve trend of its negation above 0, no step significantly \
                  reversed, Holm), and SI stays level: the change over the k_A range by the whole-curve trend has its \
-                 95 % interval inside ±{SAME_SI}"
+                 95 % interval inside ±{MIXED_BAND}"
             ),
             vec![
                 ClaimPart::of(
                     "−|Ā_e − Ā_c| vs k_A (rising: the difference shrinks)",
                     rising(&shrinking, "k_A"),
                 ),
-                ClaimPart::of("SI vs k_A", level(&curve(&rows, |r| r.si_end), SAME_SI, "k_A")),
+                ClaimPart::of("SI vs k_A", level(&curve(&rows, |r| r.si_end), MIXED_BAND, "k_A")),
             ],
         )])
     }

@@ -72,21 +72,27 @@ pub(super) const CLAIM_13: &str = "an extensile cluster in an extensile bulk dis
      contractile bulk stays; for an extensile cluster in a contractile bulk, a more contractile bulk holds it and a \
      more extensile cluster disperses";
 
+const REDUCED: RunScale = RunScale {
+    lattice: [16, 16],
+    t_end: 5e4,
+    sample_every: 500.0,
+    replicates: 4,
+    first_replicate: 0,
+};
+
 /// The cluster runs at each scale.
 const SCALES: PerScale<RunScale> = PerScale {
     smoke: CLUSTER_SMOKE,
-    reduced: RunScale {
-        lattice: [16, 16],
-        t_end: 5e4,
-        sample_every: 500.0,
-        replicates: 4,
-    },
+    reduced: REDUCED,
     full: RunScale {
         lattice: [32, 32],
         t_end: 1e5,
         sample_every: 1000.0,
         replicates: 10,
+        first_replicate: 0,
     },
+    // Declared, not run yet (`runs` asks for nothing at `larger`): about 2 CPU-hours.
+    larger: REDUCED.larger(),
 };
 
 fn scale(s: Scale) -> RunScale {
@@ -99,7 +105,7 @@ fn run(s: Scale, (bulk, cluster): (f64, f64), replicate: usize) -> RunConfig {
         initial: Initial::Cluster,
         zeta_extensile: bulk,
         zeta_contractile: cluster,
-        seed: replicate_seed(FAMILY, &mixture_point(bulk, cluster), replicate),
+        seed: replicate_seed(FAMILY, &mixture_point(bulk, cluster), p.first_replicate + replicate),
         ..p.config()
     }
 }
@@ -175,11 +181,15 @@ impl Experiment for Dispersion {
                 Scale::Reduced =>
                     "1/4 the cells, 1/2 the time, the paper's cluster (README: the cluster figures at the reduced scale)",
                 Scale::Smoke => "plumbing only",
+                Scale::Larger => "not run yet: about 2 CPU-hours",
             }
         )
     }
     /// The map (ζbu outermost, replicate 0), then the claim points' other replicates.
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+        if s == Scale::Larger {
+            return Vec::new();
+        }
         let n = scale(s).replicates(seeds);
         let map = GRID
             .iter()

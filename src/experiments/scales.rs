@@ -1,6 +1,7 @@
 //! What an experiment's runs are at each scale, declared as data beside each other
 //! rather than as a `match` in every module: the tissue, the length, the sampling and
-//! the replicates per point ([`RunScale`]), one per scale ([`PerScale`]).
+//! the replicates per point ([`RunScale`]), one per scale ([`PerScale`]). The check
+//! scale `larger` is declared from the reduced one ([`RunScale::larger`]).
 
 use super::Scale;
 use crate::run::RunConfig;
@@ -11,6 +12,9 @@ pub(super) struct PerScale<T> {
     pub smoke: T,
     pub reduced: T,
     pub full: T,
+    /// The check of the reduced scale (`Scale::Larger`): usually the reduced value with
+    /// [`RunScale::larger`] runs, on the points that decide the claims.
+    pub larger: T,
 }
 
 impl<T: Copy> PerScale<T> {
@@ -19,6 +23,7 @@ impl<T: Copy> PerScale<T> {
             Scale::Smoke => self.smoke,
             Scale::Reduced => self.reduced,
             Scale::Full => self.full,
+            Scale::Larger => self.larger,
         }
     }
 }
@@ -32,7 +37,22 @@ pub(super) struct RunScale {
     pub sample_every: f64,
     /// Independent replicates of each point (`--seeds` overrides them).
     pub replicates: usize,
+    /// The index of the first replicate's seed: a scale's replicates r = 0, 1, … have the
+    /// seeds of replicates `first_replicate + r` of their point, so a check draws seeds
+    /// of its own ([`LARGER_FIRST_REPLICATE`]) and the other scales share theirs (0).
+    pub first_replicate: usize,
 }
+
+/// The seeds of the `larger` check: replicates 100, 101, … of each point, so none
+/// shares a seed (or, at the same tissue size, a trajectory) with the other scales' runs.
+pub(super) const LARGER_FIRST_REPLICATE: usize = 100;
+/// What the `larger` check is, for the scale notes.
+pub(super) const LARGER_NOTE: &str =
+    "the check of the reduced scale: the paper's 32 × 32 tissue at the reduced t_end, replicates of seeds of their own";
+/// The scale note at `larger` of an experiment that judges no claim (it asks for no runs there).
+pub(super) const NO_CLAIM_NO_CHECK: &str = "no check: it judges no claim";
+/// The `larger` check's replicates per point (`--seeds` overrides them).
+pub(super) const LARGER_REPLICATES: usize = 3;
 
 /// The smoke scale of the cluster figures: 144 cells, room for a 64-cell cluster with
 /// a bulk around it, to t = 20.
@@ -41,11 +61,23 @@ pub(super) const CLUSTER_SMOKE: RunScale = RunScale {
     t_end: 20.0,
     sample_every: 5.0,
     replicates: 3,
+    first_replicate: 0,
 };
 
 impl RunScale {
     pub fn cells(&self) -> usize {
         self.lattice[0] * self.lattice[1]
+    }
+
+    /// The `larger` check of this (reduced) scale: the paper's 32 × 32 tissue at the same
+    /// t_end and sampling, [`LARGER_REPLICATES`] replicates of its own seeds.
+    pub const fn larger(self) -> RunScale {
+        RunScale {
+            lattice: [32, 32],
+            replicates: LARGER_REPLICATES,
+            first_replicate: LARGER_FIRST_REPLICATE,
+            ..self
+        }
     }
 
     /// The replicates per point: `seeds` (the `--seeds` override) or the declared ones.
@@ -76,6 +108,7 @@ mod tests {
             t_end: 120.0,
             sample_every: 7.5,
             replicates: 3,
+            first_replicate: 0,
         };
         let c = s.config();
         assert_eq!((c.lattice, c.t_end, c.sample_every), ([4, 6], 120.0, 7.5));
@@ -94,7 +127,13 @@ mod tests {
             smoke: 1,
             reduced: 2,
             full: 3,
+            larger: 4,
         };
-        assert_eq!(Scale::ALL.map(|s| per.at(s)), [1, 2, 3]);
+        assert_eq!(Scale::ALL.map(|s| per.at(s)), [1, 2, 3, 4]);
+        let l = s.larger();
+        assert_eq!(
+            (l.lattice, l.t_end, l.sample_every, l.replicates, l.first_replicate),
+            ([32, 32], 120.0, 7.5, LARGER_REPLICATES, LARGER_FIRST_REPLICATE)
+        );
     }
 }

@@ -41,6 +41,8 @@ pub struct MixtureSweep {
     /// The (ζe, ζc) points, in the order of the run list.
     pub points: Vec<(f64, f64)>,
     pub replicates: usize,
+    /// The seed index of replicate 0 (`RunScale::first_replicate`).
+    pub first_replicate: usize,
 }
 
 impl MixtureSweep {
@@ -52,10 +54,10 @@ impl MixtureSweep {
             .collect()
     }
 
-    /// The config of one replicate of one point.
+    /// The config of one replicate (0, 1, …) of one point.
     pub fn run(&self, (ze, zc): (f64, f64), replicate: usize) -> RunConfig {
         RunConfig {
-            seed: replicate_seed(self.family, &mixture_point(ze, zc), replicate),
+            seed: replicate_seed(self.family, &mixture_point(ze, zc), self.first_replicate + replicate),
             zeta_extensile: ze,
             zeta_contractile: zc,
             ..self.base.clone()
@@ -208,6 +210,7 @@ mod tests {
             base: RunConfig::default(),
             points: MixtureSweep::grid(&[0.0, 0.1], &[0.0, -0.4]),
             replicates: 3,
+            first_replicate: 0,
         };
         let runs = sweep.runs();
         assert_eq!(runs.len(), 12);
@@ -234,5 +237,28 @@ mod tests {
         assert_eq!(replicate_index(&plan, 5), 2);
         assert_eq!(replicate_index(&plan, 12), 0);
         assert_eq!(replicate_index(&plan, 13), 1);
+    }
+
+    /// A sweep from replicate 100 on has replicate 100's seeds: the same family and
+    /// points, none of the first sweep's seeds.
+    #[test]
+    fn a_sweep_from_a_later_replicate_has_that_replicates_seeds() {
+        let first = MixtureSweep {
+            family: "fig1",
+            base: RunConfig::default(),
+            points: vec![(0.1, -0.4)],
+            replicates: 3,
+            first_replicate: 0,
+        };
+        let later = MixtureSweep {
+            first_replicate: 100,
+            ..first.clone()
+        };
+        assert_eq!(
+            later.run((0.1, -0.4), 0).seed,
+            replicate_seed("fig1", &mixture_point(0.1, -0.4), 100)
+        );
+        let seeds = |s: &MixtureSweep| -> std::collections::HashSet<u64> { s.runs().iter().map(|c| c.seed).collect() };
+        assert!(seeds(&first).is_disjoint(&seeds(&later)));
     }
 }

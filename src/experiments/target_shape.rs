@@ -16,7 +16,7 @@
 //! Claim 6 (s2), "the sorting remains similar at p0 = 3.85", is judged with claims 2 and
 //! 3's own rules (`fig1::monotonic_in_contractility`, `fig1::interior_maximum_in_extensility`)
 //! on s2's grid, each of their parts reported, and point by point against Fig. 1: per ζe
-//! curve, s2's SI at t_end within ±[`SIMILAR`] of Fig. 1's at every ζc (`stats::similar`),
+//! curve, s2's SI at t_end within ±[`MIXED_BAND`] of Fig. 1's at every ζc (`stats::similar`),
 //! Fig. 1's values read from fig1d's committed table beside s2's (the one judge that reads
 //! a table other than its own; that table is itself verified run by run).
 //!
@@ -120,13 +120,6 @@ fn s3_grid(s: Scale) -> (&'static [f64], &'static [f64]) {
 const CLAIM_6: &str = "the sorting remains similar at p0 = 3.85: claims 2–3 still hold, and SI at t_end is close to \
                        Fig. 1's (p0 = 3.95) at every point";
 
-/// "Remains similar": SI at t_end at p0 = 3.85 within this of Fig. 1's at the same point.
-/// The tolerance the project reads SI's "approximately the same" with (claim 12, s8) and
-/// "no sorting" (claim 3): a tenth of the way from a random mix (0.5) to full separation,
-/// twice one run's seed-to-seed spread of SI at t_end (about 0.025). Fixed before the
-/// comparison was judged.
-const SIMILAR: f64 = 0.05;
-
 /// The experiment whose committed table holds Fig. 1's grid (read beside s2's own).
 const FIG1_TABLE: &str = "fig1d";
 const CLAIM_7: &str =
@@ -167,7 +160,7 @@ fn fig1_beside(source: &Path, rows: &[MixtureRow]) -> Result<std::result::Result
 }
 
 /// "Remains similar", per ζe curve: at every ζc of the curve, s2's SI at t_end against
-/// Fig. 1's (`stats::similar` with [`SIMILAR`]).
+/// Fig. 1's (`stats::similar` with [`MIXED_BAND`]: "remains similar").
 fn similar_to_fig1(rows: &[MixtureRow], fig1: &std::result::Result<Vec<MixtureRow>, String>) -> Vec<ClaimPart> {
     distinct(rows, |r| r.zeta_extensile)
         .into_iter()
@@ -199,7 +192,7 @@ fn similar_to_fig1(rows: &[MixtureRow], fig1: &std::result::Result<Vec<MixtureRo
                     ),
                 };
             }
-            ClaimPart::of(scope, similar(&pairs, SIMILAR, "|ζc|"))
+            ClaimPart::of(scope, similar(&pairs, MIXED_BAND, "|ζc|"))
         })
         .collect()
 }
@@ -208,7 +201,7 @@ fn similarity_rule() -> String {
     format!(
         "per ζe, at every ζc: SI at t_end at p0 = 3.85 minus Fig. 1's at p0 = 3.95 ({FIG1_TABLE}'s committed table of \
          the same grid, tissue and time; Welch over the replicates of each): PASS when every point's 95 % interval \
-         lies within ±{SIMILAR}; FAIL when some point's difference lies beyond ±{SIMILAR} (one-sided at 2.5 %, \
+         lies within ±{MIXED_BAND}; FAIL when some point's difference lies beyond ±{MIXED_BAND} (one-sided at 2.5 %, \
          Bonferroni over the curve's points); UNDECIDED otherwise"
     )
 }
@@ -365,10 +358,14 @@ impl Experiment for TargetShape {
                 Scale::Full => "the paper's sizes and times",
                 Scale::Reduced => "Fig. 1's reduced scale, whose scale study is at p0 = 3.95 (module doc)",
                 Scale::Smoke => "plumbing only",
+                Scale::Larger => "not run yet: about 4 CPU-hours per figure",
             }
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+        if s == Scale::Larger {
+            return Vec::new();
+        }
         self.sweep(s, seeds).runs()
     }
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {

@@ -8,7 +8,6 @@
 
 use super::{run_key, Cache, RunProgress};
 use crate::error::{Error, Result};
-use crate::experiments::Scale;
 use crate::run::{code_version, RunConfig, RunOptions, MODEL_VERSION};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
@@ -29,9 +28,9 @@ pub struct Manifest {
     /// model version, whose keys are its keys).
     pub code_version: String,
     pub model_version: u32,
-    /// The experiments and scale it was written for.
+    /// The experiments and scale (its name: `reduced`, …) it was written for.
     pub experiments: Vec<String>,
-    pub scale: Scale,
+    pub scale: String,
     pub seeds: Option<usize>,
     /// The shared cache (absolute).
     pub cache: PathBuf,
@@ -115,7 +114,7 @@ pub fn stop_after(limit_seconds: u64) -> u64 {
 pub fn write_job(
     label: &str,
     experiments: Vec<String>,
-    (scale, seeds): (Scale, Option<usize>),
+    (scale, seeds): (&str, Option<usize>),
     runs: &[RunConfig],
     cache: &Path,
     opts: &SlurmOptions,
@@ -153,8 +152,7 @@ pub fn write_job(
     let dir = (0..)
         .map(|n| {
             base.join(format!(
-                "{label}-{}-{stamp}{}",
-                scale.name(),
+                "{label}-{scale}-{stamp}{}",
                 if n == 0 { String::new() } else { format!("-{n}") }
             ))
         })
@@ -191,7 +189,7 @@ pub fn write_job(
         code_version: code_version(),
         model_version: MODEL_VERSION,
         experiments,
-        scale,
+        scale: scale.into(),
         seeds,
         cache: cache.clone(),
         checkpoint_every: opts.checkpoint_every,
@@ -225,14 +223,14 @@ fn script(label: &str, m: &Manifest, manifest: &Path, exe: &Path, opts: &SlurmOp
         s,
         "# {} at scale {}, {n} tasks. Task i runs run i of the manifest\n#   {}",
         m.experiments.join(", "),
-        m.scale.name(),
+        m.scale,
         manifest.display()
     );
     let _ = writeln!(s, "# into the shared cache {}: a finished run is", m.cache.display());
     s.push_str("# skipped, an interrupted one resumes from its checkpoint, and a task that reaches\n");
     s.push_str("# its stop time (the time limit less a margin) checkpoints, exits 75 and is\n");
     s.push_str("# requeued below.\n");
-    let _ = writeln!(s, "#SBATCH --job-name=cellsort-{label}-{}", m.scale.name());
+    let _ = writeln!(s, "#SBATCH --job-name=cellsort-{label}-{}", m.scale);
     let throttle = opts.throttle.map_or(String::new(), |p| format!("%{p}"));
     let _ = writeln!(s, "#SBATCH --array=0-{}{throttle}", n - 1);
     s.push_str("#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n");

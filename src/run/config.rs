@@ -1,7 +1,6 @@
 //! The run config: a flat TOML file whose every key has a default (the paper's
 //! baseline). Unknown keys are rejected. Documented key by key in README.md.
 
-use super::initial::{self, Initial, PolarAngle};
 use crate::error::{Error, Result};
 use crate::params::ModelParams;
 use crate::tissue::LatticeSpec;
@@ -218,7 +217,7 @@ impl RunConfig {
                 ),
             ));
         }
-        initial::validate(self)
+        validate_initial(self)
     }
 
     /// The resolved config as canonical JSON (fixed key order), the input of the run's hash.
@@ -240,6 +239,97 @@ fn one_line(text: &str, e: &toml::de::Error) -> String {
         }
         None => what,
     }
+}
+
+/// Which cells are of the second population.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Initial {
+    /// A random half (the paper's 50:50 mixture).
+    #[default]
+    Mixture,
+    /// None: a pure tissue of the first population.
+    Extensile,
+    /// All: a pure tissue of the second population.
+    Contractile,
+    /// The `cluster_cells` cells nearest the box centre: a roughly circular cluster.
+    Cluster,
+    /// The cell nearest the box centre and its neighbour nearest the centre.
+    Pair,
+    /// The half of the cells (n/2) whose centres are nearest the vertical line through
+    /// the box centre: a stripe across the box, which with the rest makes two parallel
+    /// stripes of equal width (the periodic box joins the rest across its edge).
+    Stripes,
+}
+
+/// How the second population's polar forces point.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PolarAngle {
+    /// θ uniform in [0, 2π), drawn per cell from the run's seed.
+    #[default]
+    Random,
+    /// (`pair` only) each cell of the pair away from the other, along the line through
+    /// their centres.
+    Apart,
+}
+
+impl Initial {
+    pub fn is_mixture(&self) -> bool {
+        *self == Initial::Mixture
+    }
+}
+
+impl PolarAngle {
+    pub fn is_random(&self) -> bool {
+        *self == PolarAngle::Random
+    }
+}
+
+/// The checks of the initial condition's keys that need no tissue.
+fn validate_initial(c: &RunConfig) -> Result<()> {
+    let cells = c.n_cells();
+    if c.initial == Initial::Cluster && !(1..cells).contains(&c.cluster_cells) {
+        return Err(Error::invalid(
+            "cluster_cells",
+            format!(
+                "{} must be between 1 and the tissue's {cells} cells less one",
+                c.cluster_cells
+            ),
+        ));
+    }
+    if !c.polar_alpha.is_finite() {
+        return Err(Error::invalid(
+            "polar_alpha",
+            format!("{} is not a finite number", c.polar_alpha),
+        ));
+    }
+    if c.polar_alpha != 0.0 && c.initial == Initial::Extensile {
+        return Err(Error::invalid(
+            "polar_alpha",
+            "acts on the second population, and initial = \"extensile\" has none",
+        ));
+    }
+    if c.polar_angle == PolarAngle::Apart && c.initial != Initial::Pair {
+        return Err(Error::invalid("polar_angle", "\"apart\" needs initial = \"pair\""));
+    }
+    // Keys that would change nothing are refused, so that one run has one cache key.
+    if c.polar_angle != PolarAngle::Random && c.polar_alpha == 0.0 {
+        return Err(Error::invalid(
+            "polar_angle",
+            "sets the direction of a polar force, and polar_alpha is 0",
+        ));
+    }
+    if c.stop_when_apart && c.initial != Initial::Pair {
+        return Err(Error::invalid(
+            "stop_when_apart",
+            "watches a pair: it needs initial = \"pair\"",
+        ));
+    }
+    if c.cluster_cells != DEFAULT_CLUSTER_CELLS && c.initial != Initial::Cluster {
+        return Err(Error::invalid("cluster_cells", "needs initial = \"cluster\""));
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -9,104 +9,13 @@
 //! The names are the paper's mixture's; an activity may have either sign (a passive
 //! bulk is the first type with ζ = 0).
 
+pub use super::config::{Initial, PolarAngle};
 use super::RunConfig;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::tissue::{cell_centre, CellType, Tissue, Vec2};
 use rand::seq::SliceRandom;
 use rand::Rng;
 use rand_pcg::Pcg64;
-use serde::{Deserialize, Serialize};
-
-/// Which cells are of the second population.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Initial {
-    /// A random half (the paper's 50:50 mixture).
-    #[default]
-    Mixture,
-    /// None: a pure tissue of the first population.
-    Extensile,
-    /// All: a pure tissue of the second population.
-    Contractile,
-    /// The `cluster_cells` cells nearest the box centre: a roughly circular cluster.
-    Cluster,
-    /// The cell nearest the box centre and its neighbour nearest the centre.
-    Pair,
-    /// The half of the cells (n/2) whose centres are nearest the vertical line through
-    /// the box centre: a stripe across the box, which with the rest makes two parallel
-    /// stripes of equal width (the periodic box joins the rest across its edge).
-    Stripes,
-}
-
-/// How the second population's polar forces point.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum PolarAngle {
-    /// θ uniform in [0, 2π), drawn per cell from the run's seed.
-    #[default]
-    Random,
-    /// (`pair` only) each cell of the pair away from the other, along the line through
-    /// their centres.
-    Apart,
-}
-
-impl Initial {
-    pub fn is_mixture(&self) -> bool {
-        *self == Initial::Mixture
-    }
-}
-
-impl PolarAngle {
-    pub fn is_random(&self) -> bool {
-        *self == PolarAngle::Random
-    }
-}
-
-/// The checks of the initial condition's keys that need no tissue.
-pub(super) fn validate(c: &RunConfig) -> Result<()> {
-    let cells = c.n_cells();
-    if c.initial == Initial::Cluster && !(1..cells).contains(&c.cluster_cells) {
-        return Err(Error::invalid(
-            "cluster_cells",
-            format!(
-                "{} must be between 1 and the tissue's {cells} cells less one",
-                c.cluster_cells
-            ),
-        ));
-    }
-    if !c.polar_alpha.is_finite() {
-        return Err(Error::invalid(
-            "polar_alpha",
-            format!("{} is not a finite number", c.polar_alpha),
-        ));
-    }
-    if c.polar_alpha != 0.0 && c.initial == Initial::Extensile {
-        return Err(Error::invalid(
-            "polar_alpha",
-            "acts on the second population, and initial = \"extensile\" has none",
-        ));
-    }
-    if c.polar_angle == PolarAngle::Apart && c.initial != Initial::Pair {
-        return Err(Error::invalid("polar_angle", "\"apart\" needs initial = \"pair\""));
-    }
-    // Keys that would change nothing are refused, so that one run has one cache key.
-    if c.polar_angle != PolarAngle::Random && c.polar_alpha == 0.0 {
-        return Err(Error::invalid(
-            "polar_angle",
-            "sets the direction of a polar force, and polar_alpha is 0",
-        ));
-    }
-    if c.stop_when_apart && c.initial != Initial::Pair {
-        return Err(Error::invalid(
-            "stop_when_apart",
-            "watches a pair: it needs initial = \"pair\"",
-        ));
-    }
-    if c.cluster_cells != super::config::DEFAULT_CLUSTER_CELLS && c.initial != Initial::Cluster {
-        return Err(Error::invalid("cluster_cells", "needs initial = \"cluster\""));
-    }
-    Ok(())
-}
 
 /// The config's initial tissue, from the lattice its seed's generator builds.
 pub fn initial_tissue(config: &RunConfig, rng: &mut Pcg64) -> Result<Tissue> {
