@@ -125,7 +125,12 @@ impl Page {
 /// One claim's section: the paper's words, the verdict and rule of each experiment that
 /// judges it with every part's numbers, the scale checks, and (in the claims document)
 /// how the rule reads the words and where the figures depart from the captions.
-fn claim_section(page: Page, files: &[(&'static str, Option<ClaimsFile>)], t: &ClaimText) -> String {
+fn claim_section(
+    page: Page,
+    files: &[(&'static str, Option<ClaimsFile>)],
+    checks: &[(&'static str, Option<ClaimsFile>)],
+    t: &ClaimText,
+) -> String {
     let mut s = format!(
         "\n<a id=\"claim-{}\"></a>\n### Claim {} — {}: {}\n\n",
         t.id,
@@ -166,7 +171,26 @@ fn claim_section(page: Page, files: &[(&'static str, Option<ClaimsFile>)], t: &C
             s += "\n";
         }
     }
-    s += &format!("**Scale checks.** {}\n\n", t.scale_checks);
+    s += &format!("**Scale checks.** {}", t.scale_checks);
+    // The committed checks at the paper's tissue size, part by part (from figures/checks/).
+    for name in t.judged_by {
+        let Some(check) = checks.iter().find(|(n, _)| n == name).and_then(|(_, f)| f.as_ref()) else {
+            continue;
+        };
+        for c in check.claims.iter().filter(|c| c.id == t.id) {
+            let parts: Vec<String> = c
+                .parts
+                .iter()
+                .map(|p| format!("{} {}", cell(&p.scope), badge(p.verdict)))
+                .collect();
+            s += &format!(
+                " Checked on 1024 cells ([{name} at scale larger]({})): {}.",
+                page.figure("checks/README.md".to_string()),
+                parts.join("; ")
+            );
+        }
+    }
+    s += "\n\n";
     if page == Page::Document {
         let differs: Vec<String> = t
             .judged_by
@@ -212,6 +236,15 @@ fn committed(dir: &Path) -> Result<Vec<(&'static str, &'static str, Option<Claim
         .collect()
 }
 
+/// The committed checks (`dir/checks/`, scale `larger`) of the registry's experiments.
+fn checked(dir: &Path) -> Result<Vec<(&'static str, Option<ClaimsFile>)>> {
+    let checks = dir.join("checks");
+    registry()
+        .into_iter()
+        .map(|e| Ok((e.name(), read(&checks, e.name())?)))
+        .collect()
+}
+
 const VERDICTS: &str = "**PASS**: the claim's rule holds on the data, with every part. **FAIL**: the data show \
      it does not hold, with the numbers (a claim that fails at a scale is reported so, never tuned). **UNDECIDED**: \
      the data can neither show nor refute it — too much spread, a grid too coarse, or a part only a longer or larger \
@@ -228,6 +261,7 @@ const HORIZONS: &str = "The studies `fig1-scale` and `fig1-map` judge claims 1�
 /// paper's numbers, then every figure in the registry's order.
 pub fn review_page(dir: &Path) -> Result<String> {
     let all = committed(dir)?;
+    let checks = checked(dir)?;
     let files: Vec<(&'static str, Option<ClaimsFile>)> = all.iter().map(|(n, _, f)| (*n, f.clone())).collect();
     let texts = claim_texts();
     let tally = |v: Verdict| texts.iter().filter(|t| overall(&files, t) == v).count();
@@ -258,7 +292,7 @@ pub fn review_page(dir: &Path) -> Result<String> {
         );
     }
     for t in &texts {
-        s += &claim_section(Page::Review, &files, t);
+        s += &claim_section(Page::Review, &files, &checks, t);
     }
     s += &format!("\n## The paper's numbers\n\n{}", numbers_table(Page::Review, dir)?);
     s += "\n## The figures\n\nAt the smoke scale a verdict judges nothing (plumbing only).\n";
@@ -317,6 +351,7 @@ pub fn review_page(dir: &Path) -> Result<String> {
 /// then the paper's numbers — from the committed files in `dir` and the claim texts.
 pub fn claims_document(dir: &Path) -> Result<String> {
     let files: Vec<(&'static str, Option<ClaimsFile>)> = committed(dir)?.into_iter().map(|(n, _, f)| (n, f)).collect();
+    let checks = checked(dir)?;
     let texts = claim_texts();
     let mut s = String::from(
         "# The paper's claims, and how cellsort judges them\n\n\
@@ -338,7 +373,7 @@ pub fn claims_document(dir: &Path) -> Result<String> {
     }
     s += "- [The paper's numbers](#the-papers-numbers)\n\n## The claims\n";
     for t in &texts {
-        s += &claim_section(Page::Document, &files, t);
+        s += &claim_section(Page::Document, &files, &checks, t);
     }
     s += &format!("\n## The paper's numbers\n\n{}", numbers_table(Page::Document, dir)?);
     Ok(s)

@@ -36,6 +36,7 @@ use super::curves::{mean_and_error, mean_trace, point, traces_of, Trace};
 use super::fig1::{self, MIXED_BAND};
 use super::fig2;
 use super::paper::{ClaimText, Quote};
+use super::scales::LARGER_NOTE;
 use super::snapshot::final_at;
 use super::stats::{least_squares_slope, rising, some_at_least, within, Point};
 use super::sweep::{distinct, points_of, replicate_index, replicate_seed, MixtureRow, MixtureSweep};
@@ -244,14 +245,11 @@ impl Experiment for SameSign {
                 Scale::Full => "the paper's sizes and times",
                 Scale::Reduced => "Fig. 1's and Fig. 2's reduced scale (module doc)",
                 Scale::Smoke => "plumbing only",
-                Scale::Larger => "not run yet: about 1.8 CPU-hours",
+                Scale::Larger => LARGER_NOTE,
             }
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-        if s == Scale::Larger {
-            return Vec::new();
-        }
         let n = seeds.unwrap_or(replicates(s));
         let mixtures = CURVES.iter().flat_map(|c| {
             varied(s, c)
