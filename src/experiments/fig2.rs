@@ -31,7 +31,6 @@ use super::curves::{mean_and_error, mean_trace, traces_of, Trace};
 use super::paper::{ClaimText, Quote};
 use super::scales::{PerScale, RunScale, LARGER_NOTE};
 use super::stats::{at_least, exceeds, least_squares_slope, mean, within, Point};
-use super::sweep::replicate_seed;
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
@@ -115,7 +114,7 @@ pub(super) fn run(s: Scale, tissue: usize, replicate: usize) -> RunConfig {
         initial,
         zeta_extensile: ZETA_E,
         zeta_contractile: ZETA_C,
-        seed: replicate_seed(FAMILY, name, p.first_replicate + replicate),
+        seed: p.seed(FAMILY, name, replicate),
         ..p.config()
     }
 }

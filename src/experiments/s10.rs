@@ -37,7 +37,7 @@ use super::fig1;
 use super::fig2;
 use super::paper::{ClaimText, Quote};
 use super::stats::{mean, more_often, some_named_at_least, Point};
-use super::sweep::{distinct, mixture_point, points_of, replicate_index, replicate_seed, MixtureRow};
+use super::sweep::{distinct, mixture_point, points_of, replicate_index, MixtureRow};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
@@ -76,32 +76,33 @@ fn pair_text((threshold, new_length): (f64, f64)) -> String {
 }
 
 /// A run of Fig. 1 or Fig. 2 with the pair's thresholds, under `point`'s seed of its own
-/// (with the figure's own pair, the default, it is the figure's run); `replicate` counts
-/// from the scale's first (`RunScale::first_replicate`).
-fn with_pair(base: RunConfig, pair: (f64, f64), point: &str, replicate: usize) -> RunConfig {
+/// (with the figure's own pair, the default, it is the figure's run).
+fn with_pair(s: Scale, base: RunConfig, pair: (f64, f64), point: &str, replicate: usize) -> RunConfig {
     if (base.t1_threshold, base.t1_new_length) == pair {
         return base;
     }
     RunConfig {
         t1_threshold: pair.0,
         t1_new_length: pair.1,
-        seed: replicate_seed(FAMILY, &format!("{} {point}", pair_text(pair)), replicate),
+        seed: fig1::scale(s)
+            .run
+            .seed(FAMILY, &format!("{} {point}", pair_text(pair)), replicate),
         ..base
     }
 }
 
 fn mixture_run(s: Scale, pair: (f64, f64), point: (f64, f64), replicate: usize) -> RunConfig {
     let fig1 = fig1::sweep_over(s, None, vec![point]).run(point, replicate);
-    let first = fig1::scale(s).run.first_replicate;
-    with_pair(fig1, pair, &mixture_point(point.0, point.1), first + replicate)
+    with_pair(s, fig1, pair, &mixture_point(point.0, point.1), replicate)
 }
 
 fn tissue_run(s: Scale, pair: (f64, f64), tissue: usize, replicate: usize) -> RunConfig {
     with_pair(
+        s,
         fig2::run(s, tissue, replicate),
         pair,
         fig2::TISSUES[tissue].0,
-        fig1::scale(s).run.first_replicate + replicate,
+        replicate,
     )
 }
 

@@ -39,7 +39,7 @@ use super::paper::{ClaimText, Quote};
 use super::scales::LARGER_NOTE;
 use super::snapshot::final_at;
 use super::stats::{least_squares_slope, rising, some_at_least, within, Point};
-use super::sweep::{distinct, points_of, replicate_index, replicate_seed, MixtureRow, MixtureSweep};
+use super::sweep::{distinct, points_of, replicate_index, MixtureRow, MixtureSweep};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
@@ -150,11 +150,9 @@ fn pure_run(s: Scale, zeta: f64, replicate: usize) -> RunConfig {
     }
     RunConfig {
         zeta_extensile: zeta,
-        seed: replicate_seed(
-            FAMILY,
-            &format!("pure extensile zeta_extensile={zeta}"),
-            fig1::scale(s).run.first_replicate + replicate,
-        ),
+        seed: fig1::scale(s)
+            .run
+            .seed(FAMILY, &format!("pure extensile zeta_extensile={zeta}"), replicate),
         ..fig2
     }
 }

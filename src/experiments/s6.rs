@@ -41,7 +41,7 @@ use super::curves::mean_and_error;
 use super::paper::{ClaimText, Quote};
 use super::scales::{PerScale, RunScale};
 use super::stats::{least_squares_slope, mean, t_quantile, Point};
-use super::sweep::{mixture_point, replicate_seed};
+use super::sweep::mixture_point;
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::forces::ForceTerms;
@@ -134,7 +134,7 @@ fn run(s: Scale, zc: f64, alpha: f64, replicate: usize) -> RunConfig {
         } else {
             PolarAngle::Apart
         },
-        seed: replicate_seed(FAMILY, &mixture_point(0.0, zc), p.first_replicate + replicate),
+        seed: p.seed(FAMILY, &mixture_point(0.0, zc), replicate),
         stop_when_apart: true,
         ..p.config()
     }
@@ -169,9 +169,9 @@ impl PairRow {
 /// The replicate of a run at a scale: which of the scale's seeds of its ζc it has
 /// (usize::MAX: none of the first thousand).
 fn replicate_of(s: Scale, c: &RunConfig) -> usize {
-    let first = scale(s).run.first_replicate;
+    let p = scale(s).run;
     (0..1000)
-        .find(|&r| replicate_seed(FAMILY, &mixture_point(0.0, c.zeta_contractile), first + r) == c.seed)
+        .find(|&r| p.seed(FAMILY, &mixture_point(0.0, c.zeta_contractile), r) == c.seed)
         .unwrap_or(usize::MAX)
 }
 

@@ -42,7 +42,7 @@ use super::paper::{ClaimText, Quote};
 use super::scales::LARGER_NOTE;
 use super::snapshot::tissue_of;
 use super::stats::{at_least, exceeds, Point};
-use super::sweep::{mixture_point, replicate_seed, FINAL_WINDOW};
+use super::sweep::{mixture_point, FINAL_WINDOW};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
@@ -108,7 +108,7 @@ impl Start {
             cluster_cells,
             zeta_extensile: ze,
             zeta_contractile: zc,
-            seed: replicate_seed(FAMILY, &point, fig1::scale(s).run.first_replicate + replicate),
+            seed: fig1::scale(s).run.seed(FAMILY, &point, replicate),
             ..fig1
         }
     }

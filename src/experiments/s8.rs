@@ -21,7 +21,7 @@ use super::fig1::{self, MIXED_BAND, SHOWCASE};
 use super::paper::{ClaimText, Quote};
 use super::scales::{LARGER_NOTE, LARGER_REPLICATES};
 use super::stats::{final_window, level, rising, Point};
-use super::sweep::{distinct, mixture_point, points_of, replicate_index, replicate_seed, FINAL_WINDOW};
+use super::sweep::{distinct, mixture_point, points_of, replicate_index, FINAL_WINDOW};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
@@ -70,7 +70,7 @@ fn run(s: Scale, k_area: f64, replicate: usize) -> RunConfig {
     let point = format!("k_area={k_area} {}", mixture_point(SHOWCASE.0, SHOWCASE.1));
     RunConfig {
         k_area,
-        seed: replicate_seed(FAMILY, &point, fig1::scale(s).run.first_replicate + replicate),
+        seed: fig1::scale(s).run.seed(FAMILY, &point, replicate),
         ..fig1
     }
 }

@@ -37,7 +37,7 @@ use super::paper::{ClaimText, Quote};
 use super::scales::{PerScale, RunScale, CLUSTER_SMOKE};
 use super::snapshot::{cluster_panel, final_at};
 use super::stats::{at_least, at_most, exceeds};
-use super::sweep::{mixture_point, replicate_seed};
+use super::sweep::mixture_point;
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
@@ -105,7 +105,7 @@ fn run(s: Scale, (bulk, cluster): (f64, f64), replicate: usize) -> RunConfig {
         initial: Initial::Cluster,
         zeta_extensile: bulk,
         zeta_contractile: cluster,
-        seed: replicate_seed(FAMILY, &mixture_point(bulk, cluster), p.first_replicate + replicate),
+        seed: p.seed(FAMILY, &mixture_point(bulk, cluster), replicate),
         ..p.config()
     }
 }

@@ -3,6 +3,7 @@
 //! the replicates per point ([`RunScale`]), one per scale ([`PerScale`]). The check
 //! scale `larger` is declared from the reduced one ([`RunScale::larger`]).
 
+use super::sweep::replicate_seed;
 use super::Scale;
 use crate::run::RunConfig;
 
@@ -78,6 +79,12 @@ impl RunScale {
             first_replicate: LARGER_FIRST_REPLICATE,
             ..self
         }
+    }
+
+    /// The seed of replicate `replicate` (0, 1, …) of `point` of the seed family `family`
+    /// at this scale: [`replicate_seed`] of its replicate `first_replicate + replicate`.
+    pub fn seed(&self, family: &str, point: &str, replicate: usize) -> u64 {
+        replicate_seed(family, point, self.first_replicate + replicate)
     }
 
     /// The replicates per point: `seeds` (the `--seeds` override) or the declared ones.
