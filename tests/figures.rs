@@ -192,7 +192,7 @@ fn committed_checks_verify_without_resimulating_and_their_verdicts_are_the_snaps
     let checks = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures/checks");
     let declared: Vec<&dyn Experiment> = registry()
         .into_iter()
-        .filter(|e| !e.runs(Scale::Larger, None).is_empty())
+        .filter(|e| !e.plan(Scale::Larger, None).is_empty())
         .collect();
     assert!(declared.len() >= 5, "{} checks declared", declared.len());
     let (files, rerun) = verify_committed(&declared, Scale::Larger, &checks, 2, false, Resimulate::Nothing)

@@ -589,7 +589,7 @@ fn default_figures(scale: Scale) -> PathBuf {
 /// runs there (at the check scale `larger`, only those whose check is declared; naming
 /// one that is not is an error saying so).
 fn chosen(name: &str, scale: Scale) -> Result<Vec<&'static dyn experiments::Experiment>> {
-    let has_runs = |e: &&dyn experiments::Experiment| !e.runs(scale, None).is_empty();
+    let has_runs = |e: &&dyn experiments::Experiment| !e.plan(scale, None).is_empty();
     if name == "all" {
         return Ok(experiments::registry().into_iter().filter(has_runs).collect());
     }
@@ -600,7 +600,7 @@ fn chosen(name: &str, scale: Scale) -> Result<Vec<&'static dyn experiments::Expe
             format!(
                 "{name} has no runs at scale {}: {} (see `cellsort list`)",
                 scale.name(),
-                e.scale_note(scale)
+                e.note(scale)
             ),
         ));
     }

@@ -61,11 +61,11 @@
 
 use super::curves::mean_and_error;
 use super::paper::{ClaimText, Quote};
-use super::scales::{PerScale, RunScale, LARGER_NOTE, LARGER_REPLICATES, NO_CLAIM_NO_CHECK};
+use super::scales::{PerScale, RunScale, LARGER_NOTE, LARGER_REPLICATES, NO_CLAIM};
 use super::snapshot::{cell_rows, tissue_of};
 use super::stats::{at_least, final_window, interior_maximum, non_decreasing, within, Point};
 use super::sweep::{curve, distinct, mixture_rows, replicate_index, MixtureRow, MixtureSweep, FINAL_WINDOW};
-use super::{Claim, ClaimPart, Experiment, Scale, Table};
+use super::{Check, Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -203,11 +203,7 @@ fn note(s: Scale) -> String {
             "1/4 the cells, 1/20 the time; the scale study fig1-scale shows the ranking of the points has settled by then"
         }
         Scale::Smoke => "plumbing only",
-        Scale::Larger => {
-            return "no larger runs of the grid: the scale study fig1-scale is claims 2 and 3's check, on larger and \
-                    longer runs"
-                .into()
-        }
+        Scale::Larger => LARGER_NOTE,
     };
     let p = scale(s);
     format!(
@@ -244,9 +240,6 @@ impl Experiment for Snapshot {
         self.caption
     }
     fn scale_note(&self, s: Scale) -> String {
-        if s == Scale::Larger {
-            return NO_CLAIM_NO_CHECK.into();
-        }
         let p = scale(s);
         format!(
             "replicate 0 of the (ζe, ζc) = (0.1, −0.4) point of fig1d: {} cells, t_end = {}",
@@ -255,10 +248,10 @@ impl Experiment for Snapshot {
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-        if s == Scale::Larger {
-            return Vec::new();
-        }
         vec![sweep(s, seeds).run(SHOWCASE, 0)]
+    }
+    fn check(&self) -> Check {
+        Check::None(NO_CLAIM)
     }
     fn rows(&self, _: Scale, _: &[RunConfig], _: usize, run: &RunData) -> Result<Table> {
         let state = self.state(run);
@@ -574,6 +567,9 @@ impl Experiment for SiGrid {
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
         sweep(s, seeds).runs()
+    }
+    fn check(&self) -> Check {
+        Check::None("the scale study fig1-scale is claims 2 and 3's check, on larger and longer runs")
     }
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         Ok(mixture_rows(FAMILY, plan, index, run))

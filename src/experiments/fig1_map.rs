@@ -15,7 +15,7 @@
 use super::fig1::{self, FAMILY};
 use super::stats::mean;
 use super::sweep::{distinct, mixture_rows, MixtureRow, MixtureSweep};
-use super::{Claim, Experiment, Scale, Table, Verdict};
+use super::{Check, Claim, Experiment, Scale, Table, Verdict};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{heat_map, HeatMap};
@@ -32,9 +32,7 @@ fn sweep(s: Scale, seeds: Option<usize>) -> MixtureSweep {
     let (zes, zcs) = match s {
         // Plumbing only, but holding the showcase point (0.1, −0.4), the spot check.
         Scale::Smoke => (&MAP_ZETA_E[..2], &[0.0, -0.2, -0.4][..]),
-        // It judges no claim of the paper's: no larger check.
-        Scale::Larger => (&[][..], &[][..]),
-        Scale::Reduced | Scale::Full => (MAP_ZETA_E, MAP_ZETA_C),
+        Scale::Reduced | Scale::Full | Scale::Larger => (MAP_ZETA_E, MAP_ZETA_C),
     };
     fig1::sweep_over(s, Some(seeds.unwrap_or(MAP_REPLICATES)), MixtureSweep::grid(zes, zcs))
 }
@@ -49,9 +47,6 @@ impl Experiment for SiMap {
         "SI at t_end over a finer (ζe, ζc) grid, with where SI stops rising with |ζc| (beyond the paper)"
     }
     fn scale_note(&self, s: Scale) -> String {
-        if s == Scale::Larger {
-            return "no check: it locates a boundary and judges none of the paper's claims".into();
-        }
         let sw = sweep(s, None);
         format!(
             "{} cells, t_end = {}, {} (ζe, ζc) points, {} replicates each (Fig. 1's scale and seeds)",
@@ -63,6 +58,9 @@ impl Experiment for SiMap {
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
         sweep(s, seeds).runs()
+    }
+    fn check(&self) -> Check {
+        Check::None("it locates a boundary and judges none of the paper's claims")
     }
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         Ok(mixture_rows(FAMILY, plan, index, run))

@@ -21,7 +21,7 @@ use super::curves::mean_and_error;
 use super::fig1::{self, interior_maximum_in_extensility, monotonic_in_contractility, sorted_well, SHOWCASE};
 use super::stats::{kendall_tau, Contrast, Point};
 use super::sweep::{curve, distinct, mixture_point, replicate_index, replicate_seed, MixtureRow, MixtureSweep};
-use super::{Claim, ClaimPart, Experiment, Scale, Table, Verdict};
+use super::{Check, Claim, ClaimPart, Experiment, Scale, Table, Verdict};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{line_plots, Legend, LinePlot};
@@ -46,7 +46,6 @@ struct StudyScale {
 fn scale(s: Scale) -> StudyScale {
     match s {
         // The study is defined against the reduced scale; at full scale it is the same.
-        // (It is itself a check: at `larger` it asks for no runs.)
         Scale::Reduced | Scale::Full | Scale::Larger => StudyScale {
             replicates: 3,
             longer_lattice: [16, 16],
@@ -242,9 +241,6 @@ impl Experiment for ScaleStudy {
         "scale study: claims 1–3 judged on longer and larger runs than the reduced scale's (beyond the paper)"
     }
     fn scale_note(&self, s: Scale) -> String {
-        if s == Scale::Larger {
-            return "none: the study is itself the check of claims 1–3 on larger and longer runs".into();
-        }
         let p = scale(s);
         let n = |l: [usize; 2]| l[0] * l[1];
         format!(
@@ -264,14 +260,14 @@ impl Experiment for ScaleStudy {
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-        if s == Scale::Larger {
-            return Vec::new();
-        }
         let mut arms = [reduced(s), longer(s), larger(s)];
         if let Some(k) = seeds {
             arms.iter_mut().for_each(|sw| sw.replicates = k);
         }
         arms.iter().flat_map(MixtureSweep::runs).collect()
+    }
+    fn check(&self) -> Check {
+        Check::None("the study is itself the check of claims 1–3, on larger and longer runs")
     }
     fn rows(&self, s: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();

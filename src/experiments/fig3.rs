@@ -40,11 +40,11 @@
 use super::cluster::{cluster_rows, final_curve, size_plot, traces, ClusterRow};
 use super::curves::{mean_series, point, Trace};
 use super::paper::{ClaimText, Quote};
-use super::scales::{LARGER_FIRST_REPLICATE, LARGER_REPLICATES};
+use super::scales::{LARGER_FIRST_REPLICATE, LARGER_NOTE, LARGER_REPLICATES, NO_CLAIM};
 use super::snapshot::{cell_rows, cluster_panel, tissue_of};
 use super::stats::{exceeds, rising};
 use super::sweep::{distinct, MixtureSweep};
-use super::{Claim, ClaimPart, Experiment, Scale, Table};
+use super::{Check, Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::largest_cluster_cells;
@@ -104,8 +104,7 @@ fn scale(s: Scale) -> Fig3Scale {
             replicates: 4,
             first_replicate: 0,
         },
-        // Declared, not run yet (the experiments ask for nothing at `larger`): fig3b's
-        // and fig3c's curves at 1024 cells, about 2 CPU-hours.
+        // fig3b's and fig3c's curves at 1024 cells.
         Scale::Larger => Fig3Scale {
             lattice: [32, 32],
             snapshot_lattice: [32, 32],
@@ -228,7 +227,7 @@ fn why(s: Scale) -> &'static str {
              and the map to 10⁵); the README's section on Fig. 3 measures that 1024-cell runs judge claim 5 alike"
         }
         Scale::Smoke => "plumbing only",
-        Scale::Larger => "not run yet: about 2 CPU-hours",
+        Scale::Larger => LARGER_NOTE,
     }
 }
 
@@ -256,12 +255,12 @@ impl Experiment for Snapshots {
         )
     }
     fn runs(&self, s: Scale, _: Option<usize>) -> Vec<RunConfig> {
-        if s == Scale::Larger {
-            return Vec::new();
-        }
         let p = scale(s);
         let sw = sweep(s, None, p.snapshot_lattice, p.t_end, SNAPSHOTS.to_vec());
         SNAPSHOTS.iter().map(|&p| sw.run(p, 0)).collect()
+    }
+    fn check(&self) -> Check {
+        Check::None(NO_CLAIM)
     }
     fn rows(&self, _: Scale, _: &[RunConfig], _: usize, run: &RunData) -> Result<Table> {
         let tissue = tissue_of(run, &run.final_state)?;
@@ -331,14 +330,14 @@ impl Experiment for Curves {
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-        if s == Scale::Larger {
-            return Vec::new();
-        }
         let mut plan = curve_runs(s, seeds, self.zeta_e);
         if self.zeta_e == ZETA_E_C {
             plan.extend(curve_runs(s, seeds, ZETA_E_B));
         }
         plan
+    }
+    fn check(&self) -> Check {
+        Check::Declared
     }
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         Ok(cluster_rows(plan, index, run))
@@ -420,9 +419,6 @@ impl Experiment for Map {
         )
     }
     fn runs(&self, s: Scale, _: Option<usize>) -> Vec<RunConfig> {
-        if s == Scale::Larger {
-            return Vec::new();
-        }
         let p = scale(s);
         let sw = sweep(
             s,
@@ -432,6 +428,9 @@ impl Experiment for Map {
             MixtureSweep::grid(MAP_ZETA_E, ZETA_C),
         );
         sw.points.iter().map(|&p| sw.run(p, 0)).collect()
+    }
+    fn check(&self) -> Check {
+        Check::None(NO_CLAIM)
     }
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         Ok(cluster_rows(plan, index, run))

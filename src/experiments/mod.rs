@@ -222,8 +222,35 @@ pub trait Experiment: Sync {
     fn caption(&self) -> &'static str;
     /// What a scale runs, how it is reduced from the paper, and why it can judge the claims.
     fn scale_note(&self, scale: Scale) -> String;
-    /// The runs at a scale; `seeds` overrides the number of replicates per point.
+    /// The runs at a scale; `seeds` overrides the number of replicates per point. (The
+    /// harness asks [`Experiment::plan`], which leaves out a check that is not made.)
     fn runs(&self, scale: Scale, seeds: Option<usize>) -> Vec<RunConfig>;
+    /// Whether its check of the reduced scale (`Scale::Larger`) is made: by default it is,
+    /// with the runs `runs` gives there.
+    fn check(&self) -> Check {
+        Check::Made
+    }
+    /// The runs the harness makes at a scale: `runs`, but none at `larger` for a check
+    /// that is not made ([`Experiment::check`]).
+    fn plan(&self, scale: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+        match (scale, self.check()) {
+            (Scale::Larger, Check::Declared | Check::None(_)) => Vec::new(),
+            _ => self.runs(scale, seeds),
+        }
+    }
+    /// The scale note the harness shows: `scale_note`, but at `larger` for a check that is
+    /// not made, why not (and for a declared one, also its runs and their estimated cost).
+    fn note(&self, scale: Scale) -> String {
+        match (scale, self.check()) {
+            (Scale::Larger, Check::None(why)) => format!("no check: {why}"),
+            (Scale::Larger, Check::Declared) => format!(
+                "{} — declared, not run yet: {}",
+                self.scale_note(scale),
+                run_cost(&self.runs(scale, None))
+            ),
+            _ => self.scale_note(scale),
+        }
+    }
     /// The table rows (without the `run` column) of run `index` of `plan` (what `runs`
     /// gave), from that finished run alone.
     fn rows(&self, scale: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table>;
@@ -254,6 +281,19 @@ pub trait Experiment: Sync {
         v.retain(|&i| i < plan.len());
         v
     }
+}
+
+/// Whether an experiment's check of the reduced scale (`--scale larger`) is made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Check {
+    /// Its runs at `larger` are made and judged like any other scale's.
+    Made,
+    /// Its runs at `larger` are declared (what `runs` gives there) but not made yet: the
+    /// harness asks for none, and the scale note says how many and their cost.
+    Declared,
+    /// No check, for this reason (it judges no claim, another experiment checks its
+    /// claims, or its larger runs are not declared yet).
+    None(&'static str),
 }
 
 /// Every experiment, in the paper's order.
@@ -317,7 +357,7 @@ pub fn distinct_runs(experiments: &[&dyn Experiment], scale: Scale, seeds: Optio
     let mut seen = std::collections::HashSet::new();
     experiments
         .iter()
-        .flat_map(|e| e.runs(scale, seeds))
+        .flat_map(|e| e.plan(scale, seeds))
         .filter(|c| seen.insert(crate::jobs::run_key(c)))
         .collect()
 }
@@ -427,7 +467,7 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
         return Err(Error::invalid("--seeds", "must be at least 1"));
     }
     check_full_scale_runs(experiments, opts)?;
-    let mut plans: Vec<Vec<RunConfig>> = experiments.iter().map(|e| e.runs(opts.scale, opts.seeds)).collect();
+    let mut plans: Vec<Vec<RunConfig>> = experiments.iter().map(|e| e.plan(opts.scale, opts.seeds)).collect();
     let cache = Cache::new(&opts.cache).with_options(crate::run::RunOptions {
         checkpoint_every: opts.checkpoint_every,
         ..Default::default()
@@ -471,7 +511,7 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
             caption: exp.caption().into(),
             scale: opts.scale,
             seeds: opts.seeds,
-            scale_note: exp.scale_note(opts.scale),
+            scale_note: exp.note(opts.scale),
             claims: exp.judge(&table, &csv_path)?,
             runs: runs
                 .iter()
@@ -527,13 +567,13 @@ pub fn list() -> String {
     for e in registry() {
         s += &format!("{:<8} {}\n", e.name(), e.caption());
         for scale in Scale::ALL {
-            s += &format!(
-                "{:<8}   {:<8} {} [{}]\n",
-                "",
-                scale.name(),
-                e.scale_note(scale),
+            // A check not made asks for no runs (its note says why, or what it would cost).
+            let cost = if e.plan(scale, None).is_empty() {
+                "no runs".into()
+            } else {
                 plan_cost(&[e], scale)
-            );
+            };
+            s += &format!("{:<8}   {:<8} {} [{cost}]\n", "", scale.name(), e.note(scale));
         }
     }
     s += "all      every experiment, their shared runs once\n";
@@ -546,7 +586,11 @@ pub fn list() -> String {
 /// "N runs, H CPU-h": the experiments' distinct runs at `scale` (a scan's first stage)
 /// and their CPU time at [`LIST_NS_PER_CELL_STEP`].
 pub fn plan_cost(experiments: &[&dyn Experiment], scale: Scale) -> String {
-    let runs = distinct_runs(experiments, scale, None);
+    run_cost(&distinct_runs(experiments, scale, None))
+}
+
+/// "N runs, H CPU-h": the runs and their CPU time at [`LIST_NS_PER_CELL_STEP`].
+fn run_cost(runs: &[RunConfig]) -> String {
     let cell_steps: f64 = runs.iter().map(|r| r.n_cells() as f64 * r.total_steps() as f64).sum();
     let hours = cell_steps * LIST_NS_PER_CELL_STEP * 1e-9 / 3600.0;
     let plural = if runs.len() == 1 { "" } else { "s" };
@@ -674,7 +718,7 @@ fn read_committed_as(exp: &dyn Experiment, scale: Scale, dir: &Path, reading: Re
         ));
     }
     if file.experiment != name
-        || (reading == Reading::Verify && (file.caption != exp.caption() || file.scale_note != exp.scale_note(scale)))
+        || (reading == Reading::Verify && (file.caption != exp.caption() || file.scale_note != exp.note(scale)))
     {
         return Err(stale(
             &claims_path,
@@ -683,7 +727,7 @@ fn read_committed_as(exp: &dyn Experiment, scale: Scale, dir: &Path, reading: Re
     }
     let table = Table::read(&csv_path)?;
     // A scan's plan replayed from the committed table, stage by stage.
-    let mut plan = exp.runs(scale, None);
+    let mut plan = exp.plan(scale, None);
     loop {
         let more = exp.more_runs(scale, None, &plan, &table.first_runs(plan.len()));
         if more.is_empty() || plan.len() > file.runs.len() {
@@ -772,7 +816,7 @@ pub fn rejudge_committed(experiments: &[&dyn Experiment], scale: Scale, dir: &Pa
     for (exp, c) in experiments.iter().zip(committed) {
         let file = ClaimsFile {
             caption: exp.caption().into(),
-            scale_note: exp.scale_note(scale),
+            scale_note: exp.note(scale),
             claims: exp.judge(&c.table, &c.csv_path)?,
             ..c.file
         };
@@ -939,11 +983,8 @@ mod tests {
     #[test]
     fn every_experiment_names_spot_checks_within_its_plan() {
         for s in Scale::ALL {
-            // At the check scale an experiment may ask for no runs (no check declared).
-            for e in registry()
-                .into_iter()
-                .filter(|e| s != Scale::Larger || !e.runs(s, None).is_empty())
-            {
+            // At the check scale, every declared check (made or not).
+            for e in registry().into_iter().filter(|e| declares(*e, s)) {
                 let plan = e.runs(s, None);
                 let checks = e.spot_checks(s, &plan);
                 assert!(!checks.is_empty(), "{} at {s:?}: no spot check", e.name());
@@ -962,7 +1003,8 @@ mod tests {
     fn the_larger_check_shares_no_seed_with_the_other_scales() {
         let seeds = |s: Scale| -> std::collections::HashSet<u64> {
             registry()
-                .iter()
+                .into_iter()
+                .filter(|e| declares(*e, s))
                 .flat_map(|e| e.runs(s, None))
                 .map(|c| c.seed)
                 .collect()
@@ -972,8 +1014,40 @@ mod tests {
         for s in [Scale::Smoke, Scale::Reduced, Scale::Full] {
             assert!(larger.is_disjoint(&seeds(s)), "{s:?}");
         }
-        for c in distinct_runs(&registry(), Scale::Larger, None) {
-            assert_eq!(c.lattice, [32, 32]);
+        for e in registry().into_iter().filter(|e| declares(*e, Scale::Larger)) {
+            for c in e.runs(Scale::Larger, None) {
+                assert_eq!(c.lattice, [32, 32], "{}", e.name());
+            }
+        }
+    }
+
+    /// Whether `e` declares runs at `s`: every experiment at every scale but `larger`,
+    /// where those whose check is made or declared.
+    fn declares(e: &dyn Experiment, s: Scale) -> bool {
+        s != Scale::Larger || !matches!(e.check(), Check::None(_))
+    }
+
+    /// The harness leaves out a check not made, and says why (or, declared, what it costs).
+    #[test]
+    fn a_check_not_made_asks_for_no_runs_and_its_note_says_why() {
+        for e in registry() {
+            let (plan, note) = (e.plan(Scale::Larger, None), e.note(Scale::Larger));
+            match e.check() {
+                Check::Made => {
+                    assert!(!plan.is_empty(), "{}", e.name());
+                    assert_eq!(note, e.scale_note(Scale::Larger));
+                }
+                Check::Declared => {
+                    assert!(plan.is_empty(), "{}", e.name());
+                    let runs = e.runs(Scale::Larger, None).len();
+                    assert!(runs > 0, "{}", e.name());
+                    assert!(note.contains(&format!("not run yet: {runs} runs, ")), "{note}");
+                }
+                Check::None(why) => {
+                    assert!(plan.is_empty(), "{}", e.name());
+                    assert_eq!(note, format!("no check: {why}"));
+                }
+            }
         }
     }
 

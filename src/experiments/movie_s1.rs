@@ -10,8 +10,8 @@
 //! one row per frame (its time, SI and digest); there is no claim.
 
 use super::fig1::{self, SHOWCASE};
-use super::scales::NO_CLAIM_NO_CHECK;
-use super::{Claim, Experiment, Scale, Table};
+use super::scales::NO_CLAIM;
+use super::{Check, Claim, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -77,9 +77,6 @@ impl Experiment for Movie {
         "the fig1a/b run as an animation (movie-s1.gif), with four of its frames"
     }
     fn scale_note(&self, s: Scale) -> String {
-        if s == Scale::Larger {
-            return NO_CLAIM_NO_CHECK.into();
-        }
         let c = run(s);
         format!(
             "the fig1a/b run ({} cells, t_end = {}) with a frame every {}",
@@ -89,10 +86,10 @@ impl Experiment for Movie {
         )
     }
     fn runs(&self, s: Scale, _: Option<usize>) -> Vec<RunConfig> {
-        if s == Scale::Larger {
-            return Vec::new();
-        }
         vec![run(s)]
+    }
+    fn check(&self) -> Check {
+        Check::None(NO_CLAIM)
     }
     fn rows(&self, _: Scale, _: &[RunConfig], _: usize, run: &RunData) -> Result<Table> {
         let rows: Vec<FrameRow> = frames(run)?

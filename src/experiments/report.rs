@@ -57,7 +57,7 @@ pub fn differs_from_paper(exp: &dyn Experiment) -> String {
         per_point: usize,
     }
     let shape = |scale: Scale| {
-        let plan = exp.runs(scale, None);
+        let plan = exp.plan(scale, None);
         let mut cells: Vec<usize> = plan.iter().map(RunConfig::n_cells).collect();
         cells.sort_unstable();
         cells.dedup();
@@ -388,8 +388,8 @@ pub fn checks_page(dir: &Path) -> Result<String> {
     let mut made = Vec::new();
     let mut not_made = Vec::new();
     for e in registry() {
-        if e.runs(Scale::Larger, None).is_empty() {
-            not_made.push((e.name(), e.scale_note(Scale::Larger)));
+        if e.plan(Scale::Larger, None).is_empty() {
+            not_made.push((e.name(), e.note(Scale::Larger)));
             continue;
         }
         match (read(dir, e.name())?, read(&checks, e.name())?) {

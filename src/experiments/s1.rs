@@ -9,9 +9,9 @@
 //! One "run" of no steps gives the lattice (so the schematic's tissue is the project's
 //! own lattice, cached and verified like any run); nothing is judged.
 
-use super::scales::NO_CLAIM_NO_CHECK;
+use super::scales::NO_CLAIM;
 use super::snapshot::tissue_of;
-use super::{Claim, Experiment, Scale, Table};
+use super::{Check, Claim, Experiment, Scale, Table};
 use crate::error::{Error, Result};
 use crate::jobs::RunData;
 use crate::plot::{panels, Panel, Snapshot, MARK_RED};
@@ -81,19 +81,13 @@ impl Experiment for T1Schematic {
         "the T1 schematic: a patch before and after one neighbour exchange made by the simulator's T1 (cells 1–4 \
          labelled, the junction in red)"
     }
-    fn scale_note(&self, s: Scale) -> String {
-        if s == Scale::Larger {
-            return NO_CLAIM_NO_CHECK.into();
-        }
+    fn scale_note(&self, _: Scale) -> String {
         format!(
             "a 6 × 6 regular hexagonal lattice (no perturbation, no steps), the same at every scale; the new junction \
              drawn {NEW_LENGTH} long"
         )
     }
-    fn runs(&self, s: Scale, _: Option<usize>) -> Vec<RunConfig> {
-        if s == Scale::Larger {
-            return Vec::new();
-        }
+    fn runs(&self, _: Scale, _: Option<usize>) -> Vec<RunConfig> {
         vec![RunConfig {
             lattice: [6, 6],
             perturbation: 0.0,
@@ -101,6 +95,9 @@ impl Experiment for T1Schematic {
             initial: Initial::Extensile,
             ..RunConfig::default()
         }]
+    }
+    fn check(&self) -> Check {
+        Check::None(NO_CLAIM)
     }
     fn rows(&self, _: Scale, _: &[RunConfig], _: usize, run: &RunData) -> Result<Table> {
         let d = demo(run)?;

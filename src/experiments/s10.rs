@@ -35,10 +35,11 @@
 use super::curves::{mean_and_error, mean_series, traces_of, Trace};
 use super::fig1;
 use super::fig2;
+use super::scales::LARGER_NOTE;
 use super::paper::{ClaimText, Quote};
 use super::stats::{mean, more_often, some_named_at_least, Point};
 use super::sweep::{distinct, mixture_point, points_of, replicate_index, MixtureRow};
-use super::{Claim, ClaimPart, Experiment, Scale, Table};
+use super::{Check, Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, Legend, LinePlot, Panel, Series};
@@ -249,14 +250,11 @@ impl Experiment for T1Thresholds {
                 Scale::Full => "the paper's sizes and times",
                 Scale::Reduced => "Fig. 1's and Fig. 2's reduced scale (module doc)",
                 Scale::Smoke => "plumbing only",
-                Scale::Larger => "not run yet: about 5 CPU-hours",
+                Scale::Larger => LARGER_NOTE,
             }
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-        if s == Scale::Larger {
-            return Vec::new();
-        }
         let n = fig1::scale(s).run.replicates(seeds);
         let points = cut_points(s);
         PAIRS
@@ -270,6 +268,9 @@ impl Experiment for T1Thresholds {
                 cuts.chain(tissues).collect::<Vec<_>>()
             })
             .collect()
+    }
+    fn check(&self) -> Check {
+        Check::None("its larger runs are not declared yet (they need Fig. 1's grid at 1024 cells)")
     }
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();

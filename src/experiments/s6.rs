@@ -42,7 +42,7 @@ use super::paper::{ClaimText, Quote};
 use super::scales::{PerScale, RunScale};
 use super::stats::{least_squares_slope, mean, t_quantile, Point};
 use super::sweep::mixture_point;
-use super::{Claim, ClaimPart, Experiment, Scale, Table};
+use super::{Check, Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::forces::ForceTerms;
 use crate::jobs::RunData;
@@ -115,6 +115,11 @@ const SCALES: PerScale<S6Scale> = PerScale {
         ..REDUCED
     },
 };
+
+/// The `larger` note: a scan's cost is counted from its first stage only.
+const LARGER_SCAN_NOTE: &str = "the check of the reduced scale: the paper's 32 × 32 tissue at the reduced t_end, \
+     replicates of seeds of their own; the runs counted are the scans' first stage (α = 0), more follow until each pair \
+     separates";
 
 fn scale(s: Scale) -> S6Scale {
     SCALES.at(s)
@@ -339,25 +344,22 @@ impl Experiment for PairApart {
     fn scale_note(&self, s: Scale) -> String {
         let S6Scale { run: p, max_alpha } = scale(s);
         format!(
-            "{} cells, t_end = {}, samples every {}, ζc ∈ {ZETA_C:?}, {} replicate scans per ζc, α up to {}{}",
+            "{} cells, t_end = {}, samples every {}, ζc ∈ {ZETA_C:?}, {} replicate scans per ζc, α up to {} — {}",
             p.cells(),
             p.t_end,
             p.sample_every,
             p.replicates,
             max_alpha,
             match s {
-                Scale::Full => " — the paper's sizes and times",
-                Scale::Reduced => " — 1/4 the cells, 1/5 the time (README: the cluster figures at the reduced scale)",
-                Scale::Smoke => " — plumbing only",
-                Scale::Larger => " — not run yet: a scan of 1024-cell runs, about 5 CPU-hours",
+                Scale::Full => "the paper's sizes and times",
+                Scale::Reduced => "1/4 the cells, 1/5 the time (README: the cluster figures at the reduced scale)",
+                Scale::Smoke => "plumbing only",
+                Scale::Larger => LARGER_SCAN_NOTE,
             }
         )
     }
     /// The snapshot run, then every scan's first step (α = 0).
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-        if s == Scale::Larger {
-            return Vec::new();
-        }
         let n = scale(s).run.replicates(seeds);
         std::iter::once(run(s, SNAPSHOT.1, SNAPSHOT.0, 0))
             .chain(ZETA_C.iter().flat_map(|&zc| (0..n).map(move |r| run(s, zc, 0.0, r))))
@@ -379,6 +381,9 @@ impl Experiment for PairApart {
                 run(s, l.zeta_contractile, alpha(k), l.replicate)
             })
             .collect()
+    }
+    fn check(&self) -> Check {
+        Check::Declared
     }
     fn rows(&self, s: Scale, _: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();

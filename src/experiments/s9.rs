@@ -34,11 +34,11 @@
 use super::cluster::{cluster_rows, traces, ClusterRow};
 use super::curves::{point, Trace};
 use super::paper::{ClaimText, Quote};
-use super::scales::{PerScale, RunScale, CLUSTER_SMOKE};
+use super::scales::{PerScale, RunScale, CLUSTER_SMOKE, LARGER_NOTE};
 use super::snapshot::{cluster_panel, final_at};
 use super::stats::{at_least, at_most, exceeds};
 use super::sweep::mixture_point;
-use super::{Claim, ClaimPart, Experiment, Scale, Table};
+use super::{Check, Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, HeatMap, Panel};
@@ -91,7 +91,7 @@ const SCALES: PerScale<RunScale> = PerScale {
         replicates: 10,
         first_replicate: 0,
     },
-    // Declared, not run yet (`runs` asks for nothing at `larger`): about 2 CPU-hours.
+    // Only the claim's points (the map's others are the reduced scale's).
     larger: REDUCED.larger(),
 };
 
@@ -169,9 +169,12 @@ impl Experiment for Dispersion {
     }
     fn scale_note(&self, s: Scale) -> String {
         let p = scale(s);
+        let map = match s {
+            Scale::Larger => "the map's other points not run".to_string(),
+            _ => format!("ζbu, ζcl ∈ {GRID:?}: one run per point"),
+        };
         format!(
-            "{} cells, t_end = {}, ζbu, ζcl ∈ {GRID:?}: one run per point, {} replicates at the claim's points {:?} \
-             — {}",
+            "{} cells, t_end = {}, {map}, {} replicates at the claim's points {:?} — {}",
             p.cells(),
             p.t_end,
             p.replicates,
@@ -181,21 +184,27 @@ impl Experiment for Dispersion {
                 Scale::Reduced =>
                     "1/4 the cells, 1/2 the time, the paper's cluster (README: the cluster figures at the reduced scale)",
                 Scale::Smoke => "plumbing only",
-                Scale::Larger => "not run yet: about 2 CPU-hours",
+                Scale::Larger => LARGER_NOTE,
             }
         )
     }
-    /// The map (ζbu outermost, replicate 0), then the claim points' other replicates.
+    /// The map (ζbu outermost, replicate 0), then the claim points' other replicates;
+    /// at `larger` only the claim's points, replicate by replicate.
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-        if s == Scale::Larger {
-            return Vec::new();
-        }
         let n = scale(s).replicates(seeds);
+        if s == Scale::Larger {
+            return (0..n)
+                .flat_map(|r| CLAIM_POINTS.iter().map(move |&p| run(s, p, r)))
+                .collect();
+        }
         let map = GRID
             .iter()
             .flat_map(|&bu| GRID.iter().map(move |&cl| run(s, (bu, cl), 0)));
         let more = CLAIM_POINTS.iter().flat_map(|&p| (1..n).map(move |r| run(s, p, r)));
         map.chain(more).collect()
+    }
+    fn check(&self) -> Check {
+        Check::Declared
     }
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         Ok(cluster_rows(plan, index, run))

@@ -50,8 +50,8 @@ pub(super) const LARGER_FIRST_REPLICATE: usize = 100;
 /// What the `larger` check is, for the scale notes.
 pub(super) const LARGER_NOTE: &str =
     "the check of the reduced scale: the paper's 32 × 32 tissue at the reduced t_end, replicates of seeds of their own";
-/// The scale note at `larger` of an experiment that judges no claim (it asks for no runs there).
-pub(super) const NO_CLAIM_NO_CHECK: &str = "no check: it judges no claim";
+/// Why an experiment that judges no claim has no check ([`super::Check::None`]).
+pub(super) const NO_CLAIM: &str = "it judges no claim";
 /// The `larger` check's replicates per point (`--seeds` overrides them).
 pub(super) const LARGER_REPLICATES: usize = 3;
 

@@ -50,11 +50,12 @@
 //! target shape at the reduced scale (s3)").
 
 use super::fig1::{self, grid_plot, interior_maximum_in_extensility, monotonic_in_contractility, MIXED_BAND};
+use super::scales::LARGER_NOTE;
 use super::paper::{ClaimText, Quote};
 use super::snapshot::final_at;
 use super::stats::{all_within, similar, some_at_least, Point};
 use super::sweep::{curve, distinct, mixture_rows, points_of, MixtureRow, MixtureSweep};
-use super::{Claim, ClaimPart, Experiment, Scale, Table, Verdict};
+use super::{Check, Claim, ClaimPart, Experiment, Scale, Table, Verdict};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -358,15 +359,21 @@ impl Experiment for TargetShape {
                 Scale::Full => "the paper's sizes and times",
                 Scale::Reduced => "Fig. 1's reduced scale, whose scale study is at p0 = 3.95 (module doc)",
                 Scale::Smoke => "plumbing only",
-                Scale::Larger => "not run yet: about 4 CPU-hours per figure",
+                Scale::Larger => LARGER_NOTE,
             }
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-        if s == Scale::Larger {
-            return Vec::new();
-        }
         self.sweep(s, seeds).runs()
+    }
+    /// s3's grid is its own, declared at every scale; s2's is Fig. 1's, which has no
+    /// larger points (s2 compares with them point by point).
+    fn check(&self) -> Check {
+        if (self.grid)(Scale::Larger).0.is_empty() {
+            Check::None("its larger runs are not declared yet: it compares point by point with Fig. 1's grid, which has none")
+        } else {
+            Check::Declared
+        }
     }
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         Ok(mixture_rows(self.family, plan, index, run))
