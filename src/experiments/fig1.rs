@@ -171,6 +171,11 @@ fn sweep(s: Scale, seeds: Option<usize>) -> MixtureSweep {
 
 /// The (ζe, ζc) of panels a–c.
 pub(super) const SHOWCASE: (f64, f64) = (0.1, -0.4);
+
+/// Replicate `replicate` of the showcase point at a scale (replicate 0 is the fig1a/b run).
+pub(super) fn showcase_run(s: Scale, replicate: usize) -> RunConfig {
+    sweep_over(s, None, vec![SHOWCASE]).run(SHOWCASE, replicate)
+}
 /// The spot check of every Fig. 1 study whose plan holds the fig1a/b run (replicate 0
 /// of the showcase point, both activities on): one re-simulation, shared through the
 /// cache, checks all their tables. (Any change to the physics changes every
@@ -247,8 +252,8 @@ impl Experiment for Snapshot {
             p.run.t_end
         )
     }
-    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-        vec![sweep(s, seeds).run(SHOWCASE, 0)]
+    fn runs(&self, s: Scale, _: Option<usize>) -> Vec<RunConfig> {
+        vec![showcase_run(s, 0)]
     }
     fn check(&self) -> Check {
         Check::None(NO_CLAIM)

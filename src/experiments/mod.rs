@@ -15,6 +15,7 @@ mod fig3;
 mod movie_s1;
 mod paper;
 mod paper_numbers;
+mod paper_runs;
 mod report;
 mod s1;
 mod s10;
@@ -313,6 +314,7 @@ pub fn registry() -> Vec<&'static dyn Experiment> {
     all.push(&s9::Dispersion);
     all.push(&s10::T1Thresholds);
     all.push(&movie_s1::Movie);
+    all.push(&paper_runs::PaperRuns);
     all
 }
 

@@ -30,7 +30,7 @@ const FRAME_MS: u32 = 100;
 /// fig1a/b's run with a snapshot about every t_end / [`INTERVALS`]: the whole number of
 /// samples nearest it (at least one).
 fn run(s: Scale) -> RunConfig {
-    let fig1 = fig1::sweep_over(s, None, vec![SHOWCASE]).run(SHOWCASE, 0);
+    let fig1 = fig1::showcase_run(s, 0);
     let samples = (fig1.t_end / INTERVALS / fig1.sample_every).round().max(1.0);
     RunConfig {
         snapshot_every: samples * fig1.sample_every,

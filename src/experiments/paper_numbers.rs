@@ -1,9 +1,12 @@
 //! The paper's explicit numbers beside this project's, each read from a committed table:
-//! the cell areas of the Fig. 1(b) tissue and at kA = 5, the SI its supplementary
-//! captions print, and the fluidisation threshold at p0 = 1 against where sorting starts.
-//! Each value says the scale it was measured at and its uncertainty over replicates (or,
-//! for one tissue, over its cells, as the paper gives it).
+//! the cell areas of the Fig. 1(b) tissue and at kA = 5, how contiguous its two types
+//! are, the SI its supplementary captions print, and the fluidisation threshold at p0 = 1
+//! against where sorting starts. Each has two values of the project's: at the reduced
+//! scale, from the figure's table, with its uncertainty over replicates (or, for one
+//! tissue, over its cells, as the paper gives it); and at the paper's scale, from the
+//! paper's own runs (`paper-runs` at the full scale, `figures/full/`), run by run.
 
+use super::paper_runs::PaperRunRow;
 use super::stats::{mean, sample_std, Point};
 use super::Table;
 use crate::error::Result;
@@ -22,6 +25,22 @@ pub struct PaperNumber {
     /// The project's value with its uncertainty and the scale it was measured at, or why
     /// there is none.
     pub ours: String,
+    /// The value in the paper's own run at the paper's scale (`paper-runs`, full), or why
+    /// there is none.
+    pub full: String,
+}
+
+/// What of a paper run's row a number is.
+#[derive(Clone, Copy)]
+enum Of {
+    /// A population's cell area, mean ± s.d. over its cells (true: the first population).
+    Area(bool),
+    /// The final tissue's SI.
+    Si,
+    /// The fraction of a population in its largest cluster.
+    Largest(bool),
+    /// No single run gives it.
+    Nothing,
 }
 
 /// The rows of `table` whose cells `keep` accepts (`keep` gets a row's cell by column).
@@ -81,8 +100,88 @@ pub fn paper_numbers(dir: &Path) -> Result<Vec<PaperNumber>> {
             Ok(None)
         }
     };
-    let (fig1b, s8, s2, s3, s4) = (read("fig1b")?, read("s8")?, read("s2")?, read("s3")?, read("s4")?);
+    let (fig1b, fig1c, s8, s2, s3, s4) = (
+        read("fig1b")?,
+        read("fig1c")?,
+        read("s8")?,
+        read("s2")?,
+        read("s3")?,
+        read("s4")?,
+    );
     let missing = |name: &str| format!("not made yet (`cargo run --release -- figure {name}`)");
+    let runs_path = dir.join("full").join("paper-runs.csv");
+    let runs: Option<Vec<PaperRunRow>> = match runs_path.exists() {
+        true => Some(Table::read(&runs_path)?.records(&runs_path)?),
+        false => None,
+    };
+    // The value in each replicate of the paper's run `name`.
+    let full = |name: &str, of: Of| -> String {
+        let Some(runs) = &runs else {
+            return "not made yet".into();
+        };
+        let values: Vec<String> = runs
+            .iter()
+            .filter(|r| r.paper_run == name)
+            .filter_map(|r| match of {
+                Of::Area(true) => Some(format!("{:.3} ± {:.3}", r.area_first, r.area_first_sd)),
+                Of::Area(false) => Some(format!("{:.3} ± {:.3}", r.area_second, r.area_second_sd)),
+                Of::Si => Some(format!("{:.3}", r.si_final)),
+                Of::Largest(first) => Some(format!(
+                    "{:.3}",
+                    if first { r.largest_cluster_first } else { r.largest_cluster_second }
+                )),
+                Of::Nothing => None,
+            })
+            .collect();
+        match (of, runs.iter().find(|r| r.paper_run == name)) {
+            (Of::Nothing, _) => "(no single run gives it)".into(),
+            (_, None) => "not in the table".into(),
+            (_, Some(r)) => format!(
+                "{} ({}; {} cells, t = {})",
+                values.join(", "),
+                match (values.len(), of) {
+                    (1, Of::Area(_)) => "mean ± s.d. over its cells, one run".to_string(),
+                    (1, _) => "one run".to_string(),
+                    (n, Of::Area(_)) => format!("mean ± s.d. over its cells, each of {n} runs"),
+                    (n, _) => format!("each of {n} runs"),
+                },
+                r.n_cells,
+                r.t_end
+            ),
+        }
+    };
+    // Claim 1's contiguity in fig1c's replicates at t_end: the fraction of a type's cells
+    // in its largest cluster, at each replicate's last sample.
+    let contiguity = |first: bool| match &fig1c {
+        None => missing("fig1c"),
+        Some(t) => {
+            let t_end = (0..t.len()).map(|i| number(t, i, "t")).fold(0.0, f64::max);
+            let picked = rows(t, |v| v("t").parse::<f64>().ok() == Some(t_end));
+            let column = if first { "largest_extensile" } else { "largest_contractile" };
+            let fractions: Vec<f64> = picked
+                .iter()
+                .map(|&i| {
+                    let n = number(t, i, "n_cells");
+                    let of_type = if first { (n / 2.0).floor() } else { n - (n / 2.0).floor() };
+                    number(t, i, column) / of_type
+                })
+                .collect();
+            let p = Point {
+                x: 0.0,
+                values: fractions,
+            };
+            match picked.first() {
+                None => "not in the table".into(),
+                Some(&i) => format!(
+                    "{:.3} ± {:.3} (mean ± s.e. over {} replicates; {} cells, t = {t_end})",
+                    p.mean(),
+                    p.se(),
+                    p.n(),
+                    number(t, i, "n_cells")
+                ),
+            }
+        }
+    };
     // The Fig. 1(b) tissue itself: mean ± s.d. over its cells of a type.
     let cells = |extensile: bool| {
         let Some(fig1b) = &fig1b else {
@@ -134,6 +233,7 @@ pub fn paper_numbers(dir: &Path) -> Result<Vec<PaperNumber>> {
             paper: "0.981 ± 0.008",
             experiment: "fig1b",
             ours: cells(true),
+            full: full("Fig. 1(b)", Of::Area(true)),
         },
         PaperNumber {
             what: "mean cell area, contractile, the Fig. 1(b) tissue",
@@ -141,6 +241,7 @@ pub fn paper_numbers(dir: &Path) -> Result<Vec<PaperNumber>> {
             paper: "1.019 ± 0.007",
             experiment: "fig1b",
             ours: cells(false),
+            full: full("Fig. 1(b)", Of::Area(false)),
         },
         PaperNumber {
             what: "mean cell area, extensile, kA = 1 (the Fig. 1(b) point)",
@@ -148,6 +249,7 @@ pub fn paper_numbers(dir: &Path) -> Result<Vec<PaperNumber>> {
             paper: "0.981 ± 0.008",
             experiment: "s8",
             ours: area("1.0", "area_extensile"),
+            full: full("Fig. 1(b)", Of::Area(true)),
         },
         PaperNumber {
             what: "mean cell area, contractile, kA = 1",
@@ -155,6 +257,7 @@ pub fn paper_numbers(dir: &Path) -> Result<Vec<PaperNumber>> {
             paper: "1.019 ± 0.007",
             experiment: "s8",
             ours: area("1.0", "area_contractile"),
+            full: full("Fig. 1(b)", Of::Area(false)),
         },
         PaperNumber {
             what: "mean cell area, extensile, kA = 5",
@@ -162,6 +265,7 @@ pub fn paper_numbers(dir: &Path) -> Result<Vec<PaperNumber>> {
             paper: "0.996 ± 0.003",
             experiment: "s8",
             ours: area("5.0", "area_extensile"),
+            full: full("kA = 5", Of::Area(true)),
         },
         PaperNumber {
             what: "mean cell area, contractile, kA = 5",
@@ -169,6 +273,23 @@ pub fn paper_numbers(dir: &Path) -> Result<Vec<PaperNumber>> {
             paper: "1.004 ± 0.003",
             experiment: "s8",
             ours: area("5.0", "area_contractile"),
+            full: full("kA = 5", Of::Area(false)),
+        },
+        PaperNumber {
+            what: "fraction of the extensile cells in their largest cluster, the Fig. 1(b) tissue",
+            place: "Results (claim 1)",
+            paper: "\"almost all\" (\"a single contiguous region\")",
+            experiment: "fig1c",
+            ours: contiguity(true),
+            full: full("Fig. 1(b)", Of::Largest(true)),
+        },
+        PaperNumber {
+            what: "fraction of the contractile cells in their largest cluster, the Fig. 1(b) tissue",
+            place: "Results (claim 1)",
+            paper: "\"the same is also true\"",
+            experiment: "fig1c",
+            ours: contiguity(false),
+            full: full("Fig. 1(b)", Of::Largest(false)),
         },
         PaperNumber {
             what: "SI, p0 = 3.85, (ζe, ζc) = (0.1, −0.4)",
@@ -176,6 +297,7 @@ pub fn paper_numbers(dir: &Path) -> Result<Vec<PaperNumber>> {
             paper: "0.90",
             experiment: "s2",
             ours: si(&s2, "s2", "0.1", "-0.4"),
+            full: full("S2(a)", Of::Si),
         },
         PaperNumber {
             what: "SI, p0 = 1, (ζe, ζc) = (0.6, −1.2)",
@@ -183,6 +305,7 @@ pub fn paper_numbers(dir: &Path) -> Result<Vec<PaperNumber>> {
             paper: "0.82",
             experiment: "s3",
             ours: si(&s3, "s3", "0.6", "-1.2"),
+            full: full("S3(a)", Of::Si),
         },
         PaperNumber {
             what: "SI, contractile–contractile mixture −0.4 / −0.1",
@@ -190,6 +313,7 @@ pub fn paper_numbers(dir: &Path) -> Result<Vec<PaperNumber>> {
             paper: "0.49",
             experiment: "s4",
             ours: s4_si("contractile–contractile", "-0.4"),
+            full: full("S4(a)", Of::Si),
         },
         PaperNumber {
             what: "SI, extensile–passive mixture 0.1 / 0",
@@ -197,6 +321,7 @@ pub fn paper_numbers(dir: &Path) -> Result<Vec<PaperNumber>> {
             paper: "0.66",
             experiment: "s4",
             ours: s4_si("extensile–passive", "0.1"),
+            full: full("S4(b)", Of::Si),
         },
         PaperNumber {
             what: "fluidisation threshold at p0 = 1 (pure extensile tissue, Lin et al. 2023) vs the onset of sorting",
@@ -204,6 +329,7 @@ pub fn paper_numbers(dir: &Path) -> Result<Vec<PaperNumber>> {
             paper: "ζe = 0.37",
             experiment: "s3",
             ours: onset,
+            full: full("S3(a)", Of::Nothing),
         },
     ])
 }
@@ -216,7 +342,7 @@ mod tests {
     fn every_number_of_the_paper_is_found_in_the_committed_tables() {
         let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures");
         let numbers = paper_numbers(&committed).unwrap();
-        assert_eq!(numbers.len(), 11);
+        assert_eq!(numbers.len(), 13);
         for n in &numbers {
             // A renamed column or a changed point would leave a number unread.
             assert!(

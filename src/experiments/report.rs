@@ -6,7 +6,7 @@
 
 use super::paper::{all as claim_texts, ClaimText};
 use super::paper_numbers::paper_numbers;
-use super::{find, registry, ClaimsFile, Experiment, Scale, Verdict};
+use super::{find, plan_cost, registry, ClaimsFile, Experiment, Scale, Verdict};
 use crate::error::Result;
 use crate::run::RunConfig;
 use std::path::Path;
@@ -207,24 +207,39 @@ fn claim_section(
     s
 }
 
-/// The table of the paper's numbers beside this project's.
+/// The table of the paper's numbers beside this project's, at the reduced scale and in
+/// the paper's own runs at its scale.
 fn numbers_table(page: Page, dir: &Path) -> Result<String> {
-    let mut s =
-        String::from("| what | where in the paper | the paper | this project | from |\n|---|---|---|---|---|\n");
+    let mut s = String::from(
+        "| what | where in the paper | the paper | reduced scale | from | the paper's scale (paper-runs) |\n\
+         |---|---|---|---|---|---|\n",
+    );
     for n in paper_numbers(dir)? {
         s += &format!(
-            "| {} | {} | {} | {} | [{}]({}) |\n",
+            "| {} | {} | {} | {} | [{}]({}) | {} |\n",
             cell(n.what),
             cell(n.place),
             cell(n.paper),
             cell(&n.ours),
             n.experiment,
-            page.figure(format!("{}.csv", n.experiment))
+            page.figure(format!("{}.csv", n.experiment)),
+            cell(&n.full)
         );
     }
-    s += "\nThe paper's values are single runs of 1024 cells at t = 6×10⁵; this project's are at the reduced scale \
-          (256 cells, t = 3×10⁴), mean ± standard error over its replicates unless said. No full-scale value is made \
-          yet (the issue \"every scale check a command\" adds the paper's own runs).\n";
+    let made = if dir.join("full").join("paper-runs.csv").exists() {
+        format!("[its table]({})", page.figure("full/paper-runs.csv".into()))
+    } else {
+        format!(
+            "not made yet: `cargo run --release -- figure paper-runs --scale full --local`, {}, checkpointed (it \
+             resumes where it stopped)",
+            plan_cost(&[find("paper-runs")?], Scale::Full)
+        )
+    };
+    s += &format!(
+        "\nThe paper's values are single runs of 1024 cells at t = 6×10⁵. The reduced scale's are 256 cells at \
+         t = 3×10⁴, mean ± standard error over replicates unless said. The last column is the paper's own runs at \
+         its scale, the same points and parameters (`paper-runs --scale full`; {made}), each run's value.\n"
+    );
     Ok(s)
 }
 

@@ -37,17 +37,16 @@ use super::fig1::{self, MIXED_BAND};
 use super::fig2;
 use super::paper::{ClaimText, Quote};
 use super::scales::LARGER_NOTE;
-use super::snapshot::final_at;
+use super::snapshot::{final_at, mixture_panel};
 use super::stats::{least_squares_slope, rising, some_at_least, within, Point};
 use super::sweep::{distinct, points_of, replicate_index, MixtureRow, MixtureSweep};
 use super::{Claim, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
-use crate::plot::{panels, Legend, LinePlot, Panel, Snapshot};
+use crate::plot::{panels, Legend, LinePlot, Panel};
 use crate::run::initial::Initial;
 use crate::run::RunConfig;
-use crate::tissue::CellType;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -140,6 +139,13 @@ fn mixture_run(s: Scale, curve: &Mixtures, zeta: f64, replicate: usize) -> RunCo
         return fig1.run(point, replicate);
     }
     MixtureSweep { family: FAMILY, ..fig1 }.run(point, replicate)
+}
+
+/// Replicate `replicate` of the mixture of snapshot `which` (0: contractile–contractile
+/// −0.1 / −0.4, Fig. S4(a); 1: extensile–passive 0.1 / 0, Fig. S4(b)).
+pub(super) fn shown_run(s: Scale, which: usize, replicate: usize) -> RunConfig {
+    let (curve, zeta) = SHOWN[which];
+    mixture_run(s, &CURVES[curve], zeta, replicate)
 }
 
 /// Replicate `replicate` of the pure extensile tissue at `zeta`.
@@ -312,8 +318,6 @@ impl Experiment for SameSign {
         for (k, z) in SHOWN {
             shown.extend(final_at(runs, CURVES[k].point(z))?);
         }
-        // Two activities of one sign share a colour: the second population (the varied
-        // half) is drawn in full colour and the first pale.
         let snapshots: Vec<Panel> = shown
             .iter()
             .map(|(t, r)| {
@@ -325,17 +329,7 @@ impl Experiment for SameSign {
                     r.final_state.time,
                     segregation_index(t)
                 );
-                Panel::Tissue(if c.zeta_extensile * c.zeta_contractile > 0.0 {
-                    let second = (0..t.n_cells())
-                        .filter(|&k| t.cell_types()[k] == CellType::CONTRACTILE)
-                        .collect();
-                    Snapshot {
-                        highlight: Some(second),
-                        ..Snapshot::plain(t, format!("{title} (full colour: ζ = {})", c.zeta_contractile))
-                    }
-                } else {
-                    Snapshot::plain(t, title)
-                })
+                Panel::Tissue(mixture_panel(t, c, title))
             })
             .collect();
         let n = distinct(&rows, |r| r.replicate as f64).len();

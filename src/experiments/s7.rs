@@ -94,7 +94,7 @@ impl Start {
     /// (`cluster` with half the cells); an extensile disk swaps the two activities, so
     /// that the disk (the second population) is the extensile one.
     fn run(self, s: Scale, replicate: usize) -> RunConfig {
-        let fig1 = fig1::sweep_over(s, None, vec![SHOWCASE]).run(SHOWCASE, replicate);
+        let fig1 = fig1::showcase_run(s, replicate);
         let half = fig1.n_cells() / 2;
         let (initial, cluster_cells, (ze, zc)) = match self {
             Start::Mixed => return fig1,

@@ -62,8 +62,8 @@ fn scale(s: Scale) -> S8Scale {
 /// Replicate `replicate` at k_A: Fig. 1's tissue, times and activities at the scale.
 /// At Fig. 1's k_A = 1 it is Fig. 1's own run of the point (shared through the cache);
 /// every other k_A has seeds of its own.
-fn run(s: Scale, k_area: f64, replicate: usize) -> RunConfig {
-    let fig1 = fig1::sweep_over(s, None, vec![SHOWCASE]).run(SHOWCASE, replicate);
+pub(super) fn run(s: Scale, k_area: f64, replicate: usize) -> RunConfig {
+    let fig1 = fig1::showcase_run(s, replicate);
     if k_area == fig1.k_area {
         return fig1;
     }

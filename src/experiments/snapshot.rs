@@ -6,7 +6,7 @@ use crate::error::{Error, Result};
 use crate::jobs::RunData;
 use crate::measure::largest_cluster_cells;
 use crate::plot::{Arrow, RGBColor, Snapshot};
-use crate::run::TissueState;
+use crate::run::{RunConfig, TissueState};
 use crate::tissue::{cell_centre, cell_shape, CellType, Tissue, Vec2};
 use serde::{Deserialize, Serialize};
 
@@ -92,6 +92,22 @@ pub fn cluster_panel<'a>(tissue: &'a Tissue, title: &str) -> Snapshot<'a> {
         highlight: Some(cluster),
         directors: false,
         ..Snapshot::plain(tissue, "")
+    }
+}
+
+/// A panel of a two-population tissue, every cell in its activity's colour; but where
+/// both activities have one sign, and so one colour, the second population
+/// (`zeta_contractile`'s) in full colour and the first pale, the title saying so.
+pub fn mixture_panel<'a>(tissue: &'a Tissue, config: &RunConfig, title: String) -> Snapshot<'a> {
+    if config.zeta_extensile * config.zeta_contractile <= 0.0 {
+        return Snapshot::plain(tissue, title);
+    }
+    let second = (0..tissue.n_cells())
+        .filter(|&k| tissue.cell_types()[k] == CellType::CONTRACTILE)
+        .collect();
+    Snapshot {
+        highlight: Some(second),
+        ..Snapshot::plain(tissue, format!("{title} (full colour: ζ = {})", config.zeta_contractile))
     }
 }
 

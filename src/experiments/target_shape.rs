@@ -441,6 +441,16 @@ pub(super) fn experiments() -> Vec<&'static dyn Experiment> {
     vec![&S2, &S3]
 }
 
+/// Replicate `replicate` of s2's snapshot point (p0 = 3.85, (0.1, −0.4); Fig. S2(a)).
+pub(super) fn s2_shown(s: Scale, replicate: usize) -> RunConfig {
+    S2.sweep(s, None).run(S2.shown, replicate)
+}
+
+/// Replicate `replicate` of s3's snapshot point (p0 = 1, (0.6, −1.2); Fig. S3(a)).
+pub(super) fn s3_shown(s: Scale, replicate: usize) -> RunConfig {
+    S3.sweep(s, None).run(S3.shown, replicate)
+}
+
 /// Claim 6 as the paper states it (judged by [`claims_2_and_3_hold_and_similar`]).
 pub(super) static CLAIM_TEXT_6: ClaimText = ClaimText {
     id: "6",
