@@ -5,7 +5,7 @@
 //!
 //! It runs in the process's kernel (`--kernel`, see `crate::kernel`) and prints the
 //! sha256 of the state the timed steps end in, which is the same whichever kernel ran
-//! them; and the process's peak memory, for the scale table in the README.
+//! them; and the process's peak memory, for the scale table in docs/SPEED.md.
 
 use crate::error::Result;
 use crate::kernel::Kernel;

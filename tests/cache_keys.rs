@@ -40,7 +40,8 @@ fn stderr(o: &Output) -> String {
 /// cached.
 fn found_cached(o: &Output, n: usize, cached: usize) {
     assert!(o.status.success(), "{}", stderr(o));
-    let line = format!("{n} distinct runs: {cached} cached, {} to compute", n - cached);
+    let runs = if n == 1 { "run" } else { "runs" };
+    let line = format!("{n} distinct {runs}: {cached} cached, {} to compute", n - cached);
     assert!(stderr(o).contains(&line), "expected `{line}`: {}", stderr(o));
 }
 

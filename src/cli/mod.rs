@@ -426,7 +426,16 @@ fn dispatch(cli: Cli) -> Result<()> {
                 true => Some((checks.join("README.md"), experiments::checks_page(&figures)?)),
                 false => None,
             };
-            let pages = [Some((figures.join("README.md"), page)), document, checks];
+            // The project's README, if beside the figures, gets its table of experiments.
+            let readme = figures.parent().map(|p| p.join("README.md")).filter(|r| r.is_file());
+            let readme = match readme {
+                Some(path) => {
+                    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+                    experiments::with_experiments_table(&text).map(|t| (path, t))
+                }
+                None => None,
+            };
+            let pages = [Some((figures.join("README.md"), page)), document, checks, readme];
             for (path, text) in pages.into_iter().flatten() {
                 run::write_atomic(&path, text.as_bytes())?;
                 eprintln!("wrote {}", path.display());
@@ -633,9 +642,9 @@ fn submit(plan: &PlanArgs, scale: Scale, opts: &slurm::SlurmOptions, dry_run: bo
             std::fs::read_to_string(&script).map_err(|e| Error::io(&script, e))?
         );
         eprintln!(
-            "dry run: wrote {} ({} tasks) and its manifest; submit with `sbatch {}`, follow with `{follow}`",
+            "dry run: wrote {} ({}) and its manifest; submit with `sbatch {}`, follow with `{follow}`",
             script.display(),
-            runs.len(),
+            crate::jobs::counted(runs.len(), "task"),
             script.display()
         );
         return Ok(());
@@ -643,8 +652,8 @@ fn submit(plan: &PlanArgs, scale: Scale, opts: &slurm::SlurmOptions, dry_run: bo
     let id = slurm::submit(&script)?;
     println!("{id}");
     eprintln!(
-        "submitted job {id}: {} tasks ({}); logs in {}; follow with `{follow}`",
-        runs.len(),
+        "submitted job {id}: {} ({}); logs in {}; follow with `{follow}`",
+        crate::jobs::counted(runs.len(), "task"),
         script.display(),
         dir.join("logs").display()
     );

@@ -23,7 +23,7 @@
 //! ranks where the points end rather than how fast they get there (at 2×10⁴ the strongly
 //! contractile, strongly extensile points still lag: SI at (0.4, −0.8) is 0.69 at 2×10⁴
 //! and 0.80 at 5×10⁴). Every claim verdict, curve by curve, is the same at the reduced
-//! scale as in the longer runs at every time from 2×10⁴ to 5×10⁴ (README: the table).
+//! scale as in the longer runs at every time from 2×10⁴ to 5×10⁴ (docs/SCALES.md; the review page's fig1-scale section).
 //! Why 16 × 16 cells: the study's larger arm (32 × 32, the paper's tissue, to the reduced
 //! t_end, 3 replicates at the 10 points of the ζe = 0.8 and ζc = −0.8 curves) gives the
 //! same verdicts on those curves (claim 2 fails at ζe = 0.8, trend −0.019 per step;
@@ -740,8 +740,8 @@ pub(super) static CLAIM_TEXT_1: ClaimText = ClaimText {
               (stricter). Contiguity is reached late: short of the paper's t = 6×10⁵ a low fraction is UNDECIDED, \
               not FAIL.",
     scale_checks: "fig1-scale: SI at t_end of the showcase point passes at every horizon from 2×10⁴ to 5×10⁴ in \
-                   256 cells (it fails at 10⁴, a horizon shorter than the reduced scale's; README, \"The scale \
-                   study\"). The contiguity parts have no larger or longer check yet.",
+                   256 cells (it fails at 10⁴, a horizon shorter than the reduced scale's). The Fig. 1(b) run at the \
+                   paper's size and time is paper-runs' (the table of the paper's numbers).",
     deviations: "Fig. 1(c) shows one run; fig1c draws replicate 0 (the fig1a/b run) over the other replicates, pale.",
 };
 

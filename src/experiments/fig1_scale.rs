@@ -13,7 +13,7 @@
 //! reduced scale orders significantly is ordered significantly the other way there, and
 //! gives Kendall's τ of the point means against the reduced scale's.
 //!
-//! This is how the reduced t_end was picked (fig1.rs and the README give the numbers):
+//! This is how the reduced t_end was picked (fig1.rs and docs/SCALES.md give the reasons):
 //! read at t ≥ 2×10⁴ the longer runs reverse no significantly ordered pair, and from
 //! 3×10⁴ on hardly any pair is left unresolved.
 

@@ -435,9 +435,8 @@ pub(super) static CLAIM_TEXT_4: ClaimText = ClaimText {
               against lag within 1 ± 0.25; \"become more motile\" as the mixture's contractile cells' log₁₀ MSD \
               above the pure contractile tissue's; \"still move less\" as below the mixture's extensile cells' \
               (paired per run). The paper's MSD starts at t0 = 3×10⁵ of 6×10⁵; here at half the run too.",
-    scale_checks: "Runs twice as long (256 cells to 6×10⁴) and four times as large (1024 cells to 3×10⁴) pass every \
-                   part with the same numbers within their errors (made in session 18 with a copy of the module; \
-                   README, \"Fig. 2 at the reduced scale\"; not yet a command).",
+    scale_checks: "By hand (a copy of the module, not yet a command; docs/SCALES.md, \"Fig. 2\"): runs twice as long \
+                   (256 cells to 6×10⁴, 5 replicates) pass every part with the same numbers within their errors.",
     deviations: "None beyond the scale.",
 };
 

@@ -35,7 +35,7 @@
 //! 39.1 ± 1.7 cells (256 cells: 23.7 ± 1.6), and at ζc = −0.1 the mean size at ζe = 0.2
 //! exceeds that at 0.4 by 29.2 ± 2.1 (256: 19.0 ± 1.5). The 256-cell box understates the
 //! break-up (at (0.4, −0.1): 34.7 cells at t_end, against 6.4 at 1024 cells), since its
-//! fragments keep meeting. README: "Fig. 3 at the reduced scale".
+//! fragments keep meeting. docs/SCALES.md: "Fig. 3".
 
 use super::cluster::{cluster_rows, final_curve, size_plot, traces, ClusterRow};
 use super::curves::{mean_series, point, Trace};
@@ -224,7 +224,7 @@ fn why(s: Scale) -> &'static str {
         Scale::Full => "the paper's sizes, times and repeats",
         Scale::Reduced => {
             "1/4 the cells, the paper's cluster, and fig3a's time 5×10⁴ for every panel (the paper runs the curves \
-             and the map to 10⁵); the README's section on Fig. 3 measures that 1024-cell runs judge claim 5 alike"
+             and the map to 10⁵); docs/SCALES.md and the larger check say why it judges claim 5"
         }
         Scale::Smoke => "plumbing only",
         Scale::Larger => LARGER_NOTE,
@@ -336,6 +336,7 @@ impl Experiment for Curves {
         }
         plan
     }
+    /// Declared; fig3b's check is being made, fig3c's (its own 15 runs more) not yet.
     fn check(&self) -> Check {
         Check::Declared
     }
@@ -506,9 +507,9 @@ pub(super) static CLAIM_TEXT_5: ClaimText = ClaimText {
               the final fifth) rising with |ζc| along each ζe's curve; \"aids in breaking the cluster apart\" as a \
               smaller mean size over the run at ζe = 0.4 than at 0.2, at each ζc (the sooner it breaks up, the \
               smaller). The fig3a snapshots' sentences are shown, not judged.",
-    scale_checks: "In the paper's 1024 cells (points (0.4, −0.1), (0.4, −0.8), (0.2, −0.1), 3 replicates; session \
-                   19, a copy of the module, README \"Fig. 3 at the reduced scale\"; not yet a command) both parts \
-                   pass with larger contrasts.",
+    scale_checks: "By hand (session 19, a copy of the module at 1024 cells, 3 points, 3 replicates; docs/SCALES.md, \
+                   \"Fig. 3\"; not yet a command) both parts passed with larger contrasts. The paper's time 10⁵ is not \
+                   checked.",
     deviations: "The paper runs the clusters to t = 10⁵ and reads Fig. 3(a) at 5×10⁴ and Fig. 3(d) at 10⁵; here \
                  fig3a is the paper's (1024 cells to 5×10⁴: at (0.4, −0.1) its largest component has 5 cells, \
                  \"only a few\"), while fig3b–d's cluster runs are 256 cells and end at 5×10⁴, half the paper's \

@@ -35,7 +35,7 @@ mod target_shape;
 use crate::error::{Error, Result};
 use crate::jobs::{Cache, RunData};
 use crate::run::{write_atomic, RunConfig};
-pub use report::{checks_page, claims_document, review_page};
+pub use report::{checks_page, claims_document, review_page, with_experiments_table};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 pub use table::Table;
@@ -592,11 +592,10 @@ pub fn plan_cost(experiments: &[&dyn Experiment], scale: Scale) -> String {
 }
 
 /// "N runs, H CPU-h": the runs and their CPU time at [`LIST_NS_PER_CELL_STEP`].
-fn run_cost(runs: &[RunConfig]) -> String {
+pub(super) fn run_cost(runs: &[RunConfig]) -> String {
     let cell_steps: f64 = runs.iter().map(|r| r.n_cells() as f64 * r.total_steps() as f64).sum();
     let hours = cell_steps * LIST_NS_PER_CELL_STEP * 1e-9 / 3600.0;
-    let plural = if runs.len() == 1 { "" } else { "s" };
-    format!("{} run{plural}, {}", runs.len(), cpu_hours(hours))
+    format!("{}, {}", crate::jobs::counted(runs.len(), "run"), cpu_hours(hours))
 }
 
 /// The cost per cell-step `list` estimates with: 256-cell runs on the development

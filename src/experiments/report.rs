@@ -6,7 +6,7 @@
 
 use super::paper::{all as claim_texts, ClaimText};
 use super::paper_numbers::paper_numbers;
-use super::{find, plan_cost, registry, ClaimsFile, Experiment, Scale, Verdict};
+use super::{find, plan_cost, registry, Check, ClaimsFile, Experiment, Scale, Verdict};
 use crate::error::Result;
 use crate::run::RunConfig;
 use std::path::Path;
@@ -394,6 +394,61 @@ pub fn claims_document(dir: &Path) -> Result<String> {
     Ok(s)
 }
 
+/// The markers between which `report` writes the README's table of experiments.
+pub const README_TABLE: [&str; 2] = ["<!-- experiments:begin -->", "<!-- experiments:end -->"];
+
+/// The README's table of experiments: each one's claims and its runs and estimated
+/// CPU-hours at the reduced scale, its larger check and the full scale, then all of them
+/// (their shared runs once). From the registry and the claim texts alone.
+pub fn experiments_table() -> String {
+    let mut s = String::from(
+        "| experiment | what | claims | reduced | larger check | full (the paper's) |\n|---|---|---|---|---|---|\n",
+    );
+    for e in registry() {
+        let claims: Vec<&str> = claim_texts()
+            .iter()
+            .filter(|t| t.judged_by.contains(&e.name()))
+            .map(|t| t.id)
+            .collect();
+        let larger = match e.check() {
+            Check::Made => plan_cost(&[e], Scale::Larger),
+            Check::Declared => format!("not made yet ({})", super::run_cost(&e.runs(Scale::Larger, None))),
+            Check::None(_) => "—".into(),
+        };
+        // The caption up to its first clause.
+        let caption = e.caption();
+        let mut what = &caption[..[": ", "; "].iter().filter_map(|c| caption.find(c)).min().unwrap_or(caption.len())];
+        if what.matches('(').count() > what.matches(')').count() {
+            what = &what[..what.rfind('(').unwrap_or(what.len())];
+        }
+        let what = what.trim();
+        s += &format!(
+            "| [{0}](figures/README.md#{0}) | {1} | {2} | {3} | {larger} | {4} |\n",
+            e.name(),
+            cell(what),
+            if claims.is_empty() { "—".into() } else { claims.join(", ") },
+            plan_cost(&[e], Scale::Reduced),
+            plan_cost(&[e], Scale::Full),
+        );
+    }
+    s += &format!(
+        "| all | every experiment, shared runs once | 1–14 | {} | {} | {} |\n",
+        plan_cost(&registry(), Scale::Reduced),
+        plan_cost(&registry(), Scale::Larger),
+        plan_cost(&registry(), Scale::Full)
+    );
+    s
+}
+
+/// `readme` with its table of experiments (between [`README_TABLE`]'s markers) the
+/// current one; None if it has no markers.
+pub fn with_experiments_table(readme: &str) -> Option<String> {
+    let [begin, end] = README_TABLE;
+    let start = readme.find(begin)? + begin.len();
+    let stop = start + readme[start..].find(end)?;
+    Some(format!("{}\n{}{}", &readme[..start], experiments_table(), &readme[stop..]))
+}
+
 /// The checks page, `figures/checks/README.md`: every claim part judged both at the
 /// reduced scale (`dir`) and at its check `larger` (`dir/checks`), side by side and
 /// marked where the verdicts differ; the checks made, with their runs and CPU-hours; and
@@ -479,6 +534,19 @@ pub fn checks_page(dir: &Path) -> Result<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The README's table of experiments is the current code's (`cellsort report` writes it).
+    #[test]
+    fn the_readmes_table_of_experiments_is_up_to_date() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md");
+        let readme = std::fs::read_to_string(path).unwrap();
+        let now = with_experiments_table(&readme).expect("README.md has the table's markers");
+        assert!(now == readme, "README.md's table of experiments is out of date: run `cargo run --release -- report`");
+        for e in registry() {
+            assert!(readme.contains(&format!("| [{0}](figures/README.md#{0}) |", e.name())), "{}", e.name());
+        }
+        assert_eq!(with_experiments_table("no markers"), None);
+    }
 
     #[test]
     fn table_cells_escape_pipes() {

@@ -26,7 +26,7 @@
 //! The reduced scale is Fig. 1's and Fig. 2's: 256 cells (16 × 16), t_end = 3×10⁴, 5
 //! replicates per point (the paper: 1024 cells, 6×10⁵). Fig. 1's scale study and Fig. 2's
 //! module doc measure why those judge their claims. For the other pairs, the check within
-//! the runs (README, "T1 thresholds at the reduced scale"): each cut run read as if it had
+//! the runs (docs/SCALES.md, "T1 thresholds"): each cut run read as if it had
 //! ended at 2×10⁴ or 2.5×10⁴ gives claim 14 PASS for every pair, with the best lower
 //! bounds rising with time (0.739, 0.679, 0.695, 0.709 at 2×10⁴; 0.780, 0.727, 0.729,
 //! 0.737 at 3×10⁴), and the 40 cut points' means keep their order (Kendall τ = 0.92 from
@@ -455,7 +455,7 @@ pub(super) static CLAIM_TEXT_14: ClaimText = ClaimText {
               asking it of the counts). \"The qualitative results remain similar\" — claims 2–4 under each pair — \
               is not judged yet.",
     scale_checks: "Within its runs only: read as if they had ended at 2×10⁴ or 2.5×10⁴, the sorting part passes \
-                   for every pair (README, \"T1 thresholds at the reduced scale\"). The non-default pairs have no \
+                   for every pair (docs/SCALES.md, \"T1 thresholds\"). The non-default pairs have no \
                    larger check yet.",
     deviations: "The paper repeats Figs. 1(d),(e) and 2 in full for each pair (its text says \"Figs. 1(e),(f)\", \
                  a slip: Fig. 1 has no panel (f), and the Fig. S10 caption plots SI against each activity, Fig. \

@@ -454,9 +454,8 @@ pub(super) static CLAIM_TEXT_8: ClaimText = ClaimText {
               curve (Bonferroni over its points); \"a higher diffusion coefficient\" as log₁₀ D rising with ζe, D a \
               quarter of the slope of MSD against lag over the lags where Fig. 2's motion is diffusive. Until \
               December 2026 the last part read the MSD at the last lag instead of a diffusion coefficient.",
-    scale_checks: "None beyond the reduced scale yet: the mixtures with a passive half are Fig. 1's runs, whose \
-                   ranking the scale study checks; the same-sign mixtures and the pure tissues other than Fig. 2's \
-                   have no larger or longer runs of their own.",
+    scale_checks: "The mixtures with a passive half are Fig. 1's runs, whose ranking the scale study checks; no \
+                   longer runs of its own.",
     deviations: "None beyond the scale; the SI the captions print for S4(a) and (b) are in the table of the \
                  paper's numbers.",
 };

@@ -13,8 +13,8 @@
 //!
 //! The reduced scale keeps the paper's cluster, α and time (t_end = 2.5×10⁴) and
 //! reduces the tissue to 256 cells (16 × 16), with 4 replicates per ζc (the paper: 10).
-//! Measured at the paper's 1024 cells, 3 replicates per ζc (README, "The cluster
-//! figures at the reduced scale"): the verdict and the curve's shape are the same (trend
+//! Measured at the paper's 1024 cells, 3 replicates per ζc (docs/SCALES.md, "The cluster
+//! figures"): the verdict and the curve's shape are the same (trend
 //! +16.9 per step [+12.5, +21.3] against +13.9 [+11.2, +16.6], the same insignificant dip
 //! at −0.8), every contractile point agrees within its error, and at ζc = 0 the larger
 //! tissue breaks the cluster up further (4 cells against 15), widening the contrast.
@@ -111,7 +111,7 @@ impl Experiment for PolarCluster {
             match s {
                 Scale::Full => "the paper's sizes, times and repeats",
                 Scale::Reduced =>
-                    "1/4 the cells, the paper's cluster, α and time (README: the cluster figures at the reduced scale)",
+                    "1/4 the cells, the paper's cluster, α and time (docs/SCALES.md: the cluster figures)",
                 Scale::Smoke => "plumbing only",
                 Scale::Larger => LARGER_NOTE,
             }
@@ -206,8 +206,7 @@ pub(super) static CLAIM_TEXT_9: ClaimText = ClaimText {
     judged_by: &["s5"],
     reading: "\"Improves the stability of the cluster\" is read as the size at t_end (the largest cluster's mean \
               over the final fifth) rising with |ζc| over ζc ∈ {0, −0.2, −0.4, −0.8}.",
-    scale_checks: "In the paper's 1024 cells (3 replicates per ζc; README, \"The cluster figures at the reduced \
-                   scale\"; not yet a command) the verdict and the curve's shape are the same.",
+    scale_checks: "The paper's time is the reduced scale's; no longer runs.",
     deviations: "None beyond the scale.",
 };
 

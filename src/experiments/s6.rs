@@ -25,7 +25,7 @@
 //! The reduced scale: 256 cells (16 × 16), t_end = 10⁴ (the paper: 1024 cells,
 //! 5×10⁴), 3 replicate scans per ζc, α up to 1 (as at the full scale). Scans are many
 //! short runs (one per α step), so the time is cut further than in the cluster
-//! figures. Measured (README, "The cluster figures at the reduced scale"): the same
+//! figures. Measured (docs/SCALES.md, "The cluster figures"): the same
 //! scans in 144 cells to t = 5×10³ give the same α* at ζc = 0 and −0.1, within two
 //! steps at −0.2 and −0.4, 0.57–0.67 against 0.58–0.64 at −0.8, and the same verdict;
 //! in the paper's 1024 cells to t = 5×10⁴, run around these α*, the three ζc = −0.2
@@ -35,7 +35,7 @@
 //! (144 cells: 3 of 41 runs in 0.56–0.80 separate; 256 cells: 4 of 36 in 0.56–0.72;
 //! 1024 cells: 5 of one tissue's 15 in 0.56–0.70), so α* there is the first α whose
 //! pair separates, not a threshold above which all do. The 1024-cell runs start near
-//! the smaller boxes' onset, not at α = 0 (README).
+//! the smaller boxes' onset, not at α = 0 (docs/SCALES.md).
 
 use super::curves::mean_and_error;
 use super::paper::{ClaimText, Quote};
@@ -109,7 +109,7 @@ const SCALES: PerScale<S6Scale> = PerScale {
         max_alpha: 1.0,
     },
     // Declared, but not run yet (`runs` asks for nothing at `larger`): a scan of
-    // 1024-cell runs, about 5 CPU-hours; claim 10's check is the README's, made run by run.
+    // 1024-cell runs, about 5 CPU-hours; claim 10's check is docs/SCALES.md's, made run by run.
     larger: S6Scale {
         run: REDUCED.run.larger(),
         ..REDUCED
@@ -352,7 +352,7 @@ impl Experiment for PairApart {
             max_alpha,
             match s {
                 Scale::Full => "the paper's sizes and times",
-                Scale::Reduced => "1/4 the cells, 1/5 the time (README: the cluster figures at the reduced scale)",
+                Scale::Reduced => "1/4 the cells, 1/5 the time (docs/SCALES.md: the cluster figures)",
                 Scale::Smoke => "plumbing only",
                 Scale::Larger => LARGER_SCAN_NOTE,
             }
@@ -548,7 +548,7 @@ pub(super) static CLAIM_TEXT_10: ClaimText = ClaimText {
     scale_checks: "The same scans in 144 cells give the same verdict and α* within two steps; in the paper's 1024 \
                    cells to t = 5×10⁴, run around these α* with `cellsort simulate`, the ζc = −0.2 and −0.8 \
                    tissues first separate at α = 0.16–0.18 and 0.57–0.59, against 0.17–0.18 and 0.58–0.64 here \
-                   (README, \"The cluster figures at the reduced scale\"; not yet a command). At ζc = −0.8 \
+                   (docs/SCALES.md, \"The cluster figures\"; not yet a command). At ζc = −0.8 \
                    separation is sporadic in α at every size.",
     deviations: "The reduced scans run to t = 10⁴, a fifth of the paper's time.",
 };

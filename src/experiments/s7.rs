@@ -196,7 +196,7 @@ impl Experiment for PassiveEnergy {
             replicates(s),
             match s {
                 Scale::Full => "the paper's sizes, times and repeats",
-                Scale::Reduced => "Fig. 1's reduced scale (README: passive energy at the reduced scale)",
+                Scale::Reduced => "Fig. 1's reduced scale (docs/SCALES.md: passive energy)",
                 Scale::Smoke => "plumbing only",
                 Scale::Larger => LARGER_NOTE,
             }
@@ -393,10 +393,10 @@ pub(super) static CLAIM_TEXT_11: ClaimText = ClaimText {
               mixed start's e_VM per cell rising from the fifth after that onset to the final fifth, by more than \
               the stripes start's over the same windows (the control for the drift every start shares, added in \
               December 2026), while its SI rises.",
-    scale_checks: "In the paper's 1024 cells to the reduced time (8 replicates of the mixed and stripes starts, 5 \
-                   of the disks; README, \"Passive energy at the reduced scale\"; not yet a command) every part \
-                   then judged passes with the reduced scale's signs, the effects about half as large; there the \
-                   stripes' own energy drifts by +0.020 ± 0.016 ×10⁻³. The paper's 6×10⁵ is not checked.",
+    scale_checks: "By hand (a copy of the module, not yet a command; docs/SCALES.md, \"Passive energy\"): in 1024 \
+                   cells with 8 replicates of the mixed and stripes starts the mixed start's rise was resolved, about \
+                   half the reduced scale's; the stripes' own energy drifted by +0.020 ± 0.016 ×10⁻³ there. The \
+                   paper's 6×10⁵ is not checked.",
     deviations: "The paper averages 20 runs per start; the reduced scale 10.",
 };
 

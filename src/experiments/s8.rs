@@ -14,7 +14,7 @@
 //!
 //! The reduced scale is Fig. 1's: 256 cells (16 × 16), t_end = 3×10⁴, 5 replicates per
 //! k_A (the paper: 1024 cells, 6×10⁵). What the scale changes is measured in the
-//! README's section "Area elasticity at the reduced scale (s8)".
+//! docs/SCALES.md, "Area elasticity".
 
 use super::curves::mean_and_error;
 use super::fig1::{self, MIXED_BAND, SHOWCASE};
@@ -117,7 +117,7 @@ impl Experiment for AreaElasticity {
             p.replicates,
             match s {
                 Scale::Full => "the paper's sizes and times",
-                Scale::Reduced => "Fig. 1's reduced scale (README: area elasticity at the reduced scale)",
+                Scale::Reduced => "Fig. 1's reduced scale (docs/SCALES.md: area elasticity)",
                 Scale::Smoke => "plumbing only",
                 Scale::Larger => LARGER_NOTE,
             }
@@ -231,11 +231,7 @@ pub(super) static CLAIM_TEXT_12: ClaimText = ClaimText {
     reading: "\"Reduces the difference in area\" is read as |Ā_e − Ā_c| at t_end falling with kA over 1 … 5; \
               \"remains approximately the same\" as SI at t_end level: the change over the range that its trend \
               gives within ±0.05 (95 % interval).",
-    scale_checks: "In the paper's 1024 cells at the reduced time (kA = 1 and 5, 3 replicates each; README, \"Area \
-                   elasticity at the reduced scale (s8)\"; made with a copy of the module, not yet a command): \
-                   |Ā_e − Ā_c| 0.0401 ± 0.0002 and 0.0080 ± 0.0001 (256 cells: 0.0397, 0.0080), SI's change from \
-                   kA = 1 to 5 +0.006 ± 0.005 [−0.007, +0.019], inside ±0.05: the same verdicts. The paper's time \
-                   6×10⁵ is not checked.",
+    scale_checks: "The paper's time 6×10⁵ is not checked.",
     deviations: "None beyond the scale; the areas the supplement prints are in the table of the paper's numbers.",
 };
 

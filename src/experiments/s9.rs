@@ -25,8 +25,8 @@
 //! The reduced scale keeps the paper's cluster and reduces the tissue to 256 cells
 //! (16 × 16) and t_end to 5×10⁴ (the paper: 10⁵), with 4 replicates at the claim's eight
 //! points and one run at every other point of the map. Measured at the paper's 1024
-//! cells (2 replicates of (−0.1, 0.4), (−0.8, 0.4), (−0.1, 0.1); README, "The cluster
-//! figures at the reduced scale"): the last two parts' contrasts keep their sign but
+//! cells (2 replicates of (−0.1, 0.4), (−0.8, 0.4), (−0.1, 0.1); docs/SCALES.md, "The cluster
+//! figures"): the last two parts' contrasts keep their sign but
 //! are half as large (+14.6 and +16.2 cells against +29.3 and +30.2), because there the
 //! extensile cluster in the bulk −0.1 holds at about 47 cells instead of breaking up
 //! further. The first two parts and the paper's time are not checked yet.
@@ -182,7 +182,7 @@ impl Experiment for Dispersion {
             match s {
                 Scale::Full => "the paper's sizes and times",
                 Scale::Reduced =>
-                    "1/4 the cells, 1/2 the time, the paper's cluster (README: the cluster figures at the reduced scale)",
+                    "1/4 the cells, 1/2 the time, the paper's cluster (docs/SCALES.md: the cluster figures)",
                 Scale::Smoke => "plumbing only",
                 Scale::Larger => LARGER_NOTE,
             }
@@ -296,9 +296,7 @@ pub(super) static CLAIM_TEXT_13: ClaimText = ClaimText {
               above three quarters, each with its 95 % interval over replicates; \"always\" as at every \
               extensile-in-extensile point of the map (each with replicates; until December 2026 only (0.1, 0.4) was \
               judged); \"aids\" as a significant difference of the size at t_end between the two points compared.",
-    scale_checks: "In the paper's 1024 cells (2 replicates of (−0.1, 0.4), (−0.8, 0.4), (−0.1, 0.1); README, \"The \
-                   cluster figures at the reduced scale\"; not yet a command) the last two parts keep their sign, \
-                   half as large. The first two parts and the paper's time are not checked.",
+    scale_checks: "The paper's time (10⁵) is not checked.",
     deviations: "The paper runs to t = 10⁵ and draws panels (a)–(d) at 5×10⁴; here every run ends at 5×10⁴ and the \
                  map is read there. The paper's map is one run per point; here the claim's points have 4.",
 };

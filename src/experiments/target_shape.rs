@@ -37,17 +37,17 @@
 //! within its runs (a copy of this module reading each run as if it had ended at
 //! 2×10⁴): every part's verdict is the same at 2×10⁴ as at 3×10⁴, and Kendall τ of the
 //! 25 active points' means between the two is 0.83; no larger or longer runs of its own
-//! yet (README: "A stiffer target shape at the reduced scale (s2)"). For s3 the same
+//! yet (docs/SCALES.md: "A stiffer target shape"). For s3 the same
 //! check, at 2×10⁴ and 2.5×10⁴: every part's verdict is the same as at 3×10⁴, and
 //! Kendall τ of the 30 active points' means is 0.96 and 0.97. At ζe = 0.4, the curve
 //! that fails claim 2's rule, SI stops changing by t ≈ 10⁴: over the last third every
 //! run's SI changes by at most 0.005 and the MSD by 0.001–0.02 (mean per ζc), though the
 //! runs make 18–23 T1s per step, back and forth. The mixture jams just above the pure
 //! tissue's threshold, so longer runs would not turn that part; nor does halving Δt
-//! (replicate 0 at (0.4, −1.2) at Δt = 0.005 jams at SI 0.57–0.59 too; README). The ζe = 1 point at the
+//! (replicate 0 at (0.4, −1.2) at Δt = 0.005 jams at SI 0.57–0.59 too; docs/SCALES.md). The ζe = 1 point at the
 //! strongest ζc still rises (0.684, 0.693, 0.703 at 2, 2.5, 3×10⁴), so claim 3's part
-//! could only get further from passing. No larger runs of s3's own (README: "A solid
-//! target shape at the reduced scale (s3)").
+//! could only get further from passing. No larger runs of s3's own (docs/SCALES.md: "A solid
+//! target shape").
 
 use super::fig1::{self, grid_plot, interior_maximum_in_extensility, monotonic_in_contractility, MIXED_BAND};
 use super::scales::LARGER_NOTE;
@@ -476,7 +476,7 @@ pub(super) static CLAIM_TEXT_6: ClaimText = ClaimText {
               reads SI's \"approximately the same\" with (claim 12): a tenth of the way from a random mix to full \
               separation, twice one run's seed-to-seed spread; fixed before the comparison was judged.",
     scale_checks: "Within its runs only: read as if they had ended at 2×10⁴, every part's verdict is the same \
-                   (Kendall τ of the 25 active points' means 0.83; README, \"A stiffer target shape\"). No larger \
+                   (Kendall τ of the 25 active points' means 0.83; docs/SCALES.md, \"A stiffer target shape\"). No larger \
                    or longer runs of its own yet.",
     deviations: "None beyond the scale; the SI the caption prints (0.90) is in the table of the paper's numbers.",
 };
@@ -511,7 +511,7 @@ pub(super) static CLAIM_TEXT_7: ClaimText = ClaimText {
               that). \"Monotonic\" and \"non-monotonic\" are claims 2's and 3's rules (on the ζe above the \
               threshold, and on every ζc < 0 curve).",
     scale_checks: "Within its runs only: read as if they had ended at 2×10⁴ or 2.5×10⁴, every part's verdict is \
-                   the same (README, \"A solid target shape\"). At ζe = 0.4 the mixture jams by t ≈ 10⁴, and \
+                   the same (docs/SCALES.md, \"A solid target shape\"). At ζe = 0.4 the mixture jams by t ≈ 10⁴, and \
                    halving Δt does not change that. No larger runs of its own yet.",
     deviations: "The grid is this project's (ζe to 1.0, ζc to −1.2, as the caption's snapshot point 0.6 / −1.2 \
                  needs); it steps from ζe = 0.2 to 0.4, so it brackets the onset only to 0.2.",

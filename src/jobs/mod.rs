@@ -41,6 +41,11 @@ impl RunData {
     }
 }
 
+/// "1 run", "2 runs": `n` and the noun, plural but for one (for the messages).
+pub(crate) fn counted(n: usize, noun: &str) -> String {
+    format!("{n} {noun}{}", if n == 1 { "" } else { "s" })
+}
+
 /// The cache key of a run: the model version and the resolved config.
 pub fn run_key(config: &RunConfig) -> String {
     run::sha256_hex(format!("model {MODEL_VERSION}\n{}", config.canonical_json()).as_bytes())
@@ -268,8 +273,8 @@ impl Cache {
         }
         if show_progress {
             eprintln!(
-                "{} distinct runs: {} cached, {} to compute in {}",
-                found.len() + missing.len(),
+                "{}: {} cached, {} to compute in {}",
+                counted(found.len() + missing.len(), "distinct run"),
                 found.len(),
                 missing.len(),
                 self.root.display()

@@ -406,7 +406,12 @@ impl Standing {
     /// The report `cellsort status` prints.
     pub fn report(&self, what: &str, cache: &Path) -> String {
         let mut s = String::new();
-        let _ = writeln!(s, "{what}: {} distinct runs in {}", self.runs.len(), cache.display());
+        let _ = writeln!(
+            s,
+            "{what}: {} in {}",
+            super::counted(self.runs.len(), "distinct run"),
+            cache.display()
+        );
         let counts = [
             ("finished", self.count(|p| *p == RunProgress::Finished)),
             ("running", self.count(|p| matches!(p, RunProgress::Running { .. }))),

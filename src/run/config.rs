@@ -1,5 +1,5 @@
 //! The run config: a flat TOML file whose every key has a default (the paper's
-//! baseline). Unknown keys are rejected. Documented key by key in README.md.
+//! baseline). Unknown keys are rejected. Documented key by key in docs/SIMULATE.md.
 
 use crate::error::{Error, Result};
 use crate::params::ModelParams;
