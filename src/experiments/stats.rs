@@ -739,126 +739,30 @@ pub fn kendall_tau(a: &[f64], b: &[f64]) -> f64 {
     score as f64 / (n * (n - 1) / 2) as f64
 }
 
-// ---- Student's t distribution ----
+// ---- Student's t distribution (statrs) ----
 
-/// ln Γ(x) for x > 0 (Lanczos, g = 7, n = 9; relative error below 1e-13).
-fn ln_gamma(x: f64) -> f64 {
-    const G: [f64; 9] = [
-        0.999_999_999_999_809_9,
-        676.520_368_121_885_1,
-        -1_259.139_216_722_402_8,
-        771.323_428_777_653_1,
-        -176.615_029_162_140_6,
-        12.507_343_278_686_905,
-        -0.138_571_095_265_720_12,
-        9.984_369_578_019_572e-6,
-        1.505_632_735_149_311_6e-7,
-    ];
-    if x < 0.5 {
-        // Reflection: Γ(x) Γ(1 − x) = π / sin(πx).
-        return (std::f64::consts::PI / (std::f64::consts::PI * x).sin()).ln() - ln_gamma(1.0 - x);
-    }
-    let x = x - 1.0;
-    let t = x + 7.5;
-    let sum = G[1..]
-        .iter()
-        .enumerate()
-        .fold(G[0], |s, (i, g)| s + g / (x + i as f64 + 1.0));
-    0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + sum.ln()
-}
-
-/// The continued fraction of the incomplete beta function (modified Lentz).
-fn beta_fraction(a: f64, b: f64, x: f64) -> f64 {
-    const TINY: f64 = 1e-300;
-    let (qab, qap, qam) = (a + b, a + 1.0, a - 1.0);
-    let mut c = 1.0;
-    let mut d = 1.0 - qab * x / qap;
-    d = 1.0 / if d.abs() < TINY { TINY } else { d };
-    let mut h = d;
-    for m in 1..=500 {
-        let m = m as f64;
-        for aa in [
-            m * (b - m) * x / ((qam + 2.0 * m) * (a + 2.0 * m)),
-            -(a + m) * (qab + m) * x / ((a + 2.0 * m) * (qap + 2.0 * m)),
-        ] {
-            d = 1.0 + aa * d;
-            d = 1.0 / if d.abs() < TINY { TINY } else { d };
-            c = 1.0 + aa / c;
-            c = if c.abs() < TINY { TINY } else { c };
-            h *= d * c;
-        }
-        if (d * c - 1.0).abs() < 1e-15 {
-            break;
-        }
-    }
-    h
-}
-
-/// The regularised incomplete beta function I_x(a, b).
-fn incomplete_beta(a: f64, b: f64, x: f64) -> f64 {
-    if x <= 0.0 {
-        return 0.0;
-    }
-    if x >= 1.0 {
-        return 1.0;
-    }
-    let front = (ln_gamma(a + b) - ln_gamma(a) - ln_gamma(b) + a * x.ln() + b * (1.0 - x).ln()).exp();
-    if x < (a + 1.0) / (a + b + 2.0) {
-        front * beta_fraction(a, b, x) / a
-    } else {
-        1.0 - front * beta_fraction(b, a, 1.0 - x) / b
-    }
-}
-
-/// The standard normal CDF (erfc by its Chebyshev fit, relative error below 1.2e-7).
-fn normal_cdf(z: f64) -> f64 {
-    let x = z.abs() / std::f64::consts::SQRT_2;
-    let t = 1.0 / (1.0 + 0.5 * x);
-    let poly = -x * x - 1.265_512_23
-        + t * (1.000_023_68
-            + t * (0.374_091_96
-                + t * (0.096_784_18
-                    + t * (-0.186_288_06
-                        + t * (0.278_868_07
-                            + t * (-1.135_203_98 + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
-    let erfc = t * poly.exp();
-    if z >= 0.0 {
-        1.0 - 0.5 * erfc
-    } else {
-        0.5 * erfc
-    }
-}
-
-/// P(T ≤ t) for Student's t with `df` degrees of freedom (the normal for df = ∞).
+/// P(T ≤ t) for Student's t with `df` degrees of freedom (the normal for df = ∞); NaN
+/// unless df > 0.
 pub fn t_cdf(t: f64, df: f64) -> f64 {
-    if df.is_infinite() || df > 1e7 {
-        return normal_cdf(t);
+    use statrs::distribution::{ContinuousCDF, Normal, StudentsT};
+    if df.is_infinite() && df > 0.0 {
+        return Normal::standard().cdf(t);
     }
-    let tail = 0.5 * incomplete_beta(df / 2.0, 0.5, df / (df + t * t));
-    if t >= 0.0 {
-        1.0 - tail
-    } else {
-        tail
-    }
+    StudentsT::new(0.0, 1.0, df).map_or(f64::NAN, |d| d.cdf(t))
 }
 
-/// The p-quantile of Student's t with `df` degrees of freedom (bisection on the CDF);
-/// NaN unless 0 < p < 1 and df ≥ 1 (every rule needs at least three replicates, so
-/// df ≥ 2 there).
+/// The p-quantile of Student's t with `df` degrees of freedom (the normal's for
+/// df = ∞); NaN unless 0 < p < 1 and df ≥ 1 (every rule needs at least three
+/// replicates, so df ≥ 2 there).
 pub fn t_quantile(p: f64, df: f64) -> f64 {
+    use statrs::distribution::{ContinuousCDF, Normal, StudentsT};
     if !(p > 0.0 && p < 1.0 && df >= 1.0) {
         return f64::NAN;
     }
-    let (mut lo, mut hi) = (-1e3, 1e3);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if t_cdf(mid, df) < p {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
+    if df.is_infinite() {
+        return Normal::standard().inverse_cdf(p);
     }
-    0.5 * (lo + hi)
+    StudentsT::new(0.0, 1.0, df).map_or(f64::NAN, |d| d.inverse_cdf(p))
 }
 
 #[cfg(test)]
