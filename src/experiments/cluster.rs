@@ -82,6 +82,21 @@ pub fn final_curve(rows: &[ClusterRow], zeta_bulk: f64, zeta_clusters: &[f64]) -
     curve
 }
 
+/// The size at t_end of every (bulk ζ, cluster ζ) point with replicates, for the checks
+/// page's comparison of scales.
+pub fn compared_sizes(rows: &[ClusterRow]) -> super::Compared {
+    let mut points: Vec<(f64, f64)> = rows.iter().map(|r| (r.zeta_extensile, r.zeta_contractile)).collect();
+    points.dedup();
+    super::Compared::of(
+        "the size at t_end",
+        points.into_iter().flat_map(|(b, c)| {
+            traces(rows, b, c)
+                .into_iter()
+                .map(move |t| (format!("({b}, {c})"), t.final_mean()))
+        }),
+    )
+}
+
 /// The plot of largest-cluster size vs t, from 0 to a little above the cluster's cells;
 /// the legend in the lower left, which curves that start whole leave free.
 pub fn size_plot(title: String, series: Vec<Series>, cluster_cells: usize) -> LinePlot {

@@ -64,8 +64,8 @@ use super::paper::{ClaimText, Quote};
 use super::scales::{PerScale, RunScale, LARGER_NOTE, LARGER_REPLICATES, NO_CLAIM};
 use super::snapshot::{cell_rows, tissue_of};
 use super::stats::{at_least, final_window, interior_maximum, non_decreasing, within, Point};
-use super::sweep::{curve, distinct, mixture_rows, replicate_index, MixtureRow, MixtureSweep, FINAL_WINDOW};
-use super::{Check, Claim, ClaimPart, Experiment, Scale, Table};
+use super::sweep::{compared_si, curve, distinct, mixture_rows, replicate_index, MixtureRow, MixtureSweep, FINAL_WINDOW};
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -592,6 +592,9 @@ impl Experiment for SiGrid {
     }
     fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {
         showcase_check(s, plan)
+    }
+    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
+        Ok(Some(compared_si(&table.records(source)?)))
     }
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
         let rows: Vec<MixtureRow> = table.records(source)?;

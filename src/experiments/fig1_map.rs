@@ -14,8 +14,8 @@
 
 use super::fig1::{self, FAMILY};
 use super::stats::mean;
-use super::sweep::{distinct, mixture_rows, MixtureRow, MixtureSweep};
-use super::{Check, Claim, Experiment, Scale, Table, Verdict};
+use super::sweep::{compared_si, distinct, mixture_rows, MixtureRow, MixtureSweep};
+use super::{Check, Claim, Compared, Experiment, Scale, Table, Verdict};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{heat_map, HeatMap};
@@ -144,6 +144,9 @@ impl Experiment for SiMap {
         fig1::showcase_check(s, plan)
     }
     /// Claim 2's rule on every row of the map (beyond the paper's grid): where it holds.
+    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
+        Ok(Some(compared_si(&table.records(source)?)))
+    }
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
         let rows: Vec<MixtureRow> = table.records(source)?;
         Ok(vec![fig1::monotonic_in_contractility(&rows)])

@@ -19,7 +19,7 @@
 
 use super::curves::mean_and_error;
 use super::fig1::{self, interior_maximum_in_extensility, monotonic_in_contractility, sorted_well, SHOWCASE};
-use super::stats::{kendall_tau, Contrast, Point};
+use super::stats::{ranking, Point};
 use super::sweep::{curve, distinct, mixture_point, replicate_index, replicate_seed, MixtureRow, MixtureSweep};
 use super::{Check, Claim, ClaimPart, Experiment, Scale, Table, Verdict};
 use crate::error::Result;
@@ -204,31 +204,13 @@ fn same_ranking(
     reference: &[((f64, f64), Point)],
     here: &[((f64, f64), Point)],
 ) -> ClaimPart {
-    let common: Vec<(&Point, &Point)> = reference
-        .iter()
-        .filter_map(|(k, a)| here.iter().find(|(q, _)| q == k).map(|(_, b)| (a, b)))
-        .collect();
-    let sign = |a: &Point, b: &Point| {
-        let (lo, hi) = Contrast::difference(a, b).interval();
-        (lo > 0.0) as i32 - (hi < 0.0) as i32
-    };
-    let (mut ordered, mut reversed, mut unresolved) = (0, 0, 0);
-    for i in 0..common.len() {
-        for j in i + 1..common.len() {
-            let (r, h) = (sign(common[i].0, common[j].0), sign(common[i].1, common[j].1));
-            ordered += (r != 0) as usize;
-            reversed += (r != 0 && h == -r) as usize;
-            unresolved += (r != 0 && h == 0) as usize;
-        }
-    }
-    let (a, b): (Vec<f64>, Vec<f64>) = common.iter().map(|(a, b)| (a.mean(), b.mean())).unzip();
+    let r = ranking(reference, here);
     ClaimPart {
         scope: label.into(),
-        verdict: Verdict::from_bool(ordered > 0 && reversed == 0),
+        verdict: Verdict::from_bool(r.ordered > 0 && r.reversed == 0),
         numbers: format!(
-            "Kendall τ of the mean SI of {} common points {:.2}; of {ordered} pairs significantly ordered {reference_name}, {reversed} significantly reversed here, {unresolved} not significantly ordered here",
-            common.len(),
-            kendall_tau(&a, &b)
+            "Kendall τ of the mean SI of {} common points {:.2}; of {} pairs significantly ordered {reference_name}, {} significantly reversed here, {} not significantly ordered here",
+            r.common, r.tau, r.ordered, r.reversed, r.unresolved
         ),
     }
 }

@@ -37,14 +37,14 @@
 //! break-up (at (0.4, −0.1): 34.7 cells at t_end, against 6.4 at 1024 cells), since its
 //! fragments keep meeting. docs/SCALES.md: "Fig. 3".
 
-use super::cluster::{cluster_rows, final_curve, size_plot, traces, ClusterRow};
+use super::cluster::{cluster_rows, compared_sizes, final_curve, size_plot, traces, ClusterRow};
 use super::curves::{mean_series, point, Trace};
 use super::paper::{ClaimText, Quote};
 use super::scales::{LARGER_FIRST_REPLICATE, LARGER_NOTE, LARGER_REPLICATES, NO_CLAIM};
 use super::snapshot::{cell_rows, cluster_panel, tissue_of};
 use super::stats::{exceeds, rising};
 use super::sweep::{distinct, MixtureSweep};
-use super::{Check, Claim, ClaimPart, Experiment, Scale, Table};
+use super::{Check, Claim, Compared, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::largest_cluster_cells;
@@ -379,6 +379,9 @@ impl Experiment for Curves {
                 r.cluster_cells,
             ),
         )
+    }
+    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
+        Ok(Some(compared_sizes(&table.records(source)?)))
     }
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
         let rows: Vec<ClusterRow> = table.records(source)?;

@@ -268,6 +268,13 @@ pub trait Experiment: Sync {
     fn more_runs(&self, _scale: Scale, _seeds: Option<usize>, _plan: &[RunConfig], _table: &Table) -> Vec<RunConfig> {
         Vec::new()
     }
+    /// The value its claims compare between points, each point with its replicates (e.g.
+    /// SI at t_end per (ζe, ζc)), read from its table: what the checks page compares
+    /// between the reduced scale and its check (whether a pair of points ordered at one is
+    /// reversed at the other). None by default: a figure of one point, or none to compare.
+    fn compared(&self, _table: &Table, _source: &Path) -> Result<Option<Compared>> {
+        Ok(None)
+    }
     /// Whether `plot` reads the table alone (no run's files), so that `rejudge` can draw
     /// it again without the runs.
     fn draws_from_table_alone(&self) -> bool {
@@ -281,6 +288,31 @@ pub trait Experiment: Sync {
         v.dedup();
         v.retain(|&i| i < plan.len());
         v
+    }
+}
+
+/// The points an experiment's claims compare, by name, each with its replicates' values
+/// of `what` ([`Experiment::compared`]). Points of one run are left out: a single run has
+/// no spread to order a pair by.
+#[derive(Debug, Clone)]
+pub struct Compared {
+    pub what: &'static str,
+    pub points: Vec<(String, stats::Point)>,
+}
+
+impl Compared {
+    /// The points of `values` (name, value per run), grouped by name in first-seen order,
+    /// those with fewer than two runs left out.
+    pub fn of(what: &'static str, values: impl IntoIterator<Item = (String, f64)>) -> Compared {
+        let mut points: Vec<(String, stats::Point)> = Vec::new();
+        for (name, v) in values {
+            match points.iter_mut().find(|(n, _)| *n == name) {
+                Some((_, p)) => p.values.push(v),
+                None => points.push((name, stats::Point { x: 0.0, values: vec![v] })),
+            }
+        }
+        points.retain(|(_, p)| p.n() >= 2);
+        Compared { what, points }
     }
 }
 
@@ -1026,6 +1058,13 @@ mod tests {
     /// where those whose check is made or declared.
     fn declares(e: &dyn Experiment, s: Scale) -> bool {
         s != Scale::Larger || !matches!(e.check(), Check::None(_))
+    }
+
+    #[test]
+    fn compared_points_group_by_name_and_leave_out_single_runs() {
+        let c = Compared::of("v", [("a".into(), 1.0), ("b".into(), 5.0), ("a".into(), 3.0)]);
+        assert_eq!(c.points.len(), 1);
+        assert_eq!((c.points[0].0.as_str(), c.points[0].1.values.clone()), ("a", vec![1.0, 3.0]));
     }
 
     /// The harness leaves out a check not made, and says why (or, declared, what it costs).

@@ -6,7 +6,8 @@
 
 use super::paper::{all as claim_texts, ClaimText};
 use super::paper_numbers::paper_numbers;
-use super::{find, plan_cost, registry, Check, ClaimsFile, Experiment, Scale, Verdict};
+use super::stats::ranking;
+use super::{find, plan_cost, registry, Check, ClaimsFile, Experiment, Scale, Table, Verdict};
 use crate::error::Result;
 use crate::run::RunConfig;
 use std::path::Path;
@@ -511,6 +512,31 @@ pub fn checks_page(dir: &Path) -> Result<String> {
                     cell(&p.numbers)
                 );
             }
+        }
+    }
+    s += "\n## Does the check keep the reduced scale's order?\n\n\
+          Over the points both scales have (each with at least two replicates), every pair the reduced scale orders \
+          significantly (the 95 % Welch interval of the difference excluding 0) is *reversed* at larger if \
+          significantly ordered the other way there, *not resolved* if not significantly ordered; with Kendall's τ \
+          of the two scales' point means.\n\n\
+          | figure | compared | points in both | pairs ordered at reduced | reversed at larger | not resolved at larger | Kendall τ |\n\
+          |---|---|---|---|---|---|---|\n";
+    for (reduced, _) in &made {
+        let name = reduced.experiment.as_str();
+        let e = find(name)?;
+        let compared = |d: &Path| -> Result<Option<super::Compared>> {
+            let path = d.join(format!("{name}.csv"));
+            e.compared(&Table::read(&path)?, &path)
+        };
+        match (compared(dir)?, compared(&checks)?) {
+            (Some(a), Some(b)) => {
+                let r = ranking(&a.points, &b.points);
+                s += &format!(
+                    "| {name} | {} | {} | {} | {} | {} | {:.2} |\n",
+                    cell(a.what), r.common, r.ordered, r.reversed, r.unresolved, r.tau
+                );
+            }
+            _ => s += &format!("| {name} | — (one point, or nothing to order) | | | | | |\n"),
         }
     }
     s += "\n## The checks made\n\n| figure | larger | runs | CPU-hours |\n|---|---|---|---|\n";

@@ -40,7 +40,7 @@ use super::scales::LARGER_NOTE;
 use super::snapshot::{final_at, mixture_panel};
 use super::stats::{least_squares_slope, rising, some_at_least, within, Point};
 use super::sweep::{distinct, points_of, replicate_index, MixtureRow, MixtureSweep};
-use super::{Claim, ClaimPart, Experiment, Scale, Table};
+use super::{Claim, ClaimPart, Compared, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -373,6 +373,15 @@ impl Experiment for SameSign {
                 ],
             ],
         )
+    }
+    /// The mixtures' rise of SI (the pure tissues' MSD rows left out).
+    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
+        let rows: Vec<S4Row> = table.records(source)?;
+        let values = rows
+            .iter()
+            .filter(|r| r.curve != PURE)
+            .map(|r| (format!("{} {}", r.curve, r.zeta), r.si_end - r.si_start));
+        Ok(Some(Compared::of("SI's rise SI_end − SI(0)", values)))
     }
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
         let rows: Vec<S4Row> = table.records(source)?;

@@ -19,14 +19,14 @@
 //! at −0.8), every contractile point agrees within its error, and at ζc = 0 the larger
 //! tissue breaks the cluster up further (4 cells against 15), widening the contrast.
 
-use super::cluster::{cluster_rows, final_curve, size_plot, traces, ClusterRow};
+use super::cluster::{cluster_rows, compared_sizes, final_curve, size_plot, traces, ClusterRow};
 use super::curves::mean_series;
 use super::paper::{ClaimText, Quote};
 use super::scales::{PerScale, RunScale, CLUSTER_SMOKE, LARGER_NOTE};
 use super::snapshot::{cluster_panel, polar_arrows, tissue_of};
 use super::stats::rising;
 use super::sweep::MixtureSweep;
-use super::{Claim, ClaimPart, Experiment, Scale, Table};
+use super::{Claim, ClaimPart, Compared, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, Panel, Snapshot, MARK_RED};
@@ -167,6 +167,9 @@ impl Experiment for PolarCluster {
             r.cluster_cells,
         );
         panels(&out.join("s5.svg"), &[snapshots, vec![Panel::Line(curves)]])
+    }
+    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
+        Ok(Some(compared_sizes(&table.records(source)?)))
     }
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
         let rows: Vec<ClusterRow> = table.records(source)?;

@@ -43,7 +43,7 @@ use super::scales::LARGER_NOTE;
 use super::snapshot::tissue_of;
 use super::stats::{at_least, exceeds, Point};
 use super::sweep::{mixture_point, FINAL_WINDOW};
-use super::{Claim, ClaimPart, Experiment, Scale, Table};
+use super::{Claim, ClaimPart, Compared, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -312,6 +312,19 @@ impl Experiment for PassiveEnergy {
                 vec![Panel::Line(si_plot), Panel::Line(energy_plot)],
             ],
         )
+    }
+    /// Each start's e_VM per cell after the onset, what the claim's first three parts compare.
+    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
+        let rows: Vec<EnergyRow> = table.records(source)?;
+        let points = STARTS
+            .iter()
+            .map(|&start| (start.name().to_string(), after_onset(&traces(&rows, start, energy))))
+            .filter(|(_, p)| p.n() >= 2)
+            .collect();
+        Ok(Some(Compared {
+            what: "10³ e_VM/N after the onset",
+            points,
+        }))
     }
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
         let rows: Vec<EnergyRow> = table.records(source)?;

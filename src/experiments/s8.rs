@@ -22,7 +22,7 @@ use super::paper::{ClaimText, Quote};
 use super::scales::{LARGER_NOTE, LARGER_REPLICATES};
 use super::stats::{final_window, level, rising, Point};
 use super::sweep::{distinct, mixture_point, points_of, replicate_index, FINAL_WINDOW};
-use super::{Claim, ClaimPart, Experiment, Scale, Table};
+use super::{Claim, ClaimPart, Compared, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, Legend, LinePlot, Panel};
@@ -187,6 +187,11 @@ impl Experiment for AreaElasticity {
             legend: Legend::UpperRight,
         };
         panels(&out.join("s8.svg"), &[vec![Panel::Line(areas), Panel::Line(si)]])
+    }
+    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
+        let rows: Vec<AreaRow> = table.records(source)?;
+        let values = rows.iter().map(|r| (format!("k_A = {}", r.k_area), r.area_difference));
+        Ok(Some(Compared::of("|Ā_e − Ā_c| at t_end", values)))
     }
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
         let rows: Vec<AreaRow> = table.records(source)?;

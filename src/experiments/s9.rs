@@ -31,14 +31,14 @@
 //! extensile cluster in the bulk −0.1 holds at about 47 cells instead of breaking up
 //! further. The first two parts and the paper's time are not checked yet.
 
-use super::cluster::{cluster_rows, traces, ClusterRow};
+use super::cluster::{cluster_rows, compared_sizes, traces, ClusterRow};
 use super::curves::{point, Trace};
 use super::paper::{ClaimText, Quote};
 use super::scales::{PerScale, RunScale, CLUSTER_SMOKE, LARGER_NOTE};
 use super::snapshot::{cluster_panel, final_at};
 use super::stats::{at_least, at_most, exceeds};
 use super::sweep::mixture_point;
-use super::{Check, Claim, ClaimPart, Experiment, Scale, Table};
+use super::{Check, Claim, Compared, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, HeatMap, Panel};
@@ -254,6 +254,9 @@ impl Experiment for Dispersion {
             marks_label: String::new(),
         };
         panels(&out.join("s9.svg"), &[snapshots, vec![Panel::Heat(map)]])
+    }
+    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
+        Ok(Some(compared_sizes(&table.records(source)?)))
     }
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
         let rows: Vec<ClusterRow> = table.records(source)?;

@@ -722,6 +722,48 @@ pub fn more_often(hits_a: u64, n_a: u64, hits_b: u64, n_b: u64, a: &str, b: &str
     )
 }
 
+/// How one set of points keeps another's order: over the points both have (by key),
+/// each pair ordered significantly in the reference (the 95 % Welch interval of the
+/// difference excluding 0) is *reversed* here if significantly ordered the other way,
+/// *unresolved* if not significantly ordered; with Kendall's τ of the two sets' means.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ranking {
+    pub common: usize,
+    pub ordered: usize,
+    pub reversed: usize,
+    pub unresolved: usize,
+    pub tau: f64,
+}
+
+/// [`Ranking`] of `here` against `reference`.
+pub fn ranking<K: PartialEq>(reference: &[(K, Point)], here: &[(K, Point)]) -> Ranking {
+    let common: Vec<(&Point, &Point)> = reference
+        .iter()
+        .filter_map(|(k, a)| here.iter().find(|(q, _)| q == k).map(|(_, b)| (a, b)))
+        .collect();
+    let sign = |a: &Point, b: &Point| {
+        let (lo, hi) = Contrast::difference(a, b).interval();
+        (lo > 0.0) as i32 - (hi < 0.0) as i32
+    };
+    let (mut ordered, mut reversed, mut unresolved) = (0, 0, 0);
+    for i in 0..common.len() {
+        for j in i + 1..common.len() {
+            let (r, h) = (sign(common[i].0, common[j].0), sign(common[i].1, common[j].1));
+            ordered += (r != 0) as usize;
+            reversed += (r != 0 && h == -r) as usize;
+            unresolved += (r != 0 && h == 0) as usize;
+        }
+    }
+    let (a, b): (Vec<f64>, Vec<f64>) = common.iter().map(|(a, b)| (a.mean(), b.mean())).unzip();
+    Ranking {
+        common: common.len(),
+        ordered,
+        reversed,
+        unresolved,
+        tau: kendall_tau(&a, &b),
+    }
+}
+
 /// Kendall's rank correlation τ-a of two equally long lists (1: same order, −1: reversed).
 /// Ties count 0; NaN for fewer than two entries.
 pub fn kendall_tau(a: &[f64], b: &[f64]) -> f64 {
@@ -870,6 +912,24 @@ mod tests {
     }
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
+
+    #[test]
+    fn a_ranking_counts_pairs_ordered_reversed_and_unresolved() {
+        let p = |m: f64, spread: f64| Point {
+            x: 0.0,
+            values: vec![m - spread, m, m + spread],
+        };
+        // Reference: a < b < c, every pair clearly ordered; d only here.
+        let reference = [("a", p(0.0, 0.1)), ("b", p(1.0, 0.1)), ("c", p(2.0, 0.1))];
+        // Here: b and c swapped clearly; a so wide that neither of its pairs is resolved.
+        let here = [("d", p(9.0, 0.1)), ("a", p(0.0, 3.0)), ("b", p(2.0, 0.1)), ("c", p(1.0, 0.1))];
+        let r = ranking(&reference, &here);
+        assert_eq!((r.common, r.ordered, r.reversed, r.unresolved), (3, 3, 1, 2));
+        // τ of (0, 1, 2) against (0, 2, 1): one discordant pair of three.
+        assert!((r.tau - 1.0 / 3.0).abs() < 1e-12);
+        let same = ranking(&reference, &reference);
+        assert_eq!((same.reversed, same.unresolved, same.tau), (0, 0, 1.0));
+    }
 
     #[test]
     fn t_quantiles_match_the_tables() {

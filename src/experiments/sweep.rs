@@ -126,6 +126,16 @@ impl MixtureRow {
     }
 }
 
+/// SI at t_end of every (ζe, ζc) point with replicates, for the checks page's
+/// comparison of scales.
+pub fn compared_si(rows: &[MixtureRow]) -> super::Compared {
+    super::Compared::of(
+        "SI at t_end",
+        rows.iter()
+            .map(|r| (format!("({}, {})", r.zeta_extensile, r.zeta_contractile), r.si_end)),
+    )
+}
+
 /// The table rows of run `index` of a sweep's plan: its one row at its t_end.
 pub fn mixture_rows(family: &str, plan: &[RunConfig], index: usize, run: &RunData) -> Table {
     Table::of(&[MixtureRow::of(

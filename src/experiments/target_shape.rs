@@ -54,8 +54,8 @@ use super::scales::LARGER_NOTE;
 use super::paper::{ClaimText, Quote};
 use super::snapshot::final_at;
 use super::stats::{all_within, similar, some_at_least, Point};
-use super::sweep::{curve, distinct, mixture_rows, points_of, MixtureRow, MixtureSweep};
-use super::{Check, Claim, ClaimPart, Experiment, Scale, Table, Verdict};
+use super::sweep::{compared_si, curve, distinct, mixture_rows, points_of, MixtureRow, MixtureSweep};
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Scale, Table, Verdict};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -406,6 +406,9 @@ impl Experiment for TargetShape {
         // The snapshot's run: both activities on, at the figure's target shape.
         let probe = self.sweep(s, None).run(self.shown, 0);
         plan.iter().position(|c| *c == probe).into_iter().collect()
+    }
+    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
+        Ok(Some(compared_si(&table.records(source)?)))
     }
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
         let rows: Vec<MixtureRow> = table.records(source)?;
