@@ -322,10 +322,10 @@ impl Experiment for SiTrace {
         let shared = if s == Scale::Larger {
             LARGER_NOTE.to_string()
         } else {
-            format!("the first {} are the grid's", p.run.replicates)
+            format!("the first {} are the grid's; replicate 0 is the fig1a/b run", p.run.replicates)
         };
         format!(
-            "{} replicates of the (ζe, ζc) = (0.1, −0.4) point of fig1d ({} cells, t_end = {}; {shared}); replicate 0 is the fig1a/b run",
+            "{} replicates of the (ζe, ζc) = (0.1, −0.4) point of fig1d ({} cells, t_end = {}; {shared})",
             p.showcase_replicates,
             p.run.cells(),
             p.run.t_end,
@@ -372,10 +372,17 @@ impl Experiment for SiTrace {
                 ..Series::default()
             })
             .collect();
+        // Replicate 0 is the fig1a/b run at the scales that have one (not at `larger`,
+        // whose replicates have seeds of their own).
+        let first = groups[0][0].seed;
+        let shown = [Scale::Smoke, Scale::Reduced, Scale::Full]
+            .iter()
+            .any(|&s| showcase_run(s, 0).seed == first);
+        let zero = if shown { "replicate 0 (fig1a/b)" } else { "replicate 0" };
         series.push(Series {
             label: match groups.len() {
-                1 => "replicate 0 (fig1a/b)".into(),
-                n => format!("replicate 0 (fig1a/b); pale: replicates 1–{}", n - 1),
+                1 => zero.into(),
+                n => format!("{zero}; pale: replicates 1–{}", n - 1),
             },
             points: groups[0].iter().map(|r| (r.t, r.si)).collect(),
             ..Series::default()
