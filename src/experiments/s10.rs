@@ -60,9 +60,10 @@ const ARRESTED: f64 = 0.001;
 const CLAIM_14: &str = "sorting happens for all four T1 threshold pairs at suitable activities";
 
 /// The (ζe, ζc) points of the two cuts at a scale: ζe = 0.1 with each of Fig. 1's ζc,
-/// then each other ζe of Fig. 1 with ζc = −0.4.
+/// then each other ζe of Fig. 1 with ζc = −0.4 (at `larger`, the reduced grid's: Fig. 1's
+/// own check runs no grid).
 fn cut_points(s: Scale) -> Vec<(f64, f64)> {
-    let p = fig1::scale(s);
+    let p = fig1::scale(if s == Scale::Larger { Scale::Reduced } else { s });
     let along_c = p.zeta_contractile.iter().map(|&zc| (CUT_ZETA_E, zc));
     let along_e = p
         .zeta_extensile
@@ -269,8 +270,9 @@ impl Experiment for T1Thresholds {
             })
             .collect()
     }
+    /// Declared: every cut point and Fig. 2's tissues under each pair at 1024 cells.
     fn check(&self) -> Check {
-        Check::None("its larger runs are not declared yet (they need Fig. 1's grid at 1024 cells)")
+        Check::Declared
     }
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
