@@ -1,0 +1,272 @@
+//! The committed record read back: a figure's files in `figures/` (or `figures/checks/`)
+//! proved to be the current code's — its plan, its rows' runs, its claims from its table
+//! and (in `verify`) a sample of its runs re-simulated bit for bit — and its claims judged
+//! again from its table under the current rules (`rejudge`).
+
+use super::{ClaimsFile, Experiment, RunRef, Scale, Table};
+use crate::error::{Error, Result};
+use crate::jobs::Cache;
+use crate::run::{write_atomic, RunConfig};
+use std::path::{Path, PathBuf};
+
+/// The committed files of one experiment, read back.
+struct Committed {
+    claims_path: PathBuf,
+    csv_path: PathBuf,
+    file: ClaimsFile,
+    table: Table,
+    plan: Vec<RunConfig>,
+}
+
+fn mismatch(path: &Path, name: &str, scale: Scale, message: String) -> Error {
+    Error::BadData {
+        path: path.into(),
+        message: format!(
+            "{message}; remake it with `cellsort figure {name} --scale {}` and commit the result",
+            scale.name()
+        ),
+    }
+}
+
+/// The columns a table row may carry that follow from its run's config or record alone:
+/// checked for every row of every run, without simulating.
+fn identity_columns(config: &RunConfig, run: &RunRef) -> [(&'static str, String); 5] {
+    [
+        ("seed", config.seed.to_string()),
+        ("zeta_extensile", Table::cell(config.zeta_extensile)),
+        ("zeta_contractile", Table::cell(config.zeta_contractile)),
+        ("n_cells", config.n_cells().to_string()),
+        ("final_state_sha256", run.final_state_sha256.clone()),
+    ]
+}
+
+/// Reads an experiment's committed `NAME.claims.json` and `NAME.csv` from `dir` and checks,
+/// without simulating, that they are the current code's description of `scale`: the
+/// claims file names this experiment at that scale, without a replicate override, with
+/// its current caption and scale note; it lists exactly the runs the experiment asks
+/// for (by config sha256, in order); the table has rows of each of them, in run order,
+/// whose seed, activities, size and final-state sha256 (where the table has them) are
+/// those runs'; and its claims are what the table gives.
+fn read_committed(exp: &dyn Experiment, scale: Scale, dir: &Path) -> Result<Committed> {
+    read_committed_as(exp, scale, dir, Reading::Verify)
+}
+
+/// How strictly [`read_committed_as`] reads: `verify` demands that the description and the
+/// claims are the current code's; `rejudge` only that the runs are, since it rewrites both.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Reading {
+    Verify,
+    Rejudge,
+}
+
+fn read_committed_as(exp: &dyn Experiment, scale: Scale, dir: &Path, reading: Reading) -> Result<Committed> {
+    let name = exp.name();
+    let claims_path = dir.join(format!("{name}.claims.json"));
+    let csv_path = dir.join(format!("{name}.csv"));
+    let stale = |path: &Path, message: String| mismatch(path, name, scale, message);
+    let file = ClaimsFile::read(&claims_path)?;
+    if file.scale != scale || file.seeds.is_some() {
+        return Err(stale(
+            &claims_path,
+            format!(
+                "made at scale {}{}, not at scale {} with its default replicates",
+                file.scale.name(),
+                file.seeds.map_or(String::new(), |k| format!(" with --seeds {k}")),
+                scale.name()
+            ),
+        ));
+    }
+    if file.experiment != name
+        || (reading == Reading::Verify && (file.caption != exp.caption() || file.scale_note != exp.note(scale)))
+    {
+        return Err(stale(
+            &claims_path,
+            "its experiment name, caption or scale note is not the current code's".into(),
+        ));
+    }
+    let table = Table::read(&csv_path)?;
+    // A scan's plan replayed from the committed table, stage by stage.
+    let mut plan = exp.plan(scale, None);
+    loop {
+        let more = exp.more_runs(scale, None, &plan, &table.first_runs(plan.len()));
+        if more.is_empty() || plan.len() > file.runs.len() {
+            break;
+        }
+        plan.extend(more);
+    }
+    if file.runs.len() != plan.len() {
+        return Err(stale(
+            &claims_path,
+            format!(
+                "lists {} runs; the current code's {name} has {}",
+                file.runs.len(),
+                plan.len()
+            ),
+        ));
+    }
+    if let Some(i) = (0..plan.len())
+        .find(|&i| file.runs[i].config_sha256 != crate::run::sha256_hex(plan[i].canonical_json().as_bytes()))
+    {
+        return Err(stale(
+            &claims_path,
+            format!(
+                "run {i} has another config than the current code's run {i} of {name} (seed {})",
+                plan[i].seed
+            ),
+        ));
+    }
+    let runs = table.run_column(&csv_path)?;
+    // Rows come run by run, in order: each row's run is the previous row's or the next.
+    let mut previous: Option<usize> = None;
+    for (row, &run) in runs.iter().enumerate() {
+        let next = previous.map_or(0, |p| p + 1);
+        if Some(run) != previous && run != next {
+            return Err(stale(
+                &csv_path,
+                format!("row {}: run {run} out of order (expected run {next})", row + 2),
+            ));
+        }
+        previous = Some(run);
+    }
+    let count = previous.map_or(0, |p| p + 1);
+    if count != plan.len() {
+        return Err(stale(
+            &csv_path,
+            format!("holds rows of {count} runs, not of each of the {} runs", plan.len()),
+        ));
+    }
+    for (row, &run) in runs.iter().enumerate() {
+        for (column, value) in identity_columns(&plan[run], &file.runs[run]) {
+            if table.value(row, column).is_some_and(|v| v != value) {
+                return Err(stale(
+                    &csv_path,
+                    format!("row {}: its `{column}` is not that of run {run}", row + 2),
+                ));
+            }
+        }
+    }
+    // `rejudge` judges the table itself, once, to rewrite the claims.
+    if reading == Reading::Verify && exp.judge(&table, &csv_path)? != file.claims {
+        return Err(stale(
+            &claims_path,
+            "its claims are not what its table gives under the current rules".into(),
+        ));
+    }
+    Ok(Committed {
+        claims_path,
+        csv_path,
+        file,
+        table,
+        plan,
+    })
+}
+
+/// Re-judges experiments' committed claims from their committed tables in `dir` under the
+/// current rules, without simulating: each claims file is rewritten with the current
+/// caption, scale note and claims, its runs unchanged, and a plot drawn from the table
+/// alone is drawn again. Refuses (changing nothing) when a committed file's runs or table
+/// are not what the current code asks for — that takes `figure`. Returns the new files.
+pub fn rejudge_committed(experiments: &[&dyn Experiment], scale: Scale, dir: &Path) -> Result<Vec<ClaimsFile>> {
+    let committed: Vec<Committed> = experiments
+        .iter()
+        .map(|e| read_committed_as(*e, scale, dir, Reading::Rejudge))
+        .collect::<Result<_>>()?;
+    let mut files = Vec::new();
+    for (exp, c) in experiments.iter().zip(committed) {
+        let file = ClaimsFile {
+            caption: exp.caption().into(),
+            scale_note: exp.note(scale),
+            claims: exp.judge(&c.table, &c.csv_path)?,
+            ..c.file
+        };
+        write_atomic(
+            &c.claims_path,
+            serde_json::to_string_pretty(&file).expect("serialisable").as_bytes(),
+        )?;
+        if exp.draws_from_table_alone() {
+            exp.plot(&[], &c.table, dir)?;
+        }
+        files.push(file);
+    }
+    Ok(files)
+}
+
+/// How much of a committed figure [`verify_committed`] re-simulates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Resimulate {
+    /// Every experiment's spot-check runs.
+    SpotChecks,
+    /// None: only what can be checked without simulating (the plan, the rows' identity
+    /// columns, the claims from the table) — for the checks' 1024-cell runs in CI, whose
+    /// spot checks take minutes each (`cellsort verify --scale larger` runs them).
+    Nothing,
+}
+
+/// Judges experiments from their committed files in `dir` (made at `scale`) and proves
+/// that those files come from the current code: [`read_committed`]'s checks, then (with
+/// [`Resimulate::SpotChecks`]) every experiment's spot-check runs are simulated afresh
+/// (in a temporary cache, all at once, on `jobs` threads) and must give the committed
+/// table rows and final state bit for bit. Returns the committed claims files and the
+/// number of runs re-simulated.
+pub fn verify_committed(
+    experiments: &[&dyn Experiment],
+    scale: Scale,
+    dir: &Path,
+    jobs: usize,
+    progress: bool,
+    resimulate: Resimulate,
+) -> Result<(Vec<ClaimsFile>, usize)> {
+    let committed: Vec<Committed> = experiments
+        .iter()
+        .map(|e| read_committed(*e, scale, dir))
+        .collect::<Result<_>>()?;
+    if resimulate == Resimulate::Nothing {
+        return Ok((committed.into_iter().map(|c| c.file).collect(), 0));
+    }
+    let checks: Vec<(usize, usize)> = experiments
+        .iter()
+        .enumerate()
+        .flat_map(|(k, e)| {
+            e.spot_checks(scale, &committed[k].plan)
+                .into_iter()
+                .map(move |i| (k, i))
+        })
+        .collect();
+    let configs: Vec<RunConfig> = checks.iter().map(|&(k, i)| committed[k].plan[i].clone()).collect();
+    // Removed when dropped.
+    let scratch = tempfile::Builder::new()
+        .prefix("cellsort-verify-")
+        .tempdir()
+        .map_err(|e| Error::io(std::env::temp_dir(), e))?;
+    let fresh = Cache::new(scratch.path()).ensure(&configs, jobs, progress)?;
+    for (&(k, i), run) in checks.iter().zip(&fresh) {
+        let c = &committed[k];
+        let name = experiments[k].name();
+        let stale = |path: &Path, message: String| mismatch(path, name, scale, message);
+        let what = format!(
+            "run {i} of {name} (ζe = {}, ζc = {}, seed {})",
+            run.config().zeta_extensile,
+            run.config().zeta_contractile,
+            run.config().seed
+        );
+        if run.record.final_state_sha256 != c.file.runs[i].final_state_sha256 {
+            return Err(stale(
+                &c.claims_path,
+                format!(
+                    "{what} re-simulated ends in another state (sha256 {}, committed {})",
+                    run.record.final_state_sha256, c.file.runs[i].final_state_sha256
+                ),
+            ));
+        }
+        let rows = experiments[k].rows(scale, &c.plan, i, run)?;
+        if rows != c.table.run_rows(i) {
+            return Err(stale(
+                &c.csv_path,
+                format!("{what} re-simulated gives other rows than the committed ones"),
+            ));
+        }
+    }
+    let unique: std::collections::HashSet<String> = fresh.iter().map(|r| r.key.clone()).collect();
+    Ok((committed.into_iter().map(|c| c.file).collect(), unique.len()))
+}
+
