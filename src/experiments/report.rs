@@ -531,9 +531,15 @@ pub fn checks_page(dir: &Path) -> Result<String> {
         match (compared(dir)?, compared(&checks)?) {
             (Some(a), Some(b)) => {
                 let r = ranking(&a.points, &b.points);
+                let reversed = if r.reversed_pairs.is_empty() {
+                    "0".to_string()
+                } else {
+                    let pairs: Vec<String> = r.reversed_pairs.iter().map(|(h, l)| format!("{h} > {l}")).collect();
+                    format!("{} (reduced: {})", r.reversed, pairs.join("; "))
+                };
                 s += &format!(
-                    "| {name} | {} | {} | {} | {} | {} | {:.2} |\n",
-                    cell(a.what), r.common, r.ordered, r.reversed, r.unresolved, r.tau
+                    "| {name} | {} | {} | {} | {reversed} | {} | {:.2} |\n",
+                    cell(a.what), r.common, r.ordered, r.unresolved, r.tau
                 );
             }
             _ => s += &format!("| {name} | — (one point, or nothing to order) | | | | | |\n"),

@@ -38,7 +38,7 @@ use super::scales::{PerScale, RunScale, CLUSTER_SMOKE, LARGER_NOTE};
 use super::snapshot::{cluster_panel, final_at};
 use super::stats::{at_least, at_most, exceeds};
 use super::sweep::mixture_point;
-use super::{Check, Claim, Compared, ClaimPart, Experiment, Scale, Table};
+use super::{Claim, Compared, ClaimPart, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, HeatMap, Panel};
@@ -202,9 +202,6 @@ impl Experiment for Dispersion {
             .flat_map(|&bu| GRID.iter().map(move |&cl| run(s, (bu, cl), 0)));
         let more = CLAIM_POINTS.iter().flat_map(|&p| (1..n).map(move |r| run(s, p, r)));
         map.chain(more).collect()
-    }
-    fn check(&self) -> Check {
-        Check::Declared
     }
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         Ok(cluster_rows(plan, index, run))

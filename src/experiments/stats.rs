@@ -726,41 +726,48 @@ pub fn more_often(hits_a: u64, n_a: u64, hits_b: u64, n_b: u64, a: &str, b: &str
 /// each pair ordered significantly in the reference (the 95 % Welch interval of the
 /// difference excluding 0) is *reversed* here if significantly ordered the other way,
 /// *unresolved* if not significantly ordered; with Kendall's τ of the two sets' means.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Ranking {
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ranking<K> {
     pub common: usize,
     pub ordered: usize,
     pub reversed: usize,
     pub unresolved: usize,
     pub tau: f64,
+    /// The reversed pairs, each as (higher, lower) in the reference.
+    pub reversed_pairs: Vec<(K, K)>,
 }
 
 /// [`Ranking`] of `here` against `reference`.
-pub fn ranking<K: PartialEq>(reference: &[(K, Point)], here: &[(K, Point)]) -> Ranking {
-    let common: Vec<(&Point, &Point)> = reference
+pub fn ranking<K: PartialEq + Clone>(reference: &[(K, Point)], here: &[(K, Point)]) -> Ranking<K> {
+    let common: Vec<(&K, &Point, &Point)> = reference
         .iter()
-        .filter_map(|(k, a)| here.iter().find(|(q, _)| q == k).map(|(_, b)| (a, b)))
+        .filter_map(|(k, a)| here.iter().find(|(q, _)| q == k).map(|(_, b)| (k, a, b)))
         .collect();
     let sign = |a: &Point, b: &Point| {
         let (lo, hi) = Contrast::difference(a, b).interval();
         (lo > 0.0) as i32 - (hi < 0.0) as i32
     };
-    let (mut ordered, mut reversed, mut unresolved) = (0, 0, 0);
+    let (mut ordered, mut unresolved, mut reversed_pairs) = (0, 0, Vec::new());
     for i in 0..common.len() {
         for j in i + 1..common.len() {
-            let (r, h) = (sign(common[i].0, common[j].0), sign(common[i].1, common[j].1));
+            let (r, h) = (sign(common[i].1, common[j].1), sign(common[i].2, common[j].2));
             ordered += (r != 0) as usize;
-            reversed += (r != 0 && h == -r) as usize;
             unresolved += (r != 0 && h == 0) as usize;
+            if r != 0 && h == -r {
+                // The difference is the second's less the first's: r > 0 has j higher.
+                let (hi, lo) = if r > 0 { (j, i) } else { (i, j) };
+                reversed_pairs.push((common[hi].0.clone(), common[lo].0.clone()));
+            }
         }
     }
-    let (a, b): (Vec<f64>, Vec<f64>) = common.iter().map(|(a, b)| (a.mean(), b.mean())).unzip();
+    let (a, b): (Vec<f64>, Vec<f64>) = common.iter().map(|(_, a, b)| (a.mean(), b.mean())).unzip();
     Ranking {
         common: common.len(),
         ordered,
-        reversed,
+        reversed: reversed_pairs.len(),
         unresolved,
         tau: kendall_tau(&a, &b),
+        reversed_pairs,
     }
 }
 
@@ -925,6 +932,7 @@ mod tests {
         let here = [("d", p(9.0, 0.1)), ("a", p(0.0, 3.0)), ("b", p(2.0, 0.1)), ("c", p(1.0, 0.1))];
         let r = ranking(&reference, &here);
         assert_eq!((r.common, r.ordered, r.reversed, r.unresolved), (3, 3, 1, 2));
+        assert_eq!(r.reversed_pairs, [("c", "b")]);
         // τ of (0, 1, 2) against (0, 2, 1): one discordant pair of three.
         assert!((r.tau - 1.0 / 3.0).abs() < 1e-12);
         let same = ranking(&reference, &reference);
