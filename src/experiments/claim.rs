@@ -3,7 +3,7 @@
 //! figure (`NAME.claims.json`: its claims and the runs behind them), and the claims as
 //! the terminal's table and as the verdict lines `validate` compares.
 
-use super::{Scale, stats};
+use super::{stats, Scale};
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;

@@ -269,4 +269,3 @@ pub fn verify_committed(
     let unique: std::collections::HashSet<String> = fresh.iter().map(|r| r.key.clone()).collect();
     Ok((committed.into_iter().map(|c| c.file).collect(), unique.len()))
 }
-

@@ -64,7 +64,9 @@ use super::paper::{ClaimText, Quote};
 use super::scales::{PerScale, RunScale, LARGER_NOTE, LARGER_REPLICATES, NO_CLAIM};
 use super::snapshot::{cell_rows, tissue_of};
 use super::stats::{at_least, final_window, interior_maximum, non_decreasing, within, Point};
-use super::sweep::{compared_si, curve, distinct, mixture_rows, replicate_index, MixtureRow, MixtureSweep, FINAL_WINDOW};
+use super::sweep::{
+    compared_si, curve, distinct, mixture_rows, replicate_index, MixtureRow, MixtureSweep, FINAL_WINDOW,
+};
 use super::{Check, Claim, ClaimPart, Compared, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
@@ -322,7 +324,10 @@ impl Experiment for SiTrace {
         let shared = if s == Scale::Larger {
             LARGER_NOTE.to_string()
         } else {
-            format!("the first {} are the grid's; replicate 0 is the fig1a/b run", p.run.replicates)
+            format!(
+                "the first {} are the grid's; replicate 0 is the fig1a/b run",
+                p.run.replicates
+            )
         };
         format!(
             "{} replicates of the (ζe, ζc) = (0.1, −0.4) point of fig1d ({} cells, t_end = {}; {shared})",

@@ -44,7 +44,7 @@ use super::scales::{LARGER_FIRST_REPLICATE, LARGER_NOTE, LARGER_REPLICATES, NO_C
 use super::snapshot::{cell_rows, cluster_panel, tissue_of};
 use super::stats::{exceeds, rising};
 use super::sweep::{distinct, MixtureSweep};
-use super::{Check, Claim, Compared, ClaimPart, Experiment, Scale, Table};
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::largest_cluster_cells;

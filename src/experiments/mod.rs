@@ -37,13 +37,14 @@ mod target_shape;
 use crate::error::{Error, Result};
 use crate::jobs::{Cache, RunData};
 use crate::run::{write_atomic, RunConfig};
+pub use claim::{
+    claims_table, parse_verdict_snapshot, verdict_lines, verdict_snapshot, Claim, ClaimPart, ClaimsFile, RunRef,
+    Verdict,
+};
+pub use committed::{rejudge_committed, verify_committed, Resimulate};
 pub use report::{checks_page, claims_document, review_page, with_experiments_table};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-pub use claim::{
-    claims_table, parse_verdict_snapshot, verdict_lines, verdict_snapshot, Claim, ClaimPart, ClaimsFile, RunRef, Verdict,
-};
-pub use committed::{rejudge_committed, verify_committed, Resimulate};
 pub use table::Table;
 
 /// How big a run is (SPEC §2).
@@ -75,7 +76,6 @@ impl Scale {
         }
     }
 }
-
 
 /// A figure panel of the paper as a named, runnable description.
 ///
@@ -174,7 +174,13 @@ impl Compared {
         for (name, v) in values {
             match points.iter_mut().find(|(n, _)| *n == name) {
                 Some((_, p)) => p.values.push(v),
-                None => points.push((name, stats::Point { x: 0.0, values: vec![v] })),
+                None => points.push((
+                    name,
+                    stats::Point {
+                        x: 0.0,
+                        values: vec![v],
+                    },
+                )),
             }
         }
         points.retain(|(_, p)| p.n() >= 2);
@@ -311,7 +317,6 @@ fn check_full_scale_runs(experiments: &[&dyn Experiment], opts: &FigureOptions) 
     })
 }
 
-
 /// An experiment's table from its finished runs (in the order of `plan`).
 pub fn table_of(exp: &dyn Experiment, scale: Scale, plan: &[RunConfig], runs: &[RunData]) -> Result<Table> {
     let mut table = Table::default();
@@ -395,7 +400,6 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
     Ok(files)
 }
 
-
 /// `cellsort list`: every experiment with its caption and scales.
 pub fn list() -> String {
     let mut s = format!(
@@ -450,7 +454,6 @@ fn cpu_hours(h: f64) -> String {
         format!("{h:.0} CPU-h")
     }
 }
-
 
 #[cfg(test)]
 mod tests {
@@ -572,7 +575,10 @@ mod tests {
     fn compared_points_group_by_name_and_leave_out_single_runs() {
         let c = Compared::of("v", [("a".into(), 1.0), ("b".into(), 5.0), ("a".into(), 3.0)]);
         assert_eq!(c.points.len(), 1);
-        assert_eq!((c.points[0].0.as_str(), c.points[0].1.values.clone()), ("a", vec![1.0, 3.0]));
+        assert_eq!(
+            (c.points[0].0.as_str(), c.points[0].1.values.clone()),
+            ("a", vec![1.0, 3.0])
+        );
     }
 
     /// The harness leaves out a check not made, and says why (or, declared, what it costs).

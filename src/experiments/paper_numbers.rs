@@ -128,7 +128,11 @@ pub fn paper_numbers(dir: &Path) -> Result<Vec<PaperNumber>> {
                 Of::Si => Some(format!("{:.3}", r.si_final)),
                 Of::Largest(first) => Some(format!(
                     "{:.3}",
-                    if first { r.largest_cluster_first } else { r.largest_cluster_second }
+                    if first {
+                        r.largest_cluster_first
+                    } else {
+                        r.largest_cluster_second
+                    }
                 )),
                 Of::Nothing => None,
             })
@@ -157,12 +161,20 @@ pub fn paper_numbers(dir: &Path) -> Result<Vec<PaperNumber>> {
         Some(t) => {
             let t_end = (0..t.len()).map(|i| number(t, i, "t")).fold(0.0, f64::max);
             let picked = rows(t, |v| v("t").parse::<f64>().ok() == Some(t_end));
-            let column = if first { "largest_extensile" } else { "largest_contractile" };
+            let column = if first {
+                "largest_extensile"
+            } else {
+                "largest_contractile"
+            };
             let fractions: Vec<f64> = picked
                 .iter()
                 .map(|&i| {
                     let n = number(t, i, "n_cells");
-                    let of_type = if first { (n / 2.0).floor() } else { n - (n / 2.0).floor() };
+                    let of_type = if first {
+                        (n / 2.0).floor()
+                    } else {
+                        n - (n / 2.0).floor()
+                    };
                     number(t, i, column) / of_type
                 })
                 .collect();

@@ -418,7 +418,11 @@ pub fn experiments_table() -> String {
         };
         // The caption up to its first clause.
         let caption = e.caption();
-        let mut what = &caption[..[": ", "; "].iter().filter_map(|c| caption.find(c)).min().unwrap_or(caption.len())];
+        let mut what = &caption[..[": ", "; "]
+            .iter()
+            .filter_map(|c| caption.find(c))
+            .min()
+            .unwrap_or(caption.len())];
         if what.matches('(').count() > what.matches(')').count() {
             what = &what[..what.rfind('(').unwrap_or(what.len())];
         }
@@ -427,7 +431,11 @@ pub fn experiments_table() -> String {
             "| [{0}](figures/README.md#{0}) | {1} | {2} | {3} | {larger} | {4} |\n",
             e.name(),
             cell(what),
-            if claims.is_empty() { "—".into() } else { claims.join(", ") },
+            if claims.is_empty() {
+                "—".into()
+            } else {
+                claims.join(", ")
+            },
             plan_cost(&[e], Scale::Reduced),
             plan_cost(&[e], Scale::Full),
         );
@@ -447,7 +455,12 @@ pub fn with_experiments_table(readme: &str) -> Option<String> {
     let [begin, end] = README_TABLE;
     let start = readme.find(begin)? + begin.len();
     let stop = start + readme[start..].find(end)?;
-    Some(format!("{}\n{}{}", &readme[..start], experiments_table(), &readme[stop..]))
+    Some(format!(
+        "{}\n{}{}",
+        &readme[..start],
+        experiments_table(),
+        &readme[stop..]
+    ))
 }
 
 /// The checks page, `figures/checks/README.md`: every claim part judged both at the
@@ -539,7 +552,11 @@ pub fn checks_page(dir: &Path) -> Result<String> {
                 };
                 s += &format!(
                     "| {name} | {} | {} | {} | {reversed} | {} | {:.2} |\n",
-                    cell(a.what), r.common, r.ordered, r.unresolved, r.tau
+                    cell(a.what),
+                    r.common,
+                    r.ordered,
+                    r.unresolved,
+                    r.tau
                 );
             }
             _ => s += &format!("| {name} | — (one point, or nothing to order) | | | | | |\n"),
@@ -573,9 +590,16 @@ mod tests {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md");
         let readme = std::fs::read_to_string(path).unwrap();
         let now = with_experiments_table(&readme).expect("README.md has the table's markers");
-        assert!(now == readme, "README.md's table of experiments is out of date: run `cargo run --release -- report`");
+        assert!(
+            now == readme,
+            "README.md's table of experiments is out of date: run `cargo run --release -- report`"
+        );
         for e in registry() {
-            assert!(readme.contains(&format!("| [{0}](figures/README.md#{0}) |", e.name())), "{}", e.name());
+            assert!(
+                readme.contains(&format!("| [{0}](figures/README.md#{0}) |", e.name())),
+                "{}",
+                e.name()
+            );
         }
         assert_eq!(with_experiments_table("no markers"), None);
     }

@@ -35,8 +35,8 @@
 use super::curves::{mean_and_error, mean_series, traces_of, Trace};
 use super::fig1;
 use super::fig2;
-use super::scales::LARGER_NOTE;
 use super::paper::{ClaimText, Quote};
+use super::scales::LARGER_NOTE;
 use super::stats::{mean, more_often, some_named_at_least, Point};
 use super::sweep::{distinct, mixture_point, points_of, replicate_index, MixtureRow};
 use super::{Check, Claim, ClaimPart, Experiment, Scale, Table};

@@ -38,7 +38,7 @@ use super::scales::{PerScale, RunScale, CLUSTER_SMOKE, LARGER_NOTE};
 use super::snapshot::{cluster_panel, final_at};
 use super::stats::{at_least, at_most, exceeds};
 use super::sweep::mixture_point;
-use super::{Claim, Compared, ClaimPart, Experiment, Scale, Table};
+use super::{Claim, ClaimPart, Compared, Experiment, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, HeatMap, Panel};

@@ -107,7 +107,10 @@ pub fn mixture_panel<'a>(tissue: &'a Tissue, config: &RunConfig, title: String) 
         .collect();
     Snapshot {
         highlight: Some(second),
-        ..Snapshot::plain(tissue, format!("{title} (full colour: ζ = {})", config.zeta_contractile))
+        ..Snapshot::plain(
+            tissue,
+            format!("{title} (full colour: ζ = {})", config.zeta_contractile),
+        )
     }
 }
 

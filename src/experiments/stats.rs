@@ -929,7 +929,12 @@ mod tests {
         // Reference: a < b < c, every pair clearly ordered; d only here.
         let reference = [("a", p(0.0, 0.1)), ("b", p(1.0, 0.1)), ("c", p(2.0, 0.1))];
         // Here: b and c swapped clearly; a so wide that neither of its pairs is resolved.
-        let here = [("d", p(9.0, 0.1)), ("a", p(0.0, 3.0)), ("b", p(2.0, 0.1)), ("c", p(1.0, 0.1))];
+        let here = [
+            ("d", p(9.0, 0.1)),
+            ("a", p(0.0, 3.0)),
+            ("b", p(2.0, 0.1)),
+            ("c", p(1.0, 0.1)),
+        ];
         let r = ranking(&reference, &here);
         assert_eq!((r.common, r.ordered, r.reversed, r.unresolved), (3, 3, 1, 2));
         assert_eq!(r.reversed_pairs, [("c", "b")]);

@@ -50,8 +50,8 @@
 //! target shape").
 
 use super::fig1::{self, grid_plot, interior_maximum_in_extensility, monotonic_in_contractility, MIXED_BAND};
-use super::scales::LARGER_NOTE;
 use super::paper::{ClaimText, Quote};
+use super::scales::LARGER_NOTE;
 use super::snapshot::final_at;
 use super::stats::{all_within, similar, some_at_least, Point};
 use super::sweep::{compared_si, curve, distinct, mixture_rows, points_of, MixtureRow, MixtureSweep};
@@ -370,7 +370,9 @@ impl Experiment for TargetShape {
     /// larger points (s2 compares with them point by point).
     fn check(&self) -> Check {
         if (self.grid)(Scale::Larger).0.is_empty() {
-            Check::None("its larger runs are not declared yet: it compares point by point with Fig. 1's grid, which has none")
+            Check::None(
+                "its larger runs are not declared yet: it compares point by point with Fig. 1's grid, which has none",
+            )
         } else {
             Check::Declared
         }
