@@ -336,9 +336,13 @@ impl Experiment for Curves {
         }
         plan
     }
-    /// Declared; fig3b's check is being made, fig3c's (its own 15 runs more) not yet.
+    /// fig3b's check is made; fig3c's (its own 15 runs beside fig3b's) is declared.
     fn check(&self) -> Check {
-        Check::Declared
+        if self.zeta_e == ZETA_E_C {
+            Check::Declared
+        } else {
+            Check::Made
+        }
     }
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         Ok(cluster_rows(plan, index, run))
