@@ -85,8 +85,13 @@ pub fn final_curve(rows: &[ClusterRow], zeta_bulk: f64, zeta_clusters: &[f64]) -
 /// The size at t_end of every (bulk ζ, cluster ζ) point with replicates, for the checks
 /// page's comparison of scales.
 pub fn compared_sizes(rows: &[ClusterRow]) -> super::Compared {
-    let mut points: Vec<(f64, f64)> = rows.iter().map(|r| (r.zeta_extensile, r.zeta_contractile)).collect();
-    points.dedup();
+    // Each point once, in first-seen order (a plan may return to a point later).
+    let mut points: Vec<(f64, f64)> = Vec::new();
+    for r in rows {
+        if !points.contains(&(r.zeta_extensile, r.zeta_contractile)) {
+            points.push((r.zeta_extensile, r.zeta_contractile));
+        }
+    }
     super::Compared::of(
         "the size at t_end",
         points.into_iter().flat_map(|(b, c)| {
@@ -160,5 +165,18 @@ mod tests {
         assert_eq!(m[2].x, 2.0);
         assert_eq!(m[2].values, vec![62.0, 63.0]);
         assert_eq!(point(&ts, -0.4, Trace::run_mean).values, vec![61.0, 62.0]);
+    }
+
+    /// A plan that returns to a point later (s9: the map, then the claim points' other
+    /// replicates) gives each point its replicates once.
+    #[test]
+    fn compared_sizes_count_each_replicate_of_a_revisited_point_once() {
+        let rows = [row(-0.1, 0, 0.0, 64), row(-0.4, 0, 0.0, 60), row(-0.1, 1, 0.0, 50)];
+        let c = compared_sizes(&rows);
+        assert_eq!(c.points.len(), 1, "ζc = −0.4 has one run only");
+        assert_eq!(
+            (c.points[0].0.as_str(), c.points[0].1.values.clone()),
+            ("(0.2, -0.1)", vec![64.0, 50.0])
+        );
     }
 }

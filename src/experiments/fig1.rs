@@ -298,6 +298,40 @@ struct TraceRow {
     largest_contractile: usize,
 }
 
+/// At each replicate's last sample, the fraction of the extensile and of the contractile
+/// cells in their type's largest cluster (claim 1's contiguity), and the earliest of those
+/// times.
+fn contiguity_at_end(groups: &[Vec<&TraceRow>]) -> (f64, [Point; 2]) {
+    let last: Vec<&TraceRow> = groups.iter().map(|g| g[g.len() - 1]).collect();
+    let fractions = |largest: fn(&TraceRow) -> usize, of_type: fn(usize) -> usize| Point {
+        x: 0.0,
+        values: last
+            .iter()
+            .map(|r| largest(r) as f64 / of_type(r.n_cells) as f64)
+            .collect(),
+    };
+    let t_end = last.iter().map(|r| r.t).fold(f64::INFINITY, f64::min);
+    (
+        t_end,
+        [
+            fractions(|r| r.largest_extensile, |n| n / 2),
+            fractions(|r| r.largest_contractile, |n| n - n / 2),
+        ],
+    )
+}
+
+/// Claim 1's contiguity from fig1c's table: t_end, the cells of a tissue, and the
+/// extensile and contractile fractions in their largest cluster over the replicates.
+pub(super) fn fig1c_contiguity(table: &Table, source: &Path) -> Result<Option<(f64, usize, [Point; 2])>> {
+    let rows: Vec<TraceRow> = table.records(source)?;
+    let groups = by_replicate(&rows);
+    let Some(n_cells) = rows.first().map(|r| r.n_cells) else {
+        return Ok(None);
+    };
+    let (t_end, fractions) = contiguity_at_end(&groups);
+    Ok(Some((t_end, n_cells, fractions)))
+}
+
 /// The rows of a table grouped by replicate, in order.
 fn by_replicate(rows: &[TraceRow]) -> Vec<Vec<&TraceRow>> {
     let mut groups: Vec<Vec<&TraceRow>> = Vec::new();
@@ -431,20 +465,9 @@ impl Experiment for SiTrace {
                 .collect(),
         };
         let mut claim = sorts(&start, &end);
-        let last: Vec<&TraceRow> = groups.iter().map(|g| g[g.len() - 1]).collect();
-        let fractions = |largest: fn(&TraceRow) -> usize, of_type: fn(usize) -> usize| Point {
-            x: 0.0,
-            values: last
-                .iter()
-                .map(|r| largest(r) as f64 / of_type(r.n_cells) as f64)
-                .collect(),
-        };
-        let t_end = last.iter().map(|r| r.t).fold(f64::INFINITY, f64::min);
-        let parts = [
-            ("extensile", fractions(|r| r.largest_extensile, |n| n / 2)),
-            ("contractile", fractions(|r| r.largest_contractile, |n| n - n / 2)),
-        ]
-        .map(|(kind, f)| contiguous(kind, &f, t_end));
+        let (t_end, fractions) = contiguity_at_end(&groups);
+        let parts =
+            [("extensile", &fractions[0]), ("contractile", &fractions[1])].map(|(kind, f)| contiguous(kind, f, t_end));
         claim = Claim::from_parts(
             &claim.id,
             &claim.statement,

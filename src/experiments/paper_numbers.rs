@@ -116,82 +116,57 @@ pub fn paper_numbers(dir: &Path) -> Result<Vec<PaperNumber>> {
     };
     // The value in each replicate of the paper's run `name`.
     let full = |name: &str, of: Of| -> String {
+        let value = |r: &PaperRunRow| match of {
+            Of::Area(true) => format!("{:.3} ± {:.3}", r.area_first, r.area_first_sd),
+            Of::Area(false) => format!("{:.3} ± {:.3}", r.area_second, r.area_second_sd),
+            Of::Si => format!("{:.3}", r.si_final),
+            Of::Largest(true) => format!("{:.3}", r.largest_cluster_first),
+            Of::Largest(false) => format!("{:.3}", r.largest_cluster_second),
+            Of::Nothing => unreachable!("handled below"),
+        };
         let Some(runs) = &runs else {
             return "not made yet".into();
         };
-        let values: Vec<String> = runs
-            .iter()
-            .filter(|r| r.paper_run == name)
-            .filter_map(|r| match of {
-                Of::Area(true) => Some(format!("{:.3} ± {:.3}", r.area_first, r.area_first_sd)),
-                Of::Area(false) => Some(format!("{:.3} ± {:.3}", r.area_second, r.area_second_sd)),
-                Of::Si => Some(format!("{:.3}", r.si_final)),
-                Of::Largest(first) => Some(format!(
-                    "{:.3}",
-                    if first {
-                        r.largest_cluster_first
-                    } else {
-                        r.largest_cluster_second
-                    }
-                )),
-                Of::Nothing => None,
-            })
-            .collect();
-        match (of, runs.iter().find(|r| r.paper_run == name)) {
+        let picked: Vec<&PaperRunRow> = runs.iter().filter(|r| r.paper_run == name).collect();
+        match (of, picked.first()) {
             (Of::Nothing, _) => "(no single run gives it)".into(),
             (_, None) => "not in the table".into(),
-            (_, Some(r)) => format!(
-                "{} ({}; {} cells, t = {})",
-                values.join(", "),
-                match (values.len(), of) {
-                    (1, Of::Area(_)) => "mean ± s.d. over its cells, one run".to_string(),
-                    (1, _) => "one run".to_string(),
-                    (n, Of::Area(_)) => format!("mean ± s.d. over its cells, each of {n} runs"),
-                    (n, _) => format!("each of {n} runs"),
-                },
-                r.n_cells,
-                r.t_end
-            ),
+            (_, Some(r)) => {
+                let over = if matches!(of, Of::Area(_)) {
+                    "mean ± s.d. over its cells, "
+                } else {
+                    ""
+                };
+                let runs = match picked.len() {
+                    1 => "one run".to_string(),
+                    n => format!("each of {n} runs"),
+                };
+                format!(
+                    "{} ({over}{runs}; {} cells, t = {})",
+                    picked.iter().map(|r| value(r)).collect::<Vec<_>>().join(", "),
+                    r.n_cells,
+                    r.t_end
+                )
+            }
         }
     };
-    // Claim 1's contiguity in fig1c's replicates at t_end: the fraction of a type's cells
-    // in its largest cluster, at each replicate's last sample.
-    let contiguity = |first: bool| match &fig1c {
-        None => missing("fig1c"),
-        Some(t) => {
-            let t_end = (0..t.len()).map(|i| number(t, i, "t")).fold(0.0, f64::max);
-            let picked = rows(t, |v| v("t").parse::<f64>().ok() == Some(t_end));
-            let column = if first {
-                "largest_extensile"
-            } else {
-                "largest_contractile"
-            };
-            let fractions: Vec<f64> = picked
-                .iter()
-                .map(|&i| {
-                    let n = number(t, i, "n_cells");
-                    let of_type = if first {
-                        (n / 2.0).floor()
-                    } else {
-                        n - (n / 2.0).floor()
-                    };
-                    number(t, i, column) / of_type
-                })
-                .collect();
-            let p = Point {
-                x: 0.0,
-                values: fractions,
-            };
-            match picked.first() {
-                None => "not in the table".into(),
-                Some(&i) => format!(
-                    "{:.3} ± {:.3} (mean ± s.e. over {} replicates; {} cells, t = {t_end})",
-                    p.mean(),
-                    p.se(),
-                    p.n(),
-                    number(t, i, "n_cells")
-                ),
-            }
+    // Claim 1's contiguity in fig1c's replicates at t_end, as its rule reads it.
+    let fig1c_path = dir.join("fig1c.csv");
+    let contiguity_of = match &fig1c {
+        Some(t) => super::fig1::fig1c_contiguity(t, &fig1c_path)?,
+        None => None,
+    };
+    let contiguity = |first: bool| match (&fig1c, &contiguity_of) {
+        (None, _) => missing("fig1c"),
+        (Some(_), None) => "not in the table".into(),
+        (Some(_), Some((t_end, n_cells, fractions))) => {
+            let p = &fractions[if first { 0 } else { 1 }];
+            format!(
+                "{:.3} ± {:.3} (mean ± s.e. over {} replicates; {n_cells} cells, t = {t_end})",
+                p.mean(),
+                p.se(),
+                p.n()
+            )
         }
     };
     // The Fig. 1(b) tissue itself: mean ± s.d. over its cells of a type.
