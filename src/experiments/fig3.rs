@@ -40,7 +40,7 @@
 use super::cluster::{cluster_rows, compared_sizes, final_curve, size_plot, traces, ClusterRow};
 use super::curves::{mean_series, point, Trace};
 use super::paper::{ClaimText, Quote};
-use super::scales::{LARGER_FIRST_REPLICATE, LARGER_NOTE, LARGER_REPLICATES, NO_CLAIM};
+use super::scales::{PerScale, RunScale, CLUSTER_SMOKE, LARGER_NOTE, NO_CLAIM};
 use super::snapshot::{cell_rows, cluster_panel, tissue_of};
 use super::stats::{exceeds, rising};
 use super::sweep::{distinct, MixtureSweep};
@@ -68,87 +68,60 @@ const SNAPSHOTS: [(f64, f64); 3] = [(0.1, -0.1), (0.4, -0.1), (0.4, -0.8)];
 pub(super) const CLAIM_5: &str =
     "a contractile cluster in an extensile bulk stays larger with larger |ζc| and breaks up faster with larger ζe";
 
-struct Fig3Scale {
-    /// fig3b–d's tissue.
-    lattice: [usize; 2],
-    /// fig3a's: the paper's, at every scale but smoke, so that the panels show the
-    /// paper's story (a smaller box lets a broken cluster's fragments meet again).
-    snapshot_lattice: [usize; 2],
-    /// fig3a's t_end (the paper reads its panel at 5×10⁴).
-    t_end: f64,
-    /// fig3b–d's (the paper runs the cluster to 10⁵ and reads its map there).
-    t_end_curves: f64,
-    sample_every: f64,
-    replicates: usize,
-    /// The seed index of replicate 0 (`RunScale::first_replicate`).
-    first_replicate: usize,
-}
+const REDUCED: RunScale = RunScale {
+    lattice: [16, 16],
+    t_end: 5e4,
+    sample_every: 500.0,
+    replicates: 4,
+    first_replicate: 0,
+};
 
-fn scale(s: Scale) -> Fig3Scale {
-    match s {
-        Scale::Full => Fig3Scale {
-            lattice: [32, 32],
-            snapshot_lattice: [32, 32],
-            t_end: 5e4,
-            t_end_curves: 1e5,
-            sample_every: 500.0,
-            replicates: 10,
-            first_replicate: 0,
-        },
-        Scale::Reduced => Fig3Scale {
-            lattice: [16, 16],
-            snapshot_lattice: [32, 32],
-            t_end: 5e4,
-            t_end_curves: 5e4,
-            sample_every: 500.0,
-            replicates: 4,
-            first_replicate: 0,
-        },
-        // fig3b's and fig3c's curves at 1024 cells.
-        Scale::Larger => Fig3Scale {
-            lattice: [32, 32],
-            snapshot_lattice: [32, 32],
-            t_end: 5e4,
-            t_end_curves: 5e4,
-            sample_every: 500.0,
-            replicates: LARGER_REPLICATES,
-            first_replicate: LARGER_FIRST_REPLICATE,
-        },
-        Scale::Smoke => Fig3Scale {
-            lattice: [12, 12],
-            snapshot_lattice: [12, 12],
-            t_end: 20.0,
-            t_end_curves: 20.0,
-            sample_every: 5.0,
-            replicates: 3,
-            first_replicate: 0,
-        },
-    }
-}
+/// fig3b–d's runs, the curves and the map (the paper runs them to 10⁵ and reads its map
+/// there).
+const CURVES: PerScale<RunScale> = PerScale {
+    smoke: CLUSTER_SMOKE,
+    reduced: REDUCED,
+    full: RunScale {
+        lattice: [32, 32],
+        t_end: 1e5,
+        replicates: 10,
+        ..REDUCED
+    },
+    // fig3b's and fig3c's curves at 1024 cells.
+    larger: REDUCED.larger(),
+};
 
-/// The cluster runs of Fig. 3 at a scale, in `lattice` to `t_end` (`seeds` overrides
-/// the replicates).
-fn sweep(s: Scale, seeds: Option<usize>, lattice: [usize; 2], t_end: f64, points: Vec<(f64, f64)>) -> MixtureSweep {
-    let p = scale(s);
+/// fig3a's runs, replicate 0 of each point: the paper's tissue and time (it reads its
+/// panels at 5×10⁴) at every scale but smoke, so that the panels show the paper's story
+/// (a smaller box lets a broken cluster's fragments meet again).
+const PAPER_TISSUE: RunScale = RunScale {
+    lattice: [32, 32],
+    ..REDUCED
+};
+const SNAPSHOT_RUNS: PerScale<RunScale> = PerScale {
+    smoke: CLUSTER_SMOKE,
+    reduced: PAPER_TISSUE,
+    full: PAPER_TISSUE,
+    larger: PAPER_TISSUE.larger(),
+};
+
+/// The cluster runs of `points` at run scale `p` (`seeds` overrides the replicates).
+fn sweep(p: RunScale, seeds: Option<usize>, points: Vec<(f64, f64)>) -> MixtureSweep {
     MixtureSweep {
         family: FAMILY,
         base: RunConfig {
-            lattice,
-            t_end,
-            sample_every: p.sample_every,
             initial: Initial::Cluster,
-            ..RunConfig::default()
+            ..p.config()
         },
         points,
-        replicates: seeds.unwrap_or(p.replicates),
+        replicates: p.replicates(seeds),
         first_replicate: p.first_replicate,
     }
 }
 
 /// One ζe's curves: every ζc, with replicates.
 fn curve_runs(s: Scale, seeds: Option<usize>, ze: f64) -> Vec<RunConfig> {
-    let p = scale(s);
-    sweep(s, seeds, p.lattice, p.t_end_curves, MixtureSweep::grid(&[ze], ZETA_C)).runs()
+    sweep(CURVES.at(s), seeds, MixtureSweep::grid(&[ze], ZETA_C)).runs()
 }
 
 /// The position of the run of `point`, replicate 0, in a plan.
@@ -240,7 +213,7 @@ impl Experiment for Snapshots {
          (0.4, −0.1), (0.4, −0.8)"
     }
     fn scale_note(&self, s: Scale) -> String {
-        let p = scale(s);
+        let p = SNAPSHOT_RUNS.at(s);
         let why = match s {
             Scale::Reduced => {
                 "the paper's tissue, cluster and time, so that the broken cluster's fragments do not meet again as \
@@ -250,13 +223,12 @@ impl Experiment for Snapshots {
         };
         format!(
             "{}, t_end = {}, replicate 0 of each point — {why}",
-            base_note(p.snapshot_lattice),
+            base_note(p.lattice),
             p.t_end,
         )
     }
     fn runs(&self, s: Scale, _: Option<usize>) -> Vec<RunConfig> {
-        let p = scale(s);
-        let sw = sweep(s, None, p.snapshot_lattice, p.t_end, SNAPSHOTS.to_vec());
+        let sw = sweep(SNAPSHOT_RUNS.at(s), None, SNAPSHOTS.to_vec());
         SNAPSHOTS.iter().map(|&p| sw.run(p, 0)).collect()
     }
     fn check(&self) -> Check {
@@ -315,11 +287,11 @@ impl Experiment for Curves {
         }
     }
     fn scale_note(&self, s: Scale) -> String {
-        let p = scale(s);
+        let p = CURVES.at(s);
         format!(
             "{}, t_end = {}, ζc ∈ {ZETA_C:?}, {} replicates per point{} — {}",
             base_note(p.lattice),
-            p.t_end_curves,
+            p.t_end,
             p.replicates,
             if self.zeta_e == ZETA_E_C {
                 " (and fig3b's runs, for the comparison)"
@@ -418,8 +390,8 @@ impl Experiment for Map {
         format!(
             "{}, t_end = {}, ζe ∈ {MAP_ZETA_E:?} × ζc ∈ {ZETA_C:?}, one run per point (replicate 0; the paper's \
              single runs; claim 5 is judged with replicates in fig3b/fig3c) — {}",
-            base_note(scale(s).lattice),
-            scale(s).t_end_curves,
+            base_note(CURVES.at(s).lattice),
+            CURVES.at(s).t_end,
             match s {
                 Scale::Reduced => "1/4 the cells, t_end that of the curves (the paper: 10⁵), so the runs are theirs",
                 _ => why(s),
@@ -427,14 +399,7 @@ impl Experiment for Map {
         )
     }
     fn runs(&self, s: Scale, _: Option<usize>) -> Vec<RunConfig> {
-        let p = scale(s);
-        let sw = sweep(
-            s,
-            None,
-            p.lattice,
-            p.t_end_curves,
-            MixtureSweep::grid(MAP_ZETA_E, ZETA_C),
-        );
+        let sw = sweep(CURVES.at(s), None, MixtureSweep::grid(MAP_ZETA_E, ZETA_C));
         sw.points.iter().map(|&p| sw.run(p, 0)).collect()
     }
     fn check(&self) -> Check {
