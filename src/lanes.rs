@@ -17,7 +17,7 @@
 
 use crate::error::Result;
 use crate::kernel::Kernel;
-use crate::tissue::{Cells, Vec2, MAX_SIDES};
+use crate::layout::{Cells, Vec2, MAX_SIDES};
 use std::ops::{Add, Div, Mul, Sub};
 
 /// Code written once for every lane type (the step; tests that hold one kernel to
@@ -504,7 +504,7 @@ pub mod portable {
 #[cfg(target_arch = "x86_64")]
 mod avx512 {
     use super::Lanes;
-    use crate::tissue::{Cells, Vec2, MAX_SIDES};
+    use crate::layout::{Cells, Vec2, MAX_SIDES};
     use std::arch::x86_64::*;
     use std::ops::{Add, Div, Mul, Sub};
 
@@ -674,7 +674,7 @@ mod avx512 {
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::Lanes;
-    use crate::tissue::{Cells, Vec2, MAX_SIDES};
+    use crate::layout::{Cells, Vec2, MAX_SIDES};
     use std::arch::x86_64::*;
     use std::ops::{Add, Div, Mul, Sub};
 

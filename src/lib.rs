@@ -10,6 +10,7 @@ mod forces;
 mod jobs;
 pub mod kernel;
 mod lanes;
+mod layout;
 mod measure;
 mod params;
 mod plot;

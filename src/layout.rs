@@ -1,0 +1,68 @@
+//! The speed layout: the data the kernels read, below both the lane types (`lanes`) and
+//! the mesh (`tissue`), so that neither imports the other's internals through a circle.
+//! The tissue keeps these tables in step with its rings (`Tissue::regroup`,
+//! `Tissue::refresh_slots_from`); the kernels only read them.
+
+use nalgebra::Vector2;
+
+/// A 2D vector.
+pub type Vec2 = Vector2<f64>;
+
+/// The most sides a cell may have. A T1 that would exceed it is refused; with area
+/// elasticity a cell this many-sided is never seen in practice.
+pub const MAX_SIDES: usize = 24;
+
+/// The rings of eight cells in slot-major order, for kernels that walk eight cells in
+/// step: `slots[k][l]` is slot k of the cell in lane l. Which cells share a batch is a
+/// matter of layout only (see [`crate::tissue::Tissue::regroup`]). Derived from the rings and kept in
+/// sync by every topology change. An empty lane has no sides and reads vertex 0.
+#[derive(Debug, Clone, PartialEq)]
+#[repr(C, align(64))]
+pub(crate) struct SlotBatch {
+    pub sides: [u32; 8],
+    /// The cell in each lane ([`NO_CELL`] for an empty lane).
+    pub cells: [u32; 8],
+    /// ζ of each lane's cell (0 in an empty lane).
+    pub activity: [f64; 8],
+    pub slots: [[u32; 8]; MAX_SIDES + 1],
+    /// Some cell of the batch was near the box edge at the last regrouping: the force
+    /// pass takes minimum images. Other batches first try raw differences, which are
+    /// the same bits unless a junction crosses the edge (then they redo the batch).
+    /// A hint for speed only.
+    pub seam: bool,
+}
+
+/// The cell id of an empty batch lane.
+pub(crate) const NO_CELL: u32 = u32::MAX;
+
+impl SlotBatch {
+    pub(crate) const EMPTY: SlotBatch = SlotBatch {
+        sides: [0; 8],
+        cells: [NO_CELL; 8],
+        activity: [0.0; 8],
+        slots: [[0; 8]; MAX_SIDES + 1],
+        seam: false,
+    };
+}
+
+/// Where slot k of the cell at batch place `place` (= 8 · batch + lane) lives in a
+/// per-slot buffer laid out like the slot batches: batch-major, then slot, then lane
+/// (eight lanes per slot, `MAX_SIDES` slots per batch). A buffer for n cells has
+/// [`slot_buffer_len`]`(n)` values.
+#[inline(always)]
+pub(crate) fn slot_index(place: usize, k: usize) -> u32 {
+    u32::try_from(((place / 8) * MAX_SIDES + k) * 8 + place % 8).expect("tissue too large for u32 slot indices")
+}
+
+/// The length of a per-slot buffer for `n_cells` cells.
+pub(crate) fn slot_buffer_len(n_cells: usize) -> usize {
+    n_cells.div_ceil(8) * MAX_SIDES * 8
+}
+
+/// The cells a kernel works on at once: a slot batch, and for a one-cell kernel the
+/// lane of its cell.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Cells<'a> {
+    pub slots: &'a SlotBatch,
+    pub lane: usize,
+}
