@@ -40,7 +40,7 @@
 use super::cluster::{cluster_rows, compared_sizes, final_curve, size_plot, traces, ClusterRow};
 use super::curves::{mean_series, point, Trace};
 use super::paper::{ClaimText, Quote};
-use super::scales::{PerScale, RunScale, CLUSTER_SMOKE, LARGER_NOTE, NO_CLAIM};
+use super::scales::{PerScale, RunScale, CLUSTER_REDUCED, CLUSTER_SMOKE, LARGER_NOTE, NO_CLAIM};
 use super::snapshot::{cell_rows, cluster_panel, tissue_of};
 use super::stats::{exceeds, rising};
 use super::sweep::{distinct, MixtureSweep};
@@ -68,27 +68,19 @@ const SNAPSHOTS: [(f64, f64); 3] = [(0.1, -0.1), (0.4, -0.1), (0.4, -0.8)];
 pub(super) const CLAIM_5: &str =
     "a contractile cluster in an extensile bulk stays larger with larger |ζc| and breaks up faster with larger ζe";
 
-const REDUCED: RunScale = RunScale {
-    lattice: [16, 16],
-    t_end: 5e4,
-    sample_every: 500.0,
-    replicates: 4,
-    first_replicate: 0,
-};
-
 /// fig3b–d's runs, the curves and the map (the paper runs them to 10⁵ and reads its map
 /// there).
 const CURVES: PerScale<RunScale> = PerScale {
     smoke: CLUSTER_SMOKE,
-    reduced: REDUCED,
+    reduced: CLUSTER_REDUCED,
     full: RunScale {
         lattice: [32, 32],
         t_end: 1e5,
         replicates: 10,
-        ..REDUCED
+        ..CLUSTER_REDUCED
     },
     // fig3b's and fig3c's curves at 1024 cells.
-    larger: REDUCED.larger(),
+    larger: CLUSTER_REDUCED.larger(),
 };
 
 /// fig3a's runs, replicate 0 of each point: the paper's tissue and time (it reads its
@@ -96,7 +88,7 @@ const CURVES: PerScale<RunScale> = PerScale {
 /// (a smaller box lets a broken cluster's fragments meet again).
 const PAPER_TISSUE: RunScale = RunScale {
     lattice: [32, 32],
-    ..REDUCED
+    ..CLUSTER_REDUCED
 };
 const SNAPSHOT_RUNS: PerScale<RunScale> = PerScale {
     smoke: CLUSTER_SMOKE,

@@ -34,7 +34,7 @@
 use super::cluster::{cluster_rows, compared_sizes, traces, ClusterRow};
 use super::curves::{point, Trace};
 use super::paper::{ClaimText, Quote};
-use super::scales::{PerScale, RunScale, CLUSTER_SMOKE, LARGER_NOTE};
+use super::scales::{PerScale, RunScale, CLUSTER_REDUCED, CLUSTER_SMOKE, LARGER_NOTE};
 use super::snapshot::{cluster_panel, final_at};
 use super::stats::{at_least, at_most, exceeds};
 use super::sweep::mixture_point;
@@ -72,18 +72,10 @@ pub(super) const CLAIM_13: &str = "an extensile cluster in an extensile bulk dis
      contractile bulk stays; for an extensile cluster in a contractile bulk, a more contractile bulk holds it and a \
      more extensile cluster disperses";
 
-const REDUCED: RunScale = RunScale {
-    lattice: [16, 16],
-    t_end: 5e4,
-    sample_every: 500.0,
-    replicates: 4,
-    first_replicate: 0,
-};
-
 /// The cluster runs at each scale.
 const SCALES: PerScale<RunScale> = PerScale {
     smoke: CLUSTER_SMOKE,
-    reduced: REDUCED,
+    reduced: CLUSTER_REDUCED,
     full: RunScale {
         lattice: [32, 32],
         t_end: 1e5,
@@ -92,7 +84,7 @@ const SCALES: PerScale<RunScale> = PerScale {
         first_replicate: 0,
     },
     // Only the claim's points (the map's others are the reduced scale's).
-    larger: REDUCED.larger(),
+    larger: CLUSTER_REDUCED.larger(),
 };
 
 fn scale(s: Scale) -> RunScale {

@@ -65,6 +65,17 @@ pub(super) const CLUSTER_SMOKE: RunScale = RunScale {
     first_replicate: 0,
 };
 
+/// The reduced scale of the cluster figures that break a cluster up over 5×10⁴ (fig3b–d,
+/// s9): the paper's 64-cell cluster in 256 cells (a quarter of its tissue) to half its
+/// time, 4 replicates (docs/SCALES.md says what this judges and its checks).
+pub(super) const CLUSTER_REDUCED: RunScale = RunScale {
+    lattice: [16, 16],
+    t_end: 5e4,
+    sample_every: 500.0,
+    replicates: 4,
+    first_replicate: 0,
+};
+
 impl RunScale {
     pub fn cells(&self) -> usize {
         self.lattice[0] * self.lattice[1]
