@@ -541,7 +541,11 @@ fn cases() -> Vec<Case> {
 
 #[test]
 fn every_bad_input_gets_one_line_naming_it() {
-    let root = std::env::temp_dir().join(format!("cellsort-bad-input-{}", std::process::id()));
+    let scratch = tempfile::Builder::new()
+        .prefix("cellsort-bad-input-")
+        .tempdir()
+        .unwrap();
+    let root = scratch.path();
     let cases = cases();
     assert!(cases.len() >= 20);
     eprintln!("{} bad inputs", cases.len());
@@ -601,7 +605,6 @@ fn every_bad_input_gets_one_line_naming_it() {
             );
         }
     }
-    let _ = std::fs::remove_dir_all(&root);
     assert!(
         failures.is_empty(),
         "{} of {} cases:\n{}",

@@ -110,8 +110,9 @@ fn entries(cache: &Path) -> Vec<(String, Vec<u8>)> {
 #[test]
 fn a_comment_keeps_the_cache_and_a_change_in_arithmetic_does_not() {
     let work = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/edit-check");
-    let scratch = work.join(format!("run-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&scratch);
+    std::fs::create_dir_all(&work).unwrap();
+    let scratch_dir = tempfile::Builder::new().prefix("run-").tempdir_in(&work).unwrap();
+    let scratch = scratch_dir.path();
     let cache = scratch.join("cache");
     let o = figure(
         Path::new(env!("CARGO_BIN_EXE_cellsort")),
@@ -185,5 +186,4 @@ fn a_comment_keeps_the_cache_and_a_change_in_arithmetic_does_not() {
         .filter(|(_, r)| !old.contains(&digest(r)))
         .count();
     assert!(changed > 0, "the rearranged arithmetic should change some final state");
-    let _ = std::fs::remove_dir_all(&scratch);
 }

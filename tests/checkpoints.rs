@@ -10,11 +10,12 @@ use std::time::{Duration, Instant};
 
 const EVERY: u64 = 5000;
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cellsort-ckpt-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A scratch directory of its own, removed when dropped.
+fn scratch(name: &str) -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix(&format!("cellsort-ckpt-{name}-"))
+        .tempdir()
+        .unwrap()
 }
 
 fn simulate(config: &Path, out: &Path, every: Option<u64>) -> Command {
@@ -75,7 +76,8 @@ fn killed_at(mut command: Command, point: &str) -> Output {
 
 #[test]
 fn a_run_killed_six_times_ends_bit_identical_to_one_never_interrupted() {
-    let dir = scratch("kill");
+    let scratch_dir = scratch("kill");
+    let dir = scratch_dir.path();
     let config = dir.join("run.toml");
     std::fs::write(
         &config,
@@ -164,12 +166,12 @@ fn a_run_killed_six_times_ends_bit_identical_to_one_never_interrupted() {
     let o = simulate(&config, &out, Some(EVERY)).output().unwrap();
     assert!(!o.status.success() && stderr(&o).contains("already holds finished results"));
     assert_eq!(record(&out)["final_state_sha256"], b["final_state_sha256"]);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn a_figure_killed_in_a_cache_run_resumes_it() {
-    let dir = scratch("figure");
+    let scratch_dir = scratch("figure");
+    let dir = scratch_dir.path();
     let figure = |cache: &Path, out: &Path| {
         let mut c = Command::new(env!("CARGO_BIN_EXE_cellsort"));
         c.args([
@@ -212,5 +214,4 @@ fn a_figure_killed_in_a_cache_run_resumes_it() {
         std::fs::read(dir.join("resumed/fig1c.csv")).unwrap(),
         std::fs::read(dir.join("fresh/fig1c.csv")).unwrap()
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }

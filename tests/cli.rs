@@ -10,11 +10,12 @@ fn cellsort(args: &[&str]) -> Output {
         .expect("runs")
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cellsort-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A scratch directory of its own, removed when dropped.
+fn scratch(name: &str) -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix(&format!("cellsort-cli-{name}-"))
+        .tempdir()
+        .unwrap()
 }
 
 fn write(path: &Path, text: &str) {
@@ -27,7 +28,8 @@ fn stderr(o: &Output) -> String {
 
 #[test]
 fn simulate_writes_its_three_files_and_refuses_to_overwrite() {
-    let dir = scratch("simulate");
+    let scratch_dir = scratch("simulate");
+    let dir = scratch_dir.path();
     let config = dir.join("run.toml");
     write(&config, "lattice = [8, 8]\nt_end = 50\nsample_every = 10\nseed = 3\n");
     let out = dir.join("out");
@@ -84,12 +86,12 @@ fn simulate_writes_its_three_files_and_refuses_to_overwrite() {
         std::fs::read(out.join("run.json")).unwrap(),
         "finished results untouched"
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn verify_accepts_a_figure_of_this_code_and_names_what_is_wrong_otherwise() {
-    let dir = scratch("verify");
+    let scratch_dir = scratch("verify");
+    let dir = scratch_dir.path();
     let (figs, cache) = (dir.join("figures"), dir.join("cache"));
     let (figs, cache) = (figs.to_str().unwrap(), cache.to_str().unwrap());
     let o = cellsort(&["figure", "fig1d", "--scale", "smoke", "--out", figs, "--cache", cache]);
@@ -101,7 +103,6 @@ fn verify_accepts_a_figure_of_this_code_and_names_what_is_wrong_otherwise() {
     let o = cellsort(&["verify", "fig1d", "--figures", figs]);
     assert!(!o.status.success());
     assert!(stderr(&o).contains("made at scale smoke"), "{}", stderr(&o));
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// One binary, every kernel: each kernel this CPU has ends the benchmark's T1-heavy
@@ -159,7 +160,8 @@ fn every_kernel_this_cpu_has_gives_the_same_bits_and_a_missing_one_is_refused() 
 /// figure as runs made in one go.
 #[test]
 fn run_one_stops_with_a_checkpoint_at_its_time_limit_and_continues_to_the_same_result() {
-    let dir = scratch("run-one");
+    let scratch_dir = scratch("run-one");
+    let dir = scratch_dir.path();
     let cache = dir.join("cache");
     let o = cellsort(&[
         "slurm",
@@ -235,7 +237,6 @@ fn run_one_stops_with_a_checkpoint_at_its_time_limit_and_continues_to_the_same_r
         std::fs::read(out.join("fig1c.csv")).unwrap()
     };
     assert_eq!(figure(&cache, "stopped"), figure(&dir.join("fresh"), "fresh"));
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The Python check of an exported .vtp: VTK's own XML reader, every cell's area from
@@ -277,7 +278,8 @@ fn simulated_and_exported(dir: &Path, toml: &str) -> PathBuf {
 
 #[test]
 fn export_writes_a_vtp_per_state_and_a_pvd_that_a_vtk_reader_opens() {
-    let dir = scratch("export");
+    let scratch_dir = scratch("export");
+    let dir = scratch_dir.path();
     let run = simulated_and_exported(&dir, "lattice = [8, 6]\nt_end = 30\nsample_every = 10\n");
     let pvd = std::fs::read_to_string(run.join("vtk/run.pvd")).unwrap();
     assert!(
@@ -294,7 +296,6 @@ fn export_writes_a_vtp_per_state_and_a_pvd_that_a_vtk_reader_opens() {
         .is_ok_and(|o| o.status.success());
     if !has_vtk {
         eprintln!("skipped the VTK reader check: Python's vtk is not installed (pip install vtk)");
-        let _ = std::fs::remove_dir_all(&dir);
         return;
     }
     let o = Command::new("python3")
@@ -307,14 +308,14 @@ fn export_writes_a_vtp_per_state_and_a_pvd_that_a_vtk_reader_opens() {
     assert_eq!(fields.next(), Some("48"), "48 cells: {text}");
     let worst: f64 = fields.next().unwrap().parse().unwrap();
     assert!(worst < 1e-9, "areas from VTK's points differ by {worst}");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// A run with snapshots exports each of them, and its final state when it is later
 /// than the last, in time order.
 #[test]
 fn export_of_a_run_with_snapshots_writes_one_vtp_per_snapshot_and_the_later_final_state() {
-    let dir = scratch("export-snapshots");
+    let scratch_dir = scratch("export-snapshots");
+    let dir = scratch_dir.path();
     let run = simulated_and_exported(
         &dir,
         "lattice = [6, 4]\nt_end = 50\nsample_every = 10\nsnapshot_every = 20\n",
@@ -329,7 +330,6 @@ fn export_of_a_run_with_snapshots_writes_one_vtp_per_snapshot_and_the_later_fina
         assert!(run.join(format!("vtk/{file}.vtp")).is_file(), "{file}.vtp");
     }
     assert!(!run.join("vtk/initial.vtp").exists());
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -341,4 +341,43 @@ fn a_bare_invocation_prints_the_usage_with_every_command() {
     for command in ["figure", "list", "verify", "rejudge", "report", "simulate", "bench"] {
         assert!(text.contains(command), "{command} missing from:\n{text}");
     }
+}
+
+#[test]
+fn without_a_terminal_a_figure_reports_each_finished_run_on_a_line_of_its_own() {
+    let scratch_dir = scratch("progress");
+    let dir = scratch_dir.path();
+    let (cache, out) = (dir.join("cache"), dir.join("figs"));
+    let args = [
+        "figure",
+        "fig1c",
+        "--scale",
+        "smoke",
+        "--cache",
+        cache.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--replace",
+    ];
+    let progress = |o: &Output| -> Vec<String> {
+        assert!(o.status.success(), "{}", stderr(o));
+        stderr(o)
+            .lines()
+            .filter(|l| l.starts_with("runs ") && l.contains(" finished ["))
+            .map(|l| l.split(" finished").next().unwrap().to_string())
+            .collect()
+    };
+    let o = cellsort(&args);
+    let first = stderr(&o);
+    let n: usize = first
+        .split(" to compute")
+        .next()
+        .and_then(|s| s.rsplit(' ').next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no run count in: {first}"));
+    assert!(n > 1, "{first}");
+    let expected: Vec<String> = (1..=n).map(|k| format!("runs {k}/{n}")).collect();
+    assert_eq!(progress(&o), expected, "{first}");
+    // From the cache: nothing is run, so no line.
+    assert!(progress(&cellsort(&args)).is_empty());
 }

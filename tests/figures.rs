@@ -4,12 +4,14 @@
 //! `expected/claims-reduced.snap`) and a sample of their runs re-simulated bit for bit.
 
 use cellsort::{make_figures, registry, verdict_lines, verify_committed, Experiment, FigureOptions, Resimulate, Scale};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cellsort-figures-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+/// A scratch directory of its own, removed when dropped.
+fn scratch(name: &str) -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix(&format!("cellsort-figures-{name}-"))
+        .tempdir()
+        .unwrap()
 }
 
 fn options(scale: Scale, dir: &Path) -> FigureOptions {
@@ -35,7 +37,8 @@ fn verify_error(exp: &dyn Experiment, dir: &Path) -> String {
 
 #[test]
 fn every_experiment_runs_at_smoke_scale_and_its_files_verify() {
-    let dir = scratch("smoke");
+    let scratch_dir = scratch("smoke");
+    let dir = scratch_dir.path();
     let opts = options(Scale::Smoke, &dir);
     let all = registry();
     let files = make_figures(&all, &opts).unwrap();
@@ -69,12 +72,12 @@ fn every_experiment_runs_at_smoke_scale_and_its_files_verify() {
     let (verified, rerun) = verify_committed(&all, Scale::Smoke, &opts.out, 2, false, Resimulate::SpotChecks).unwrap();
     assert_eq!(verdict_lines(&verified), verdict_lines(&files));
     assert!(rerun >= 3, "{rerun} runs re-simulated");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn verify_catches_tables_claims_and_runs_that_are_not_the_codes() {
-    let dir = scratch("tamper");
+    let scratch_dir = scratch("tamper");
+    let dir = scratch_dir.path();
     let opts = options(Scale::Smoke, &dir);
     let fig = cellsort::find_experiment("fig1d").unwrap();
     make_figures(&[fig], &opts).unwrap();
@@ -145,12 +148,12 @@ fn verify_catches_tables_claims_and_runs_that_are_not_the_codes() {
     assert!(verify_error(fig, &opts.out).contains("--seeds 4"));
     restore();
     verify_committed(&[fig], Scale::Smoke, &opts.out, 2, false, Resimulate::SpotChecks).unwrap();
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn a_corrupted_cache_entry_is_rerun_not_used() {
-    let dir = scratch("corrupt");
+    let scratch_dir = scratch("corrupt");
+    let dir = scratch_dir.path();
     let opts = options(Scale::Smoke, &dir);
     let fig = cellsort::find_experiment("fig1c").unwrap();
     let first = make_figures(&[fig], &opts).unwrap();
@@ -165,7 +168,6 @@ fn a_corrupted_cache_entry_is_rerun_not_used() {
         opts.cache.join("invalid").read_dir().unwrap().count() == 1,
         "the bad entry is kept aside"
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The committed reduced-scale figures are the claims' record: judged here from their

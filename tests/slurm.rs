@@ -119,9 +119,8 @@ fn a_job_array_on_a_real_slurm_resumes_a_requeued_task_and_gives_the_local_figur
         return;
     }
     let started = Instant::now();
-    let root = std::env::temp_dir().join(format!("cellsort-slurm-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&root);
-    std::fs::create_dir_all(&root).unwrap();
+    let scratch = tempfile::Builder::new().prefix("cellsort-slurm-").tempdir().unwrap();
+    let root = scratch.path();
     let cluster = Cluster::start(&root.join("cluster"));
     let conf = cluster.conf.clone();
     let cache = root.join("cache");
@@ -230,5 +229,4 @@ fn a_job_array_on_a_real_slurm_resumes_a_requeued_task_and_gives_the_local_figur
     );
     drop(cluster);
     eprintln!("slurm test: {:.1} s", started.elapsed().as_secs_f64());
-    let _ = std::fs::remove_dir_all(&root);
 }

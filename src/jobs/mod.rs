@@ -21,6 +21,7 @@ use crate::run::{
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::collections::HashMap;
+use std::io::IsTerminal;
 use std::path::PathBuf;
 
 /// A finished run, read back from the cache.
@@ -317,6 +318,8 @@ impl Cache {
         let done = std::sync::atomic::AtomicUsize::new(0);
         let message = |d: usize| format!("runs {d}/{}", missing.len());
         overall.set_message(message(0));
+        // Where no bar can be drawn (a log file, a batch job), one line per finished run.
+        let lines = show_progress && !std::io::stderr().is_terminal();
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(jobs.max(1))
             .build()
@@ -328,6 +331,9 @@ impl Cache {
                     let r = self.compute(&keys[i], &configs[i], &overall);
                     let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                     overall.set_message(message(d));
+                    if lines {
+                        eprintln!("{}", progress_line(d, missing.len(), overall.elapsed(), overall.eta()));
+                    }
                     r
                 })
                 .collect()
@@ -337,7 +343,43 @@ impl Cache {
     }
 }
 
+/// A finished run's line of progress: `runs 3/15 finished [0:21:05 elapsed, about
+/// 1:02:00 to go]` (nothing to go after the last).
+fn progress_line(done: usize, total: usize, elapsed: std::time::Duration, eta: std::time::Duration) -> String {
+    let clock = |d: std::time::Duration| {
+        let s = d.as_secs();
+        format!("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
+    };
+    if done < total {
+        format!(
+            "runs {done}/{total} finished [{} elapsed, about {} to go]",
+            clock(elapsed),
+            clock(eta)
+        )
+    } else {
+        format!("runs {done}/{total} finished [{} elapsed]", clock(elapsed))
+    }
+}
+
 /// The default cache directory: `$CELLSORT_CACHE`, else `cache/` in the working directory.
 pub fn default_cache_dir() -> PathBuf {
     std::env::var_os("CELLSORT_CACHE").map_or_else(|| PathBuf::from("cache"), PathBuf::from)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::progress_line;
+    use std::time::Duration;
+
+    #[test]
+    fn a_progress_line_counts_runs_and_gives_hours_minutes_and_seconds() {
+        assert_eq!(
+            progress_line(3, 15, Duration::from_secs(21 * 60 + 5), Duration::from_secs(3720)),
+            "runs 3/15 finished [0:21:05 elapsed, about 1:02:00 to go]"
+        );
+        assert_eq!(
+            progress_line(15, 15, Duration::from_secs(90_061), Duration::ZERO),
+            "runs 15/15 finished [25:01:01 elapsed]"
+        );
+    }
 }
