@@ -36,7 +36,7 @@ use super::curves::{mean_and_error, mean_series, traces_of, Trace};
 use super::fig1;
 use super::fig2;
 use super::paper::{ClaimText, Quote};
-use super::scales::LARGER_NOTE;
+use super::scales::why;
 use super::stats::{mean, more_often, some_named_at_least, Point};
 use super::sweep::{distinct, mixture_point, points_of, replicate_index, MixtureRow};
 use super::{Check, Claim, ClaimPart, Experiment, Scale, Table};
@@ -247,12 +247,7 @@ impl Experiment for T1Thresholds {
             f.run.cells(),
             f.run.t_end,
             f.run.replicates,
-            match s {
-                Scale::Full => "the paper's sizes and times",
-                Scale::Reduced => "Fig. 1's and Fig. 2's reduced scale (module doc)",
-                Scale::Smoke => "plumbing only",
-                Scale::Larger => LARGER_NOTE,
-            }
+            why(s, "Fig. 1's and Fig. 2's reduced scale (module doc)")
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {

@@ -36,7 +36,7 @@ use super::curves::{mean_and_error, mean_trace, point, traces_of, Trace};
 use super::fig1::{self, MIXED_BAND};
 use super::fig2;
 use super::paper::{ClaimText, Quote};
-use super::scales::LARGER_NOTE;
+use super::scales::why;
 use super::snapshot::{final_at, mixture_panel};
 use super::stats::{least_squares_slope, rising, some_at_least, within, Point};
 use super::sweep::{distinct, points_of, replicate_index, MixtureRow, MixtureSweep};
@@ -245,12 +245,7 @@ impl Experiment for SameSign {
             f.run.cells(),
             f.run.t_end,
             replicates(s),
-            match s {
-                Scale::Full => "the paper's sizes and times",
-                Scale::Reduced => "Fig. 1's and Fig. 2's reduced scale (module doc)",
-                Scale::Smoke => "plumbing only",
-                Scale::Larger => LARGER_NOTE,
-            }
+            why(s, "Fig. 1's and Fig. 2's reduced scale (module doc)")
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {

@@ -19,7 +19,7 @@
 use super::curves::mean_and_error;
 use super::fig1::{self, MIXED_BAND, SHOWCASE};
 use super::paper::{ClaimText, Quote};
-use super::scales::{LARGER_NOTE, LARGER_REPLICATES};
+use super::scales::{why, LARGER_REPLICATES};
 use super::stats::{final_window, level, rising, Point};
 use super::sweep::{distinct, mixture_point, points_of, replicate_index, FINAL_WINDOW};
 use super::{Claim, ClaimPart, Compared, Experiment, Scale, Table};
@@ -115,12 +115,7 @@ impl Experiment for AreaElasticity {
             f.run.t_end,
             p.k_area,
             p.replicates,
-            match s {
-                Scale::Full => "the paper's sizes and times",
-                Scale::Reduced => "Fig. 1's reduced scale (docs/SCALES.md: area elasticity)",
-                Scale::Smoke => "plumbing only",
-                Scale::Larger => LARGER_NOTE,
-            }
+            why(s, "Fig. 1's reduced scale (docs/SCALES.md: area elasticity)")
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {

@@ -55,6 +55,18 @@ pub(super) const NO_CLAIM: &str = "it judges no claim";
 /// The `larger` check's replicates per point (`--seeds` overrides them).
 pub(super) const LARGER_REPLICATES: usize = 3;
 
+/// Why an experiment's scale is what it is, for its scale note: `reduced` says why the
+/// reduced scale judges its claims; what the others are is the same for most
+/// experiments.
+pub(super) fn why(s: Scale, reduced: &'static str) -> &'static str {
+    match s {
+        Scale::Full => "the paper's sizes and times",
+        Scale::Reduced => reduced,
+        Scale::Smoke => "plumbing only",
+        Scale::Larger => LARGER_NOTE,
+    }
+}
+
 /// The smoke scale of the cluster figures: 144 cells, room for a 64-cell cluster with
 /// a bulk around it, to t = 20.
 pub(super) const CLUSTER_SMOKE: RunScale = RunScale {

@@ -51,7 +51,7 @@
 
 use super::fig1::{self, grid_plot, interior_maximum_in_extensility, monotonic_in_contractility, MIXED_BAND};
 use super::paper::{ClaimText, Quote};
-use super::scales::LARGER_NOTE;
+use super::scales::why;
 use super::snapshot::final_at;
 use super::stats::{all_within, similar, some_at_least, Point};
 use super::sweep::{compared_si, curve, distinct, mixture_rows, points_of, MixtureRow, MixtureSweep};
@@ -355,12 +355,10 @@ impl Experiment for TargetShape {
             ze.len(),
             zc.len(),
             p.run.replicates,
-            match s {
-                Scale::Full => "the paper's sizes and times",
-                Scale::Reduced => "Fig. 1's reduced scale, whose scale study is at p0 = 3.95 (module doc)",
-                Scale::Smoke => "plumbing only",
-                Scale::Larger => LARGER_NOTE,
-            }
+            why(
+                s,
+                "Fig. 1's reduced scale, whose scale study is at p0 = 3.95 (module doc)"
+            )
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
