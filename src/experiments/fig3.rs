@@ -28,14 +28,11 @@
 //! cells, against fig3a's 5 at 1024). Shorter runs would judge less: in a probe at ζe = 0.2, ζc = −0.1
 //! the cluster still held 61 of its 64 cells at t = 3×10⁴.
 //!
-//! Measured (session 19, a copy of this module with the reduced scale's lattice 32 × 32
-//! and the points (0.4, −0.1), (0.4, −0.8), (0.2, −0.1), `--seeds 3`): both parts of
-//! claim 5 it covers pass at 1024 cells as at 256, with the same signs and larger
-//! contrasts — at ζe = 0.4 the size at t_end at ζc = −0.8 exceeds that at −0.1 by
-//! 39.1 ± 1.7 cells (256 cells: 23.7 ± 1.6), and at ζc = −0.1 the mean size at ζe = 0.2
-//! exceeds that at 0.4 by 29.2 ± 2.1 (256: 19.0 ± 1.5). The 256-cell box understates the
-//! break-up (at (0.4, −0.1): 34.7 cells at t_end, against 6.4 at 1024 cells), since its
-//! fragments keep meeting. docs/SCALES.md: "Fig. 3".
+//! The check at the paper's tissue size (`figure fig3b|fig3c --scale larger`, 1024 cells
+//! to 5×10⁴, 3 replicates per point; figures/checks/): every part passes as at 256 cells,
+//! with larger contrasts, but one: at ζc = −0.8 the mean size at ζe = 0.2 exceeds that at
+//! 0.4 by 13.5 ± 5.3 cells (256 cells: 2.6 ± 0.5), an interval that with 3 replicates
+//! still reaches below 0 (FAIL). docs/SCALES.md: "Fig. 3".
 
 use super::cluster::{cluster_rows, compared_sizes, final_curve, size_plot, traces, ClusterRow};
 use super::curves::{mean_series, point, Trace};
@@ -300,14 +297,6 @@ impl Experiment for Curves {
         }
         plan
     }
-    /// fig3b's check is made; fig3c's (its own 15 runs beside fig3b's) is declared.
-    fn check(&self) -> Check {
-        if self.zeta_e == ZETA_E_C {
-            Check::Declared
-        } else {
-            Check::Made
-        }
-    }
     fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
         Ok(cluster_rows(plan, index, run))
     }
@@ -471,9 +460,7 @@ pub(super) static CLAIM_TEXT_5: ClaimText = ClaimText {
               the final fifth) rising with |ζc| along each ζe's curve; \"aids in breaking the cluster apart\" as a \
               smaller mean size over the run at ζe = 0.4 than at 0.2, at each ζc (the sooner it breaks up, the \
               smaller). The fig3a snapshots' sentences are shown, not judged.",
-    scale_checks: "By hand (session 19, a copy of the module at 1024 cells, 3 points, 3 replicates; docs/SCALES.md, \
-                   \"Fig. 3\"; not yet a command) both parts passed with larger contrasts. The paper's time 10⁵ is not \
-                   checked.",
+    scale_checks: "The paper's time 10⁵ is not checked.",
     deviations: "The paper runs the clusters to t = 10⁵ and reads Fig. 3(a) at 5×10⁴ and Fig. 3(d) at 10⁵; here \
                  fig3a is the paper's (1024 cells to 5×10⁴: at (0.4, −0.1) its largest component has 5 cells, \
                  \"only a few\"), while fig3b–d's cluster runs are 256 cells and end at 5×10⁴, half the paper's \
