@@ -280,7 +280,7 @@ fn simulated_and_exported(dir: &Path, toml: &str) -> PathBuf {
 fn export_writes_a_vtp_per_state_and_a_pvd_that_a_vtk_reader_opens() {
     let scratch_dir = scratch("export");
     let dir = scratch_dir.path();
-    let run = simulated_and_exported(&dir, "lattice = [8, 6]\nt_end = 30\nsample_every = 10\n");
+    let run = simulated_and_exported(dir, "lattice = [8, 6]\nt_end = 30\nsample_every = 10\n");
     let pvd = std::fs::read_to_string(run.join("vtk/run.pvd")).unwrap();
     assert!(
         pvd.contains(r#"timestep="0""#) && pvd.contains(r#"timestep="30""#),
@@ -317,7 +317,7 @@ fn export_of_a_run_with_snapshots_writes_one_vtp_per_snapshot_and_the_later_fina
     let scratch_dir = scratch("export-snapshots");
     let dir = scratch_dir.path();
     let run = simulated_and_exported(
-        &dir,
+        dir,
         "lattice = [6, 4]\nt_end = 50\nsample_every = 10\nsnapshot_every = 20\n",
     );
     let pvd = std::fs::read_to_string(run.join("vtk/run.pvd")).unwrap();

@@ -39,7 +39,7 @@ fn verify_error(exp: &dyn Experiment, dir: &Path) -> String {
 fn every_experiment_runs_at_smoke_scale_and_its_files_verify() {
     let scratch_dir = scratch("smoke");
     let dir = scratch_dir.path();
-    let opts = options(Scale::Smoke, &dir);
+    let opts = options(Scale::Smoke, dir);
     let all = registry();
     let files = make_figures(&all, &opts).unwrap();
     assert_eq!(files.len(), all.len());
@@ -78,7 +78,7 @@ fn every_experiment_runs_at_smoke_scale_and_its_files_verify() {
 fn verify_catches_tables_claims_and_runs_that_are_not_the_codes() {
     let scratch_dir = scratch("tamper");
     let dir = scratch_dir.path();
-    let opts = options(Scale::Smoke, &dir);
+    let opts = options(Scale::Smoke, dir);
     let fig = cellsort::find_experiment("fig1d").unwrap();
     make_figures(&[fig], &opts).unwrap();
     let csv = opts.out.join("fig1d.csv");
@@ -142,7 +142,7 @@ fn verify_catches_tables_claims_and_runs_that_are_not_the_codes() {
     // Files made with another replicate count than the experiment's.
     let more = FigureOptions {
         seeds: Some(4),
-        ..options(Scale::Smoke, &dir)
+        ..options(Scale::Smoke, dir)
     };
     make_figures(&[fig], &more).unwrap();
     assert!(verify_error(fig, &opts.out).contains("--seeds 4"));
@@ -154,7 +154,7 @@ fn verify_catches_tables_claims_and_runs_that_are_not_the_codes() {
 fn a_corrupted_cache_entry_is_rerun_not_used() {
     let scratch_dir = scratch("corrupt");
     let dir = scratch_dir.path();
-    let opts = options(Scale::Smoke, &dir);
+    let opts = options(Scale::Smoke, dir);
     let fig = cellsort::find_experiment("fig1c").unwrap();
     let first = make_figures(&[fig], &opts).unwrap();
     let key = &first[0].runs[0].key;
