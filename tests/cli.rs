@@ -22,6 +22,13 @@ fn write(path: &Path, text: &str) {
     std::fs::write(path, text).unwrap();
 }
 
+/// `cellsort figure fig1c --scale smoke` with `cache` and `out`, then `more`.
+fn smoke_fig1c(cache: &Path, out: &Path, more: &[&str]) -> Output {
+    let (cache, out) = (cache.to_str().unwrap(), out.to_str().unwrap());
+    let args = ["figure", "fig1c", "--scale", "smoke", "--cache", cache, "--out", out];
+    cellsort(&[&args[..], more].concat())
+}
+
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
@@ -223,16 +230,7 @@ fn run_one_stops_with_a_checkpoint_at_its_time_limit_and_continues_to_the_same_r
     // The same figure as from a cache filled in one go.
     let figure = |cache: &Path, out: &str| {
         let out = dir.join(out);
-        let o = cellsort(&[
-            "figure",
-            "fig1c",
-            "--scale",
-            "smoke",
-            "--cache",
-            cache.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]);
+        let o = smoke_fig1c(cache, &out, &[]);
         assert!(o.status.success(), "{}", stderr(&o));
         std::fs::read(out.join("fig1c.csv")).unwrap()
     };
@@ -348,17 +346,6 @@ fn without_a_terminal_a_figure_reports_each_finished_run_on_a_line_of_its_own() 
     let scratch_dir = scratch("progress");
     let dir = scratch_dir.path();
     let (cache, out) = (dir.join("cache"), dir.join("figs"));
-    let args = [
-        "figure",
-        "fig1c",
-        "--scale",
-        "smoke",
-        "--cache",
-        cache.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--replace",
-    ];
     let progress = |o: &Output| -> Vec<String> {
         assert!(o.status.success(), "{}", stderr(o));
         stderr(o)
@@ -367,7 +354,7 @@ fn without_a_terminal_a_figure_reports_each_finished_run_on_a_line_of_its_own() 
             .map(|l| l.split(" finished").next().unwrap().to_string())
             .collect()
     };
-    let o = cellsort(&args);
+    let o = smoke_fig1c(&cache, &out, &["--replace"]);
     let first = stderr(&o);
     let n: usize = first
         .split(" to compute")
@@ -379,5 +366,5 @@ fn without_a_terminal_a_figure_reports_each_finished_run_on_a_line_of_its_own() 
     let expected: Vec<String> = (1..=n).map(|k| format!("runs {k}/{n}")).collect();
     assert_eq!(progress(&o), expected, "{first}");
     // From the cache: nothing is run, so no line.
-    assert!(progress(&cellsort(&args)).is_empty());
+    assert!(progress(&smoke_fig1c(&cache, &out, &["--replace"])).is_empty());
 }
