@@ -34,7 +34,7 @@
 use super::cluster::{cluster_rows, compared_sizes, traces, ClusterRow};
 use super::curves::{point, Trace};
 use super::paper::{ClaimText, Quote};
-use super::scales::{PerScale, RunScale, CLUSTER_REDUCED, CLUSTER_SMOKE, LARGER_NOTE};
+use super::scales::{why, PerScale, RunScale, CLUSTER_REDUCED, CLUSTER_SMOKE};
 use super::snapshot::{cluster_panel, final_at};
 use super::stats::{at_least, at_most, exceeds};
 use super::sweep::mixture_point;
@@ -171,13 +171,10 @@ impl Experiment for Dispersion {
             p.t_end,
             p.replicates,
             CLAIM_POINTS,
-            match s {
-                Scale::Full => "the paper's sizes and times",
-                Scale::Reduced =>
-                    "1/4 the cells, 1/2 the time, the paper's cluster (docs/SCALES.md: the cluster figures)",
-                Scale::Smoke => "plumbing only",
-                Scale::Larger => LARGER_NOTE,
-            }
+            why(
+                s,
+                "1/4 the cells, 1/2 the time, the paper's cluster (docs/SCALES.md: the cluster figures)"
+            )
         )
     }
     /// The map (ζbu outermost, replicate 0), then the claim points' other replicates;
@@ -242,7 +239,10 @@ impl Experiment for Dispersion {
             marks: Vec::new(),
             marks_label: String::new(),
         };
-        panels(&out.join("s9.svg"), &[snapshots, vec![Panel::Heat(map)]])
+        // One row: the map beside the snapshots, not alone in a row of its own.
+        let mut row = snapshots;
+        row.push(Panel::Heat(map));
+        panels(&out.join("s9.svg"), &[row])
     }
     fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
         Ok(Some(compared_sizes(&table.records(source)?)))

@@ -617,25 +617,12 @@ pub struct HeatMap {
     pub marks_label: String,
 }
 
-/// Viridis, by eight anchors (matplotlib's values at 0, 1/7, …, 1), linearly interpolated.
+/// Viridis (plotters' eight anchors, linearly interpolated) at f in [0, 1]; a value that
+/// is not finite takes the colour of 0.
 fn viridis(f: f64) -> RGBColor {
-    const ANCHORS: [(u8, u8, u8); 8] = [
-        (68, 1, 84),
-        (70, 50, 126),
-        (54, 92, 141),
-        (39, 127, 142),
-        (31, 161, 135),
-        (74, 193, 109),
-        (160, 218, 57),
-        (253, 231, 37),
-    ];
+    use plotters::style::colors::colormaps::{ColorMap, ViridisRGB};
     let f = if f.is_finite() { f.clamp(0.0, 1.0) } else { 0.0 };
-    let x = f * (ANCHORS.len() - 1) as f64;
-    let i = (x.floor() as usize).min(ANCHORS.len() - 2);
-    let t = x - i as f64;
-    let mix = |a: u8, b: u8| (a as f64 + t * (b as f64 - a as f64)).round() as u8;
-    let (a, b) = (ANCHORS[i], ANCHORS[i + 1]);
-    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+    ColorMap::<RGBColor, f64>::get_color(&ViridisRGB, f)
 }
 
 /// Draws a heat map into an SVG file: one square per grid cell, labelled by its
@@ -749,10 +736,15 @@ fn draw_heat_map<DB: DrawingBackend>(
         .draw()
         .map_err(|e| err(&e))?;
     let step = (hi - lo) / 100.0;
+    // Each band reaches into the next, which is drawn over it: abutting bands would
+    // leave antialiased seams between them.
     scale
         .draw_series((0..100).map(|k| {
             let y = lo + k as f64 * step;
-            Rectangle::new([(0.0, y), (1.0, y + step)], viridis(k as f64 / 99.0).filled())
+            Rectangle::new(
+                [(0.0, y), (1.0, (y + 2.0 * step).min(hi))],
+                viridis(k as f64 / 99.0).filled(),
+            )
         }))
         .map_err(|e| err(&e))?;
     Ok(())
@@ -838,6 +830,19 @@ fn clip_segment(a: Vec2, c: Vec2, b: &PeriodicBox) -> Option<(Vec2, Vec2)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn viridis_runs_from_dark_violet_to_yellow_and_interpolates_between_anchors() {
+        let rgb = |c: RGBColor| (c.0, c.1, c.2);
+        assert_eq!(rgb(viridis(0.0)), (68, 1, 84));
+        assert_eq!(rgb(viridis(1.0)), (254, 232, 37));
+        // Halfway between the fourth and fifth anchors, (39, 127, 143) and (31, 162, 136).
+        assert_eq!(rgb(viridis(3.5 / 7.0)), (35, 145, 140));
+        // Outside [0, 1] clamped; not finite: the colour of 0.
+        assert_eq!(rgb(viridis(2.0)), rgb(viridis(1.0)));
+        assert_eq!(rgb(viridis(-1.0)), rgb(viridis(0.0)));
+        assert_eq!(rgb(viridis(f64::NAN)), rgb(viridis(0.0)));
+    }
 
     #[test]
     fn log_axes_take_logs_drop_non_positive_points_and_label_real_values() {
