@@ -1,5 +1,6 @@
 //! The speed layout: the data the kernels read, below both the lane types (`lanes`) and
-//! the mesh (`tissue`), so that neither imports the other's internals through a circle.
+//! the mesh (`tissue`), so that `lanes` needs nothing of `tissue` (which imports `lanes`
+//! for its ring edits): the dependency runs one way.
 //! The tissue keeps these tables in step with its rings (`Tissue::regroup`,
 //! `Tissue::refresh_slots_from`); the kernels only read them.
 
