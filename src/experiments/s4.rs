@@ -357,17 +357,13 @@ impl Experiment for SameSign {
             log_axes: true,
             legend: Legend::UpperLeft,
         };
-        panels(
-            &out.join("s4.svg"),
-            &[
-                snapshots,
-                vec![
-                    Panel::Line(si_plot(false, "ζ of the varied contractile half")),
-                    Panel::Line(si_plot(true, "ζ of the varied extensile half")),
-                    Panel::Line(msd),
-                ],
-            ],
-        )
+        let mut row = snapshots;
+        row.extend([
+            Panel::Line(si_plot(false, "ζ of the varied contractile half")),
+            Panel::Line(si_plot(true, "ζ of the varied extensile half")),
+            Panel::Line(msd),
+        ]);
+        panels(&out.join("s4.svg"), &[row])
     }
     /// The mixtures' rise of SI (the pure tissues' MSD rows left out).
     fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
