@@ -110,6 +110,11 @@ fn verify_catches_tables_claims_and_runs_that_are_not_the_codes() {
     std::fs::write(&csv, edit_cell(&csv_text, 2, "seed", "12345")).unwrap();
     assert!(verify_error(fig, &opts.out).contains("`seed` is not that of run 2"));
     restore();
+    // A row naming another replicate than the one its run is planned as (run 2 is
+    // replicate 2 of the first point; the smoke grid has 3 per point).
+    std::fs::write(&csv, edit_cell(&csv_text, 2, "replicate", "0")).unwrap();
+    assert!(verify_error(fig, &opts.out).contains("`replicate` is not that of run 2"));
+    restore();
     // A final state edited in the claims file: the run's rows disagree with it.
     let sha = {
         let j: serde_json::Value = serde_json::from_str(&claims_text).unwrap();

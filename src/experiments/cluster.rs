@@ -8,11 +8,9 @@
 
 use super::curves::{point, traces_of, Trace};
 use super::stats::Point;
-use super::sweep::replicate_index;
-use super::Table;
+use super::{Planned, Table};
 use crate::jobs::RunData;
 use crate::plot::{Legend, LinePlot, Series};
-use crate::run::RunConfig;
 use serde::{Deserialize, Serialize};
 
 /// One sample of one cluster run.
@@ -37,9 +35,9 @@ pub struct ClusterRow {
 }
 
 /// The table rows of run `index` of a plan of cluster runs: one per sample.
-pub fn cluster_rows(plan: &[RunConfig], index: usize, run: &RunData) -> Table {
+pub fn cluster_rows(plan: &[Planned], index: usize, run: &RunData) -> Table {
     let c = run.config();
-    let replicate = replicate_index(plan, index);
+    let replicate = plan[index].replicate;
     let rows: Vec<ClusterRow> = run
         .samples
         .iter()

@@ -3,7 +3,7 @@
 //! and (in `verify`) a sample of its runs re-simulated bit for bit — and its claims judged
 //! again from its table under the current rules (`rejudge`).
 
-use super::{ClaimsFile, Experiment, RunRef, Scale, Table};
+use super::{ClaimsFile, Experiment, Planned, RunRef, Scale, Table};
 use crate::error::{Error, Result};
 use crate::jobs::Cache;
 use crate::run::{write_atomic, RunConfig};
@@ -15,7 +15,7 @@ struct Committed {
     csv_path: PathBuf,
     file: ClaimsFile,
     table: Table,
-    plan: Vec<RunConfig>,
+    plan: Vec<Planned>,
 }
 
 fn mismatch(path: &Path, name: &str, scale: Scale, message: String) -> Error {
@@ -28,10 +28,12 @@ fn mismatch(path: &Path, name: &str, scale: Scale, message: String) -> Error {
     }
 }
 
-/// The columns a table row may carry that follow from its run's config or record alone:
-/// checked for every row of every run, without simulating.
-fn identity_columns(config: &RunConfig, run: &RunRef) -> [(&'static str, String); 5] {
+/// The columns a table row may carry that follow from its planned run (its replicate and
+/// config) or its record alone: checked for every row of every run, without simulating.
+fn identity_columns(planned: &Planned, run: &RunRef) -> [(&'static str, String); 6] {
+    let config = &planned.config;
     [
+        ("replicate", planned.replicate.to_string()),
         ("seed", config.seed.to_string()),
         ("zeta_extensile", Table::cell(config.zeta_extensile)),
         ("zeta_contractile", Table::cell(config.zeta_contractile)),
@@ -45,7 +47,7 @@ fn identity_columns(config: &RunConfig, run: &RunRef) -> [(&'static str, String)
 /// claims file names this experiment at that scale, without a replicate override, with
 /// its current caption and scale note; it lists exactly the runs the experiment asks
 /// for (by config sha256, in order); the table has rows of each of them, in run order,
-/// whose seed, activities, size and final-state sha256 (where the table has them) are
+/// whose replicate, seed, activities, size and final-state sha256 (where the table has them) are
 /// those runs'; and its claims are what the table gives.
 fn read_committed(exp: &dyn Experiment, scale: Scale, dir: &Path) -> Result<Committed> {
     read_committed_as(exp, scale, dir, Reading::Verify)
@@ -105,13 +107,13 @@ fn read_committed_as(exp: &dyn Experiment, scale: Scale, dir: &Path, reading: Re
         ));
     }
     if let Some(i) = (0..plan.len())
-        .find(|&i| file.runs[i].config_sha256 != crate::run::sha256_hex(plan[i].canonical_json().as_bytes()))
+        .find(|&i| file.runs[i].config_sha256 != crate::run::sha256_hex(plan[i].config.canonical_json().as_bytes()))
     {
         return Err(stale(
             &claims_path,
             format!(
                 "run {i} has another config than the current code's run {i} of {name} (seed {})",
-                plan[i].seed
+                plan[i].config.seed
             ),
         ));
     }
@@ -232,7 +234,10 @@ pub fn verify_committed(
                 .map(move |i| (k, i))
         })
         .collect();
-    let configs: Vec<RunConfig> = checks.iter().map(|&(k, i)| committed[k].plan[i].clone()).collect();
+    let configs: Vec<RunConfig> = checks
+        .iter()
+        .map(|&(k, i)| committed[k].plan[i].config.clone())
+        .collect();
     // Removed when dropped.
     let scratch = tempfile::Builder::new()
         .prefix("cellsort-verify-")

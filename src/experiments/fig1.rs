@@ -64,10 +64,8 @@ use super::paper::{ClaimText, Quote};
 use super::scales::{PerScale, RunScale, LARGER_NOTE, LARGER_REPLICATES, NO_CLAIM};
 use super::snapshot::{cell_rows, tissue_of};
 use super::stats::{at_least, final_window, interior_maximum, non_decreasing, within, Point};
-use super::sweep::{
-    compared_si, curve, distinct, mixture_rows, replicate_index, MixtureRow, MixtureSweep, FINAL_WINDOW,
-};
-use super::{Check, Claim, ClaimPart, Compared, Experiment, Scale, Table};
+use super::sweep::{compared_si, curve, distinct, mixture_rows, MixtureRow, MixtureSweep, FINAL_WINDOW};
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -182,9 +180,9 @@ pub(super) fn showcase_run(s: Scale, replicate: usize) -> RunConfig {
 /// of the showcase point, both activities on): one re-simulation, shared through the
 /// cache, checks all their tables. (Any change to the physics changes every
 /// trajectory; the other runs' configs are checked by their sha256.)
-pub(super) fn showcase_check(s: Scale, plan: &[RunConfig]) -> Vec<usize> {
+pub(super) fn showcase_check(s: Scale, plan: &[Planned]) -> Vec<usize> {
     let probe = sweep(s, None).run(SHOWCASE, 0);
-    plan.iter().position(|c| *c == probe).into_iter().collect()
+    plan.iter().position(|p| p.config == probe).into_iter().collect()
 }
 /// The project's one tolerance on SI, with which it reads the paper's "≈ 0.5" (a random
 /// mixture's SI lies within this of 0.5), "no sorting" (claim 3: a rise within ± this),
@@ -254,13 +252,13 @@ impl Experiment for Snapshot {
             p.run.t_end
         )
     }
-    fn runs(&self, s: Scale, _: Option<usize>) -> Vec<RunConfig> {
-        vec![showcase_run(s, 0)]
+    fn runs(&self, s: Scale, _: Option<usize>) -> Vec<Planned> {
+        vec![Planned::new(showcase_run(s, 0), 0)]
     }
     fn check(&self) -> Check {
         Check::None(NO_CLAIM)
     }
-    fn rows(&self, _: Scale, _: &[RunConfig], _: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, _: Scale, _: &[Planned], _: usize, run: &RunData) -> Result<Table> {
         let state = self.state(run);
         Ok(cell_rows(&tissue_of(run, state)?, state.time, None))
     }
@@ -370,14 +368,14 @@ impl Experiment for SiTrace {
             p.run.t_end,
         )
     }
-    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         let sw = sweep(s, seeds);
         let n = seeds.unwrap_or(scale(s).showcase_replicates);
-        (0..n).map(|r| sw.run(SHOWCASE, r)).collect()
+        (0..n).map(|r| sw.planned(SHOWCASE, r)).collect()
     }
-    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
-        let replicate = replicate_index(plan, index);
+        let replicate = plan[index].replicate;
         let rows: Vec<TraceRow> = run
             .samples
             .iter()
@@ -444,7 +442,7 @@ impl Experiment for SiTrace {
             },
         )
     }
-    fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {
+    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
         showcase_check(s, plan)
     }
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
@@ -605,13 +603,13 @@ impl Experiment for SiGrid {
     fn scale_note(&self, s: Scale) -> String {
         note(s)
     }
-    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         sweep(s, seeds).runs()
     }
     fn check(&self) -> Check {
         Check::None("the scale study fig1-scale is claims 2 and 3's check, on larger and longer runs")
     }
-    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         Ok(mixture_rows(FAMILY, plan, index, run))
     }
     fn draws_from_table_alone(&self) -> bool {
@@ -625,7 +623,7 @@ impl Experiment for SiGrid {
             &grid_plot(&rows, self.versus_contractile),
         )
     }
-    fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {
+    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
         showcase_check(s, plan)
     }
     fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {

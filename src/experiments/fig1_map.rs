@@ -15,11 +15,10 @@
 use super::fig1::{self, FAMILY};
 use super::stats::mean;
 use super::sweep::{compared_si, distinct, mixture_rows, MixtureRow, MixtureSweep};
-use super::{Check, Claim, Compared, Experiment, Scale, Table, Verdict};
+use super::{Check, Claim, Compared, Experiment, Planned, Scale, Table, Verdict};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{heat_map, HeatMap};
-use crate::run::RunConfig;
 use std::path::Path;
 
 const MAP_ZETA_E: &[f64] = &[0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8];
@@ -56,13 +55,13 @@ impl Experiment for SiMap {
             sw.replicates
         )
     }
-    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         sweep(s, seeds).runs()
     }
     fn check(&self) -> Check {
         Check::None("it locates a boundary and judges none of the paper's claims")
     }
-    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         Ok(mixture_rows(FAMILY, plan, index, run))
     }
     fn draws_from_table_alone(&self) -> bool {
@@ -140,7 +139,7 @@ impl Experiment for SiMap {
             },
         )
     }
-    fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {
+    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
         fig1::showcase_check(s, plan)
     }
     /// Claim 2's rule on every row of the map (beyond the paper's grid): where it holds.

@@ -20,8 +20,8 @@
 use super::curves::mean_and_error;
 use super::fig1::{self, interior_maximum_in_extensility, monotonic_in_contractility, sorted_well, SHOWCASE};
 use super::stats::{ranking, Point};
-use super::sweep::{curve, distinct, mixture_point, replicate_index, replicate_seed, MixtureRow, MixtureSweep};
-use super::{Check, Claim, ClaimPart, Experiment, Scale, Table, Verdict};
+use super::sweep::{curve, distinct, mixture_point, replicate_seed, MixtureRow, MixtureSweep};
+use super::{Check, Claim, ClaimPart, Experiment, Planned, Scale, Table, Verdict};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{line_plots, Legend, LinePlot};
@@ -241,7 +241,7 @@ impl Experiment for ScaleStudy {
             }
         )
     }
-    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         let mut arms = [reduced(s), longer(s), larger(s)];
         if let Some(k) = seeds {
             arms.iter_mut().for_each(|sw| sw.replicates = k);
@@ -251,9 +251,9 @@ impl Experiment for ScaleStudy {
     fn check(&self) -> Check {
         Check::None("the study is itself the check of claims 1–3, on larger and longer runs")
     }
-    fn rows(&self, s: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, s: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
-        let replicate = replicate_index(plan, index);
+        let replicate = plan[index].replicate;
         let point = mixture_point(c.zeta_extensile, c.zeta_contractile);
         let family = if replicate_seed(fig1::FAMILY, &point, replicate) == c.seed {
             fig1::FAMILY
@@ -275,9 +275,9 @@ impl Experiment for ScaleStudy {
     /// One of the study's own runs: claim 1's point among the longer runs. (A larger run
     /// costs four times as much; any change to the physics changes every trajectory, and
     /// the larger runs' configs are checked by their sha256 like every other run's.)
-    fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {
+    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
         let probe = longer(s).run(SHOWCASE, 0);
-        plan.iter().position(|c| *c == probe).into_iter().collect()
+        plan.iter().position(|p| p.config == probe).into_iter().collect()
     }
     fn draws_from_table_alone(&self) -> bool {
         true

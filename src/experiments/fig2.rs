@@ -31,7 +31,7 @@ use super::curves::{mean_and_error, mean_trace, traces_of, Trace};
 use super::paper::{ClaimText, Quote};
 use super::scales::{PerScale, RunScale, LARGER_NOTE};
 use super::stats::{at_least, exceeds, least_squares_slope, mean, within, Point};
-use super::{Claim, ClaimPart, Experiment, Scale, Table};
+use super::{Claim, ClaimPart, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{line_plot, Legend, LinePlot, Series};
@@ -98,10 +98,10 @@ fn scale(s: Scale) -> RunScale {
     SCALES.at(s)
 }
 
-fn plan(s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+fn plan(s: Scale, seeds: Option<usize>) -> Vec<Planned> {
     let n = scale(s).replicates(seeds);
     (0..TISSUES.len())
-        .flat_map(|k| (0..n).map(move |r| run(s, k, r)))
+        .flat_map(|k| (0..n).map(move |r| Planned::new(run(s, k, r), r)))
         .collect()
 }
 
@@ -162,14 +162,14 @@ pub(super) fn msd_samples(run: &RunData) -> Vec<(&'static str, f64, f64)> {
     out
 }
 
-fn rows(plan: &[RunConfig], index: usize, run: &RunData) -> Table {
+fn rows(plan: &[Planned], index: usize, run: &RunData) -> Table {
     let per = plan.len() / TISSUES.len();
     let tissue = TISSUES[index / per].0;
     let c = run.config();
     let row = |population: &str, lag: f64, msd: f64| MsdRow {
         tissue: tissue.into(),
         population: population.into(),
-        replicate: index % per,
+        replicate: plan[index].replicate,
         seed: c.seed,
         n_cells: c.n_cells(),
         zeta_extensile: c.zeta_extensile,
@@ -337,10 +337,10 @@ impl Experiment for Motility {
             p.replicates
         )
     }
-    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         plan(s, seeds)
     }
-    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         Ok(rows(plan, index, run))
     }
     fn draws_from_table_alone(&self) -> bool {
@@ -414,7 +414,7 @@ impl Experiment for Motility {
     }
     /// The first pure extensile run (fig2a; s4's plan holds it too, so one
     /// re-simulation checks both tables) or the last mixture run (fig2b).
-    fn spot_checks(&self, _: Scale, plan: &[RunConfig]) -> Vec<usize> {
+    fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
         vec![if self.pure { 0 } else { plan.len() - 1 }]
     }
 }
@@ -458,7 +458,7 @@ mod tests {
 
     #[test]
     fn the_plan_has_each_tissue_with_its_own_replicates_and_msd_from_half_time() {
-        let p = plan(Scale::Reduced, None);
+        let p = super::super::configs(&plan(Scale::Reduced, None));
         assert_eq!(p.len(), 15);
         let mut seeds: Vec<u64> = p.iter().map(|c| c.seed).collect();
         seeds.sort_unstable();

@@ -41,7 +41,7 @@ use super::scales::{PerScale, RunScale, CLUSTER_REDUCED, CLUSTER_SMOKE, LARGER_N
 use super::snapshot::{cell_rows, cluster_panel, tissue_of};
 use super::stats::{exceeds, rising};
 use super::sweep::{distinct, MixtureSweep};
-use super::{Check, Claim, ClaimPart, Compared, Experiment, Scale, Table};
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::largest_cluster_cells;
@@ -109,14 +109,14 @@ fn sweep(p: RunScale, seeds: Option<usize>, points: Vec<(f64, f64)>) -> MixtureS
 }
 
 /// One ζe's curves: every ζc, with replicates.
-fn curve_runs(s: Scale, seeds: Option<usize>, ze: f64) -> Vec<RunConfig> {
+fn curve_runs(s: Scale, seeds: Option<usize>, ze: f64) -> Vec<Planned> {
     sweep(CURVES.at(s), seeds, MixtureSweep::grid(&[ze], ZETA_C)).runs()
 }
 
 /// The position of the run of `point`, replicate 0, in a plan.
-fn position(plan: &[RunConfig], (ze, zc): (f64, f64)) -> Vec<usize> {
+fn position(plan: &[Planned], (ze, zc): (f64, f64)) -> Vec<usize> {
     plan.iter()
-        .position(|c| c.zeta_extensile == ze && c.zeta_contractile == zc)
+        .position(|p| p.config.zeta_extensile == ze && p.config.zeta_contractile == zc)
         .into_iter()
         .collect()
 }
@@ -216,14 +216,14 @@ impl Experiment for Snapshots {
             p.t_end,
         )
     }
-    fn runs(&self, s: Scale, _: Option<usize>) -> Vec<RunConfig> {
+    fn runs(&self, s: Scale, _: Option<usize>) -> Vec<Planned> {
         let sw = sweep(SNAPSHOT_RUNS.at(s), None, SNAPSHOTS.to_vec());
-        SNAPSHOTS.iter().map(|&p| sw.run(p, 0)).collect()
+        SNAPSHOTS.iter().map(|&p| sw.planned(p, 0)).collect()
     }
     fn check(&self) -> Check {
         Check::None(NO_CLAIM)
     }
-    fn rows(&self, _: Scale, _: &[RunConfig], _: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, _: Scale, _: &[Planned], _: usize, run: &RunData) -> Result<Table> {
         let tissue = tissue_of(run, &run.final_state)?;
         let cluster = largest_cluster_cells(&tissue, CellType::CONTRACTILE);
         Ok(cell_rows(&tissue, run.final_state.time, Some(&cluster)))
@@ -254,7 +254,7 @@ impl Experiment for Snapshots {
     }
     /// The (0.1, −0.1) snapshot, the cheapest of the three at 1024 cells (the fewest
     /// T1s: 316 s against 506 and 520 s on one core here).
-    fn spot_checks(&self, _: Scale, plan: &[RunConfig]) -> Vec<usize> {
+    fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
         position(plan, SNAPSHOTS[0])
     }
 }
@@ -290,14 +290,14 @@ impl Experiment for Curves {
             why(s)
         )
     }
-    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         let mut plan = curve_runs(s, seeds, self.zeta_e);
         if self.zeta_e == ZETA_E_C {
             plan.extend(curve_runs(s, seeds, ZETA_E_B));
         }
         plan
     }
-    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         Ok(cluster_rows(plan, index, run))
     }
     fn draws_from_table_alone(&self) -> bool {
@@ -354,7 +354,7 @@ impl Experiment for Curves {
         )])
     }
     /// A ζe = 0.2 run (fig3b's; fig3c's plan holds it too): one re-simulation for both.
-    fn spot_checks(&self, _: Scale, plan: &[RunConfig]) -> Vec<usize> {
+    fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
         position(plan, (ZETA_E_B, -0.4))
     }
 }
@@ -379,14 +379,14 @@ impl Experiment for Map {
             }
         )
     }
-    fn runs(&self, s: Scale, _: Option<usize>) -> Vec<RunConfig> {
+    fn runs(&self, s: Scale, _: Option<usize>) -> Vec<Planned> {
         let sw = sweep(CURVES.at(s), None, MixtureSweep::grid(MAP_ZETA_E, ZETA_C));
-        sw.points.iter().map(|&p| sw.run(p, 0)).collect()
+        sw.points.iter().map(|&p| sw.planned(p, 0)).collect()
     }
     fn check(&self) -> Check {
         Check::None(NO_CLAIM)
     }
-    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         Ok(cluster_rows(plan, index, run))
     }
     fn draws_from_table_alone(&self) -> bool {
@@ -429,7 +429,7 @@ impl Experiment for Map {
     fn judge(&self, _: &Table, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![])
     }
-    fn spot_checks(&self, _: Scale, plan: &[RunConfig]) -> Vec<usize> {
+    fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
         position(plan, (ZETA_E_B, -0.4))
     }
 }
@@ -476,13 +476,13 @@ mod tests {
     #[test]
     fn the_reduced_plans_share_their_runs_and_fig3c_holds_fig3b_s() {
         let s = Scale::Reduced;
-        let b = FIG3B.runs(s, None);
-        let c = FIG3C.runs(s, None);
+        let b = super::super::configs(&FIG3B.runs(s, None));
+        let c = super::super::configs(&FIG3C.runs(s, None));
         assert_eq!(b.len(), ZETA_C.len() * 4);
         assert_eq!(c.len(), 2 * b.len());
         assert_eq!(&c[b.len()..], &b[..], "fig3c ends with fig3b's runs");
-        let map = Map.runs(s, None);
-        let a = Snapshots.runs(s, None);
+        let map = super::super::configs(&Map.runs(s, None));
+        let a = super::super::configs(&Snapshots.runs(s, None));
         for run in a.iter().chain(&b) {
             assert!(
                 run.initial == Initial::Cluster && run.cluster_cells == 64,
@@ -511,8 +511,8 @@ mod tests {
         assert_eq!(seeds.len(), c.len());
         // At full scale the curves and the map run to the paper's 10⁵ (sharing runs), the
         // snapshots to 5×10⁴ (their own runs).
-        assert!(Map.runs(Scale::Full, None).iter().all(|r| r.t_end == 1e5));
-        assert!(FIG3B.runs(Scale::Full, None).iter().all(|r| r.t_end == 1e5));
-        assert!(Snapshots.runs(Scale::Full, None).iter().all(|r| r.t_end == 5e4));
+        assert!(Map.runs(Scale::Full, None).iter().all(|r| r.config.t_end == 1e5));
+        assert!(FIG3B.runs(Scale::Full, None).iter().all(|r| r.config.t_end == 1e5));
+        assert!(Snapshots.runs(Scale::Full, None).iter().all(|r| r.config.t_end == 5e4));
     }
 }

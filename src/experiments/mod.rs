@@ -77,6 +77,26 @@ impl Scale {
     }
 }
 
+/// One run of an experiment's plan: its config, and which replicate of its point it is
+/// (0, 1, … in the experiment's own count), given where the run is declared so that
+/// nothing downstream has to recover it from the config or the seed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Planned {
+    pub config: RunConfig,
+    pub replicate: usize,
+}
+
+impl Planned {
+    pub fn new(config: RunConfig, replicate: usize) -> Planned {
+        Planned { config, replicate }
+    }
+}
+
+/// The configs of a plan, in its order.
+pub fn configs(plan: &[Planned]) -> Vec<RunConfig> {
+    plan.iter().map(|p| p.config.clone()).collect()
+}
+
 /// A figure panel of the paper as a named, runnable description.
 ///
 /// Every experiment has a table (`NAME.csv`): rows that each come from one run, holding the
@@ -91,7 +111,7 @@ pub trait Experiment: Sync {
     fn scale_note(&self, scale: Scale) -> String;
     /// The runs at a scale; `seeds` overrides the number of replicates per point. (The
     /// harness asks [`Experiment::plan`], which leaves out a check that is not made.)
-    fn runs(&self, scale: Scale, seeds: Option<usize>) -> Vec<RunConfig>;
+    fn runs(&self, scale: Scale, seeds: Option<usize>) -> Vec<Planned>;
     /// Whether its check of the reduced scale (`Scale::Larger`) is made: by default it is,
     /// with the runs `runs` gives there.
     fn check(&self) -> Check {
@@ -99,7 +119,7 @@ pub trait Experiment: Sync {
     }
     /// The runs the harness makes at a scale: `runs`, but none at `larger` for a check
     /// that is not made ([`Experiment::check`]).
-    fn plan(&self, scale: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+    fn plan(&self, scale: Scale, seeds: Option<usize>) -> Vec<Planned> {
         match (scale, self.check()) {
             (Scale::Larger, Check::Declared | Check::None(_)) => Vec::new(),
             _ => self.runs(scale, seeds),
@@ -113,14 +133,14 @@ pub trait Experiment: Sync {
             (Scale::Larger, Check::Declared) => format!(
                 "{} — declared, not run yet: {}",
                 self.scale_note(scale),
-                run_cost(&self.runs(scale, None))
+                run_cost(&configs(&self.runs(scale, None)))
             ),
             _ => self.scale_note(scale),
         }
     }
     /// The table rows (without the `run` column) of run `index` of `plan` (what `runs`
     /// gave), from that finished run alone.
-    fn rows(&self, scale: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table>;
+    fn rows(&self, scale: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table>;
     /// Draws `NAME.svg` into `out` from the finished runs (in the order of `runs`) and the table.
     fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()>;
     /// The claims, judged from the table alone (`source` names it in errors).
@@ -131,7 +151,7 @@ pub trait Experiment: Sync {
     /// it adds none; by default it adds none. It must read the table alone, so that
     /// `verify` can replay the plan from a committed table. (`slurm` and `status` know a
     /// scan's first stage only, the runs `runs` gives.)
-    fn more_runs(&self, _scale: Scale, _seeds: Option<usize>, _plan: &[RunConfig], _table: &Table) -> Vec<RunConfig> {
+    fn more_runs(&self, _scale: Scale, _seeds: Option<usize>, _plan: &[Planned], _table: &Table) -> Vec<Planned> {
         Vec::new()
     }
     /// The value its claims compare between points, each point with its replicates (e.g.
@@ -149,7 +169,7 @@ pub trait Experiment: Sync {
     /// The runs (indices into `plan`) that `verify` simulates afresh to show that a
     /// committed table comes from the current code: by default the middle one and the
     /// last (in a sweep the first is usually a passive point, which tests little).
-    fn spot_checks(&self, _scale: Scale, plan: &[RunConfig]) -> Vec<usize> {
+    fn spot_checks(&self, _scale: Scale, plan: &[Planned]) -> Vec<usize> {
         let mut v = vec![plan.len() / 2, plan.len().saturating_sub(1)];
         v.dedup();
         v.retain(|&i| i < plan.len());
@@ -264,6 +284,7 @@ pub fn distinct_runs(experiments: &[&dyn Experiment], scale: Scale, seeds: Optio
     experiments
         .iter()
         .flat_map(|e| e.plan(scale, seeds))
+        .map(|p| p.config)
         .filter(|c| seen.insert(crate::jobs::run_key(c)))
         .collect()
 }
@@ -318,7 +339,7 @@ fn check_full_scale_runs(experiments: &[&dyn Experiment], opts: &FigureOptions) 
 }
 
 /// An experiment's table from its finished runs (in the order of `plan`).
-pub fn table_of(exp: &dyn Experiment, scale: Scale, plan: &[RunConfig], runs: &[RunData]) -> Result<Table> {
+pub fn table_of(exp: &dyn Experiment, scale: Scale, plan: &[Planned], runs: &[RunData]) -> Result<Table> {
     let mut table = Table::default();
     for (i, run) in runs.iter().enumerate() {
         table.push_run(i, exp.rows(scale, plan, i, run)?)?;
@@ -333,7 +354,7 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
         return Err(Error::invalid("--seeds", "must be at least 1"));
     }
     check_full_scale_runs(experiments, opts)?;
-    let mut plans: Vec<Vec<RunConfig>> = experiments.iter().map(|e| e.plan(opts.scale, opts.seeds)).collect();
+    let mut plans: Vec<Vec<Planned>> = experiments.iter().map(|e| e.plan(opts.scale, opts.seeds)).collect();
     let cache = Cache::new(&opts.cache).with_options(crate::run::RunOptions {
         checkpoint_every: opts.checkpoint_every,
         ..Default::default()
@@ -350,7 +371,7 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
         let new: Vec<RunConfig> = plans
             .iter()
             .zip(&runs)
-            .flat_map(|(plan, done)| plan[done.len()..].iter().cloned())
+            .flat_map(|(plan, done)| configs(&plan[done.len()..]))
             .collect();
         let mut fresh = cache.ensure(&new, opts.jobs, opts.progress)?.into_iter();
         for (i, exp) in experiments.iter().enumerate() {
@@ -488,10 +509,10 @@ mod tests {
         fn scale_note(&self, _: Scale) -> String {
             "three tiny runs, one per stage".into()
         }
-        fn runs(&self, _: Scale, _: Option<usize>) -> Vec<RunConfig> {
-            vec![tiny(1)]
+        fn runs(&self, _: Scale, _: Option<usize>) -> Vec<Planned> {
+            vec![Planned::new(tiny(1), 0)]
         }
-        fn rows(&self, _: Scale, _: &[RunConfig], _: usize, run: &RunData) -> Result<Table> {
+        fn rows(&self, _: Scale, _: &[Planned], _: usize, run: &RunData) -> Result<Table> {
             Ok(Table::of(&[SeedRow {
                 seed: run.config().seed,
             }]))
@@ -502,10 +523,10 @@ mod tests {
         fn judge(&self, _: &Table, _: &Path) -> Result<Vec<Claim>> {
             Ok(vec![])
         }
-        fn more_runs(&self, _: Scale, _: Option<usize>, plan: &[RunConfig], table: &Table) -> Vec<RunConfig> {
+        fn more_runs(&self, _: Scale, _: Option<usize>, plan: &[Planned], table: &Table) -> Vec<Planned> {
             let rows: Vec<SeedRow> = table.records(Path::new("(scan)")).unwrap();
             match rows.last() {
-                Some(last) if rows.len() == plan.len() && plan.len() < 3 => vec![tiny(last.seed + 1)],
+                Some(last) if rows.len() == plan.len() && plan.len() < 3 => vec![Planned::new(tiny(last.seed + 1), 0)],
                 _ => Vec::new(),
             }
         }
@@ -550,7 +571,7 @@ mod tests {
                 .into_iter()
                 .filter(|e| declares(*e, s))
                 .flat_map(|e| e.runs(s, None))
-                .map(|c| c.seed)
+                .map(|p| p.config.seed)
                 .collect()
         };
         let larger = seeds(Scale::Larger);
@@ -559,8 +580,8 @@ mod tests {
             assert!(larger.is_disjoint(&seeds(s)), "{s:?}");
         }
         for e in registry().into_iter().filter(|e| declares(*e, Scale::Larger)) {
-            for c in e.runs(Scale::Larger, None) {
-                assert_eq!(c.lattice, [32, 32], "{}", e.name());
+            for p in e.runs(Scale::Larger, None) {
+                assert_eq!(p.config.lattice, [32, 32], "{}", e.name());
             }
         }
     }

@@ -11,7 +11,7 @@
 
 use super::fig1::{self, SHOWCASE};
 use super::scales::NO_CLAIM;
-use super::{Check, Claim, Experiment, Scale, Table};
+use super::{Check, Claim, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -85,13 +85,13 @@ impl Experiment for Movie {
             c.snapshot_every
         )
     }
-    fn runs(&self, s: Scale, _: Option<usize>) -> Vec<RunConfig> {
-        vec![run(s)]
+    fn runs(&self, s: Scale, _: Option<usize>) -> Vec<Planned> {
+        vec![Planned::new(run(s), 0)]
     }
     fn check(&self) -> Check {
         Check::None(NO_CLAIM)
     }
-    fn rows(&self, _: Scale, _: &[RunConfig], _: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, _: Scale, _: &[Planned], _: usize, run: &RunData) -> Result<Table> {
         let rows: Vec<FrameRow> = frames(run)?
             .iter()
             .enumerate()

@@ -24,8 +24,8 @@
 use super::scales::NO_CLAIM;
 use super::snapshot::{mixture_panel, tissue_of};
 use super::stats::final_window;
-use super::sweep::{replicate_index, FINAL_WINDOW};
-use super::{fig1, s4, s8, target_shape, Check, Claim, Experiment, Scale, Table};
+use super::sweep::FINAL_WINDOW;
+use super::{fig1, s4, s8, target_shape, Check, Claim, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::{area_stats, largest_cluster, segregation_index};
@@ -127,21 +127,21 @@ impl Experiment for PaperRuns {
             }
         )
     }
-    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         let n = seeds.unwrap_or(REPLICATES);
         RUNS.iter()
-            .flat_map(|p| (0..n).map(move |r| (p.config)(s, r)))
+            .flat_map(|p| (0..n).map(move |r| Planned::new((p.config)(s, r), r)))
             .collect()
     }
     fn check(&self) -> Check {
         Check::None(NO_CLAIM)
     }
-    fn rows(&self, s: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, s: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
         let tissue = tissue_of(run, &run.final_state)?;
         let name = RUNS
             .iter()
-            .find(|p| (p.config)(s, replicate_index(plan, index)) == *c)
+            .find(|p| (p.config)(s, plan[index].replicate) == *c)
             .map_or("?", |p| p.name);
         let (t, si): (Vec<f64>, Vec<f64>) = run.samples.iter().map(|x| (x.t, x.si)).unzip();
         let kinds = [CellType::EXTENSILE, CellType::CONTRACTILE];
@@ -152,7 +152,7 @@ impl Experiment for PaperRuns {
         });
         Ok(Table::of(&[PaperRunRow {
             paper_run: name.into(),
-            replicate: replicate_index(plan, index),
+            replicate: plan[index].replicate,
             seed: c.seed,
             n_cells: c.n_cells(),
             t_end: c.t_end,
@@ -196,7 +196,7 @@ impl Experiment for PaperRuns {
         Ok(vec![])
     }
     /// The Fig. 1(b) run, which fig1a/b's own check re-simulates too.
-    fn spot_checks(&self, _: Scale, _: &[RunConfig]) -> Vec<usize> {
+    fn spot_checks(&self, _: Scale, _: &[Planned]) -> Vec<usize> {
         vec![0]
     }
 }
@@ -210,17 +210,18 @@ mod tests {
     #[test]
     fn every_run_is_its_figures_own_at_the_papers_parameters() {
         for s in [Scale::Smoke, Scale::Reduced, Scale::Full] {
-            let plan = PaperRuns.runs(s, None);
+            let plan = super::super::configs(&PaperRuns.runs(s, None));
             assert_eq!(plan.len(), RUNS.len());
             let theirs: Vec<RunConfig> = ["fig1b", "s2", "s3", "s4", "s8"]
                 .iter()
                 .flat_map(|n| super::super::find(n).unwrap().runs(s, None))
+                .map(|p| p.config)
                 .collect();
             for c in &plan {
                 assert!(theirs.contains(c), "{s:?}: {c:?}");
             }
         }
-        let full = PaperRuns.runs(Scale::Full, None);
+        let full = super::super::configs(&PaperRuns.runs(Scale::Full, None));
         assert!(full.iter().all(|c| c.n_cells() == 1024 && c.t_end == 6e5));
         let points: Vec<(f64, f64, f64, f64)> = full
             .iter()
@@ -237,7 +238,7 @@ mod tests {
                 (3.95, 5.0, 0.1, -0.4),
             ]
         );
-        let two = PaperRuns.runs(Scale::Full, Some(2));
+        let two = super::super::configs(&PaperRuns.runs(Scale::Full, Some(2)));
         assert_eq!(two.len(), 12);
         assert_ne!(two[0].seed, two[1].seed);
     }

@@ -58,7 +58,7 @@ pub fn differs_from_paper(exp: &dyn Experiment) -> String {
         per_point: usize,
     }
     let shape = |scale: Scale| {
-        let plan = exp.plan(scale, None);
+        let plan = super::configs(&exp.plan(scale, None));
         let mut cells: Vec<usize> = plan.iter().map(RunConfig::n_cells).collect();
         cells.sort_unstable();
         cells.dedup();
@@ -413,7 +413,10 @@ pub fn experiments_table() -> String {
             .collect();
         let larger = match e.check() {
             Check::Made => plan_cost(&[e], Scale::Larger),
-            Check::Declared => format!("not made yet ({})", super::run_cost(&e.runs(Scale::Larger, None))),
+            Check::Declared => format!(
+                "not made yet ({})",
+                super::run_cost(&super::configs(&e.runs(Scale::Larger, None)))
+            ),
             Check::None(_) => "—".into(),
         };
         // The caption up to its first clause.

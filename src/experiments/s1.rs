@@ -11,7 +11,7 @@
 
 use super::scales::NO_CLAIM;
 use super::snapshot::tissue_of;
-use super::{Check, Claim, Experiment, Scale, Table};
+use super::{Check, Claim, Experiment, Planned, Scale, Table};
 use crate::error::{Error, Result};
 use crate::jobs::RunData;
 use crate::plot::{panels, Panel, Snapshot, MARK_RED};
@@ -87,19 +87,20 @@ impl Experiment for T1Schematic {
              drawn {NEW_LENGTH} long"
         )
     }
-    fn runs(&self, _: Scale, _: Option<usize>) -> Vec<RunConfig> {
-        vec![RunConfig {
+    fn runs(&self, _: Scale, _: Option<usize>) -> Vec<Planned> {
+        let config = RunConfig {
             lattice: [6, 6],
             perturbation: 0.0,
             t_end: 0.0,
             initial: Initial::Extensile,
             ..RunConfig::default()
-        }]
+        };
+        vec![Planned::new(config, 0)]
     }
     fn check(&self) -> Check {
         Check::None(NO_CLAIM)
     }
-    fn rows(&self, _: Scale, _: &[RunConfig], _: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, _: Scale, _: &[Planned], _: usize, run: &RunData) -> Result<Table> {
         let d = demo(run)?;
         let mut rows = Vec::new();
         for (stage, tissue) in [("before", &d.before), ("after", &d.after)] {

@@ -38,8 +38,8 @@ use super::fig2;
 use super::paper::{ClaimText, Quote};
 use super::scales::why;
 use super::stats::{mean, more_often, some_named_at_least, Point};
-use super::sweep::{distinct, mixture_point, points_of, replicate_index, MixtureRow};
-use super::{Check, Claim, ClaimPart, Experiment, Scale, Table};
+use super::sweep::{distinct, mixture_point, points_of, MixtureRow};
+use super::{Check, Claim, ClaimPart, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, Legend, LinePlot, Panel, Series};
@@ -250,7 +250,7 @@ impl Experiment for T1Thresholds {
             why(s, "Fig. 1's and Fig. 2's reduced scale (module doc)")
         )
     }
-    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         let n = fig1::scale(s).run.replicates(seeds);
         let points = cut_points(s);
         PAIRS
@@ -258,9 +258,9 @@ impl Experiment for T1Thresholds {
             .flat_map(|&pair| {
                 let cuts = points
                     .iter()
-                    .flat_map(move |&p| (0..n).map(move |r| mixture_run(s, pair, p, r)));
-                let tissues =
-                    (0..fig2::TISSUES.len()).flat_map(move |k| (0..n).map(move |r| tissue_run(s, pair, k, r)));
+                    .flat_map(move |&p| (0..n).map(move |r| Planned::new(mixture_run(s, pair, p, r), r)));
+                let tissues = (0..fig2::TISSUES.len())
+                    .flat_map(move |k| (0..n).map(move |r| Planned::new(tissue_run(s, pair, k, r), r)));
                 cuts.chain(tissues).collect::<Vec<_>>()
             })
             .collect()
@@ -269,9 +269,9 @@ impl Experiment for T1Thresholds {
     fn check(&self) -> Check {
         Check::Declared
     }
-    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
-        let replicate = replicate_index(plan, index);
+        let replicate = plan[index].replicate;
         let row = |tissue: &str, population: &str| S10Row {
             t1_threshold: c.t1_threshold,
             t1_new_length: c.t1_new_length,
@@ -394,9 +394,9 @@ impl Experiment for T1Thresholds {
     /// Replicate 0 of the showcase mixture under the last pair (the smallest thresholds,
     /// the one furthest from Fig. 1's runs); the default pair's runs are Fig. 1's and
     /// Fig. 2's, which their own spot checks re-simulate.
-    fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {
+    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
         let probe = mixture_run(s, PAIRS[3], fig1::SHOWCASE, 0);
-        plan.iter().position(|c| *c == probe).into_iter().collect()
+        plan.iter().position(|p| p.config == probe).into_iter().collect()
     }
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
         let rows: Vec<S10Row> = table.records(source)?;

@@ -39,8 +39,8 @@ use super::paper::{ClaimText, Quote};
 use super::scales::why;
 use super::snapshot::{final_at, mixture_panel};
 use super::stats::{least_squares_slope, rising, some_at_least, within, Point};
-use super::sweep::{distinct, points_of, replicate_index, MixtureRow, MixtureSweep};
-use super::{Claim, ClaimPart, Compared, Experiment, Scale, Table};
+use super::sweep::{distinct, points_of, MixtureRow, MixtureSweep};
+use super::{Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -248,21 +248,21 @@ impl Experiment for SameSign {
             why(s, "Fig. 1's and Fig. 2's reduced scale (module doc)")
         )
     }
-    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         let n = seeds.unwrap_or(replicates(s));
         let mixtures = CURVES.iter().flat_map(|c| {
             varied(s, c)
                 .iter()
-                .flat_map(move |&z| (0..n).map(move |r| mixture_run(s, c, z, r)))
+                .flat_map(move |&z| (0..n).map(move |r| Planned::new(mixture_run(s, c, z, r), r)))
         });
         let pure = pure_zeta(s)
             .iter()
-            .flat_map(|&z| (0..n).map(move |r| pure_run(s, z, r)));
+            .flat_map(|&z| (0..n).map(move |r| Planned::new(pure_run(s, z, r), r)));
         mixtures.chain(pure).collect()
     }
-    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
-        let replicate = replicate_index(plan, index);
+        let replicate = plan[index].replicate;
         let row = |curve: &str, zeta: f64| S4Row {
             curve: curve.into(),
             zeta_extensile: c.zeta_extensile,
@@ -420,9 +420,9 @@ impl Experiment for SameSign {
     /// Replicate 0 of the pure extensile tissue at ζe = 0.1: Fig. 2's run, which fig2a
     /// re-simulates too (one run checks both tables; the other runs' configs are checked
     /// by their sha256, and any change to the physics changes every trajectory).
-    fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {
+    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
         let probe = fig2::pure_extensile(s, 0);
-        plan.iter().position(|c| *c == probe).into_iter().collect()
+        plan.iter().position(|p| p.config == probe).into_iter().collect()
     }
 }
 
@@ -467,10 +467,10 @@ mod tests {
 
     #[test]
     fn mixtures_with_a_passive_half_are_fig1s_runs_and_the_rest_have_seeds_of_their_own() {
-        let plan = SameSign.runs(Scale::Reduced, None);
+        let plan = super::super::configs(&SameSign.runs(Scale::Reduced, None));
         assert_eq!(plan.len(), (3 + 2 + 3 + 2 + 4) * 5);
-        let fig1e = fig1::experiments()[4].runs(Scale::Reduced, None);
-        let fig2a = fig2::experiments()[0].runs(Scale::Reduced, None);
+        let fig1e = super::super::configs(&fig1::experiments()[4].runs(Scale::Reduced, None));
+        let fig2a = super::super::configs(&fig2::experiments()[0].runs(Scale::Reduced, None));
         let seeds: std::collections::HashSet<u64> = plan.iter().map(|c| c.seed).collect();
         assert_eq!(seeds.len(), plan.len(), "distinct seeds");
         for c in &plan {

@@ -26,7 +26,7 @@ use super::scales::{PerScale, RunScale, CLUSTER_SMOKE, LARGER_NOTE};
 use super::snapshot::{cluster_panel, polar_arrows, tissue_of};
 use super::stats::rising;
 use super::sweep::MixtureSweep;
-use super::{Claim, ClaimPart, Compared, Experiment, Scale, Table};
+use super::{Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, Panel, Snapshot, MARK_RED};
@@ -117,10 +117,10 @@ impl Experiment for PolarCluster {
             }
         )
     }
-    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         sweep(s, seeds).runs()
     }
-    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         Ok(cluster_rows(plan, index, run))
     }
     fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
@@ -187,9 +187,9 @@ impl Experiment for PolarCluster {
         )])
     }
     /// Replicate 0 of ζc = −0.8.
-    fn spot_checks(&self, _: Scale, plan: &[RunConfig]) -> Vec<usize> {
+    fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
         plan.iter()
-            .position(|c| c.zeta_contractile == -0.8)
+            .position(|p| p.config.zeta_contractile == -0.8)
             .into_iter()
             .collect()
     }
@@ -219,7 +219,7 @@ mod tests {
 
     #[test]
     fn the_plan_is_a_polar_cluster_in_a_passive_bulk_with_replicates() {
-        let p = PolarCluster.runs(Scale::Reduced, None);
+        let p = super::super::configs(&PolarCluster.runs(Scale::Reduced, None));
         assert_eq!(p.len(), ZETA_C.len() * 4);
         assert!(p.iter().all(|c| c.initial == Initial::Cluster
             && c.polar_alpha == ALPHA

@@ -42,7 +42,7 @@ use super::paper::{ClaimText, Quote};
 use super::scales::{PerScale, RunScale};
 use super::stats::{least_squares_slope, mean, t_quantile, Point};
 use super::sweep::mixture_point;
-use super::{Check, Claim, ClaimPart, Experiment, Scale, Table};
+use super::{Check, Claim, ClaimPart, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::forces::ForceTerms;
 use crate::jobs::RunData;
@@ -126,9 +126,9 @@ fn scale(s: Scale) -> S6Scale {
 }
 
 /// Replicate `replicate` of ζc with polar activity α.
-fn run(s: Scale, zc: f64, alpha: f64, replicate: usize) -> RunConfig {
+fn run(s: Scale, zc: f64, alpha: f64, replicate: usize) -> Planned {
     let p = scale(s).run;
-    RunConfig {
+    let config = RunConfig {
         initial: Initial::Pair,
         zeta_extensile: 0.0,
         zeta_contractile: zc,
@@ -142,7 +142,8 @@ fn run(s: Scale, zc: f64, alpha: f64, replicate: usize) -> RunConfig {
         seed: p.seed(FAMILY, &mixture_point(0.0, zc), replicate),
         stop_when_apart: true,
         ..p.config()
-    }
+    };
+    Planned::new(config, replicate)
 }
 
 /// The α of scan step k.
@@ -169,15 +170,6 @@ impl PairRow {
     fn separated(&self) -> bool {
         self.separated_at.is_finite()
     }
-}
-
-/// The replicate of a run at a scale: which of the scale's seeds of its ζc it has
-/// (usize::MAX: none of the first thousand).
-fn replicate_of(s: Scale, c: &RunConfig) -> usize {
-    let p = scale(s).run;
-    (0..1000)
-        .find(|&r| p.seed(FAMILY, &mixture_point(0.0, c.zeta_contractile), r) == c.seed)
-        .unwrap_or(usize::MAX)
 }
 
 /// One (ζc, replicate)'s scan so far.
@@ -359,13 +351,13 @@ impl Experiment for PairApart {
         )
     }
     /// The snapshot run, then every scan's first step (α = 0).
-    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         let n = scale(s).run.replicates(seeds);
         std::iter::once(run(s, SNAPSHOT.1, SNAPSHOT.0, 0))
             .chain(ZETA_C.iter().flat_map(|&zc| (0..n).map(move |r| run(s, zc, 0.0, r))))
             .collect()
     }
-    fn more_runs(&self, s: Scale, _: Option<usize>, plan: &[RunConfig], table: &Table) -> Vec<RunConfig> {
+    fn more_runs(&self, s: Scale, _: Option<usize>, plan: &[Planned], table: &Table) -> Vec<Planned> {
         let Ok(rows) = table.records::<PairRow>(Path::new("(s6 scan)")) else {
             return Vec::new();
         };
@@ -385,13 +377,13 @@ impl Experiment for PairApart {
     fn check(&self) -> Check {
         Check::Declared
     }
-    fn rows(&self, s: Scale, _: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
         Ok(Table::of(&[PairRow {
             role: if index == 0 { "snapshot" } else { "scan" }.into(),
             zeta_contractile: c.zeta_contractile,
             polar_alpha: c.polar_alpha,
-            replicate: replicate_of(s, c),
+            replicate: plan[index].replicate,
             seed: c.seed,
             n_cells: c.n_cells(),
             separated_at: run
@@ -518,7 +510,7 @@ impl Experiment for PairApart {
         )])
     }
     /// The snapshot run.
-    fn spot_checks(&self, _: Scale, _: &[RunConfig]) -> Vec<usize> {
+    fn spot_checks(&self, _: Scale, _: &[Planned]) -> Vec<usize> {
         vec![0]
     }
 }

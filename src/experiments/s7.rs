@@ -43,7 +43,7 @@ use super::scales::LARGER_NOTE;
 use super::snapshot::tissue_of;
 use super::stats::{at_least, exceeds, Point};
 use super::sweep::{mixture_point, FINAL_WINDOW};
-use super::{Claim, ClaimPart, Compared, Experiment, Scale, Table};
+use super::{Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -202,14 +202,14 @@ impl Experiment for PassiveEnergy {
             }
         )
     }
-    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         let n = seeds.unwrap_or(replicates(s));
         STARTS
             .iter()
-            .flat_map(|&start| (0..n).map(move |r| start.run(s, r)))
+            .flat_map(|&start| (0..n).map(move |r| Planned::new(start.run(s, r), r)))
             .collect()
     }
-    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         let per = plan.len() / STARTS.len();
         let c = run.config();
         let n_cells = c.n_cells();
@@ -220,7 +220,7 @@ impl Experiment for PassiveEnergy {
                 start: STARTS[index / per].name().into(),
                 zeta_extensile: c.zeta_extensile,
                 zeta_contractile: c.zeta_contractile,
-                replicate: index % per,
+                replicate: plan[index].replicate,
                 seed: c.seed,
                 n_cells,
                 t_end: c.t_end,
@@ -383,7 +383,7 @@ impl Experiment for PassiveEnergy {
         )])
     }
     /// The fig1a/b run (the mixed start's replicate 0), Fig. 1's spot check too.
-    fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {
+    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
         fig1::showcase_check(s, plan)
     }
 }
@@ -507,9 +507,9 @@ mod tests {
 
     #[test]
     fn the_starts_are_fig1s_mixture_and_three_separated_tissues_of_its_two_activities() {
-        let plan = PassiveEnergy.runs(Scale::Reduced, None);
+        let plan = super::super::configs(&PassiveEnergy.runs(Scale::Reduced, None));
         assert_eq!(plan.len(), 4 * 10);
-        let fig1c = fig1::experiments()[2].runs(Scale::Reduced, None);
+        let fig1c = super::super::configs(&fig1::experiments()[2].runs(Scale::Reduced, None));
         assert_eq!(&plan[..10], &fig1c[..]);
         let seeds: std::collections::HashSet<u64> = plan.iter().map(|c| c.seed).collect();
         assert_eq!(seeds.len(), plan.len(), "distinct seeds");

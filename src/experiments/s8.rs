@@ -21,8 +21,8 @@ use super::fig1::{self, MIXED_BAND, SHOWCASE};
 use super::paper::{ClaimText, Quote};
 use super::scales::{why, LARGER_REPLICATES};
 use super::stats::{final_window, level, rising, Point};
-use super::sweep::{distinct, mixture_point, points_of, replicate_index, FINAL_WINDOW};
-use super::{Claim, ClaimPart, Compared, Experiment, Scale, Table};
+use super::sweep::{distinct, mixture_point, points_of, FINAL_WINDOW};
+use super::{Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, Legend, LinePlot, Panel};
@@ -118,15 +118,15 @@ impl Experiment for AreaElasticity {
             why(s, "Fig. 1's reduced scale (docs/SCALES.md: area elasticity)")
         )
     }
-    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         let p = scale(s);
         let n = seeds.unwrap_or(p.replicates);
         p.k_area
             .iter()
-            .flat_map(|&k| (0..n).map(move |r| run(s, k, r)))
+            .flat_map(|&k| (0..n).map(move |r| Planned::new(run(s, k, r), r)))
             .collect()
     }
-    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
         let t: Vec<f64> = run.samples.iter().map(|s| s.t).collect();
         let at_end = |v: &dyn Fn(&crate::run::Sample) -> f64| {
@@ -135,7 +135,7 @@ impl Experiment for AreaElasticity {
         let (e, k) = (at_end(&|s| s.area_mean_extensile), at_end(&|s| s.area_mean_contractile));
         Ok(Table::of(&[AreaRow {
             k_area: c.k_area,
-            replicate: replicate_index(plan, index),
+            replicate: plan[index].replicate,
             seed: c.seed,
             n_cells: c.n_cells(),
             t_end: c.t_end,
@@ -210,7 +210,7 @@ impl Experiment for AreaElasticity {
         )])
     }
     /// The fig1a/b run (k_A = 1, replicate 0), Fig. 1's spot check too.
-    fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {
+    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
         fig1::showcase_check(s, plan)
     }
 }
@@ -283,11 +283,11 @@ mod tests {
 
     #[test]
     fn every_stiffness_has_its_own_tissues_and_only_k_area_differs_from_fig1s() {
-        let plan = AreaElasticity.runs(Scale::Reduced, None);
+        let plan = super::super::configs(&AreaElasticity.runs(Scale::Reduced, None));
         assert_eq!(plan.len(), K_AREA.len() * 5);
         let seeds: std::collections::HashSet<u64> = plan.iter().map(|c| c.seed).collect();
         assert_eq!(seeds.len(), plan.len());
-        let fig1c = fig1::experiments()[2].runs(Scale::Reduced, None);
+        let fig1c = super::super::configs(&fig1::experiments()[2].runs(Scale::Reduced, None));
         for (i, c) in plan.iter().enumerate() {
             let (replicate, like_fig1) = (
                 i % 5,

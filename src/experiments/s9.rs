@@ -38,7 +38,7 @@ use super::scales::{why, PerScale, RunScale, CLUSTER_REDUCED, CLUSTER_SMOKE};
 use super::snapshot::{cluster_panel, final_at};
 use super::stats::{at_least, at_most, exceeds};
 use super::sweep::mixture_point;
-use super::{Claim, ClaimPart, Compared, Experiment, Scale, Table};
+use super::{Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, HeatMap, Panel};
@@ -179,20 +179,22 @@ impl Experiment for Dispersion {
     }
     /// The map (ζbu outermost, replicate 0), then the claim points' other replicates;
     /// at `larger` only the claim's points, replicate by replicate.
-    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         let n = scale(s).replicates(seeds);
         if s == Scale::Larger {
             return (0..n)
-                .flat_map(|r| CLAIM_POINTS.iter().map(move |&p| run(s, p, r)))
+                .flat_map(|r| CLAIM_POINTS.iter().map(move |&p| Planned::new(run(s, p, r), r)))
                 .collect();
         }
         let map = GRID
             .iter()
-            .flat_map(|&bu| GRID.iter().map(move |&cl| run(s, (bu, cl), 0)));
-        let more = CLAIM_POINTS.iter().flat_map(|&p| (1..n).map(move |r| run(s, p, r)));
+            .flat_map(|&bu| GRID.iter().map(move |&cl| Planned::new(run(s, (bu, cl), 0), 0)));
+        let more = CLAIM_POINTS
+            .iter()
+            .flat_map(|&p| (1..n).map(move |r| Planned::new(run(s, p, r), r)));
         map.chain(more).collect()
     }
-    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         Ok(cluster_rows(plan, index, run))
     }
     fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
@@ -263,9 +265,9 @@ impl Experiment for Dispersion {
         )])
     }
     /// Replicate 0 of (−0.1, −0.8), the contractile pair (the least T1-heavy claim point).
-    fn spot_checks(&self, _: Scale, plan: &[RunConfig]) -> Vec<usize> {
+    fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
         plan.iter()
-            .position(|c| (c.zeta_extensile, c.zeta_contractile) == (-0.1, -0.8))
+            .position(|p| (p.config.zeta_extensile, p.config.zeta_contractile) == (-0.1, -0.8))
             .into_iter()
             .collect()
     }
@@ -299,7 +301,7 @@ mod tests {
 
     #[test]
     fn the_plan_has_the_map_once_and_the_claim_points_with_replicates() {
-        let p = Dispersion.runs(Scale::Reduced, None);
+        let p = super::super::configs(&Dispersion.runs(Scale::Reduced, None));
         assert_eq!(p.len(), GRID.len() * GRID.len() + CLAIM_POINTS.len() * 3);
         for &point in &CLAIM_POINTS {
             let n = p

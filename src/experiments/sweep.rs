@@ -4,7 +4,7 @@
 //! makes and the per-run record those experiments tabulate; it never steps a tissue.
 
 use super::stats::{final_window, Point};
-use super::Table;
+use super::{Planned, Table};
 use crate::jobs::RunData;
 use crate::run::RunConfig;
 use serde::{Deserialize, Serialize};
@@ -64,11 +64,16 @@ impl MixtureSweep {
         }
     }
 
+    /// Replicate `replicate` of one point, as a planned run.
+    pub fn planned(&self, point: (f64, f64), replicate: usize) -> Planned {
+        Planned::new(self.run(point, replicate), replicate)
+    }
+
     /// Every run: the points in order, each with its replicates 0, 1, … in order.
-    pub fn runs(&self) -> Vec<RunConfig> {
+    pub fn runs(&self) -> Vec<Planned> {
         self.points
             .iter()
-            .flat_map(|&p| (0..self.replicates).map(move |r| self.run(p, r)))
+            .flat_map(|&p| (0..self.replicates).map(move |r| self.planned(p, r)))
             .collect()
     }
 }
@@ -137,26 +142,8 @@ pub fn compared_si(rows: &[MixtureRow]) -> super::Compared {
 }
 
 /// The table rows of run `index` of a sweep's plan: its one row at its t_end.
-pub fn mixture_rows(family: &str, plan: &[RunConfig], index: usize, run: &RunData) -> Table {
-    Table::of(&[MixtureRow::of(
-        family,
-        run,
-        replicate_index(plan, index),
-        run.config().t_end,
-    )])
-}
-
-/// The replicate index of run `index` of a plan: how many runs before it have the same
-/// config but for the seed.
-pub fn replicate_index(plan: &[RunConfig], index: usize) -> usize {
-    let same_point = |c: &RunConfig| {
-        RunConfig { seed: 0, ..c.clone() }
-            == RunConfig {
-                seed: 0,
-                ..plan[index].clone()
-            }
-    };
-    plan[..index].iter().filter(|c| same_point(c)).count()
+pub fn mixture_rows(family: &str, plan: &[Planned], index: usize, run: &RunData) -> Table {
+    Table::of(&[MixtureRow::of(family, run, plan[index].replicate, run.config().t_end)])
 }
 
 /// The curve of SI at t_end along one axis: the rows with `fixed(row)` true, one point
@@ -224,29 +211,14 @@ mod tests {
         };
         let runs = sweep.runs();
         assert_eq!(runs.len(), 12);
-        assert_eq!((runs[3].zeta_extensile, runs[3].zeta_contractile), (0.0, -0.4));
-        let seeds: std::collections::HashSet<u64> = runs.iter().map(|c| c.seed).collect();
+        let c = &runs[3].config;
+        assert_eq!((c.zeta_extensile, c.zeta_contractile), (0.0, -0.4));
+        let seeds: std::collections::HashSet<u64> = runs.iter().map(|p| p.config.seed).collect();
         assert_eq!(seeds.len(), 12);
-        assert_eq!(runs[4], sweep.run((0.0, -0.4), 1));
-        // The replicate index is recovered from the plan, also when sweeps of other
-        // configs are joined to it.
-        let mut plan = runs.clone();
-        let longer = RunConfig {
-            t_end: 2.0 * sweep.base.t_end,
-            ..sweep.base.clone()
-        };
-        plan.extend(
-            MixtureSweep {
-                replicates: 2,
-                base: longer,
-                ..sweep.clone()
-            }
-            .runs(),
-        );
-        assert_eq!(replicate_index(&plan, 4), 1);
-        assert_eq!(replicate_index(&plan, 5), 2);
-        assert_eq!(replicate_index(&plan, 12), 0);
-        assert_eq!(replicate_index(&plan, 13), 1);
+        assert_eq!(runs[4].config, sweep.run((0.0, -0.4), 1));
+        // Each run carries its replicate: 0, 1, 2 at every point.
+        let replicates: Vec<usize> = runs.iter().map(|p| p.replicate).collect();
+        assert_eq!(replicates, [0, 1, 2].repeat(4));
     }
 
     /// A sweep from replicate 100 on has replicate 100's seeds: the same family and
@@ -268,7 +240,8 @@ mod tests {
             later.run((0.1, -0.4), 0).seed,
             replicate_seed("fig1", &mixture_point(0.1, -0.4), 100)
         );
-        let seeds = |s: &MixtureSweep| -> std::collections::HashSet<u64> { s.runs().iter().map(|c| c.seed).collect() };
+        let seeds =
+            |s: &MixtureSweep| -> std::collections::HashSet<u64> { s.runs().iter().map(|p| p.config.seed).collect() };
         assert!(seeds(&first).is_disjoint(&seeds(&later)));
     }
 }

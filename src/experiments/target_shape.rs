@@ -55,7 +55,7 @@ use super::scales::why;
 use super::snapshot::final_at;
 use super::stats::{all_within, similar, some_at_least, Point};
 use super::sweep::{compared_si, curve, distinct, mixture_rows, points_of, MixtureRow, MixtureSweep};
-use super::{Check, Claim, ClaimPart, Compared, Experiment, Scale, Table, Verdict};
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table, Verdict};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -361,7 +361,7 @@ impl Experiment for TargetShape {
             )
         )
     }
-    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+    fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         self.sweep(s, seeds).runs()
     }
     /// s3's grid is its own, declared at every scale; s2's is Fig. 1's, which has no
@@ -375,7 +375,7 @@ impl Experiment for TargetShape {
             Check::Declared
         }
     }
-    fn rows(&self, _: Scale, plan: &[RunConfig], index: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         Ok(mixture_rows(self.family, plan, index, run))
     }
     fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
@@ -402,10 +402,10 @@ impl Experiment for TargetShape {
         }));
         panels(&out.join(format!("{}.svg", self.name)), &[row])
     }
-    fn spot_checks(&self, s: Scale, plan: &[RunConfig]) -> Vec<usize> {
+    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
         // The snapshot's run: both activities on, at the figure's target shape.
         let probe = self.sweep(s, None).run(self.shown, 0);
-        plan.iter().position(|c| *c == probe).into_iter().collect()
+        plan.iter().position(|p| p.config == probe).into_iter().collect()
     }
     fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
         Ok(Some(compared_si(&table.records(source)?)))
