@@ -163,9 +163,11 @@ pub(super) fn msd_samples(run: &RunData) -> Vec<(&'static str, f64, f64)> {
 }
 
 fn rows(plan: &[Planned], index: usize, run: &RunData) -> Table {
-    let per = plan.len() / TISSUES.len();
-    let tissue = TISSUES[index / per].0;
     let c = run.config();
+    let tissue = TISSUES
+        .iter()
+        .find(|(_, initial)| *initial == c.initial)
+        .map_or("?", |(name, _)| name);
     let row = |population: &str, lag: f64, msd: f64| MsdRow {
         tissue: tissue.into(),
         population: population.into(),
