@@ -106,6 +106,13 @@ fn verify_accepts_a_figure_of_this_code_and_names_what_is_wrong_otherwise() {
     let o = cellsort(&["verify", "fig1d", "--scale", "smoke", "--figures", figs]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("bit for bit"), "{}", stderr(&o));
+    let o = cellsort(&["verify", "fig1d", "--scale", "smoke", "--figures", figs, "--prefixes"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("to their prefixes reached the recorded states"),
+        "{}",
+        stderr(&o)
+    );
     // Verifying smoke-scale files as the reduced scale's: refused, with the reason.
     let o = cellsort(&["verify", "fig1d", "--figures", figs]);
     assert!(!o.status.success());

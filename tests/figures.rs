@@ -72,6 +72,9 @@ fn every_experiment_runs_at_smoke_scale_and_its_files_verify() {
     let (verified, rerun) = verify_committed(&all, Scale::Smoke, &opts.out, 2, false, Resimulate::SpotChecks).unwrap();
     assert_eq!(verdict_lines(&verified), verdict_lines(&files));
     assert!(rerun >= 3, "{rerun} runs re-simulated");
+    // And to their prefixes, which every claims file records.
+    let (_, rerun) = verify_committed(&all, Scale::Smoke, &opts.out, 2, false, Resimulate::Prefixes).unwrap();
+    assert!(rerun >= 3, "{rerun} runs re-simulated to their prefixes");
 }
 
 #[test]
@@ -122,6 +125,23 @@ fn verify_catches_tables_claims_and_runs_that_are_not_the_codes() {
     };
     std::fs::write(&claims, claims_text.replacen(&sha, &"0".repeat(64), 1)).unwrap();
     assert!(verify_error(fig, &opts.out).contains("`final_state_sha256` is not that of run 3"));
+    restore();
+    // A prefix edited in the claims file: its run re-simulated to it reaches another
+    // state; a prefix removed: verify says how to add it.
+    let prefix = {
+        let j: serde_json::Value = serde_json::from_str(&claims_text).unwrap();
+        j["runs"][9]["prefix"]["state_sha256"].as_str().unwrap().to_string()
+    };
+    std::fs::write(&claims, claims_text.replacen(&prefix, &"0".repeat(64), 1)).unwrap();
+    let e = verify_committed(&[fig], Scale::Smoke, &opts.out, 2, false, Resimulate::Prefixes).unwrap_err();
+    assert!(e.to_string().contains("run 9 re-simulated for"), "{e}");
+    let without: serde_json::Value = {
+        let mut j: serde_json::Value = serde_json::from_str(&claims_text).unwrap();
+        j["runs"][4].as_object_mut().unwrap().remove("prefix");
+        j
+    };
+    std::fs::write(&claims, serde_json::to_string_pretty(&without).unwrap()).unwrap();
+    assert!(verify_error(fig, &opts.out).contains("run 4 records no prefix"));
     restore();
     // Rows out of run order.
     let mut lines: Vec<&str> = csv_text.lines().collect();
@@ -192,19 +212,20 @@ fn committed_reduced_figures_verify_and_their_verdicts_are_the_snapshot() {
 
 /// The committed checks (`figures/checks/`, the check scale `larger`: 1024-cell runs)
 /// are judged here from their tables, their plans and rows proved to be the current
-/// code's without simulating (a spot check at 1024 cells takes minutes: `cellsort verify
-/// --scale larger` runs them); their verdicts are the snapshot.
+/// code's, and their spot checks re-simulated to their recorded prefixes (a whole spot
+/// check at 1024 cells takes minutes: `cellsort verify --scale larger` runs them); their
+/// verdicts are the snapshot.
 #[test]
-fn committed_checks_verify_without_resimulating_and_their_verdicts_are_the_snapshot() {
+fn committed_checks_verify_to_their_prefixes_and_their_verdicts_are_the_snapshot() {
     let checks = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures/checks");
     let declared: Vec<&dyn Experiment> = registry()
         .into_iter()
         .filter(|e| !e.plan(Scale::Larger, None).is_empty())
         .collect();
     assert!(declared.len() >= 5, "{} checks declared", declared.len());
-    let (files, rerun) = verify_committed(&declared, Scale::Larger, &checks, 2, false, Resimulate::Nothing)
+    let (files, rerun) = verify_committed(&declared, Scale::Larger, &checks, 2, false, Resimulate::Prefixes)
         .unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(rerun, 0);
+    assert!(rerun >= 5, "{rerun} runs re-simulated to their prefixes");
     let report = verdict_lines(&files).join("\n");
     insta::with_settings!({ snapshot_path => "../expected", prepend_module_to_snapshot => false }, {
         insta::assert_snapshot!("claims-larger", report);

@@ -67,6 +67,11 @@ enum Command {
         /// Simulations run in parallel [default: the number of cores].
         #[arg(long)]
         jobs: Option<usize>,
+        /// Re-simulate each spot check only to its recorded prefix, a fiftieth of the run
+        /// (the start of the same trajectory: seconds for a 1024-cell run, not minutes),
+        /// instead of to its end.
+        #[arg(long)]
+        prefixes: bool,
     },
     /// Export a finished run's recorded tissue states for ParaView: one VTK XML PolyData
     /// file (.vtp) per state and a .pvd time series of them.
@@ -94,7 +99,8 @@ enum Command {
     },
     /// Re-judge committed figures' claims from their committed tables under the current
     /// rules and rewrite their claims files (and the plots drawn from the table alone),
-    /// simulating nothing; refuses if a figure's runs are not the current code's.
+    /// simulating nothing but the prefix (a fiftieth) of a run whose entry lacks one;
+    /// refuses if a figure's runs are not the current code's.
     Rejudge {
         #[command(flatten)]
         committed: CommittedArgs,
@@ -444,11 +450,18 @@ fn dispatch(cli: Cli) -> Result<()> {
         }
         Command::Rejudge { committed } => {
             let figures = committed.figures();
-            let files =
+            let (files, prefixes) =
                 experiments::rejudge_committed(&chosen(&committed.name, committed.scale)?, committed.scale, &figures)?;
             print!("{}", experiments::claims_table(&files));
+            let simulated = match prefixes {
+                0 => "no run simulated".to_string(),
+                n => format!(
+                    "the first fiftieth of {} simulated for its prefix",
+                    crate::jobs::counted(n, "run")
+                ),
+            };
             eprintln!(
-                "rejudged {} figure(s) in {} from their tables; no run simulated",
+                "rejudged {} figure(s) in {} from their tables; {simulated}",
                 files.len(),
                 figures.display()
             );
@@ -460,7 +473,11 @@ fn dispatch(cli: Cli) -> Result<()> {
             out,
             checkpoint_every,
         } => simulate(config, out, checkpoint_every),
-        Command::Verify { committed, jobs } => verify(&committed.name, committed.scale, &committed.figures(), jobs),
+        Command::Verify {
+            committed,
+            jobs,
+            prefixes,
+        } => verify(&committed.name, committed.scale, &committed.figures(), jobs, prefixes),
         Command::Slurm {
             plan,
             scale,
@@ -660,22 +677,27 @@ fn submit(plan: &PlanArgs, scale: Scale, opts: &slurm::SlurmOptions, dry_run: bo
     Ok(())
 }
 
-fn verify(name: &str, scale: Scale, figures: &std::path::Path, jobs: Option<usize>) -> Result<()> {
+fn verify(name: &str, scale: Scale, figures: &std::path::Path, jobs: Option<usize>, prefixes: bool) -> Result<()> {
     let chosen = chosen(name, scale)?;
     let start = Instant::now();
-    let (files, rerun) = experiments::verify_committed(
-        &chosen,
-        scale,
-        figures,
-        jobs_or_cores(jobs)?,
-        true,
-        experiments::Resimulate::SpotChecks,
-    )?;
+    let resimulate = if prefixes {
+        experiments::Resimulate::Prefixes
+    } else {
+        experiments::Resimulate::SpotChecks
+    };
+    let (files, rerun) =
+        experiments::verify_committed(&chosen, scale, figures, jobs_or_cores(jobs)?, true, resimulate)?;
     print!("{}", experiments::claims_table(&files));
+    let what = if prefixes {
+        "re-simulated to their prefixes reached the recorded states bit for bit"
+    } else {
+        "re-simulated gave the committed rows and final states bit for bit"
+    };
     eprintln!(
-        "verified {} experiment(s) in {}: runs and claims are the current code's, and {rerun} runs re-simulated gave the committed rows and final states bit for bit ({:.1} s)",
+        "verified {} experiment(s) in {}: runs and claims are the current code's, and {} {what} ({:.1} s)",
         files.len(),
         figures.display(),
+        crate::jobs::counted(rerun, "run"),
         start.elapsed().as_secs_f64()
     );
     Ok(())

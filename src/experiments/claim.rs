@@ -158,6 +158,10 @@ pub struct RunRef {
     pub config_sha256: String,
     /// sha256 of its final state's exact bits.
     pub final_state_sha256: String,
+    /// The state it passes through at a fiftieth of its steps, which `verify --prefixes`
+    /// re-simulates (absent in files made before it was recorded: `rejudge` adds it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub prefix: Option<crate::run::Prefix>,
 }
 
 /// The claims file written beside a figure.

@@ -117,6 +117,16 @@ fn read_committed_as(exp: &dyn Experiment, scale: Scale, dir: &Path, reading: Re
             ),
         ));
     }
+    let lacking = (0..plan.len()).find(|&i| !has_prefix(&file.runs[i], &plan[i]));
+    if let (Reading::Verify, Some(i)) = (reading, lacking) {
+        return Err(stale(
+            &claims_path,
+            format!(
+                "run {i} records no prefix of the current length (`cellsort rejudge {name} --scale {}` adds them)",
+                scale.name()
+            ),
+        ));
+    }
     let runs = table.run_column(&csv_path)?;
     // Rows come run by run, in order: each row's run is the previous row's or the next.
     let mut previous: Option<usize> = None;
@@ -163,18 +173,51 @@ fn read_committed_as(exp: &dyn Experiment, scale: Scale, dir: &Path, reading: Re
     })
 }
 
+/// Whether a committed run records the prefix its config has now.
+fn has_prefix(run: &RunRef, planned: &Planned) -> bool {
+    run.prefix
+        .as_ref()
+        .is_some_and(|p| p.steps == crate::run::prefix_steps(&planned.config))
+}
+
 /// Re-judges experiments' committed claims from their committed tables in `dir` under the
-/// current rules, without simulating: each claims file is rewritten with the current
-/// caption, scale note and claims, its runs unchanged, and a plot drawn from the table
+/// current rules: each claims file is rewritten with the current caption, scale note and
+/// claims, its runs unchanged but for a prefix added where one is missing (simulating
+/// the first fiftieth of each such run, on all cores), and a plot drawn from the table
 /// alone is drawn again. Refuses (changing nothing) when a committed file's runs or table
-/// are not what the current code asks for — that takes `figure`. Returns the new files.
-pub fn rejudge_committed(experiments: &[&dyn Experiment], scale: Scale, dir: &Path) -> Result<Vec<ClaimsFile>> {
+/// are not what the current code asks for — that takes `figure`. Returns the new files
+/// and the number of prefixes simulated.
+pub fn rejudge_committed(
+    experiments: &[&dyn Experiment],
+    scale: Scale,
+    dir: &Path,
+) -> Result<(Vec<ClaimsFile>, usize)> {
+    use rayon::prelude::*;
     let committed: Vec<Committed> = experiments
         .iter()
         .map(|e| read_committed_as(*e, scale, dir, Reading::Rejudge))
         .collect::<Result<_>>()?;
+    // The prefixes missing anywhere, each distinct run simulated once.
+    let mut lacking: std::collections::BTreeMap<&str, &RunConfig> = Default::default();
+    for c in &committed {
+        for (run, planned) in c.file.runs.iter().zip(&c.plan) {
+            if !has_prefix(run, planned) {
+                lacking.insert(&run.key, &planned.config);
+            }
+        }
+    }
+    let lacking: Vec<(&str, &RunConfig)> = lacking.into_iter().collect();
+    let simulated: std::collections::HashMap<String, crate::run::Prefix> = lacking
+        .par_iter()
+        .map(|&(key, config)| Ok((key.to_string(), crate::run::prefix(config)?)))
+        .collect::<Result<_>>()?;
     let mut files = Vec::new();
-    for (exp, c) in experiments.iter().zip(committed) {
+    for (exp, mut c) in experiments.iter().zip(committed) {
+        for (run, planned) in c.file.runs.iter_mut().zip(&c.plan) {
+            if !has_prefix(run, planned) {
+                run.prefix = Some(simulated[&run.key].clone());
+            }
+        }
         let file = ClaimsFile {
             caption: exp.caption().into(),
             scale_note: exp.note(scale),
@@ -190,7 +233,7 @@ pub fn rejudge_committed(experiments: &[&dyn Experiment], scale: Scale, dir: &Pa
         }
         files.push(file);
     }
-    Ok(files)
+    Ok((files, simulated.len()))
 }
 
 /// How much of a committed figure [`verify_committed`] re-simulates.
@@ -198,17 +241,17 @@ pub fn rejudge_committed(experiments: &[&dyn Experiment], scale: Scale, dir: &Pa
 pub enum Resimulate {
     /// Every experiment's spot-check runs.
     SpotChecks,
-    /// None: only what can be checked without simulating (the plan, the rows' identity
-    /// columns, the claims from the table) — for the checks' 1024-cell runs in CI, whose
-    /// spot checks take minutes each (`cellsort verify --scale larger` runs them).
-    Nothing,
+    /// Every experiment's spot-check runs to their recorded prefix only (a fiftieth of
+    /// each): the same trajectory's start, for the checks' 1024-cell runs in seconds.
+    Prefixes,
 }
 
 /// Judges experiments from their committed files in `dir` (made at `scale`) and proves
 /// that those files come from the current code: [`read_committed`]'s checks, then (with
 /// [`Resimulate::SpotChecks`]) every experiment's spot-check runs are simulated afresh
 /// (in a temporary cache, all at once, on `jobs` threads) and must give the committed
-/// table rows and final state bit for bit. Returns the committed claims files and the
+/// table rows and final state bit for bit, or (with [`Resimulate::Prefixes`]) simulated
+/// to their recorded prefixes only and must reach those states. Returns the committed claims files and the
 /// number of runs re-simulated.
 pub fn verify_committed(
     experiments: &[&dyn Experiment],
@@ -222,9 +265,6 @@ pub fn verify_committed(
         .iter()
         .map(|e| read_committed(*e, scale, dir))
         .collect::<Result<_>>()?;
-    if resimulate == Resimulate::Nothing {
-        return Ok((committed.into_iter().map(|c| c.file).collect(), 0));
-    }
     let checks: Vec<(usize, usize)> = experiments
         .iter()
         .enumerate()
@@ -234,6 +274,9 @@ pub fn verify_committed(
                 .map(move |i| (k, i))
         })
         .collect();
+    if resimulate == Resimulate::Prefixes {
+        return verify_prefixes(experiments, scale, &committed, &checks, jobs);
+    }
     let configs: Vec<RunConfig> = checks
         .iter()
         .map(|&(k, i)| committed[k].plan[i].config.clone())
@@ -273,4 +316,44 @@ pub fn verify_committed(
     }
     let unique: std::collections::HashSet<String> = fresh.iter().map(|r| r.key.clone()).collect();
     Ok((committed.into_iter().map(|c| c.file).collect(), unique.len()))
+}
+
+/// [`verify_committed`]'s `Prefixes`: each spot check's prefix simulated afresh (on `jobs`
+/// threads) must be the one its claims file records.
+fn verify_prefixes(
+    experiments: &[&dyn Experiment],
+    scale: Scale,
+    committed: &[Committed],
+    checks: &[(usize, usize)],
+    jobs: usize,
+) -> Result<(Vec<ClaimsFile>, usize)> {
+    use rayon::prelude::*;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+        .map_err(|e| Error::invalid("--jobs", e.to_string()))?;
+    let fresh: Vec<crate::run::Prefix> = pool.install(|| {
+        checks
+            .par_iter()
+            .map(|&(k, i)| crate::run::prefix(&committed[k].plan[i].config))
+            .collect::<Result<_>>()
+    })?;
+    for (&(k, i), p) in checks.iter().zip(&fresh) {
+        let c = &committed[k];
+        let recorded = c.file.runs[i].prefix.as_ref().expect("read_committed demands prefixes");
+        if p != recorded {
+            return Err(mismatch(
+                &c.claims_path,
+                experiments[k].name(),
+                scale,
+                format!(
+                    "run {i} re-simulated for {} steps reaches another state (sha256 {}, committed {})",
+                    p.steps, p.state_sha256, recorded.state_sha256
+                ),
+            ));
+        }
+    }
+    let unique: std::collections::HashSet<&String> =
+        checks.iter().map(|&(k, i)| &committed[k].file.runs[i].key).collect();
+    Ok((committed.iter().map(|c| c.file.clone()).collect(), unique.len()))
 }

@@ -388,8 +388,12 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
         }
     }
     std::fs::create_dir_all(&opts.out).map_err(|e| Error::io(&opts.out, e))?;
+    let prefixes: Vec<Vec<crate::run::Prefix>> = runs
+        .iter()
+        .map(|r| cache.prefixes(r, opts.jobs, opts.progress))
+        .collect::<Result<_>>()?;
     let mut files = Vec::new();
-    for ((exp, runs), table) in experiments.iter().zip(&runs).zip(tables) {
+    for (((exp, runs), table), prefixes) in experiments.iter().zip(&runs).zip(tables).zip(prefixes) {
         let csv_path = opts.out.join(format!("{}.csv", exp.name()));
         write_atomic(&csv_path, &table.to_csv())?;
         exp.plot(runs, &table, &opts.out)?;
@@ -402,10 +406,12 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
             claims: exp.judge(&table, &csv_path)?,
             runs: runs
                 .iter()
-                .map(|r| RunRef {
+                .zip(prefixes)
+                .map(|(r, prefix)| RunRef {
                     key: r.key.clone(),
                     config_sha256: r.record.config_sha256.clone(),
                     final_state_sha256: r.record.final_state_sha256.clone(),
+                    prefix: Some(prefix),
                 })
                 .collect(),
             cpu_hours: (opts.scale == Scale::Larger)

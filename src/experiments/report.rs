@@ -502,7 +502,8 @@ pub fn checks_page(dir: &Path) -> Result<String> {
          Make a check with `cargo run --release -- figure NAME --scale larger` (it writes here); \
          `cargo run --release -- verify NAME --scale larger` proves it comes from the current code (its plan, its \
          rows' runs and its claims from its table; then it re-simulates its spot-check runs, minutes each at 1024 \
-         cells — CI does all but the re-simulation). The scale study [fig1-scale](../README.md#fig1-scale) is \
+         cells; with `--prefixes`, as CI does, only to the state each records after a fiftieth of its steps, \
+         seconds each). The scale study [fig1-scale](../README.md#fig1-scale) is \
          claims 1–3's check on larger and longer runs.\n\n\
          ## Verdicts side by side\n\n\
          | claim | figure | part | reduced | larger | |\n|---|---|---|---|---|---|\n",

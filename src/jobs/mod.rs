@@ -297,6 +297,42 @@ impl Cache {
         Ok(keys.iter().map(|key| found[key.as_str()].clone()).collect())
     }
 
+    /// Each run's [`run::Prefix`], kept beside it in the cache (`prefix.json`) once
+    /// simulated (a fiftieth of the run, on `jobs` threads, for those without one yet).
+    pub fn prefixes(&self, runs: &[RunData], jobs: usize, show_progress: bool) -> Result<Vec<run::Prefix>> {
+        let path = |r: &RunData| self.entry(&r.key).join(PREFIX_FILE);
+        let kept = |r: &RunData| -> Option<run::Prefix> {
+            let text = std::fs::read_to_string(path(r)).ok()?;
+            serde_json::from_str(&text)
+                .ok()
+                .filter(|p: &run::Prefix| p.steps == run::prefix_steps(r.config()))
+        };
+        let missing = runs.iter().filter(|r| kept(r).is_none()).count();
+        if show_progress && missing > 0 {
+            eprintln!(
+                "{} without a prefix: simulating the first fiftieth of each again",
+                counted(missing, "run")
+            );
+        }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(jobs.max(1))
+            .build()
+            .map_err(|e| Error::invalid("--jobs", e.to_string()))?;
+        pool.install(|| {
+            runs.par_iter()
+                .map(|r| match kept(r) {
+                    Some(p) => Ok(p),
+                    None => {
+                        let p = run::prefix(r.config())?;
+                        let text = serde_json::to_string_pretty(&p).expect("serialisable");
+                        run::write_atomic(&path(r), text.as_bytes())?;
+                        Ok(p)
+                    }
+                })
+                .collect()
+        })
+    }
+
     fn run_missing(
         &self,
         configs: &[RunConfig],
@@ -342,6 +378,9 @@ impl Cache {
         results.into_iter().collect()
     }
 }
+
+/// A cache entry's [`run::Prefix`], derived from its config (not one of its data files).
+const PREFIX_FILE: &str = "prefix.json";
 
 /// A finished run's line of progress: `runs 3/15 finished [0:21:05 elapsed, about
 /// 1:02:00 to go]` (nothing to go after the last).

@@ -270,6 +270,40 @@ pub fn execute(config: &RunConfig, progress: &ProgressBar) -> Result<RunOutput> 
     })
 }
 
+/// The state a run passes through at the end of its first fiftieth
+/// ([`PREFIX_FRACTION`]): what `verify --prefixes` re-simulates to check a committed run
+/// at a fiftieth of its cost, against the digest its claims file records. A run that
+/// stops early (`stop_when_apart`) has one too: the state its dynamics reach at that
+/// step, whether or not the run got there.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Prefix {
+    pub steps: u64,
+    /// [`tissue_digest`] of the tissue after `steps` steps.
+    pub state_sha256: String,
+}
+
+/// A prefix is this fraction of a run's steps (rounded down).
+pub const PREFIX_FRACTION: u64 = 50;
+
+/// The steps of a config's [`Prefix`].
+pub fn prefix_steps(config: &RunConfig) -> u64 {
+    config.total_steps() / PREFIX_FRACTION
+}
+
+/// Simulates a config's [`Prefix`] from its initial condition (the steps alone: samples
+/// and checkpoints only look at a run, so they leave its trajectory as it is).
+pub fn prefix(config: &RunConfig) -> Result<Prefix> {
+    let mut state = start(config)?;
+    let steps = prefix_steps(config);
+    for _ in 0..steps {
+        state.sim.step();
+    }
+    Ok(Prefix {
+        steps,
+        state_sha256: tissue_digest(state.sim.tissue()),
+    })
+}
+
 /// How a run in a directory is carried out (none of it changes the results).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct RunOptions {
@@ -626,6 +660,34 @@ mod tests {
         assert_eq!(stopped.samples[..], full.samples[..=apart]);
         assert_eq!(stopped.simulation.time(), full.samples[apart].t);
         assert!(stopped.simulation.step_count() < stopping.total_steps());
+    }
+
+    /// A prefix is the state the run itself passes through: the final state of the same
+    /// config stopped at the prefix's time (sampled and tracked on its own schedule).
+    #[test]
+    fn a_prefix_is_the_state_of_the_run_at_its_first_fiftieth() {
+        let config = RunConfig {
+            lattice: [6, 6],
+            t_end: 50.0,
+            sample_every: 2.0,
+            seed: 11,
+            ..RunConfig::default()
+        };
+        let p = prefix(&config).unwrap();
+        assert_eq!(p.steps, config.total_steps() / 50);
+        assert!(p.steps > 0);
+        let stopped = RunConfig {
+            t_end: p.steps as f64 * config.dt,
+            ..config.clone()
+        };
+        assert_eq!(stopped.total_steps(), p.steps);
+        let run = execute(&stopped, &ProgressBar::hidden()).unwrap();
+        assert_eq!(p.state_sha256, tissue_digest(run.simulation.tissue()));
+        // Another seed, another state.
+        assert_ne!(
+            prefix(&RunConfig { seed: 12, ..config }).unwrap().state_sha256,
+            p.state_sha256
+        );
     }
 
     /// Recording snapshots changes nothing else; they are the tissue at t = k ·
