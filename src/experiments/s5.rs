@@ -166,7 +166,9 @@ impl Experiment for PolarCluster {
             series,
             r.cluster_cells,
         );
-        panels(&out.join("s5.svg"), &[snapshots, vec![Panel::Line(curves)]])
+        let mut row = snapshots;
+        row.push(Panel::Line(curves));
+        panels(&out.join("s5.svg"), &[row])
     }
     fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
         Ok(Some(compared_sizes(&table.records(source)?)))

@@ -304,14 +304,11 @@ impl Experiment for PassiveEnergy {
             log_axes: false,
             legend: Legend::LowerLeft,
         };
-        panels(
-            &out.join("s7.svg"),
-            &[
-                row(false),
-                row(true),
-                vec![Panel::Line(si_plot), Panel::Line(energy_plot)],
-            ],
-        )
+        let mut starts = row(false);
+        starts.push(Panel::Line(si_plot));
+        let mut ends = row(true);
+        ends.push(Panel::Line(energy_plot));
+        panels(&out.join("s7.svg"), &[starts, ends])
     }
     /// Each start's e_VM per cell after the onset, what the claim's first three parts compare.
     fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
