@@ -195,15 +195,42 @@ fn a_corrupted_cache_entry_is_rerun_not_used() {
     );
 }
 
+/// A spot check above this many cell-steps is re-simulated to its prefix only in CI:
+/// fig3a's 1024-cell runs to t = 5×10⁴ (5×10⁹, about 5 CPU-minutes each, a quarter of
+/// the test's simulating); every other reduced spot check (at most 1.3×10⁹) whole.
+const WHOLE_SPOT_CHECKS_UP_TO: f64 = 2e9;
+
 /// The committed reduced-scale figures are the claims' record: judged here from their
 /// tables, and proved to come from this code by re-simulating each experiment's
-/// spot-check runs (see ARCHITECTURE.md, "Claims in CI").
+/// spot-check runs, whole but for the costliest (see ARCHITECTURE.md, "Claims in CI").
 #[test]
 fn committed_reduced_figures_verify_and_their_verdicts_are_the_snapshot() {
     let figures = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures");
-    let (files, rerun) = verify_committed(&registry(), Scale::Reduced, &figures, 2, false, Resimulate::SpotChecks)
-        .unwrap_or_else(|e| panic!("{e}"));
+    let cost = |e: &&dyn Experiment| -> f64 {
+        let plan = e.plan(Scale::Reduced, None);
+        let cell_steps = |i: usize| plan[i].config.n_cells() as f64 * plan[i].config.total_steps() as f64;
+        e.spot_checks(Scale::Reduced, &plan)
+            .into_iter()
+            .map(cell_steps)
+            .fold(0.0, f64::max)
+    };
+    let (whole, costly): (Vec<&dyn Experiment>, Vec<&dyn Experiment>) =
+        registry().into_iter().partition(|e| cost(e) <= WHOLE_SPOT_CHECKS_UP_TO);
+    assert!(
+        !costly.is_empty() && whole.len() > 20,
+        "{} whole, {} costly",
+        whole.len(),
+        costly.len()
+    );
+    let verify = |experiments: &[&dyn Experiment], how| {
+        verify_committed(experiments, Scale::Reduced, &figures, 2, false, how).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let (mut files, rerun) = verify(&whole, Resimulate::SpotChecks);
     assert!(rerun >= 4, "{rerun} runs re-simulated");
+    files.extend(verify(&costly, Resimulate::Prefixes).0);
+    // In the registry's order, as the snapshot lists them.
+    let order: Vec<&str> = registry().iter().map(|e| e.name()).collect();
+    files.sort_by_key(|f| order.iter().position(|n| *n == f.experiment));
     let report = verdict_lines(&files).join("\n");
     insta::with_settings!({ snapshot_path => "../expected", prepend_module_to_snapshot => false }, {
         insta::assert_snapshot!("claims-reduced", report);
