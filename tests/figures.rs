@@ -208,10 +208,9 @@ fn committed_reduced_figures_verify_and_their_verdicts_are_the_snapshot() {
     let figures = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures");
     let cost = |e: &&dyn Experiment| -> f64 {
         let plan = e.plan(Scale::Reduced, None);
-        let cell_steps = |i: usize| plan[i].config.n_cells() as f64 * plan[i].config.total_steps() as f64;
         e.spot_checks(Scale::Reduced, &plan)
             .into_iter()
-            .map(cell_steps)
+            .map(|i| plan[i].config.cell_steps())
             .fold(0.0, f64::max)
     };
     let (whole, costly): (Vec<&dyn Experiment>, Vec<&dyn Experiment>) =

@@ -680,19 +680,20 @@ fn submit(plan: &PlanArgs, scale: Scale, opts: &slurm::SlurmOptions, dry_run: bo
 fn verify(name: &str, scale: Scale, figures: &std::path::Path, jobs: Option<usize>, prefixes: bool) -> Result<()> {
     let chosen = chosen(name, scale)?;
     let start = Instant::now();
-    let resimulate = if prefixes {
-        experiments::Resimulate::Prefixes
+    let (resimulate, what) = if prefixes {
+        (
+            experiments::Resimulate::Prefixes,
+            "re-simulated to their prefixes reached the recorded states bit for bit",
+        )
     } else {
-        experiments::Resimulate::SpotChecks
+        (
+            experiments::Resimulate::SpotChecks,
+            "re-simulated gave the committed rows and final states bit for bit",
+        )
     };
     let (files, rerun) =
         experiments::verify_committed(&chosen, scale, figures, jobs_or_cores(jobs)?, true, resimulate)?;
     print!("{}", experiments::claims_table(&files));
-    let what = if prefixes {
-        "re-simulated to their prefixes reached the recorded states bit for bit"
-    } else {
-        "re-simulated gave the committed rows and final states bit for bit"
-    };
     eprintln!(
         "verified {} experiment(s) in {}: runs and claims are the current code's, and {} {what} ({:.1} s)",
         files.len(),

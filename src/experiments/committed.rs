@@ -328,11 +328,7 @@ fn verify_prefixes(
     jobs: usize,
 ) -> Result<(Vec<ClaimsFile>, usize)> {
     use rayon::prelude::*;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-        .map_err(|e| Error::invalid("--jobs", e.to_string()))?;
-    let fresh: Vec<crate::run::Prefix> = pool.install(|| {
+    let fresh: Vec<crate::run::Prefix> = crate::jobs::pool(jobs)?.install(|| {
         checks
             .par_iter()
             .map(|&(k, i)| crate::run::prefix(&committed[k].plan[i].config))

@@ -307,20 +307,18 @@ impl Cache {
                 .ok()
                 .filter(|p: &run::Prefix| p.steps == run::prefix_steps(r.config()))
         };
-        let missing = runs.iter().filter(|r| kept(r).is_none()).count();
+        let kept: Vec<Option<run::Prefix>> = runs.iter().map(kept).collect();
+        let missing = kept.iter().filter(|p| p.is_none()).count();
         if show_progress && missing > 0 {
             eprintln!(
                 "{} without a prefix: simulating the first fiftieth of each again",
                 counted(missing, "run")
             );
         }
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(jobs.max(1))
-            .build()
-            .map_err(|e| Error::invalid("--jobs", e.to_string()))?;
-        pool.install(|| {
+        pool(jobs)?.install(|| {
             runs.par_iter()
-                .map(|r| match kept(r) {
+                .zip(kept)
+                .map(|(r, kept)| match kept {
                     Some(p) => Ok(p),
                     None => {
                         let p = run::prefix(r.config())?;
@@ -356,11 +354,7 @@ impl Cache {
         overall.set_message(message(0));
         // Where no bar can be drawn (a log file, a batch job), one line per finished run.
         let lines = show_progress && !std::io::stderr().is_terminal();
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(jobs.max(1))
-            .build()
-            .map_err(|e| Error::invalid("--jobs", e.to_string()))?;
-        let results: Vec<Result<()>> = pool.install(|| {
+        let results: Vec<Result<()>> = pool(jobs)?.install(|| {
             missing
                 .par_iter()
                 .map(|&i| {
@@ -377,6 +371,14 @@ impl Cache {
         overall.finish_and_clear();
         results.into_iter().collect()
     }
+}
+
+/// A thread pool of `jobs` threads (at least one), for `--jobs`.
+pub(crate) fn pool(jobs: usize) -> Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+        .map_err(|e| Error::invalid("--jobs", e.to_string()))
 }
 
 /// A cache entry's [`run::Prefix`], derived from its config (not one of its data files).

@@ -158,6 +158,11 @@ impl RunConfig {
         (self.t_end / self.dt).round() as u64
     }
 
+    /// Cells × steps: what a run costs.
+    pub fn cell_steps(&self) -> f64 {
+        self.n_cells() as f64 * self.total_steps() as f64
+    }
+
     /// Steps between samples.
     pub fn sample_steps(&self) -> u64 {
         ((self.sample_every / self.dt).round() as u64).max(1)
