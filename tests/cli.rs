@@ -375,3 +375,42 @@ fn without_a_terminal_a_figure_reports_each_finished_run_on_a_line_of_its_own() 
     // From the cache: nothing is run, so no line.
     assert!(progress(&smoke_fig1c(&cache, &out, &["--replace"])).is_empty());
 }
+
+/// `rejudge` draws again only the plots read from the table alone; with `--redraw` also
+/// one that reads runs, from the runs it shows alone (s7: the first replicate of each of
+/// its four starts, simulated into an empty cache), the same SVG to the byte.
+#[test]
+fn rejudge_redraw_draws_a_plot_again_from_the_runs_it_shows() {
+    let scratch_dir = scratch("redraw");
+    let dir = scratch_dir.path();
+    let (figs, cache, fresh) = (dir.join("figures"), dir.join("cache"), dir.join("fresh"));
+    let (figs, cache, fresh) = (figs.to_str().unwrap(), cache.to_str().unwrap(), fresh.to_str().unwrap());
+    let o = cellsort(&["figure", "s7", "--scale", "smoke", "--out", figs, "--cache", cache]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let svg = Path::new(figs).join("s7.svg");
+    let drawn = std::fs::read(&svg).unwrap();
+    std::fs::remove_file(&svg).unwrap();
+    let o = cellsort(&["rejudge", "s7", "--scale", "smoke", "--figures", figs]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("the plots of s7 (draw them again with --redraw)"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!svg.exists());
+    let o = cellsort(&[
+        "rejudge",
+        "s7",
+        "--scale",
+        "smoke",
+        "--figures",
+        figs,
+        "--redraw",
+        "--cache",
+        fresh,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("from 4 runs of the cache"), "{}", stderr(&o));
+    assert_eq!(std::fs::read(&svg).unwrap(), drawn);
+    assert_eq!(std::fs::read_dir(Path::new(fresh).join("runs")).unwrap().count(), 4);
+}

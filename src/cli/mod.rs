@@ -104,6 +104,17 @@ enum Command {
     Rejudge {
         #[command(flatten)]
         committed: CommittedArgs,
+        /// Also draw again the plots that read runs, from the runs they read (for a
+        /// snapshot, the run shown; for some plots, every run), taken from the cache or
+        /// simulated into it.
+        #[arg(long)]
+        redraw: bool,
+        /// The run cache for --redraw [default: $CELLSORT_CACHE, else ./cache].
+        #[arg(long, requires = "redraw")]
+        cache: Option<PathBuf>,
+        /// Simulations run in parallel for --redraw [default: the number of cores].
+        #[arg(long, requires = "redraw")]
+        jobs: Option<usize>,
     },
     /// Run one simulation from a TOML config; writes timeseries.csv, final_state.json, run.json.
     Simulate {
@@ -448,13 +459,30 @@ fn dispatch(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Rejudge { committed } => {
+        Command::Rejudge {
+            committed,
+            redraw,
+            cache,
+            jobs,
+        } => {
             let figures = committed.figures();
-            let (files, prefixes) =
-                experiments::rejudge_committed(&chosen(&committed.name, committed.scale)?, committed.scale, &figures)?;
-            print!("{}", experiments::claims_table(&files));
-            let simulated = match prefixes {
-                0 => "no run simulated".to_string(),
+            let redraw = match redraw {
+                true => Some(experiments::Redraw {
+                    cache: cache.unwrap_or_else(crate::jobs::default_cache_dir),
+                    jobs: jobs_or_cores(jobs)?,
+                    progress: true,
+                }),
+                false => None,
+            };
+            let done = experiments::rejudge_committed(
+                &chosen(&committed.name, committed.scale)?,
+                committed.scale,
+                &figures,
+                redraw.as_ref(),
+            )?;
+            print!("{}", experiments::claims_table(&done.files));
+            let simulated = match done.prefixes {
+                0 => "no run simulated for its prefix".to_string(),
                 n => format!(
                     "the first fiftieth of {} simulated for its prefix",
                     crate::jobs::counted(n, "run")
@@ -462,9 +490,21 @@ fn dispatch(cli: Cli) -> Result<()> {
             };
             eprintln!(
                 "rejudged {} figure(s) in {} from their tables; {simulated}",
-                files.len(),
+                done.files.len(),
                 figures.display()
             );
+            if let Some(r) = &redraw {
+                eprintln!(
+                    "drew every plot again, from {} of the cache {}",
+                    crate::jobs::counted(done.drawn_runs, "run"),
+                    r.cache.display()
+                );
+            } else if !done.not_redrawn.is_empty() {
+                eprintln!(
+                    "left as they were, since they read runs: the plots of {} (draw them again with --redraw)",
+                    done.not_redrawn.join(", ")
+                );
+            }
             Ok(())
         }
         Command::Validate { opts, expected, update } => validate(opts.resolve()?, expected, update),

@@ -5,7 +5,7 @@
 
 use super::{ClaimsFile, Experiment, Planned, RunRef, Scale, Table};
 use crate::error::{Error, Result};
-use crate::jobs::Cache;
+use crate::jobs::{Cache, RunData};
 use crate::run::{write_atomic, RunConfig};
 use std::path::{Path, PathBuf};
 
@@ -180,18 +180,41 @@ fn has_prefix(run: &RunRef, planned: &Planned) -> bool {
         .is_some_and(|p| p.steps == crate::run::prefix_steps(&planned.config))
 }
 
+/// Where `rejudge --redraw` finds (or makes) the runs that plots read.
+#[derive(Debug, Clone)]
+pub struct Redraw {
+    pub cache: PathBuf,
+    pub jobs: usize,
+    pub progress: bool,
+}
+
+/// What [`rejudge_committed`] did.
+#[derive(Debug)]
+pub struct Rejudged {
+    /// The rewritten claims files.
+    pub files: Vec<ClaimsFile>,
+    /// Runs simulated for their prefix (the first fiftieth of each).
+    pub prefixes: usize,
+    /// The runs the redrawn plots read (from the cache, simulated where it lacked them).
+    pub drawn_runs: usize,
+    /// Experiments whose plot reads runs and was left as it was (no `--redraw`).
+    pub not_redrawn: Vec<&'static str>,
+}
+
 /// Re-judges experiments' committed claims from their committed tables in `dir` under the
 /// current rules: each claims file is rewritten with the current caption, scale note and
 /// claims, its runs unchanged but for a prefix added where one is missing (simulating
 /// the first fiftieth of each such run, on all cores), and a plot drawn from the table
-/// alone is drawn again. Refuses (changing nothing) when a committed file's runs or table
-/// are not what the current code asks for — that takes `figure`. Returns the new files
-/// and the number of prefixes simulated.
+/// alone is drawn again — with `redraw`, every plot, from the runs it reads
+/// ([`Experiment::drawn`]: for a snapshot, the run shown), taken from the cache or
+/// simulated into it. Refuses (changing nothing) when a committed file's runs or table
+/// are not what the current code asks for — that takes `figure`.
 pub fn rejudge_committed(
     experiments: &[&dyn Experiment],
     scale: Scale,
     dir: &Path,
-) -> Result<(Vec<ClaimsFile>, usize)> {
+    redraw: Option<&Redraw>,
+) -> Result<Rejudged> {
     use rayon::prelude::*;
     let committed: Vec<Committed> = experiments
         .iter()
@@ -211,8 +234,38 @@ pub fn rejudge_committed(
         .par_iter()
         .map(|&(key, config)| Ok((key.to_string(), crate::run::prefix(config)?)))
         .collect::<Result<_>>()?;
+    // The runs each plot reads, all made (or found) before anything is written.
+    let drawn: Vec<Vec<usize>> = experiments
+        .iter()
+        .zip(&committed)
+        .map(|(e, c)| super::drawn(*e, &c.plan))
+        .collect();
+    let mut not_redrawn = Vec::new();
+    let mut shown: Vec<Option<Vec<RunData>>> = Vec::new();
+    match redraw {
+        Some(r) => {
+            let wanted: Vec<RunConfig> = committed
+                .iter()
+                .zip(&drawn)
+                .flat_map(|(c, d)| d.iter().map(|&i| c.plan[i].config.clone()))
+                .collect();
+            let mut found = Cache::new(&r.cache).ensure(&wanted, r.jobs, r.progress)?.into_iter();
+            shown.extend(drawn.iter().map(|d| Some(found.by_ref().take(d.len()).collect())));
+        }
+        None => {
+            for (e, d) in experiments.iter().zip(&drawn) {
+                if d.is_empty() {
+                    shown.push(Some(Vec::new()));
+                } else {
+                    not_redrawn.push(e.name());
+                    shown.push(None);
+                }
+            }
+        }
+    }
+    let drawn_runs = drawn.iter().map(Vec::len).sum::<usize>() * usize::from(redraw.is_some());
     let mut files = Vec::new();
-    for (exp, mut c) in experiments.iter().zip(committed) {
+    for ((exp, mut c), shown) in experiments.iter().zip(committed).zip(shown) {
         for (run, planned) in c.file.runs.iter_mut().zip(&c.plan) {
             if !has_prefix(run, planned) {
                 run.prefix = Some(simulated[&run.key].clone());
@@ -228,12 +281,17 @@ pub fn rejudge_committed(
             &c.claims_path,
             serde_json::to_string_pretty(&file).expect("serialisable").as_bytes(),
         )?;
-        if exp.draws_from_table_alone() {
-            exp.plot(&[], &c.table, dir)?;
+        if let Some(runs) = shown {
+            exp.plot(&runs, &c.table, dir)?;
         }
         files.push(file);
     }
-    Ok((files, simulated.len()))
+    Ok(Rejudged {
+        files,
+        prefixes: simulated.len(),
+        drawn_runs,
+        not_redrawn,
+    })
 }
 
 /// How much of a committed figure [`verify_committed`] re-simulates.

@@ -64,8 +64,8 @@ impl Experiment for SiMap {
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         Ok(mixture_rows(FAMILY, plan, index, run))
     }
-    fn draws_from_table_alone(&self) -> bool {
-        true
+    fn drawn(&self, _: &[Planned]) -> Vec<usize> {
+        Vec::new()
     }
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<MixtureRow> = table.records(&out.join("fig1-map.csv"))?;

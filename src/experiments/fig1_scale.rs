@@ -279,8 +279,8 @@ impl Experiment for ScaleStudy {
         let probe = longer(s).run(SHOWCASE, 0);
         plan.iter().position(|p| p.config == probe).into_iter().collect()
     }
-    fn draws_from_table_alone(&self) -> bool {
-        true
+    fn drawn(&self, _: &[Planned]) -> Vec<usize> {
+        Vec::new()
     }
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<MixtureRow> = table.records(&out.join("fig1-scale.csv"))?;

@@ -345,8 +345,8 @@ impl Experiment for Motility {
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         Ok(rows(plan, index, run))
     }
-    fn draws_from_table_alone(&self) -> bool {
-        true
+    fn drawn(&self, _: &[Planned]) -> Vec<usize> {
+        Vec::new()
     }
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let name = self.name();

@@ -300,8 +300,8 @@ impl Experiment for Curves {
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         Ok(cluster_rows(plan, index, run))
     }
-    fn draws_from_table_alone(&self) -> bool {
-        true
+    fn drawn(&self, _: &[Planned]) -> Vec<usize> {
+        Vec::new()
     }
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let name = self.name();
@@ -389,8 +389,8 @@ impl Experiment for Map {
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         Ok(cluster_rows(plan, index, run))
     }
-    fn draws_from_table_alone(&self) -> bool {
-        true
+    fn drawn(&self, _: &[Planned]) -> Vec<usize> {
+        Vec::new()
     }
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<ClusterRow> = table.records(&out.join("fig3d.csv"))?;

@@ -41,7 +41,7 @@ pub use claim::{
     claims_table, parse_verdict_snapshot, verdict_lines, verdict_snapshot, Claim, ClaimPart, ClaimsFile, RunRef,
     Verdict,
 };
-pub use committed::{rejudge_committed, verify_committed, Resimulate};
+pub use committed::{rejudge_committed, verify_committed, Redraw, Resimulate};
 pub use report::{checks_page, claims_document, review_page, with_experiments_table};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -141,7 +141,8 @@ pub trait Experiment: Sync {
     /// The table rows (without the `run` column) of run `index` of `plan` (what `runs`
     /// gave), from that finished run alone.
     fn rows(&self, scale: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table>;
-    /// Draws `NAME.svg` into `out` from the finished runs (in the order of `runs`) and the table.
+    /// Draws `NAME.svg` into `out` from the table and the finished runs [`Experiment::drawn`]
+    /// names (in that order).
     fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()>;
     /// The claims, judged from the table alone (`source` names it in errors).
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>>;
@@ -161,10 +162,11 @@ pub trait Experiment: Sync {
     fn compared(&self, _table: &Table, _source: &Path) -> Result<Option<Compared>> {
         Ok(None)
     }
-    /// Whether `plot` reads the table alone (no run's files), so that `rejudge` can draw
-    /// it again without the runs.
-    fn draws_from_table_alone(&self) -> bool {
-        false
+    /// The runs (indices into `plan`, in order) whose files `plot` reads — by default
+    /// every run; none for a plot drawn from the table alone — so that `rejudge` can draw
+    /// a plot again from those runs only (`--redraw`), or from nothing.
+    fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
+        (0..plan.len()).collect()
     }
     /// The runs (indices into `plan`) that `verify` simulates afresh to show that a
     /// committed table comes from the current code: by default the middle one and the
@@ -393,10 +395,11 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
         .map(|r| cache.prefixes(r, opts.jobs, opts.progress))
         .collect::<Result<_>>()?;
     let mut files = Vec::new();
-    for (((exp, runs), table), prefixes) in experiments.iter().zip(&runs).zip(tables).zip(prefixes) {
+    for ((((exp, plan), runs), table), prefixes) in experiments.iter().zip(&plans).zip(&runs).zip(tables).zip(prefixes)
+    {
         let csv_path = opts.out.join(format!("{}.csv", exp.name()));
         write_atomic(&csv_path, &table.to_csv())?;
-        exp.plot(runs, &table, &opts.out)?;
+        draw(*exp, plan, runs, &table, &opts.out)?;
         let file = ClaimsFile {
             experiment: exp.name().into(),
             caption: exp.caption().into(),
@@ -425,6 +428,27 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
         files.push(file);
     }
     Ok(files)
+}
+
+/// The runs of `plan` whose files the experiment's plot reads ([`Experiment::drawn`]), in
+/// plan order, each once.
+fn drawn(exp: &dyn Experiment, plan: &[Planned]) -> Vec<usize> {
+    let mut drawn = exp.drawn(plan);
+    drawn.sort_unstable();
+    drawn.dedup();
+    drawn
+}
+
+/// Draws an experiment's plot from its table and, of its finished runs (`runs`, in the
+/// order of `plan`), those it reads.
+fn draw(exp: &dyn Experiment, plan: &[Planned], runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
+    let drawn = drawn(exp, plan);
+    if drawn.len() == runs.len() {
+        exp.plot(runs, table, out)
+    } else {
+        let shown: Vec<RunData> = drawn.iter().map(|&i| runs[i].clone()).collect();
+        exp.plot(&shown, table, out)
+    }
 }
 
 /// `cellsort list`: every experiment with its caption and scales.

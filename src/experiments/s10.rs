@@ -323,8 +323,8 @@ impl Experiment for T1Thresholds {
             .collect();
         Ok(Table::of(&out))
     }
-    fn draws_from_table_alone(&self) -> bool {
-        true
+    fn drawn(&self, _: &[Planned]) -> Vec<usize> {
+        Vec::new()
     }
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<S10Row> = table.records(&out.join("s10.csv"))?;

@@ -37,7 +37,7 @@ use super::fig1::{self, MIXED_BAND};
 use super::fig2;
 use super::paper::{ClaimText, Quote};
 use super::scales::why;
-use super::snapshot::{final_at, mixture_panel};
+use super::snapshot::{final_at, first_at, mixture_panel};
 use super::stats::{least_squares_slope, rising, some_at_least, within, Point};
 use super::sweep::{distinct, points_of, MixtureRow, MixtureSweep};
 use super::{Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
@@ -306,6 +306,13 @@ impl Experiment for SameSign {
             si_end: si.si_end,
             ..row(curve.name, zeta)
         }]))
+    }
+    /// The first run at each shown point.
+    fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
+        SHOWN
+            .iter()
+            .filter_map(|&(k, z)| first_at(plan, CURVES[k].point(z)))
+            .collect()
     }
     fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<S4Row> = table.records(&out.join("s4.csv"))?;

@@ -23,7 +23,7 @@ use super::cluster::{cluster_rows, compared_sizes, final_curve, size_plot, trace
 use super::curves::mean_series;
 use super::paper::{ClaimText, Quote};
 use super::scales::{PerScale, RunScale, CLUSTER_SMOKE, LARGER_NOTE};
-use super::snapshot::{cluster_panel, polar_arrows, tissue_of};
+use super::snapshot::{cluster_panel, first_where, polar_arrows, tissue_of};
 use super::stats::rising;
 use super::sweep::MixtureSweep;
 use super::{Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
@@ -122,6 +122,13 @@ impl Experiment for PolarCluster {
     }
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         Ok(cluster_rows(plan, index, run))
+    }
+    /// The first run at the initial-condition panel's ζc and at each shown one.
+    fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
+        std::iter::once(INITIAL_SHOWN)
+            .chain(SHOWN)
+            .filter_map(|zc| first_where(plan, |c| c.zeta_contractile == zc))
+            .collect()
     }
     fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<ClusterRow> = table.records(&out.join("s5.csv"))?;

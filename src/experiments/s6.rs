@@ -394,6 +394,10 @@ impl Experiment for PairApart {
             final_state_sha256: run.record.final_state_sha256.clone(),
         }]))
     }
+    /// The first run (the pair shown).
+    fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
+        (0..plan.len().min(1)).collect()
+    }
     fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<PairRow> = table.records(&out.join("s6.csv"))?;
         let scans = scans(&rows);

@@ -44,7 +44,7 @@ use super::snapshot::tissue_of;
 use super::stats::{at_least, exceeds, Point};
 use super::sweep::{mixture_point, FINAL_WINDOW};
 use super::{Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
 use crate::plot::{panels, Legend, LinePlot, Panel, Snapshot};
@@ -80,6 +80,25 @@ const STARTS: [Start; 4] = [
 ];
 
 impl Start {
+    /// The start of a run of s7's (what [`Start::run`] made it), read from its config.
+    fn of(run: &RunData) -> Result<Start> {
+        let c = run.config();
+        let swapped = (SHOWCASE.1, SHOWCASE.0);
+        match (c.initial, (c.zeta_extensile, c.zeta_contractile)) {
+            (Initial::Mixture, _) => Ok(Start::Mixed),
+            (Initial::Stripes, _) => Ok(Start::Stripes),
+            (Initial::Cluster, z) if z == SHOWCASE => Ok(Start::ContractileDisk),
+            (Initial::Cluster, z) if z == swapped => Ok(Start::ExtensileDisk),
+            _ => Err(Error::BadData {
+                path: run.key.clone().into(),
+                message: format!(
+                    "not one of s7's starts: {:?} at {:?}",
+                    c.initial,
+                    (c.zeta_extensile, c.zeta_contractile)
+                ),
+            }),
+        }
+    }
     fn name(self) -> &'static str {
         match self {
             Start::Mixed => "mixed",
@@ -210,14 +229,14 @@ impl Experiment for PassiveEnergy {
             .collect()
     }
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
-        let per = plan.len() / STARTS.len();
+        let start = Start::of(run)?;
         let c = run.config();
         let n_cells = c.n_cells();
         let rows: Vec<EnergyRow> = run
             .samples
             .iter()
             .map(|s| EnergyRow {
-                start: STARTS[index / per].name().into(),
+                start: start.name().into(),
                 zeta_extensile: c.zeta_extensile,
                 zeta_contractile: c.zeta_contractile,
                 replicate: plan[index].replicate,
@@ -232,13 +251,20 @@ impl Experiment for PassiveEnergy {
             .collect();
         Ok(Table::of(&rows))
     }
+    /// The first replicate of each start, in the order of `STARTS` (the plan's).
+    fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
+        (0..plan.len()).filter(|&i| plan[i].replicate == 0).collect()
+    }
     fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<EnergyRow> = table.records(&out.join("s7.csv"))?;
-        let per = runs.len() / STARTS.len();
         let mut shown = Vec::new();
-        for (k, start) in STARTS.iter().enumerate() {
-            let r = &runs[k * per];
-            shown.push((start, tissue_of(r, &r.initial_state)?, tissue_of(r, &r.final_state)?, r));
+        for r in runs {
+            shown.push((
+                Start::of(r)?,
+                tissue_of(r, &r.initial_state)?,
+                tissue_of(r, &r.final_state)?,
+                r,
+            ));
         }
         let title = |start: &Start, t: f64, si: f64| format!("{}, t = {t}, SI = {si:.3}", start.name());
         let row = |at_end: bool| -> Vec<Panel> {

@@ -146,8 +146,8 @@ impl Experiment for AreaElasticity {
             final_state_sha256: run.record.final_state_sha256.clone(),
         }]))
     }
-    fn draws_from_table_alone(&self) -> bool {
-        true
+    fn drawn(&self, _: &[Planned]) -> Vec<usize> {
+        Vec::new()
     }
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<AreaRow> = table.records(&out.join("s8.csv"))?;

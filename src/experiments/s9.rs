@@ -35,7 +35,7 @@ use super::cluster::{cluster_rows, compared_sizes, traces, ClusterRow};
 use super::curves::{point, Trace};
 use super::paper::{ClaimText, Quote};
 use super::scales::{why, PerScale, RunScale, CLUSTER_REDUCED, CLUSTER_SMOKE};
-use super::snapshot::{cluster_panel, final_at};
+use super::snapshot::{cluster_panel, final_at, first_at};
 use super::stats::{at_least, at_most, exceeds};
 use super::sweep::mixture_point;
 use super::{Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
@@ -196,6 +196,10 @@ impl Experiment for Dispersion {
     }
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         Ok(cluster_rows(plan, index, run))
+    }
+    /// The first run at each snapshot's point.
+    fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
+        SHOWN.iter().filter_map(|&p| first_at(plan, p)).collect()
     }
     fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<ClusterRow> = table.records(&out.join("s9.csv"))?;

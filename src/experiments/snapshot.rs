@@ -1,7 +1,7 @@
 //! What a snapshot panel tabulates: one row per cell of a saved tissue (shared by every
 //! experiment that draws tissues: fig1a/b, fig3a, the supplement's snapshots).
 
-use super::Table;
+use super::{Planned, Table};
 use crate::error::{Error, Result};
 use crate::jobs::RunData;
 use crate::measure::largest_cluster_cells;
@@ -17,6 +17,17 @@ pub fn final_at(runs: &[RunData], point: (f64, f64)) -> Result<Option<(Tissue, &
         .find(|r| (r.config().zeta_extensile, r.config().zeta_contractile) == point)
         .map(|r| Ok((tissue_of(r, &r.final_state)?, r)))
         .transpose()
+}
+
+/// The first run of `plan` (its replicate 0 at a point) whose config `at` picks, if any:
+/// what [`final_at`] finds, as an index for [`Experiment::drawn`](super::Experiment::drawn).
+pub fn first_where(plan: &[Planned], at: impl Fn(&RunConfig) -> bool) -> Option<usize> {
+    plan.iter().position(|p| at(&p.config))
+}
+
+/// The first run of `plan` at (ζe, ζc) = `point`, the one [`final_at`] finds, as an index.
+pub fn first_at(plan: &[Planned], point: (f64, f64)) -> Option<usize> {
+    first_where(plan, |c| (c.zeta_extensile, c.zeta_contractile) == point)
 }
 
 /// A saved tissue of a run, rebuilt (its topology checked).

@@ -52,7 +52,7 @@
 use super::fig1::{self, grid_plot, interior_maximum_in_extensility, monotonic_in_contractility, MIXED_BAND};
 use super::paper::{ClaimText, Quote};
 use super::scales::why;
-use super::snapshot::final_at;
+use super::snapshot::{final_at, first_at};
 use super::stats::{all_within, similar, some_at_least, Point};
 use super::sweep::{compared_si, curve, distinct, mixture_rows, points_of, MixtureRow, MixtureSweep};
 use super::{Check, Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table, Verdict};
@@ -377,6 +377,10 @@ impl Experiment for TargetShape {
     }
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         Ok(mixture_rows(self.family, plan, index, run))
+    }
+    /// The first run at the snapshot's point.
+    fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
+        first_at(plan, self.shown).into_iter().collect()
     }
     fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<MixtureRow> = table.records(&out.join(format!("{}.csv", self.name)))?;
