@@ -278,3 +278,36 @@ fn the_committed_movie_is_the_fig1b_run() {
     );
     assert!(csv.lines().count() > 100, "about 120 frames");
 }
+
+/// Every committed plot drawn from its table alone (reduced and checks) is what the
+/// current code draws from the committed table, byte for byte: a change to a plot's
+/// layout fails here until `cellsort rejudge all` (and `--scale larger`) draws
+/// the record again. (Plots that read runs are redrawn with their runs, not here.)
+#[test]
+fn committed_plots_of_the_table_alone_are_what_the_code_draws() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures");
+    let scratch_dir = scratch("redrawn");
+    let mut drawn = 0;
+    for (scale, dir) in [(Scale::Reduced, root.clone()), (Scale::Larger, root.join("checks"))] {
+        for e in registry() {
+            let plan = e.plan(scale, None);
+            if plan.is_empty() || !e.drawn(&plan).is_empty() {
+                continue;
+            }
+            let name = e.name();
+            let table = cellsort::Table::read(&dir.join(format!("{name}.csv"))).unwrap();
+            let out = scratch_dir.path().join(scale.name());
+            std::fs::create_dir_all(&out).unwrap();
+            e.plot(&[], &table, &out).unwrap();
+            let svg = format!("{name}.svg");
+            assert!(
+                std::fs::read(out.join(&svg)).unwrap() == std::fs::read(dir.join(&svg)).unwrap(),
+                "{}: the committed plot is not what the code draws from its table (draw it again with `cellsort rejudge {name} --scale {}`)",
+                dir.join(&svg).display(),
+                scale.name()
+            );
+            drawn += 1;
+        }
+    }
+    assert!(drawn >= 12, "{drawn} plots of the table alone");
+}
