@@ -39,6 +39,7 @@ use super::paper::{ClaimText, Quote};
 use super::scales::why;
 use super::stats::{mean, more_often, some_named_at_least, Point};
 use super::sweep::{distinct, mixture_point, points_of, MixtureRow};
+use super::table::{Union, NO_NUMBER};
 use super::{Check, Claim, ClaimPart, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
@@ -108,17 +109,13 @@ fn tissue_run(s: Scale, pair: (f64, f64), tissue: usize, replicate: usize) -> Ru
     )
 }
 
-/// One row: a mixture run of a cut (`lag`, `msd` NaN), or one sample of one
-/// population's MSD in a Fig. 2 tissue (`si_*`, `msd_change` NaN).
+/// A row of a cut's mixture run: its SI, and whether it still moves over the last third.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-struct S10Row {
+struct CutRow {
     t1_threshold: f64,
     t1_new_length: f64,
-    /// `mixture` for a cut's run, else Fig. 2's tissue (`pure extensile`, `pure
-    /// contractile`, `mixture` with t0 = t_end / 2 is `mixture msd`).
+    /// `mixture`.
     tissue: String,
-    /// For MSD rows: `extensile` or `contractile`; empty for a cut's run.
-    population: String,
     zeta_extensile: f64,
     zeta_contractile: f64,
     replicate: usize,
@@ -129,38 +126,97 @@ struct S10Row {
     si_end: f64,
     /// MSD(t_end) − MSD(2 t_end / 3), the whole tissue's.
     msd_change: f64,
+    final_state_sha256: String,
+}
+
+/// One sample of one population's MSD in a Fig. 2 tissue.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct MsdRow {
+    t1_threshold: f64,
+    t1_new_length: f64,
+    /// Fig. 2's tissue: `pure extensile`, `pure contractile`, or `mixture msd` (the
+    /// mixture with t0 = t_end / 2).
+    tissue: String,
+    /// `extensile` or `contractile`.
+    population: String,
+    zeta_extensile: f64,
+    zeta_contractile: f64,
+    replicate: usize,
+    seed: u64,
+    n_cells: usize,
+    t_end: f64,
     lag: f64,
     msd: f64,
     final_state_sha256: String,
 }
 
+/// `s10.csv`: the cuts' rows and the MSD samples' (a cut's row with no population and
+/// NaN MSD, a sample's with NaN SI).
+const COLUMNS: Union = Union {
+    columns: &[
+        "t1_threshold",
+        "t1_new_length",
+        "tissue",
+        "population",
+        "zeta_extensile",
+        "zeta_contractile",
+        "replicate",
+        "seed",
+        "n_cells",
+        "t_end",
+        "si_start",
+        "si_end",
+        "msd_change",
+        "lag",
+        "msd",
+        "final_state_sha256",
+    ],
+    fills: &[
+        ("population", ""),
+        ("si_start", NO_NUMBER),
+        ("si_end", NO_NUMBER),
+        ("msd_change", NO_NUMBER),
+        ("lag", NO_NUMBER),
+        ("msd", NO_NUMBER),
+    ],
+};
+
+/// The cuts' rows and the MSD samples' of a table.
+fn kinds(table: &Table, source: &Path) -> Result<(Vec<CutRow>, Vec<MsdRow>)> {
+    Ok((
+        table.records_where("tissue", |t| t == CUT, source)?,
+        table.records_where("tissue", |t| t != CUT, source)?,
+    ))
+}
+
 const CUT: &str = "mixture";
 const MIXTURE_MSD: &str = "mixture msd";
 
-fn of_pair(r: &S10Row, pair: (f64, f64)) -> bool {
+fn of_pair(r: &CutRow, pair: (f64, f64)) -> bool {
     (r.t1_threshold, r.t1_new_length) == pair
 }
 
 /// The pairs present in the rows, in [`PAIRS`] order.
-fn pairs_present(rows: &[S10Row]) -> Vec<(f64, f64)> {
-    PAIRS
-        .into_iter()
-        .filter(|&p| rows.iter().any(|r| of_pair(r, p)))
-        .collect()
+fn pairs_present(cuts: &[CutRow], msd: &[MsdRow]) -> Vec<(f64, f64)> {
+    let pairs = cuts
+        .iter()
+        .map(|r| (r.t1_threshold, r.t1_new_length))
+        .chain(msd.iter().map(|r| (r.t1_threshold, r.t1_new_length)));
+    let present: Vec<(f64, f64)> = pairs.collect();
+    PAIRS.into_iter().filter(|p| present.contains(p)).collect()
 }
 
 /// SI at t_end of a pair's runs along one cut: vs ζc at ζe = 0.1, or vs ζe at ζc = −0.4.
-fn si_cut(rows: &[S10Row], pair: (f64, f64), versus_contractile: bool, value: fn(&S10Row) -> f64) -> Vec<Point> {
-    let on_cut = |r: &&S10Row| {
-        r.tissue == CUT
-            && of_pair(r, pair)
+fn si_cut(rows: &[CutRow], pair: (f64, f64), versus_contractile: bool, value: fn(&CutRow) -> f64) -> Vec<Point> {
+    let on_cut = |r: &&CutRow| {
+        of_pair(r, pair)
             && if versus_contractile {
                 r.zeta_extensile == CUT_ZETA_E
             } else {
                 r.zeta_contractile == CUT_ZETA_C
             }
     };
-    let x = |r: &&S10Row| {
+    let x = |r: &&CutRow| {
         if versus_contractile {
             r.zeta_contractile
         } else {
@@ -172,8 +228,8 @@ fn si_cut(rows: &[S10Row], pair: (f64, f64), versus_contractile: bool, value: fn
 
 /// Every distinct point of a pair's two cuts, named by its (ζe, ζc): SI at t_end over
 /// its replicates.
-fn all_cut_points(rows: &[S10Row], pair: (f64, f64)) -> Vec<(String, Point)> {
-    let cut: Vec<&S10Row> = rows.iter().filter(|r| r.tissue == CUT && of_pair(r, pair)).collect();
+fn all_cut_points(rows: &[CutRow], pair: (f64, f64)) -> Vec<(String, Point)> {
+    let cut: Vec<&CutRow> = rows.iter().filter(|r| of_pair(r, pair)).collect();
     let mut points = Vec::new();
     for ze in distinct(&cut, |r| r.zeta_extensile) {
         for zc in distinct(&cut, |r| r.zeta_contractile) {
@@ -191,10 +247,10 @@ fn all_cut_points(rows: &[S10Row], pair: (f64, f64)) -> Vec<(String, Point)> {
 }
 
 /// The MSD traces of one population of one of a pair's Fig. 2 tissues.
-fn msd_traces(rows: &[S10Row], pair: (f64, f64), tissue: &str, population: &str) -> Vec<Trace> {
+fn msd_traces(rows: &[MsdRow], pair: (f64, f64), tissue: &str, population: &str) -> Vec<Trace> {
     traces_of(
         rows.iter()
-            .filter(|r| r.tissue == tissue && r.population == population && of_pair(r, pair)),
+            .filter(|r| r.tissue == tissue && r.population == population && (r.t1_threshold, r.t1_new_length) == pair),
         |r| r.replicate,
         |r| (r.lag, r.msd),
     )
@@ -204,13 +260,12 @@ fn msd_traces(rows: &[S10Row], pair: (f64, f64), tissue: &str, population: &str)
 /// runs arrest more often with ℓ'_T1 = ℓ_T1 than with ℓ'_T1 = 1.1 ℓ_T1 ("for the cases
 /// where ℓT1 = ℓ'T1, motion in the extensile-contractile mixture more often arrests").
 /// Each run counts once (the showcase point is on both cuts).
-fn arrests_more_often(rows: &[S10Row]) -> Vec<ClaimPart> {
+fn arrests_more_often(rows: &[CutRow], present: &[(f64, f64)]) -> Vec<ClaimPart> {
     let count = |pair: (f64, f64)| {
-        let runs: Vec<&S10Row> = rows.iter().filter(|r| r.tissue == CUT && of_pair(r, pair)).collect();
+        let runs: Vec<&CutRow> = rows.iter().filter(|r| of_pair(r, pair)).collect();
         let arrested = runs.iter().filter(|r| r.msd_change < ARRESTED).count();
         (arrested as u64, runs.len() as u64)
     };
-    let present = pairs_present(rows);
     present
         .iter()
         .filter(|p| p.0 == p.1)
@@ -272,24 +327,6 @@ impl Experiment for T1Thresholds {
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
         let replicate = plan[index].replicate;
-        let row = |tissue: &str, population: &str| S10Row {
-            t1_threshold: c.t1_threshold,
-            t1_new_length: c.t1_new_length,
-            tissue: tissue.into(),
-            population: population.into(),
-            zeta_extensile: c.zeta_extensile,
-            zeta_contractile: c.zeta_contractile,
-            replicate,
-            seed: c.seed,
-            n_cells: c.n_cells(),
-            t_end: c.t_end,
-            si_start: f64::NAN,
-            si_end: f64::NAN,
-            msd_change: f64::NAN,
-            lag: f64::NAN,
-            msd: f64::NAN,
-            final_state_sha256: run.record.final_state_sha256.clone(),
-        };
         if c.msd_t0 == 0.0 {
             // A cut's mixture: its SI, and whether it still moves over the last third.
             let si = MixtureRow::of(FAMILY, run, replicate, c.t_end);
@@ -301,36 +338,60 @@ impl Experiment for T1Thresholds {
                     .expect("a run has samples");
                 s.msd
             };
-            return Ok(Table::of(&[S10Row {
+            let row = CutRow {
+                t1_threshold: c.t1_threshold,
+                t1_new_length: c.t1_new_length,
+                tissue: CUT.into(),
+                zeta_extensile: c.zeta_extensile,
+                zeta_contractile: c.zeta_contractile,
+                replicate,
+                seed: c.seed,
+                n_cells: c.n_cells(),
+                t_end: c.t_end,
                 si_start: si.si_start,
                 si_end: si.si_end,
                 msd_change: msd_at(c.t_end) - msd_at(2.0 * c.t_end / 3.0),
-                ..row(CUT, "")
-            }]));
+                final_state_sha256: run.record.final_state_sha256.clone(),
+            };
+            return Ok(Table::of_kind(&COLUMNS, &[row]));
         }
         let tissue = match c.initial {
             Initial::Extensile => fig2::TISSUES[0].0,
             Initial::Contractile => fig2::TISSUES[1].0,
             _ => MIXTURE_MSD,
         };
-        let out: Vec<S10Row> = fig2::msd_samples(run)
+        let out: Vec<MsdRow> = fig2::msd_samples(run)
             .into_iter()
-            .map(|(population, lag, msd)| S10Row {
+            .map(|(population, lag, msd)| MsdRow {
+                t1_threshold: c.t1_threshold,
+                t1_new_length: c.t1_new_length,
+                tissue: tissue.into(),
+                population: population.into(),
+                zeta_extensile: c.zeta_extensile,
+                zeta_contractile: c.zeta_contractile,
+                replicate,
+                seed: c.seed,
+                n_cells: c.n_cells(),
+                t_end: c.t_end,
                 lag,
                 msd,
-                ..row(tissue, population)
+                final_state_sha256: run.record.final_state_sha256.clone(),
             })
             .collect();
-        Ok(Table::of(&out))
+        Ok(Table::of_kind(&COLUMNS, &out))
     }
     fn drawn(&self, _: &[Planned]) -> Vec<usize> {
         Vec::new()
     }
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
-        let rows: Vec<S10Row> = table.records(&out.join("s10.csv"))?;
-        let rows = &rows;
-        let pairs = pairs_present(rows);
-        let n = distinct(rows, |r| r.replicate as f64).len();
+        let (cuts, msd) = kinds(table, &out.join("s10.csv"))?;
+        let pairs = pairs_present(&cuts, &msd);
+        let replicates: Vec<usize> = cuts
+            .iter()
+            .map(|r| r.replicate)
+            .chain(msd.iter().map(|r| r.replicate))
+            .collect();
+        let n = distinct(&replicates, |&r| r as f64).len();
         let si_plot = |versus_contractile: bool| LinePlot {
             title: if versus_contractile {
                 format!("SI at t_end vs ζc, ζe = {CUT_ZETA_E} (± s.e. of {n}; hollow: arrested)")
@@ -342,10 +403,10 @@ impl Experiment for T1Thresholds {
             series: pairs
                 .iter()
                 .map(|&pair| {
-                    let changes = si_cut(rows, pair, versus_contractile, |r| r.msd_change);
+                    let changes = si_cut(&cuts, pair, versus_contractile, |r| r.msd_change);
                     Series {
                         hollow: changes.iter().map(|p| mean(&p.values) < ARRESTED).collect(),
-                        ..mean_and_error(pair_label(pair), si_cut(rows, pair, versus_contractile, |r| r.si_end))
+                        ..mean_and_error(pair_label(pair), si_cut(&cuts, pair, versus_contractile, |r| r.si_end))
                     }
                 })
                 .collect(),
@@ -363,7 +424,7 @@ impl Experiment for T1Thresholds {
             y_label: "MSD".into(),
             series: pairs
                 .iter()
-                .map(|&pair| mean_series(pair_label(pair), &msd_traces(rows, pair, tissue, population)))
+                .map(|&pair| mean_series(pair_label(pair), &msd_traces(&msd, pair, tissue, population)))
                 .collect(),
             dotted_y: Vec::new(),
             dashed_x: Vec::new(),
@@ -399,16 +460,18 @@ impl Experiment for T1Thresholds {
         plan.iter().position(|p| p.config == probe).into_iter().collect()
     }
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
-        let rows: Vec<S10Row> = table.records(source)?;
+        let (rows, msd) = kinds(table, source)?;
         let threshold = 0.5 + fig1::WELL_ABOVE;
-        let parts = pairs_present(&rows)
-            .into_iter()
+        let present = pairs_present(&rows, &msd);
+        let parts = present
+            .iter()
+            .copied()
             .map(|pair| {
                 let points = all_cut_points(&rows, pair);
                 let named: Vec<(String, &Point)> = points.iter().map(|(n, p)| (n.clone(), p)).collect();
                 ClaimPart::of(pair_label(pair), some_named_at_least(&named, threshold))
             })
-            .chain(arrests_more_often(&rows))
+            .chain(arrests_more_often(&rows, &present))
             .collect();
         Ok(vec![Claim::from_parts(
             "14",

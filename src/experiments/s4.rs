@@ -40,6 +40,7 @@ use super::scales::why;
 use super::snapshot::{final_at, first_at, mixture_panel};
 use super::stats::{least_squares_slope, rising, some_at_least, within, Point};
 use super::sweep::{distinct, points_of, MixtureRow, MixtureSweep};
+use super::table::{Union, NO_NUMBER};
 use super::{Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
@@ -163,15 +164,14 @@ fn pure_run(s: Scale, zeta: f64, replicate: usize) -> RunConfig {
     }
 }
 
-/// One row: a mixture run's SI (`lag`, `msd` NaN), or one sample of a pure run's MSD
-/// (`si_start`, `si_end` NaN).
+/// A mixture run's row: SI at its start and at t_end.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-struct S4Row {
-    /// The curve's name, or `pure extensile`.
+struct SiRow {
+    /// The curve's name.
     curve: String,
     zeta_extensile: f64,
     zeta_contractile: f64,
-    /// The curve's abscissa: the varied activity (a pure tissue's ζe).
+    /// The curve's abscissa: the varied activity.
     zeta: f64,
     replicate: usize,
     seed: u64,
@@ -179,27 +179,77 @@ struct S4Row {
     t_end: f64,
     si_start: f64,
     si_end: f64,
+    final_state_sha256: String,
+}
+
+/// One sample of a pure extensile run's MSD.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct MsdRow {
+    /// `pure extensile`.
+    curve: String,
+    zeta_extensile: f64,
+    zeta_contractile: f64,
+    /// The tissue's ζe.
+    zeta: f64,
+    replicate: usize,
+    seed: u64,
+    n_cells: usize,
+    t_end: f64,
     /// t − t0.
     lag: f64,
     msd: f64,
     final_state_sha256: String,
 }
 
+/// `s4.csv`: the mixture runs' rows and the pure runs' (`lag`, `msd` NaN in the one,
+/// `si_start`, `si_end` in the other).
+const COLUMNS: Union = Union {
+    columns: &[
+        "curve",
+        "zeta_extensile",
+        "zeta_contractile",
+        "zeta",
+        "replicate",
+        "seed",
+        "n_cells",
+        "t_end",
+        "si_start",
+        "si_end",
+        "lag",
+        "msd",
+        "final_state_sha256",
+    ],
+    fills: &[
+        ("si_start", NO_NUMBER),
+        ("si_end", NO_NUMBER),
+        ("lag", NO_NUMBER),
+        ("msd", NO_NUMBER),
+    ],
+};
+
 const PURE: &str = "pure extensile";
+
+/// The mixture runs' rows and the pure runs' of a table.
+fn kinds(table: &Table, source: &Path) -> Result<(Vec<SiRow>, Vec<MsdRow>)> {
+    Ok((
+        table.records_where("curve", |c| c != PURE, source)?,
+        table.records_where("curve", |c| c == PURE, source)?,
+    ))
+}
 
 /// One value per run along one curve: a point per varied ζ (ascending) with its
 /// replicates.
-fn along(rows: &[S4Row], curve: &Mixtures, value: fn(&S4Row) -> f64) -> Vec<Point> {
+fn along(rows: &[SiRow], curve: &Mixtures, value: fn(&SiRow) -> f64) -> Vec<Point> {
     points_of(rows.iter().filter(|r| r.curve == curve.name), |r| r.zeta, |r| value(r))
 }
 
 /// The rise SI_end − SI(0) along one curve.
-fn rises(rows: &[S4Row], curve: &Mixtures) -> Vec<Point> {
+fn rises(rows: &[SiRow], curve: &Mixtures) -> Vec<Point> {
     along(rows, curve, |r| r.si_end - r.si_start)
 }
 
 /// SI at t_end along one curve.
-fn si_curve(rows: &[S4Row], curve: &Mixtures) -> Vec<Point> {
+fn si_curve(rows: &[SiRow], curve: &Mixtures) -> Vec<Point> {
     along(rows, curve, |r| r.si_end)
 }
 
@@ -218,9 +268,9 @@ fn diffusion_coefficient(c: &Trace) -> f64 {
     least_squares_slope(&lag, &msd).map_or(f64::NAN, |s| s / 4.0)
 }
 
-fn msd_traces(rows: &[S4Row], zeta: f64) -> Vec<Trace> {
+fn msd_traces(rows: &[MsdRow], zeta: f64) -> Vec<Trace> {
     traces_of(
-        rows.iter().filter(|r| r.curve == PURE && r.zeta == zeta),
+        rows.iter().filter(|r| r.zeta == zeta),
         |r| r.replicate,
         |r| (r.lag, r.msd),
     )
@@ -263,33 +313,26 @@ impl Experiment for SameSign {
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
         let replicate = plan[index].replicate;
-        let row = |curve: &str, zeta: f64| S4Row {
-            curve: curve.into(),
-            zeta_extensile: c.zeta_extensile,
-            zeta_contractile: c.zeta_contractile,
-            zeta,
-            replicate,
-            seed: c.seed,
-            n_cells: c.n_cells(),
-            t_end: c.t_end,
-            si_start: f64::NAN,
-            si_end: f64::NAN,
-            lag: f64::NAN,
-            msd: f64::NAN,
-            final_state_sha256: run.record.final_state_sha256.clone(),
-        };
         if c.initial == Initial::Extensile {
-            let rows: Vec<S4Row> = run
+            let rows: Vec<MsdRow> = run
                 .samples
                 .iter()
                 .filter(|s| s.t > c.msd_t0)
-                .map(|s| S4Row {
+                .map(|s| MsdRow {
+                    curve: PURE.into(),
+                    zeta_extensile: c.zeta_extensile,
+                    zeta_contractile: c.zeta_contractile,
+                    zeta: c.zeta_extensile,
+                    replicate,
+                    seed: c.seed,
+                    n_cells: c.n_cells(),
+                    t_end: c.t_end,
                     lag: s.t - c.msd_t0,
                     msd: s.msd,
-                    ..row(PURE, c.zeta_extensile)
+                    final_state_sha256: run.record.final_state_sha256.clone(),
                 })
                 .collect();
-            return Ok(Table::of(&rows));
+            return Ok(Table::of_kind(&COLUMNS, &rows));
         }
         let (curve, zeta) = CURVES
             .iter()
@@ -301,11 +344,22 @@ impl Experiment for SameSign {
             })
             .expect("a mixture of the plan is on a curve");
         let si = MixtureRow::of(FAMILY, run, replicate, c.t_end);
-        Ok(Table::of(&[S4Row {
-            si_start: si.si_start,
-            si_end: si.si_end,
-            ..row(curve.name, zeta)
-        }]))
+        Ok(Table::of_kind(
+            &COLUMNS,
+            &[SiRow {
+                curve: curve.name.into(),
+                zeta_extensile: c.zeta_extensile,
+                zeta_contractile: c.zeta_contractile,
+                zeta,
+                replicate,
+                seed: c.seed,
+                n_cells: c.n_cells(),
+                t_end: c.t_end,
+                si_start: si.si_start,
+                si_end: si.si_end,
+                final_state_sha256: run.record.final_state_sha256.clone(),
+            }],
+        ))
     }
     /// The first run at each shown point.
     fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
@@ -315,7 +369,7 @@ impl Experiment for SameSign {
             .collect()
     }
     fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
-        let rows: Vec<S4Row> = table.records(&out.join("s4.csv"))?;
+        let (si, msd_rows) = kinds(table, &out.join("s4.csv"))?;
         let mut shown = Vec::new();
         for (k, z) in SHOWN {
             shown.extend(final_at(runs, CURVES[k].point(z))?);
@@ -334,15 +388,20 @@ impl Experiment for SameSign {
                 Panel::Tissue(mixture_panel(t, c, title))
             })
             .collect();
-        let n = distinct(&rows, |r| r.replicate as f64).len();
+        let replicates: Vec<usize> = si
+            .iter()
+            .map(|r| r.replicate)
+            .chain(msd_rows.iter().map(|r| r.replicate))
+            .collect();
+        let n = distinct(&replicates, |&r| r as f64).len();
         let si_plot = |sorts: bool, x_label: &str| LinePlot {
-            title: format!("SI at t_end = {} (± s.e. of {n})", rows[0].t_end),
+            title: format!("SI at t_end = {} (± s.e. of {n})", si[0].t_end),
             x_label: x_label.into(),
             y_label: "SI".into(),
             series: CURVES
                 .iter()
                 .filter(|c| c.sorts == sorts)
-                .map(|c| mean_and_error(format!("{} (partner ζ = {})", c.name, c.partner), si_curve(&rows, c)))
+                .map(|c| mean_and_error(format!("{} (partner ζ = {})", c.name, c.partner), si_curve(&si, c)))
                 .collect(),
             dotted_y: vec![0.5],
             dashed_x: Vec::new(),
@@ -354,9 +413,9 @@ impl Experiment for SameSign {
             title: format!("MSD of pure extensile tissues, t0 = t_end / 2 (± s.e. of {n})"),
             x_label: "t − t0".into(),
             y_label: "MSD".into(),
-            series: pure_present(&rows)
+            series: pure_present(&msd_rows)
                 .into_iter()
-                .map(|z| mean_and_error(format!("ζe = {z}"), mean_trace(&msd_traces(&rows, z))))
+                .map(|z| mean_and_error(format!("ζe = {z}"), mean_trace(&msd_traces(&msd_rows, z))))
                 .collect(),
             dotted_y: Vec::new(),
             dashed_x: Vec::new(),
@@ -374,15 +433,14 @@ impl Experiment for SameSign {
     }
     /// The mixtures' rise of SI (the pure tissues' MSD rows left out).
     fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
-        let rows: Vec<S4Row> = table.records(source)?;
+        let (rows, _) = kinds(table, source)?;
         let values = rows
             .iter()
-            .filter(|r| r.curve != PURE)
             .map(|r| (format!("{} {}", r.curve, r.zeta), r.si_end - r.si_start));
         Ok(Some(Compared::of("SI's rise SI_end − SI(0)", values)))
     }
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
-        let rows: Vec<S4Row> = table.records(source)?;
+        let (rows, msd_rows) = kinds(table, source)?;
         let mut parts = Vec::new();
         for c in &CURVES {
             let rise = rises(&rows, c);
@@ -400,9 +458,9 @@ impl Experiment for SameSign {
                 }
             }
         }
-        let diffusion: Vec<Point> = pure_present(&rows)
+        let diffusion: Vec<Point> = pure_present(&msd_rows)
             .into_iter()
-            .map(|z| point(&msd_traces(&rows, z), z, |t| diffusion_coefficient(t).log10()))
+            .map(|z| point(&msd_traces(&msd_rows, z), z, |t| diffusion_coefficient(t).log10()))
             .collect();
         parts.push(ClaimPart::of(
             "pure extensile: log₁₀ D grows with ζe",
@@ -434,9 +492,8 @@ impl Experiment for SameSign {
 }
 
 /// The pure tissues' activities in the table, ascending.
-fn pure_present(rows: &[S4Row]) -> Vec<f64> {
-    let pure: Vec<&S4Row> = rows.iter().filter(|r| r.curve == PURE).collect();
-    distinct(&pure, |r| r.zeta)
+fn pure_present(rows: &[MsdRow]) -> Vec<f64> {
+    distinct(rows, |r| r.zeta)
 }
 
 /// Claim 8 as the paper states it (judged in [`SameSign`]'s `judge`).
@@ -499,14 +556,14 @@ mod tests {
     /// Rows of five replicates: every mixture point rising by `contractile` (the
     /// contractile curves) or `extensile`, and pure MSD at the last lag 10^(ζe · `msd`).
     fn table(contractile: f64, extensile: f64, msd: f64) -> Table {
-        let mut rows = Vec::new();
+        let mut mixtures = Vec::new();
         for c in &CURVES {
             for &z in c.varied {
                 for r in 0..5 {
                     let noise = 0.01 * (r as f64 - 2.0);
                     let rise = if c.sorts { extensile } else { contractile };
                     let (ze, zc) = c.point(z);
-                    rows.push(S4Row {
+                    mixtures.push(SiRow {
                         curve: c.name.into(),
                         zeta_extensile: ze,
                         zeta_contractile: zc,
@@ -517,17 +574,16 @@ mod tests {
                         t_end: 3e4,
                         si_start: 0.5 + noise,
                         si_end: 0.5 + rise + 2.0 * noise,
-                        lag: f64::NAN,
-                        msd: f64::NAN,
                         final_state_sha256: String::new(),
                     });
                 }
             }
         }
+        let mut pure = Vec::new();
         for &z in PURE_ZETA {
             for r in 0..5 {
                 for lag in [100.0, 200.0] {
-                    rows.push(S4Row {
+                    pure.push(MsdRow {
                         curve: PURE.into(),
                         zeta_extensile: z,
                         zeta_contractile: -0.4,
@@ -536,8 +592,6 @@ mod tests {
                         seed: r as u64,
                         n_cells: 256,
                         t_end: 3e4,
-                        si_start: f64::NAN,
-                        si_end: f64::NAN,
                         lag,
                         msd: 10f64.powf(z * msd + 0.05 * (r as f64 - 2.0)) * lag / 200.0,
                         final_state_sha256: String::new(),
@@ -545,7 +599,10 @@ mod tests {
                 }
             }
         }
-        Table::of(&rows)
+        Table::concat(vec![
+            Table::of_kind(&COLUMNS, &mixtures),
+            Table::of_kind(&COLUMNS, &pure),
+        ])
     }
 
     fn verdicts(t: &Table) -> Vec<super::super::Verdict> {
@@ -562,12 +619,16 @@ mod tests {
         assert_eq!(v[5..], [Pass; 3]);
         assert_eq!(verdicts(&table(0.0, 0.0, 5.0))[5..7], [Fail; 2]);
         assert_eq!(verdicts(&table(0.0, 0.2, 0.0))[7], Fail);
-        // The table round-trips through its CSV text with the NaN columns.
+        // The table round-trips through its CSV text, each kind's missing columns NaN.
         let t = table(0.0, 0.2, 5.0);
         let source = Path::new("(test)");
         let text = String::from_utf8(t.to_csv()).unwrap();
-        let back: Vec<S4Row> = Table::parse(&text, source).unwrap().records(source).unwrap();
-        assert_eq!(back.len(), t.len());
-        assert!(back[0].msd.is_nan() && back.last().unwrap().si_end.is_nan());
+        let back = Table::parse(&text, source).unwrap();
+        let (si, msd) = kinds(&back, source).unwrap();
+        assert_eq!(si.len() + msd.len(), t.len());
+        assert_eq!(
+            (back.value(0, "msd"), back.value(t.len() - 1, "si_end")),
+            (Some("NaN"), Some("NaN"))
+        );
     }
 }

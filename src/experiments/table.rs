@@ -10,6 +10,19 @@ use serde::de::DeserializeOwned;
 use serde::Serialize;
 use std::path::Path;
 
+/// The columns of a table whose rows are of several kinds, each kind a record type of its
+/// own (e.g. s4's mixture runs, one row each with SI, and its pure runs, a row per MSD
+/// sample): every column in the CSV's order, and what a row of a kind without a column
+/// holds there.
+pub struct Union {
+    pub columns: &'static [&'static str],
+    /// For each column that some kind lacks, what its rows hold there.
+    pub fills: &'static [(&'static str, &'static str)],
+}
+
+/// What a row of a kind without a numeric column of its [`Union`] holds there.
+pub const NO_NUMBER: &str = "NaN";
+
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Table {
     header: Vec<String>,
@@ -32,6 +45,48 @@ impl Table {
         }
         let text = String::from_utf8(w.into_inner().expect("in memory")).expect("CSV is UTF-8");
         Table::parse(&text, Path::new("(in memory)")).expect("own CSV parses")
+    }
+
+    /// Typed records of one kind laid out in `union`'s columns (a column the kind lacks
+    /// holding the union's fill). Panics if the kind has a column the union lacks, or
+    /// lacks one the union has no fill for: a declaration error, which every
+    /// experiment's smoke run meets.
+    pub fn of_kind<T: Serialize>(union: &Union, records: &[T]) -> Table {
+        let own = Table::of(records);
+        for c in &own.header {
+            assert!(union.columns.contains(&c.as_str()), "column `{c}` is not in the union");
+        }
+        let cell = |row: &[String], column: &str| -> String {
+            match own.header.iter().position(|c| c == column) {
+                Some(k) => row[k].clone(),
+                None => match union.fills.iter().find(|(c, _)| *c == column) {
+                    Some((_, fill)) => fill.to_string(),
+                    None => panic!("a kind lacks column `{column}`, which the union has no fill for"),
+                },
+            }
+        };
+        Table {
+            header: union.columns.iter().map(|c| c.to_string()).collect(),
+            rows: own
+                .rows
+                .iter()
+                .map(|row| union.columns.iter().map(|c| cell(row, c)).collect())
+                .collect(),
+        }
+    }
+
+    /// The rows of `parts` (each of the same columns) one after another.
+    pub fn concat(parts: Vec<Table>) -> Table {
+        let mut all = Table::default();
+        for part in parts {
+            assert!(
+                all.header.is_empty() || all.header == part.header,
+                "tables of other columns"
+            );
+            all.header = part.header;
+            all.rows.extend(part.rows);
+        }
+        all
     }
 
     /// Reads a table from CSV text; `source` names it in errors.
@@ -158,16 +213,38 @@ impl Table {
 
     /// The rows as typed records (columns by name; extra columns such as `run` ignored).
     pub fn records<T: DeserializeOwned>(&self, source: &Path) -> Result<Vec<T>> {
-        let header = csv::StringRecord::from(self.header.clone());
-        self.rows
+        self.typed(self.rows.iter().enumerate(), source)
+    }
+
+    /// The rows of one kind, those whose `column` holds a value `pick` accepts, as typed
+    /// records of that kind; an error if the table has no such column.
+    pub fn records_where<T: DeserializeOwned>(
+        &self,
+        column: &str,
+        pick: impl Fn(&str) -> bool,
+        source: &Path,
+    ) -> Result<Vec<T>> {
+        let k = self
+            .header
             .iter()
-            .enumerate()
-            .map(|(i, row)| {
-                csv::StringRecord::from(row.clone())
-                    .deserialize(Some(&header))
-                    .map_err(|e| bad(source, format!("row {}: {e}", i + 2)))
-            })
-            .collect()
+            .position(|h| h == column)
+            .ok_or_else(|| bad(source, format!("no column `{column}`")))?;
+        self.typed(self.rows.iter().enumerate().filter(|(_, row)| pick(&row[k])), source)
+    }
+
+    /// `rows` (with their index) as typed records.
+    fn typed<'a, T: DeserializeOwned>(
+        &self,
+        rows: impl Iterator<Item = (usize, &'a Vec<String>)>,
+        source: &Path,
+    ) -> Result<Vec<T>> {
+        let header = csv::StringRecord::from(self.header.clone());
+        rows.map(|(i, row)| {
+            csv::StringRecord::from(row.clone())
+                .deserialize(Some(&header))
+                .map_err(|e| bad(source, format!("row {}: {e}", i + 2)))
+        })
+        .collect()
     }
 }
 
@@ -216,6 +293,52 @@ mod tests {
         assert_eq!(rows[0], a[0]);
         assert_eq!(rows[1].x, 1e-300);
         assert!(rows[2].x.is_nan());
+    }
+
+    #[derive(Debug, Serialize, Deserialize, PartialEq)]
+    struct Other {
+        name: String,
+        y: f64,
+    }
+
+    const XY: Union = Union {
+        columns: &["name", "x", "y"],
+        fills: &[("x", NO_NUMBER), ("y", "none")],
+    };
+
+    /// Rows of two kinds in one table: each laid out in the union's columns, the other
+    /// kind's filled, and read back by kind.
+    #[test]
+    fn rows_of_two_kinds_share_a_table_and_are_read_back_by_kind() {
+        let a = [Row {
+            x: 0.5,
+            name: "a".into(),
+        }];
+        let b = [Other {
+            name: "b".into(),
+            y: 2.0,
+        }];
+        let t = Table::concat(vec![Table::of_kind(&XY, &a), Table::of_kind(&XY, &b)]);
+        assert_eq!(
+            String::from_utf8(t.to_csv()).unwrap(),
+            "name,x,y\na,0.5,none\nb,NaN,2.0\n"
+        );
+        let source = Path::new("t.csv");
+        let rows: Vec<Row> = t.records_where("name", |n| n == "a", source).unwrap();
+        assert_eq!(rows, a);
+        let others: Vec<Other> = t.records_where("name", |n| n == "b", source).unwrap();
+        assert_eq!(others, b);
+        assert!(t
+            .records_where::<Row>("kind", |_| true, source)
+            .unwrap_err()
+            .to_string()
+            .contains("no column `kind`"));
+        // A kind that lacks a column without a fill is a declaration error.
+        let strict = Union {
+            columns: &["name", "x", "y"],
+            fills: &[("y", NO_NUMBER)],
+        };
+        assert!(std::panic::catch_unwind(|| Table::of_kind(&strict, &b)).is_err());
     }
 
     #[test]
