@@ -20,9 +20,9 @@
 use super::curves::mean_and_error;
 use super::fig1::{self, interior_maximum_in_extensility, monotonic_in_contractility, sorted_well, SHOWCASE};
 use super::stats::{ranking, Point};
-use super::sweep::{curve, distinct, mixture_point, replicate_seed, MixtureRow, MixtureSweep};
+use super::sweep::{curve, distinct, MixtureRow, MixtureSweep};
 use super::{Check, Claim, ClaimPart, Experiment, Planned, Scale, Table, Verdict};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::jobs::RunData;
 use crate::plot::{line_plots, Legend, LinePlot};
 use crate::run::RunConfig;
@@ -90,6 +90,12 @@ fn study_sweep(s: Scale, lattice: [usize; 2], t_end: f64, points: Vec<(f64, f64)
         replicates: scale(s).replicates,
         first_replicate: 0,
     }
+}
+
+/// The study's three arms: the reduced grid (Fig. 1's runs), the longer runs and the
+/// larger ones.
+fn arms(s: Scale) -> [MixtureSweep; 3] {
+    [reduced(s), longer(s), larger(s)]
 }
 
 fn longer(s: Scale) -> MixtureSweep {
@@ -242,7 +248,7 @@ impl Experiment for ScaleStudy {
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
-        let mut arms = [reduced(s), longer(s), larger(s)];
+        let mut arms = arms(s);
         if let Some(k) = seeds {
             arms.iter_mut().for_each(|sw| sw.replicates = k);
         }
@@ -254,12 +260,19 @@ impl Experiment for ScaleStudy {
     fn rows(&self, s: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
         let replicate = plan[index].replicate;
-        let point = mixture_point(c.zeta_extensile, c.zeta_contractile);
-        let family = if replicate_seed(fig1::FAMILY, &point, replicate) == c.seed {
-            fig1::FAMILY
-        } else {
-            FAMILY
-        };
+        // The arm a run belongs to: the one of its lattice and t_end (they differ
+        // between arms at every scale: tested).
+        let arm = arms(s)
+            .into_iter()
+            .find(|a| (a.base.lattice, a.base.t_end) == (c.lattice, c.t_end))
+            .ok_or_else(|| Error::BadData {
+                path: run.key.clone().into(),
+                message: format!(
+                    "a run of {:?} to t = {}, in none of fig1-scale's arms",
+                    c.lattice, c.t_end
+                ),
+            })?;
+        let family = arm.family;
         let p = scale(s);
         let horizons = if family == FAMILY && c.lattice == p.longer_lattice && c.t_end == p.longer_t_end {
             p.horizons.to_vec()
@@ -387,5 +400,32 @@ impl Experiment for ScaleStudy {
             ));
         }
         Ok(claims)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A run's arm is told by its lattice and t_end: they differ between the arms at
+    /// every scale, and each run of the plan is in exactly one.
+    #[test]
+    fn each_run_is_in_the_one_arm_of_its_lattice_and_t_end() {
+        for s in Scale::ALL {
+            let arms = arms(s);
+            for (i, a) in arms.iter().enumerate() {
+                for b in &arms[i + 1..] {
+                    assert_ne!((a.base.lattice, a.base.t_end), (b.base.lattice, b.base.t_end), "{s:?}");
+                }
+            }
+            for (k, arm) in arms.iter().enumerate() {
+                for p in arm.runs() {
+                    let of = arms
+                        .iter()
+                        .position(|a| (a.base.lattice, a.base.t_end) == (p.config.lattice, p.config.t_end));
+                    assert_eq!(of, Some(k), "{s:?}");
+                }
+            }
+        }
     }
 }
