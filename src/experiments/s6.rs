@@ -44,8 +44,8 @@ use super::stats::{least_squares_slope, mean, t_quantile, Point};
 use super::sweep::mixture_point;
 use super::{Check, Claim, ClaimPart, Experiment, Planned, Scale, Table};
 use crate::error::Result;
-use crate::forces::ForceTerms;
 use crate::jobs::RunData;
+use crate::measure::active_forces_on;
 use crate::plot::{panels, Arrow, Legend, LinePlot, Panel, Series, Snapshot, FORCE_BLUE, MARK_RED};
 use crate::run::initial::{Initial, PolarAngle};
 use crate::run::RunConfig;
@@ -452,31 +452,27 @@ impl Experiment for PairApart {
         };
         let shown = &runs[0];
         let tissue = tissue_of(shown, &shown.final_state)?;
-        let terms = ForceTerms::of(&tissue, &shown.config().model());
         let pair: Vec<usize> = (0..tissue.n_cells())
             .filter(|&c| tissue.polar_activities()[c] != 0.0)
             .collect();
-        let mut vertices: Vec<u32> = pair.iter().flat_map(|&c| tissue.cell_vertices(c).to_vec()).collect();
-        vertices.sort_unstable();
-        vertices.dedup();
-        let longest = vertices
+        let forces = active_forces_on(&tissue, &shown.config().model(), &pair);
+        let longest = forces
             .iter()
-            .flat_map(|&v| [terms.polar[v as usize].norm(), terms.nematic[v as usize].norm()])
+            .flat_map(|f| [f.polar.norm(), f.nematic.norm()])
             .fold(0.0, f64::max);
         let scale_to = if longest > 0.0 { LONGEST_ARROW / longest } else { 0.0 };
-        let arrows = vertices
+        let arrows = forces
             .iter()
-            .flat_map(|&v| {
-                let at = tissue.positions()[v as usize];
+            .flat_map(|f| {
                 [
                     Arrow {
-                        from: at,
-                        vector: scale_to * terms.polar[v as usize],
+                        from: f.at,
+                        vector: scale_to * f.polar,
                         colour: MARK_RED,
                     },
                     Arrow {
-                        from: at,
-                        vector: scale_to * terms.nematic[v as usize],
+                        from: f.at,
+                        vector: scale_to * f.nematic,
                         colour: FORCE_BLUE,
                     },
                 ]

@@ -7,7 +7,9 @@ mod msd;
 
 pub use msd::CentreTracker;
 
-use crate::tissue::{cell_shape, CellType, Tissue};
+use crate::forces::ForceTerms;
+use crate::params::ModelParams;
+use crate::tissue::{cell_shape, CellType, Tissue, Vec2};
 
 /// Each cell's distinct junction neighbours, sorted.
 pub fn neighbour_sets(tissue: &Tissue) -> Vec<Vec<u32>> {
@@ -102,6 +104,35 @@ pub fn directors(tissue: &Tissue) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// The active forces on one vertex: its position and the polar and nematic terms of the
+/// force on it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActiveForces {
+    pub vertex: u32,
+    pub at: Vec2,
+    pub polar: Vec2,
+    pub nematic: Vec2,
+}
+
+/// The active forces on the vertices of `cells` (each vertex once, in ascending order),
+/// each term from the force pass with the others switched off ([`ForceTerms`]): what
+/// Fig. S6 draws as arrows.
+pub fn active_forces_on(tissue: &Tissue, params: &ModelParams, cells: &[usize]) -> Vec<ActiveForces> {
+    let terms = ForceTerms::of(tissue, params);
+    let mut vertices: Vec<u32> = cells.iter().flat_map(|&c| tissue.cell_vertices(c).to_vec()).collect();
+    vertices.sort_unstable();
+    vertices.dedup();
+    vertices
+        .into_iter()
+        .map(|v| ActiveForces {
+            vertex: v,
+            at: tissue.positions()[v as usize],
+            polar: terms.polar[v as usize],
+            nematic: terms.nematic[v as usize],
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -112,6 +143,28 @@ mod tests {
     fn lattice(nx: usize, ny: usize) -> Tissue {
         let mut rng = Pcg64::seed_from_u64(0);
         LatticeSpec::new(nx, ny).build(&mut rng).unwrap()
+    }
+
+    /// A polar pair in a passive tissue: the pair's vertices each once, in order, where
+    /// they are; a polar push on them (on a vertex of both cells, at most their two
+    /// pushes) and no nematic force (no cell is active).
+    #[test]
+    fn active_forces_on_a_polar_pair_in_a_passive_tissue() {
+        let mut t = lattice(6, 6);
+        let alpha = 0.05;
+        t.set_polarity(14, alpha, 0.3);
+        t.set_polarity(15, alpha, 0.3);
+        let forces = active_forces_on(&t, &ModelParams::default(), &[14, 15]);
+        let mut expected: Vec<u32> = [14, 15].iter().flat_map(|&c| t.cell_vertices(c).to_vec()).collect();
+        expected.sort_unstable();
+        expected.dedup();
+        assert_eq!(forces.iter().map(|f| f.vertex).collect::<Vec<_>>(), expected);
+        assert!(expected.len() < 12, "the pair shares a junction");
+        for f in &forces {
+            assert_eq!(f.at, t.positions()[f.vertex as usize]);
+            assert_eq!(f.nematic.norm(), 0.0);
+            assert!(f.polar.norm() > 0.0 && f.polar.norm() <= 2.0 * alpha + 1e-12, "{f:?}");
+        }
     }
 
     #[test]
