@@ -180,7 +180,11 @@ impl Cache {
         let work = partial.join(key);
         // A run finished but not yet moved into place (killed in between) is moved now.
         if !work.join("run.json").exists() {
-            run::run_in_dir(&work, config, self.options, progress)?;
+            let options = run::RunOptions {
+                record_prefix: true,
+                ..self.options
+            };
+            run::run_in_dir(&work, config, options, progress)?;
         }
         let dest = self.entry(key);
         std::fs::create_dir_all(dest.parent().unwrap()).map_err(|e| Error::io(&dest, e))?;
@@ -300,7 +304,7 @@ impl Cache {
     /// Each run's [`run::Prefix`], kept beside it in the cache (`prefix.json`) once
     /// simulated (a fiftieth of the run, on `jobs` threads, for those without one yet).
     pub fn prefixes(&self, runs: &[RunData], jobs: usize, show_progress: bool) -> Result<Vec<run::Prefix>> {
-        let path = |r: &RunData| self.entry(&r.key).join(PREFIX_FILE);
+        let path = |r: &RunData| self.entry(&r.key).join(run::PREFIX_FILE);
         let kept = |r: &RunData| -> Option<run::Prefix> {
             let text = std::fs::read_to_string(path(r)).ok()?;
             serde_json::from_str(&text)
@@ -382,7 +386,6 @@ pub(crate) fn pool(jobs: usize) -> Result<rayon::ThreadPool> {
 }
 
 /// A cache entry's [`run::Prefix`], derived from its config (not one of its data files).
-const PREFIX_FILE: &str = "prefix.json";
 
 /// A finished run's line of progress: `runs 3/15 finished [0:21:05 elapsed, about
 /// 1:02:00 to go]` (nothing to go after the last).
@@ -409,8 +412,39 @@ pub fn default_cache_dir() -> PathBuf {
 
 #[cfg(test)]
 mod tests {
-    use super::progress_line;
+    use super::{progress_line, run_key, Cache};
+    use crate::run::{self, RunConfig};
     use std::time::Duration;
+
+    /// A run made in the cache records its prefix as it passes it: the state a fresh
+    /// simulation of the first fiftieth reaches, so `figure` simulates nothing for it;
+    /// and recording it leaves the trajectory as it was (the same final state as a run
+    /// in memory).
+    #[test]
+    fn a_cache_run_records_the_prefix_a_fresh_simulation_reaches() {
+        let config = RunConfig {
+            lattice: [6, 6],
+            t_end: 130.0,
+            sample_every: 10.0,
+            seed: 11,
+            zeta_extensile: 0.4,
+            zeta_contractile: -0.8,
+            ..RunConfig::default()
+        };
+        let scratch = tempfile::Builder::new().prefix("cellsort-prefix-").tempdir().unwrap();
+        let cache = Cache::new(scratch.path());
+        let runs = cache.ensure(std::slice::from_ref(&config), 1, false).unwrap();
+        let text = std::fs::read_to_string(cache.entry(&run_key(&config)).join(run::PREFIX_FILE)).unwrap();
+        let recorded: run::Prefix = serde_json::from_str(&text).unwrap();
+        assert_eq!(recorded, run::prefix(&config).unwrap());
+        assert_eq!(recorded.steps, 13000 / 50);
+        assert_eq!(cache.prefixes(&runs, 1, false).unwrap(), vec![recorded]);
+        let in_memory = run::execute(&config, &indicatif::ProgressBar::hidden()).unwrap();
+        assert_eq!(
+            runs[0].record.final_state_sha256,
+            run::tissue_digest(in_memory.simulation.tissue())
+        );
+    }
 
     #[test]
     fn a_progress_line_counts_runs_and_gives_hours_minutes_and_seconds() {

@@ -149,6 +149,8 @@ trait Recorder {
     fn checkpoint(&mut self, state: &RunState) -> Result<()>;
     /// The `index`-th recorded tissue state (t = index · snapshot_every).
     fn snapshot(&mut self, index: u64, state: TissueState) -> Result<()>;
+    /// The run's [`Prefix`], when it passes that step (asked for with `record_prefix`).
+    fn prefix(&mut self, prefix: Prefix) -> Result<()>;
 }
 
 /// Steps a run from its current step to the config's t_end (or to the first sample
@@ -157,15 +159,19 @@ trait Recorder {
 /// checkpointing every `checkpoint_every` steps. The samples and the
 /// trajectory do not depend on where the checkpoints fall: the centre tracker is
 /// updated at the same steps either way (multiples of TRACK_EVERY_STEPS and of the
-/// sampling interval, t0 and t_end), so its sums are rounded alike.
+/// sampling interval, t0 and t_end), so its sums are rounded alike. With
+/// `record_prefix`, the recorder is given the run's [`Prefix`] as it passes that step
+/// (a stop there changes nothing either).
 fn drive(
     config: &RunConfig,
     state: &mut RunState,
     checkpoint_every: Option<u64>,
     stop_at: Option<Instant>,
+    record_prefix: bool,
     recorder: &mut impl Recorder,
     progress: &ProgressBar,
 ) -> Result<()> {
+    let prefix_at = record_prefix.then(|| prefix_steps(config));
     let elastic = Elastic::from(state.sim.params());
     let total = config.total_steps();
     let sample_steps = config.sample_steps();
@@ -189,6 +195,12 @@ fn drive(
                 step,
                 time: state.sim.time(),
             });
+        }
+        if prefix_at == Some(step) {
+            recorder.prefix(Prefix {
+                steps: step,
+                state_sha256: tissue_digest(state.sim.tissue()),
+            })?;
         }
         if step >= t0_step && !state.tracker.has_origin() {
             state.tracker.set_origin();
@@ -216,7 +228,10 @@ fn drive(
         if step < t0_step {
             tracked = tracked.min(t0_step);
         }
-        let next = checkpoint_every.map_or(tracked, |k| tracked.min(next_multiple(step, k)));
+        let mut next = checkpoint_every.map_or(tracked, |k| tracked.min(next_multiple(step, k)));
+        if let Some(p) = prefix_at.filter(|&p| step < p) {
+            next = next.min(p);
+        }
         for _ in step..next {
             state.sim.step();
         }
@@ -252,6 +267,9 @@ impl Recorder for Memory {
         self.snapshots.push(state);
         Ok(())
     }
+    fn prefix(&mut self, _: Prefix) -> Result<()> {
+        Ok(())
+    }
 }
 
 /// Runs a config from its initial condition to t_end in memory (no files, no
@@ -261,7 +279,7 @@ pub fn execute(config: &RunConfig, progress: &ProgressBar) -> Result<RunOutput> 
     let mut state = start(config)?;
     let initial_state = TissueState::of(&state.sim);
     let mut memory = Memory::default();
-    drive(config, &mut state, None, None, &mut memory, progress)?;
+    drive(config, &mut state, None, None, false, &mut memory, progress)?;
     Ok(RunOutput {
         samples: memory.samples,
         snapshots: memory.snapshots,
@@ -315,6 +333,9 @@ pub struct RunOptions {
     /// [`Error::Stopped`] (run it again to continue). Checked between events, so at
     /// least every 1000 steps.
     pub stop_at: Option<Instant>,
+    /// Write the run's [`Prefix`] to [`PREFIX_FILE`] in its directory as the run passes
+    /// it (the run cache does, so that `figure` need not simulate it again).
+    pub record_prefix: bool,
 }
 
 /// The default checkpoint interval: a hundredth of the run, so that a kill loses at
@@ -369,7 +390,15 @@ impl Recorder for Directory<'_> {
     fn snapshot(&mut self, index: u64, state: TissueState) -> Result<()> {
         write_json(&self.dir.join(snapshot_file(index)), &state)
     }
+
+    fn prefix(&mut self, prefix: Prefix) -> Result<()> {
+        write_json(&self.dir.join(PREFIX_FILE), &prefix)
+    }
 }
+
+/// Where a run directory keeps its [`Prefix`] (recorded with `record_prefix`; the run
+/// cache simulates it for an entry without one).
+pub const PREFIX_FILE: &str = "prefix.json";
 
 /// The file of a run's `index`-th snapshot, relative to its directory.
 pub fn snapshot_file(index: u64) -> String {
@@ -508,6 +537,7 @@ pub fn run_in_dir(dir: &Path, config: &RunConfig, options: RunOptions, progress:
         &mut state,
         Some(every),
         options.stop_at,
+        options.record_prefix,
         &mut recorder,
         progress,
     )?;
