@@ -385,8 +385,6 @@ pub(crate) fn pool(jobs: usize) -> Result<rayon::ThreadPool> {
         .map_err(|e| Error::invalid("--jobs", e.to_string()))
 }
 
-/// A cache entry's [`run::Prefix`], derived from its config (not one of its data files).
-
 /// A finished run's line of progress: `runs 3/15 finished [0:21:05 elapsed, about
 /// 1:02:00 to go]` (nothing to go after the last).
 fn progress_line(done: usize, total: usize, elapsed: std::time::Duration, eta: std::time::Duration) -> String {
