@@ -413,4 +413,28 @@ fn rejudge_redraw_draws_a_plot_again_from_the_runs_it_shows() {
     assert!(stderr(&o).contains("from 4 runs of the cache"), "{}", stderr(&o));
     assert_eq!(std::fs::read(&svg).unwrap(), drawn);
     assert_eq!(std::fs::read_dir(Path::new(fresh).join("runs")).unwrap().count(), 4);
+    // Runs in the cache that end elsewhere than the committed record are not drawn.
+    for entry in std::fs::read_dir(Path::new(fresh).join("runs")).unwrap() {
+        let path = entry.unwrap().path().join("run.json");
+        let mut record: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        record["final_state_sha256"] = "0".repeat(64).into();
+        write(&path, &record.to_string());
+    }
+    let o = cellsort(&[
+        "rejudge",
+        "s7",
+        "--scale",
+        "smoke",
+        "--figures",
+        figs,
+        "--redraw",
+        "--cache",
+        fresh,
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("ends in another state in the cache"),
+        "{}",
+        stderr(&o)
+    );
 }

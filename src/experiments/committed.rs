@@ -250,7 +250,23 @@ pub fn rejudge_committed(
                 .flat_map(|(c, d)| d.iter().map(|&i| c.plan[i].config.clone()))
                 .collect();
             let mut found = Cache::new(&r.cache).ensure(&wanted, r.jobs, r.progress)?.into_iter();
-            shown.extend(drawn.iter().map(|d| Some(found.by_ref().take(d.len()).collect())));
+            for (c, d) in committed.iter().zip(&drawn) {
+                let runs: Vec<RunData> = found.by_ref().take(d.len()).collect();
+                // A plot shows the committed runs, not others of the same config.
+                for (run, &i) in runs.iter().zip(d) {
+                    if run.record.final_state_sha256 != c.file.runs[i].final_state_sha256 {
+                        return Err(Error::BadData {
+                            path: c.claims_path.clone(),
+                            message: format!(
+                                "run {i} ({}) ends in another state in the cache {} than the committed record says",
+                                &run.key[..12],
+                                r.cache.display()
+                            ),
+                        });
+                    }
+                }
+                shown.push(Some(runs));
+            }
         }
         None => {
             for (e, d) in experiments.iter().zip(&drawn) {
@@ -263,7 +279,10 @@ pub fn rejudge_committed(
             }
         }
     }
-    let drawn_runs = drawn.iter().map(Vec::len).sum::<usize>() * usize::from(redraw.is_some());
+    let drawn_runs = match redraw {
+        Some(_) => drawn.iter().map(Vec::len).sum(),
+        None => 0,
+    };
     let mut files = Vec::new();
     for ((exp, mut c), shown) in experiments.iter().zip(committed).zip(shown) {
         for (run, planned) in c.file.runs.iter_mut().zip(&c.plan) {
