@@ -398,17 +398,20 @@ fn rejudge_redraw_draws_a_plot_again_from_the_runs_it_shows() {
         stderr(&o)
     );
     assert!(!svg.exists());
-    let o = cellsort(&[
-        "rejudge",
-        "s7",
-        "--scale",
-        "smoke",
-        "--figures",
-        figs,
-        "--redraw",
-        "--cache",
-        fresh,
-    ]);
+    let redraw = || {
+        cellsort(&[
+            "rejudge",
+            "s7",
+            "--scale",
+            "smoke",
+            "--figures",
+            figs,
+            "--redraw",
+            "--cache",
+            fresh,
+        ])
+    };
+    let o = redraw();
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("from 4 runs of the cache"), "{}", stderr(&o));
     assert_eq!(std::fs::read(&svg).unwrap(), drawn);
@@ -420,17 +423,7 @@ fn rejudge_redraw_draws_a_plot_again_from_the_runs_it_shows() {
         record["final_state_sha256"] = "0".repeat(64).into();
         write(&path, &record.to_string());
     }
-    let o = cellsort(&[
-        "rejudge",
-        "s7",
-        "--scale",
-        "smoke",
-        "--figures",
-        figs,
-        "--redraw",
-        "--cache",
-        fresh,
-    ]);
+    let o = redraw();
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(
         stderr(&o).contains("ends in another state in the cache"),
