@@ -142,7 +142,7 @@ pub trait Experiment: Sync {
     /// gave), from that finished run alone.
     fn rows(&self, scale: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table>;
     /// Draws `NAME.svg` into `out` from the table and the finished runs [`Experiment::drawn`]
-    /// names (in that order).
+    /// names (in plan order).
     fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()>;
     /// The claims, judged from the table alone (`source` names it in errors).
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>>;
@@ -162,9 +162,10 @@ pub trait Experiment: Sync {
     fn compared(&self, _table: &Table, _source: &Path) -> Result<Option<Compared>> {
         Ok(None)
     }
-    /// The runs (indices into `plan`, in order) whose files `plot` reads — by default
-    /// every run; none for a plot drawn from the table alone — so that `rejudge` can draw
-    /// a plot again from those runs only (`--redraw`), or from nothing.
+    /// The runs (indices into `plan`) whose files `plot` reads — by default every run;
+    /// none for a plot drawn from the table alone — so that `rejudge` can draw a plot
+    /// again from those runs only (`--redraw`), or from nothing. `plot` is given them in
+    /// plan order, each once.
     fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
         (0..plan.len()).collect()
     }

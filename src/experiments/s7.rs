@@ -251,7 +251,7 @@ impl Experiment for PassiveEnergy {
             .collect();
         Ok(Table::of(&rows))
     }
-    /// The first replicate of each start, in the order of `STARTS` (the plan's).
+    /// The first replicate of each start.
     fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
         (0..plan.len()).filter(|&i| plan[i].replicate == 0).collect()
     }
