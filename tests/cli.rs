@@ -416,13 +416,21 @@ fn rejudge_redraw_draws_a_plot_again_from_the_runs_it_shows() {
     assert!(stderr(&o).contains("from 4 runs of the cache"), "{}", stderr(&o));
     assert_eq!(std::fs::read(&svg).unwrap(), drawn);
     assert_eq!(std::fs::read_dir(Path::new(fresh).join("runs")).unwrap().count(), 4);
-    // Runs in the cache that end elsewhere than the committed record are not drawn.
-    for entry in std::fs::read_dir(Path::new(fresh).join("runs")).unwrap() {
-        let path = entry.unwrap().path().join("run.json");
-        let mut record: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
-        record["final_state_sha256"] = "0".repeat(64).into();
-        write(&path, &record.to_string());
-    }
+    // Runs in the cache that end elsewhere than the committed record are not drawn: one
+    // entry given another entry's final state (a consistent entry, as a physics change
+    // without a model version bump would leave).
+    let entries: Vec<std::path::PathBuf> = std::fs::read_dir(Path::new(fresh).join("runs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    let record = |dir: &Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap()
+    };
+    let (from, mut moved) = (record(&entries[0]), record(&entries[1]));
+    moved["final_state_sha256"] = from["final_state_sha256"].clone();
+    moved["files_sha256"]["final_state.json"] = from["files_sha256"]["final_state.json"].clone();
+    std::fs::copy(entries[0].join("final_state.json"), entries[1].join("final_state.json")).unwrap();
+    write(&entries[1].join("run.json"), &moved.to_string());
     let o = redraw();
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(

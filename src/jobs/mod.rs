@@ -134,6 +134,17 @@ impl Cache {
         let samples = read_samples(&dir.join("timeseries.csv")).map_err(|e| invalid(e.to_string()))?;
         let state = |name: &str| TissueState::load(&dir.join(name)).map_err(|e| invalid(e.to_string()));
         let (initial_state, final_state) = (state("initial_state.json")?, state("final_state.json")?);
+        // The record's digest is the final state's (a run.json edited or written by a
+        // bug would otherwise pass its digest on to every claims file).
+        let digest = final_state
+            .to_tissue()
+            .map(|t| run::tissue_digest(&t))
+            .map_err(|e| invalid(format!("final_state.json: {e}")))?;
+        if digest != record.final_state_sha256 {
+            return Err(invalid(
+                "final_state.json is not the state whose sha256 run.json records".into(),
+            ));
+        }
         let snapshots = record
             .snapshot_files()
             .into_iter()
@@ -417,9 +428,9 @@ mod tests {
     /// A run made in the cache records its prefix as it passes it: the state a fresh
     /// simulation of the first fiftieth reaches, so `figure` simulates nothing for it;
     /// and recording it leaves the trajectory as it was (the same final state as a run
-    /// in memory).
+    /// in memory). An entry whose run.json records another final state is not used.
     #[test]
-    fn a_cache_run_records_the_prefix_a_fresh_simulation_reaches() {
+    fn a_cache_run_records_its_prefix_and_an_entry_must_end_in_its_recorded_state() {
         let config = RunConfig {
             lattice: [6, 6],
             t_end: 130.0,
@@ -442,6 +453,16 @@ mod tests {
             runs[0].record.final_state_sha256,
             run::tissue_digest(in_memory.simulation.tissue())
         );
+        // A run.json whose final-state digest is not its final state's: set aside and
+        // run again, to the same state.
+        let record_path = cache.entry(&run_key(&config)).join("run.json");
+        let mut record: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&record_path).unwrap()).unwrap();
+        record["final_state_sha256"] = "0".repeat(64).into();
+        std::fs::write(&record_path, record.to_string()).unwrap();
+        let again = cache.ensure(std::slice::from_ref(&config), 1, false).unwrap();
+        assert_eq!(again[0].record.final_state_sha256, runs[0].record.final_state_sha256);
+        assert_eq!(std::fs::read_dir(scratch.path().join("invalid")).unwrap().count(), 1);
     }
 
     #[test]
