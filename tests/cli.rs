@@ -439,3 +439,26 @@ fn rejudge_redraw_draws_a_plot_again_from_the_runs_it_shows() {
         stderr(&o)
     );
 }
+
+/// `figure --dry-run` says what a figure would compute and runs nothing: from an empty
+/// cache all of it, after the figure none.
+#[test]
+fn figure_dry_run_counts_the_runs_to_compute_and_runs_nothing() {
+    let scratch_dir = scratch("dry-run");
+    let dir = scratch_dir.path();
+    let (cache, out) = (dir.join("cache"), dir.join("out"));
+    let o = smoke_fig1c(&cache, &out, &["--dry-run"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("fig1c at scale smoke: 3 distinct runs, 0 finished in the cache"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(stderr(&o).contains("to compute: 3 runs,"), "{}", stderr(&o));
+    assert!(!cache.exists() && !out.exists(), "nothing written");
+    let o = smoke_fig1c(&cache, &out, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = smoke_fig1c(&cache, &dir.join("out2"), &["--dry-run"]);
+    assert!(stderr(&o).contains("3 distinct runs, 3 finished"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("to compute: 0 runs,"), "{}", stderr(&o));
+}

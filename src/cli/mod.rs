@@ -44,6 +44,10 @@ enum Command {
         name: Option<String>,
         #[command(flatten)]
         opts: FigureArgs,
+        /// Say what it would compute — the distinct runs, how many the cache has, the
+        /// estimated CPU-hours of the rest — and stop.
+        #[arg(long)]
+        dry_run: bool,
     },
     /// Check every claim at a scale against the committed verdicts in expected/; exits
     /// non-zero if any verdict differs.
@@ -405,14 +409,17 @@ fn dispatch(cli: Cli) -> Result<()> {
             print!("{}", experiments::list());
             Ok(())
         }
-        Command::Figure { name, opts } => {
+        Command::Figure { name, opts, dry_run } => {
             let name = name.ok_or_else(|| {
                 Error::invalid(
                     "experiment",
                     "name the figure to make, e.g. `cellsort figure fig1d`, or `all`; `cellsort list` shows every experiment",
                 )
             })?;
-            figure(&name, opts.resolve()?)
+            match dry_run {
+                true => figure_dry_run(&name, &opts.resolve()?),
+                false => figure(&name, opts.resolve()?),
+            }
         }
         Command::Export { run_dir, vtp: _, out } => {
             let out = out.unwrap_or_else(|| run_dir.join("vtk"));
@@ -603,6 +610,29 @@ fn figure(name: &str, opts: FigureOptions) -> Result<()> {
         names.join(", "),
         opts.scale.name(),
         start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+/// `figure --dry-run`: the runs a figure needs and how many of them the cache has (a
+/// scan's first stage only), nothing run or written.
+fn figure_dry_run(name: &str, opts: &FigureOptions) -> Result<()> {
+    if opts.seeds == Some(0) {
+        return Err(Error::invalid("--seeds", "must be at least 1"));
+    }
+    let chosen = chosen(name, opts.scale)?;
+    let runs = experiments::distinct_runs(&chosen, opts.scale, opts.seeds);
+    let standing = slurm::Standing::of(&opts.cache, &runs);
+    let missing: Vec<RunConfig> = standing.not_finished().into_iter().cloned().collect();
+    eprintln!(
+        "{name} at scale {}: {} distinct runs, {} finished in the cache {}; to compute: {} (a scan's first stage only); \
+         it would write {}. Nothing run (drop --dry-run to make it)",
+        opts.scale.name(),
+        runs.len(),
+        runs.len() - missing.len(),
+        opts.cache.display(),
+        experiments::run_cost(&missing),
+        opts.out.display()
     );
     Ok(())
 }

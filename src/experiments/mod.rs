@@ -485,7 +485,7 @@ pub fn plan_cost(experiments: &[&dyn Experiment], scale: Scale) -> String {
 }
 
 /// "N runs, H CPU-h": the runs and their CPU time at [`LIST_NS_PER_CELL_STEP`].
-pub(super) fn run_cost(runs: &[RunConfig]) -> String {
+pub fn run_cost(runs: &[RunConfig]) -> String {
     let cell_steps: f64 = runs.iter().map(RunConfig::cell_steps).sum();
     let hours = cell_steps * LIST_NS_PER_CELL_STEP * 1e-9 / 3600.0;
     format!("{}, {}", crate::jobs::counted(runs.len(), "run"), cpu_hours(hours))
