@@ -274,7 +274,7 @@ impl Experiment for ScaleStudy {
             })?;
         let family = arm.family;
         let p = scale(s);
-        let horizons = if family == FAMILY && c.lattice == p.longer_lattice && c.t_end == p.longer_t_end {
+        let horizons = if (c.lattice, c.t_end) == (p.longer_lattice, p.longer_t_end) {
             p.horizons.to_vec()
         } else {
             vec![c.t_end]

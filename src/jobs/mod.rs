@@ -312,8 +312,9 @@ impl Cache {
         Ok(keys.iter().map(|key| found[key.as_str()].clone()).collect())
     }
 
-    /// Each run's [`run::Prefix`], kept beside it in the cache (`prefix.json`) once
-    /// simulated (a fiftieth of the run, on `jobs` threads, for those without one yet).
+    /// Each run's [`run::Prefix`], kept beside it in the cache (`prefix.json`): recorded
+    /// as the run passed it, or, for an entry made before runs recorded it, simulated
+    /// once (a fiftieth of the run, on `jobs` threads).
     pub fn prefixes(&self, runs: &[RunData], jobs: usize, show_progress: bool) -> Result<Vec<run::Prefix>> {
         let path = |r: &RunData| self.entry(&r.key).join(run::PREFIX_FILE);
         let kept = |r: &RunData| -> Option<run::Prefix> {
