@@ -455,6 +455,27 @@ fn figure_dry_run_counts_the_runs_to_compute_and_runs_nothing() {
         stderr(&o)
     );
     assert!(stderr(&o).contains("to compute: 3 runs,"), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("scan"), "fig1c is no scan: {}", stderr(&o));
+    assert!(!cache.exists() && !out.exists(), "nothing written");
+    // A scan's later stages are not known before its first has run: the count says so.
+    let (c, d) = (cache.to_str().unwrap(), out.to_str().unwrap());
+    let o = cellsort(&[
+        "figure",
+        "s6",
+        "--scale",
+        "smoke",
+        "--cache",
+        c,
+        "--out",
+        d,
+        "--dry-run",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("(of the scans s6, the first stage only)"),
+        "{}",
+        stderr(&o)
+    );
     assert!(!cache.exists() && !out.exists(), "nothing written");
     let o = smoke_fig1c(&cache, &out, &[]);
     assert!(o.status.success(), "{}", stderr(&o));

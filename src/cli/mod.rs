@@ -614,8 +614,8 @@ fn figure(name: &str, opts: FigureOptions) -> Result<()> {
     Ok(())
 }
 
-/// `figure --dry-run`: the runs a figure needs and how many of them the cache has (a
-/// scan's first stage only), nothing run or written.
+/// `figure --dry-run`: the runs a figure needs and how many of them the cache has (of a
+/// scan, its first stage only), nothing run or written.
 fn figure_dry_run(name: &str, opts: &FigureOptions) -> Result<()> {
     if opts.seeds == Some(0) {
         return Err(Error::invalid("--seeds", "must be at least 1"));
@@ -624,9 +624,14 @@ fn figure_dry_run(name: &str, opts: &FigureOptions) -> Result<()> {
     let runs = experiments::distinct_runs(&chosen, opts.scale, opts.seeds);
     let standing = slurm::Standing::of(&opts.cache, &runs);
     let missing: Vec<RunConfig> = standing.not_finished().into_iter().cloned().collect();
+    let scans: Vec<&str> = chosen.iter().filter(|e| e.scans()).map(|e| e.name()).collect();
+    let scans = match scans.is_empty() {
+        true => String::new(),
+        false => format!(" (of the scans {}, the first stage only)", scans.join(", ")),
+    };
     eprintln!(
-        "{name} at scale {}: {} distinct runs, {} finished in the cache {}; to compute: {} (a scan's first stage only); \
-         it would write {}. Nothing run (drop --dry-run to make it)",
+        "{name} at scale {}: {} distinct runs, {} finished in the cache {}; to compute: {}{scans}; it would write \
+         {}. Nothing run (drop --dry-run to make it)",
         opts.scale.name(),
         runs.len(),
         runs.len() - missing.len(),

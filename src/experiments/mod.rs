@@ -155,6 +155,11 @@ pub trait Experiment: Sync {
     fn more_runs(&self, _scale: Scale, _seeds: Option<usize>, _plan: &[Planned], _table: &Table) -> Vec<Planned> {
         Vec::new()
     }
+    /// Whether it is a scan (it has `more_runs`): what is known of its runs before they
+    /// run is its first stage only.
+    fn scans(&self) -> bool {
+        false
+    }
     /// The value its claims compare between points, each point with its replicates (e.g.
     /// SI at t_end per (ζe, ζc)), read from its table: what the checks page compares
     /// between the reduced scale and its check (whether a pair of points ordered at one is
@@ -553,6 +558,9 @@ mod tests {
         }
         fn judge(&self, _: &Table, _: &Path) -> Result<Vec<Claim>> {
             Ok(vec![])
+        }
+        fn scans(&self) -> bool {
+            true
         }
         fn more_runs(&self, _: Scale, _: Option<usize>, plan: &[Planned], table: &Table) -> Vec<Planned> {
             let rows: Vec<SeedRow> = table.records(Path::new("(scan)")).unwrap();

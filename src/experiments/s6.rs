@@ -357,6 +357,9 @@ impl Experiment for PairApart {
             .chain(ZETA_C.iter().flat_map(|&zc| (0..n).map(move |r| run(s, zc, 0.0, r))))
             .collect()
     }
+    fn scans(&self) -> bool {
+        true
+    }
     fn more_runs(&self, s: Scale, _: Option<usize>, plan: &[Planned], table: &Table) -> Vec<Planned> {
         let Ok(rows) = table.records::<PairRow>(Path::new("(s6 scan)")) else {
             return Vec::new();
