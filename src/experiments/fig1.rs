@@ -653,6 +653,31 @@ pub(super) fn non_decreasing_rule() -> String {
     )
 }
 
+/// The critical curves of a grid, each point once: the largest ζe's curve over every ζc
+/// (claim 2's) and the strongest ζc's over every ζe (claim 3's).
+pub(super) fn critical_points(zeta_extensile: &[f64], zeta_contractile: &[f64]) -> Vec<(f64, f64)> {
+    let top_e = zeta_extensile.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let top_c = zeta_contractile.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut points: Vec<(f64, f64)> = zeta_contractile.iter().map(|&zc| (top_e, zc)).collect();
+    for &ze in zeta_extensile {
+        if !points.contains(&(ze, top_c)) {
+            points.push((ze, top_c));
+        }
+    }
+    points
+}
+
+/// The rows of the ζe curves that reach every ζc of `full_c`: claim 2 judges whole
+/// curves, not the single points where another curve crosses them.
+pub(super) fn whole_curves(rows: &[MixtureRow], full_c: &[f64]) -> Vec<MixtureRow> {
+    let whole = |ze: f64| {
+        full_c
+            .iter()
+            .all(|&zc| rows.iter().any(|r| r.zeta_extensile == ze && r.zeta_contractile == zc))
+    };
+    rows.iter().filter(|r| whole(r.zeta_extensile)).cloned().collect()
+}
+
 /// Claim 2 on a grid's rows, one part per ζe > 0.
 pub(super) fn monotonic_in_contractility(rows: &[MixtureRow]) -> Claim {
     let parts = distinct(rows, |r| r.zeta_extensile)

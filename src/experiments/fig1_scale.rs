@@ -103,20 +103,18 @@ fn longer(s: Scale) -> MixtureSweep {
     study_sweep(s, p.longer_lattice, p.longer_t_end, reduced(s).points)
 }
 
-/// The larger runs' points: the largest ζe's curve (claim 2) and the strongest ζc's
-/// curve (claim 3).
+/// The larger runs' points: the reduced grid's critical curves (`fig1::critical_points`).
 fn larger(s: Scale) -> MixtureSweep {
     let p = scale(s);
     let grid = fig1::scale(s_or_reduced(s));
-    let top_e = grid.zeta_extensile.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let top_c = grid.zeta_contractile.iter().copied().fold(f64::INFINITY, f64::min);
-    let mut points: Vec<(f64, f64)> = grid.zeta_contractile.iter().map(|&zc| (top_e, zc)).collect();
-    for ze in grid.zeta_extensile {
-        if !points.contains(&(*ze, top_c)) {
-            points.push((*ze, top_c));
-        }
-    }
+    let points = fig1::critical_points(grid.zeta_extensile, grid.zeta_contractile);
     study_sweep(s, p.larger_lattice, p.larger_t_end, points)
+}
+
+/// The cells and t_end of the larger arm's runs (s2's larger check is compared with them).
+pub(super) fn larger_setup() -> (usize, f64) {
+    let p = scale(Scale::Larger);
+    (p.larger_lattice[0] * p.larger_lattice[1], p.larger_t_end)
 }
 
 pub struct ScaleStudy;
@@ -171,8 +169,7 @@ fn claims_of(rows: &[MixtureRow], full_e: &[f64], full_c: &[f64]) -> Vec<Claim> 
             vec![sorted_well(&end)],
         ));
     }
-    let complete = |ze: f64| full_c.iter().all(|&zc| at(ze, zc).next().is_some());
-    let claim2: Vec<MixtureRow> = rows.iter().filter(|r| complete(r.zeta_extensile)).cloned().collect();
+    let claim2 = fig1::whole_curves(rows, full_c);
     if !claim2.is_empty() {
         claims.push(monotonic_in_contractility(&claim2));
     }

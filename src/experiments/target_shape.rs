@@ -36,8 +36,10 @@
 //! p0 = 3.95 that the grid's ranking has settled by then. For s2 the measured check is
 //! within its runs (a copy of this module reading each run as if it had ended at
 //! 2×10⁴): every part's verdict is the same at 2×10⁴ as at 3×10⁴, and Kendall τ of the
-//! 25 active points' means between the two is 0.83; no larger or longer runs of its own
-//! yet (docs/SCALES.md: "A stiffer target shape"). For s3 the same
+//! 25 active points' means between the two is 0.83; no longer runs of its own. Its larger
+//! check (declared, not made yet) is Fig. 1's critical curves (`fig1::critical_points`)
+//! in 1024 cells, claim 2 judged on the whole ζe curve among them, each point compared with
+//! fig1-scale's larger arm (docs/SCALES.md: "A stiffer target shape"). For s3 the same
 //! check, at 2×10⁴ and 2.5×10⁴: every part's verdict is the same as at 3×10⁴, and
 //! Kendall τ of the 30 active points' means is 0.96 and 0.97. At ζe = 0.4, the curve
 //! that fails claim 2's rule, SI stops changing by t ≈ 10⁴: over the last third every
@@ -46,10 +48,11 @@
 //! tissue's threshold, so longer runs would not turn that part; nor does halving Δt
 //! (replicate 0 at (0.4, −1.2) at Δt = 0.005 jams at SI 0.57–0.59 too; docs/SCALES.md). The ζe = 1 point at the
 //! strongest ζc still rises (0.684, 0.693, 0.703 at 2, 2.5, 3×10⁴), so claim 3's part
-//! could only get further from passing. No larger runs of s3's own (docs/SCALES.md: "A solid
-//! target shape").
+//! could only get further from passing. Its larger check is the whole grid in 1024 cells
+//! (docs/SCALES.md: "A solid target shape").
 
 use super::fig1::{self, grid_plot, interior_maximum_in_extensility, monotonic_in_contractility, MIXED_BAND};
+use super::fig1_scale;
 use super::paper::{ClaimText, Quote};
 use super::scales::why;
 use super::snapshot::{final_at, first_at};
@@ -81,6 +84,10 @@ pub(super) struct TargetShape {
     p0: f64,
     /// The (ζe, ζc) grid at a scale.
     grid: fn(Scale) -> (&'static [f64], &'static [f64]),
+    /// The larger check runs the reduced grid's critical curves only
+    /// (`fig1::critical_points`: the scale study's larger arm, which s2 is compared with),
+    /// not the whole grid.
+    larger_on_critical_curves: bool,
     /// The snapshot's point (replicate 0 at t_end).
     shown: (f64, f64),
     /// A dashed line on the ζe axis.
@@ -91,10 +98,25 @@ pub(super) struct TargetShape {
 }
 
 impl TargetShape {
+    /// Whether the scale runs the reduced grid's critical curves, not a whole grid.
+    fn on_critical_curves(&self, s: Scale) -> bool {
+        self.larger_on_critical_curves && s == Scale::Larger
+    }
+
+    /// The (ζe, ζc) points at a scale: its grid, or the reduced grid's critical curves.
+    fn points(&self, s: Scale) -> Vec<(f64, f64)> {
+        if self.on_critical_curves(s) {
+            let (ze, zc) = (self.grid)(Scale::Reduced);
+            fig1::critical_points(ze, zc)
+        } else {
+            let (ze, zc) = (self.grid)(s);
+            MixtureSweep::grid(ze, zc)
+        }
+    }
+
     /// Fig. 1's tissue, times and replicates at this p0 over this grid, with seeds of its own.
     fn sweep(&self, s: Scale, seeds: Option<usize>) -> MixtureSweep {
-        let (ze, zc) = (self.grid)(s);
-        let fig1 = fig1::sweep_over(s, seeds, MixtureSweep::grid(ze, zc));
+        let fig1 = fig1::sweep_over(s, seeds, self.points(s));
         MixtureSweep {
             family: self.family,
             base: RunConfig {
@@ -123,6 +145,9 @@ const CLAIM_6: &str = "the sorting remains similar at p0 = 3.85: claims 2–3 st
 
 /// The experiment whose committed table holds Fig. 1's grid (read beside s2's own).
 const FIG1_TABLE: &str = "fig1d";
+/// The experiment whose committed table holds Fig. 1's critical curves at the larger
+/// check's tissue (its larger arm).
+const FIG1_LARGER: &str = "fig1-scale";
 const CLAIM_7: &str =
     "at p0 = 1, sorting needs ζe above the fluidisation threshold; monotonic in |ζc|, non-monotonic in ζe";
 
@@ -134,29 +159,47 @@ fn prefixed(claim: Claim, prefix: &str) -> impl Iterator<Item = ClaimPart> + '_ 
     })
 }
 
-/// Fig. 1's rows from fig1d's committed table beside `source` (the same directory), or
-/// why they cannot be compared with `rows`: not made there, or another tissue or time.
+/// Fig. 1's rows of s2's tissue and time, or why there are none to compare with: at the
+/// tissue and time of the scale study's larger arm (s2's larger check, written to
+/// figures/checks/), that arm's rows in fig1-scale's committed table, in the directory
+/// that holds checks/; otherwise fig1d's committed table beside s2's.
 fn fig1_beside(source: &Path, rows: &[MixtureRow]) -> Result<std::result::Result<Vec<MixtureRow>, String>> {
-    let path = source.with_file_name(format!("{FIG1_TABLE}.csv"));
+    let setup = |r: &MixtureRow| (r.n_cells, r.t_end);
+    let Some(ours) = rows.first().map(setup) else {
+        return Ok(Err("undecided: s2 has no rows".into()));
+    };
+    let (path, made_by) = if ours == fig1_scale::larger_setup() {
+        let record = source.parent().and_then(Path::parent).unwrap_or(Path::new(""));
+        (record.join(format!("{FIG1_LARGER}.csv")), FIG1_LARGER)
+    } else {
+        (source.with_file_name(format!("{FIG1_TABLE}.csv")), FIG1_TABLE)
+    };
     if !path.exists() {
         return Ok(Err(format!(
-            "undecided: {} is not made (`cargo run --release -- figure {FIG1_TABLE}`)",
+            "undecided: {} is not made (`cargo run --release -- figure {made_by}`)",
             path.display()
         )));
     }
-    let fig1: Vec<MixtureRow> = Table::read(&path)?.records(&path)?;
-    let setup = |r: &MixtureRow| (r.n_cells, r.t_end);
-    match (fig1.first(), rows.first()) {
-        (Some(a), Some(b)) if setup(a) == setup(b) => Ok(Ok(fig1)),
-        (Some(a), Some(b)) => Ok(Err(format!(
+    let mut fig1: Vec<MixtureRow> = Table::read(&path)?.records(&path)?;
+    if made_by == FIG1_LARGER {
+        fig1.retain(|r| setup(r) == ours);
+    }
+    match fig1.first() {
+        Some(a) if setup(a) == ours => Ok(Ok(fig1)),
+        Some(a) => Ok(Err(format!(
             "undecided: {} has {} cells to t = {}, s2 {} to {}",
             path.display(),
             a.n_cells,
             a.t_end,
-            b.n_cells,
-            b.t_end
+            ours.0,
+            ours.1
         ))),
-        _ => Ok(Err(format!("undecided: no rows to compare in {}", path.display()))),
+        None => Ok(Err(format!(
+            "undecided: no rows of {} cells to t = {} to compare in {}",
+            ours.0,
+            ours.1,
+            path.display()
+        ))),
     }
 }
 
@@ -207,10 +250,15 @@ fn similarity_rule() -> String {
     )
 }
 
-/// Claim 6: claims 2 and 3 on the grid's rows, every part of each, and the comparison
-/// with Fig. 1's grid point by point.
+/// Claim 6: claims 2 and 3 on the grid's rows, every part of each (claim 2 on the whole
+/// ζe curves: the larger check's critical curves cross the others at single points), and
+/// the comparison with Fig. 1's grid point by point.
 fn claims_2_and_3_hold_and_similar(rows: &[MixtureRow], source: &Path) -> Result<Claim> {
-    let (two, three) = (monotonic_in_contractility(rows), interior_maximum_in_extensility(rows));
+    let whole = fig1::whole_curves(rows, &distinct(rows, |r| r.zeta_contractile));
+    let (two, three) = (
+        monotonic_in_contractility(&whole),
+        interior_maximum_in_extensility(rows),
+    );
     let rule = format!(
         "claim 2's rule: {}; claim 3's rule: {}; similar: {}",
         two.rule,
@@ -346,14 +394,21 @@ impl Experiment for TargetShape {
     }
     fn scale_note(&self, s: Scale) -> String {
         let p = fig1::scale(s);
-        let (ze, zc) = (self.grid)(s);
+        let points = if self.on_critical_curves(s) {
+            format!(
+                "Fig. 1's critical curves ({} points: the largest ζe's over every ζc, the strongest ζc's over every \
+                 ζe; fig1-scale's larger arm)",
+                self.points(s).len()
+            )
+        } else {
+            let (ze, zc) = (self.grid)(s);
+            format!("{} × {} (ζe, ζc) grid", ze.len(), zc.len())
+        };
         format!(
-            "p0 = {}; {} cells, t_end = {}, {} × {} (ζe, ζc) grid, {} replicates per point — {}",
+            "p0 = {}; {} cells, t_end = {}, {points}, {} replicates per point — {}",
             self.p0,
             p.run.cells(),
             p.run.t_end,
-            ze.len(),
-            zc.len(),
             p.run.replicates,
             why(
                 s,
@@ -364,15 +419,13 @@ impl Experiment for TargetShape {
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         self.sweep(s, seeds).runs()
     }
-    /// s3's grid is its own, declared at every scale; s2's is Fig. 1's, which has no
-    /// larger points (s2 compares with them point by point).
+    /// s3's larger check is its whole grid; s2's the critical curves of Fig. 1's grid, which
+    /// it compares with fig1-scale's larger arm point by point.
     fn check(&self) -> Check {
-        if (self.grid)(Scale::Larger).0.is_empty() {
-            Check::None(
-                "its larger runs are not declared yet: it compares point by point with Fig. 1's grid, which has none",
-            )
-        } else {
+        if self.larger_on_critical_curves {
             Check::Declared
+        } else {
+            Check::Made
         }
     }
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
@@ -407,9 +460,15 @@ impl Experiment for TargetShape {
         panels(&out.join(format!("{}.svg", self.name)), &[row])
     }
     fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
-        // The snapshot's run: both activities on, at the figure's target shape.
+        // The snapshot's run: both activities on, at the figure's target shape; where the
+        // snapshot's point is not run (s2's critical curves), the first run with both on.
         let probe = self.sweep(s, None).run(self.shown, 0);
-        plan.iter().position(|p| p.config == probe).into_iter().collect()
+        let both_on = |p: &Planned| p.config.zeta_extensile != 0.0 && p.config.zeta_contractile != 0.0;
+        plan.iter()
+            .position(|p| p.config == probe)
+            .or_else(|| plan.iter().position(both_on))
+            .into_iter()
+            .collect()
     }
     fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
         Ok(Some(compared_si(&table.records(source)?)))
@@ -427,6 +486,7 @@ static S2: TargetShape = TargetShape {
     family: "s2",
     p0: 3.85,
     grid: fig1_grid,
+    larger_on_critical_curves: true,
     shown: fig1::SHOWCASE,
     threshold: None,
     judge: claims_2_and_3_hold_and_similar,
@@ -439,6 +499,7 @@ static S3: TargetShape = TargetShape {
     family: "s3",
     p0: 1.0,
     grid: s3_grid,
+    larger_on_critical_curves: false,
     shown: (0.6, -1.2),
     threshold: Some(THRESHOLD),
     judge: sorting_above_the_threshold_from,
@@ -477,14 +538,18 @@ pub(super) static CLAIM_TEXT_6: ClaimText = ClaimText {
     judged_by: &["s2"],
     reading: "\"Remains similar\" is read two ways, each part reported: claims 2 and 3 hold on s2's own grid \
               under their own rules; and, point by point, SI at t_end at p0 = 3.85 is within ±0.05 of Fig. 1's at \
-              the same (ζe, ζc) (Fig. 1's runs from fig1d's committed table; one part per ζe curve: PASS when every \
-              point's 95 % interval of the difference lies within ±0.05, FAIL when some difference is shown beyond \
+              the same (ζe, ζc) (Fig. 1's runs from fig1d's committed table; at the larger check, whose 1024-cell \
+              runs are Fig. 1's critical curves — the ζe = 0.8 curve over every ζc and the ζc = −0.8 curve over \
+              every ζe — from the scale study's runs of those points in 1024 cells, fig1-scale's larger arm, with \
+              claim 2 judged on the one whole ζe curve there; one part per ζe curve: PASS when every point's 95 % interval of the difference lies within ±0.05, FAIL when some difference is shown beyond \
               it, Bonferroni over the curve's points, UNDECIDED otherwise). ±0.05 is the tolerance the project \
               reads SI's \"approximately the same\" with (claim 12): a tenth of the way from a random mix to full \
               separation, twice one run's seed-to-seed spread; fixed before the comparison was judged.",
-    scale_checks: "Within its runs only: read as if they had ended at 2×10⁴, every part's verdict is the same \
-                   (Kendall τ of the 25 active points' means 0.83; docs/SCALES.md, \"A stiffer target shape\"). No larger \
-                   or longer runs of its own yet.",
+    scale_checks: "Within its runs: read as if they had ended at 2×10⁴, every part's verdict is the same \
+                   (Kendall τ of the 25 active points' means 0.83; docs/SCALES.md, \"A stiffer target shape\"). The \
+                   larger check, declared and not made yet, runs Fig. 1's critical curves in 1024 cells at p0 = \
+                   3.85 (3 replicates) and compares them with the scale study's 1024-cell runs of the same points at \
+                   p0 = 3.95. No longer runs.",
     deviations: "None beyond the scale; the SI the caption prints (0.90) is in the table of the paper's numbers.",
 };
 
@@ -519,7 +584,140 @@ pub(super) static CLAIM_TEXT_7: ClaimText = ClaimText {
               threshold, and on every ζc < 0 curve).",
     scale_checks: "Within its runs only: read as if they had ended at 2×10⁴ or 2.5×10⁴, every part's verdict is \
                    the same (docs/SCALES.md, \"A solid target shape\"). At ζe = 0.4 the mixture jams by t ≈ 10⁴, and \
-                   halving Δt does not change that. No larger runs of its own yet.",
+                   halving Δt does not change that. The larger check runs the whole grid in 1024 cells (3 \
+                   replicates).",
     deviations: "The grid is this project's (ζe to 1.0, ζc to −1.2, as the caption's snapshot point 0.6 / −1.2 \
                  needs); it steps from ζe = 0.2 to 0.4, so it brackets the onset only to 0.2.",
 };
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(family: &str, (ze, zc): (f64, f64), replicate: usize, n_cells: usize, si_end: f64) -> MixtureRow {
+        MixtureRow {
+            family: family.into(),
+            zeta_extensile: ze,
+            zeta_contractile: zc,
+            replicate,
+            seed: replicate as u64,
+            n_cells,
+            t_end: 3e4,
+            si_start: 0.5,
+            si_end,
+            si_end_within_std: 0.0,
+            final_state_sha256: String::new(),
+        }
+    }
+
+    /// The (ζe, ζc) points of Fig. 1's grid on its largest ζe's or strongest ζc's curve.
+    fn on_critical_curves() -> Vec<(f64, f64)> {
+        let (ze, zc) = fig1_grid(Scale::Reduced);
+        let (top_e, top_c) = (ze[ze.len() - 1], zc[zc.len() - 1]);
+        MixtureSweep::grid(ze, zc)
+            .into_iter()
+            .filter(|&(e, c)| e == top_e || c == top_c)
+            .collect()
+    }
+
+    /// s2's larger check: the points of fig1-scale's larger arm, the paper's tissue at
+    /// the reduced t_end and p0 = 3.85, three replicates with seeds of s2's own.
+    #[test]
+    fn s2s_larger_check_runs_fig1_scales_critical_curves_with_seeds_of_its_own() {
+        let plan = S2.runs(Scale::Larger, None);
+        let mut points: Vec<(f64, f64)> = plan
+            .iter()
+            .map(|p| (p.config.zeta_extensile, p.config.zeta_contractile))
+            .collect();
+        points.dedup();
+        let mut expected = on_critical_curves();
+        assert_eq!(expected.len(), 10);
+        let key = |a: &(f64, f64), b: &(f64, f64)| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1));
+        points.sort_by(key);
+        expected.sort_by(key);
+        assert_eq!(points, expected);
+        assert_eq!(plan.len(), 30);
+        for p in &plan {
+            assert_eq!((p.config.lattice, p.config.t_end, p.config.p0), ([32, 32], 3e4, 3.85));
+        }
+        assert_eq!(
+            fig1_scale::larger_setup(),
+            (plan[0].config.n_cells(), plan[0].config.t_end)
+        );
+        let fig1_scale_seeds: Vec<u64> = fig1_scale::ScaleStudy
+            .runs(Scale::Reduced, None)
+            .iter()
+            .map(|p| p.config.seed)
+            .collect();
+        assert!(plan.iter().all(|p| !fig1_scale_seeds.contains(&p.config.seed)));
+        // The reduced plan is still the whole grid.
+        assert_eq!(S2.runs(Scale::Reduced, None).len(), 150);
+    }
+
+    /// At the larger check, s2 is compared with the scale study's larger rows (in the
+    /// record that holds checks/), claim 2 is judged on the one whole ζe curve, and
+    /// claim 3 on the strongest ζc's.
+    #[test]
+    fn s2_at_the_larger_check_is_judged_against_fig1_scales_larger_arm() {
+        let record = tempfile::tempdir().unwrap();
+        let checks = record.path().join("checks");
+        std::fs::create_dir(&checks).unwrap();
+        let source = checks.join("s2.csv");
+        // SI rising with |ζc| and peaking at an interior ζe; the replicates spread by ±0.01.
+        // Unsorted (SI(0) = 0.5) without extensile activity.
+        let si = |(ze, zc): (f64, f64), r: usize| {
+            let noise = 0.01 * (r as f64 - 1.0);
+            if ze == 0.0 {
+                0.5 + noise
+            } else {
+                0.55 + 0.2 * zc.abs() + 0.4 * ze * (1.0 - ze) + noise
+            }
+        };
+        let rows_of = |family: &str, n_cells: usize, shift: f64| -> Vec<MixtureRow> {
+            on_critical_curves()
+                .into_iter()
+                .flat_map(|p| (0..3).map(move |r| (p, r)))
+                .map(|(p, r)| row(family, p, r, n_cells, si(p, r) + if p.0 == 0.8 { shift } else { 0.0 }))
+                .collect()
+        };
+        let s2 = rows_of("s2", 1024, 0.0);
+
+        let judged = |rows: &[MixtureRow]| claims_2_and_3_hold_and_similar(rows, &source).unwrap();
+        let part = |c: &Claim, scope: &str| {
+            c.parts
+                .iter()
+                .find(|p| p.scope == scope)
+                .unwrap_or_else(|| panic!("no part {scope}: {:?}", c.parts))
+                .clone()
+        };
+        // Without fig1-scale's table, the comparison is undecided and says what to make.
+        let c = judged(&s2);
+        let missing = part(&c, "similar to Fig. 1, ζe = 0.8");
+        assert_eq!(missing.verdict, Verdict::Undecided);
+        assert!(missing.numbers.contains("figure fig1-scale"), "{}", missing.numbers);
+
+        // fig1-scale's table: its reduced rows (256 cells, far from s2's) and its larger arm.
+        let mut fig1 = rows_of("fig1", 256, 0.3);
+        fig1.extend(rows_of("fig1-scale", 1024, 0.0));
+        std::fs::write(record.path().join("fig1-scale.csv"), Table::of(&fig1).to_csv()).unwrap();
+        let c = judged(&s2);
+        for ze in [0.0, 0.05, 0.1, 0.2, 0.4, 0.8] {
+            assert_eq!(
+                part(&c, &format!("similar to Fig. 1, ζe = {ze}")).verdict,
+                Verdict::Pass
+            );
+        }
+        assert_eq!(part(&c, "claim 2, ζe = 0.8").verdict, Verdict::Pass);
+        assert!(c.parts.iter().all(|p| !p.scope.starts_with("claim 2, ζe = 0.1")));
+        assert_eq!(part(&c, "claim 3, ζe = 0, ζc = -0.8").verdict, Verdict::Pass);
+        assert!(c
+            .parts
+            .iter()
+            .any(|p| p.scope.starts_with("claim 3, ") && p.scope.contains("-0.8")));
+
+        // s2's ζe = 0.8 curve 0.2 below Fig. 1's: that curve is not similar, the others are.
+        let c = judged(&rows_of("s2", 1024, -0.2));
+        assert_eq!(part(&c, "similar to Fig. 1, ζe = 0.8").verdict, Verdict::Fail);
+        assert_eq!(part(&c, "similar to Fig. 1, ζe = 0.1").verdict, Verdict::Pass);
+    }
+}
