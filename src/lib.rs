@@ -21,7 +21,7 @@ mod tissue;
 pub use error::{Error, Result};
 pub use experiments::{
     find as find_experiment, make_figures, registry, rejudge_committed, verdict_lines, verdict_snapshot,
-    verify_committed, Claim, ClaimPart, ClaimsFile, Experiment, FigureOptions, Resimulate, RunRef, Scale, Table,
+    verify_committed, Check, Claim, ClaimPart, ClaimsFile, Experiment, FigureOptions, Resimulate, RunRef, Scale, Table,
     Verdict,
 };
 pub use forces::elastic::Elastic;

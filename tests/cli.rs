@@ -440,6 +440,52 @@ fn rejudge_redraw_draws_a_plot_again_from_the_runs_it_shows() {
     );
 }
 
+/// `status` follows a check that is declared and not made yet (read-only: `figure` still
+/// refuses it): its declared runs, all missing from an empty cache.
+#[test]
+fn status_follows_a_declared_check() {
+    use cellsort::{registry, Check, Scale};
+    let declared = registry().into_iter().find(|e| matches!(e.check(), Check::Declared));
+    let Some(e) = declared else {
+        return; // every check is made: nothing declared to follow
+    };
+    let scratch_dir = scratch("status-declared");
+    let cache = scratch_dir.path().join("cache");
+    std::fs::create_dir(&cache).unwrap();
+    let o = cellsort(&[
+        "status",
+        e.name(),
+        "--scale",
+        "larger",
+        "--cache",
+        cache.to_str().unwrap(),
+    ]);
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let runs = e.runs(Scale::Larger, None).len();
+    assert!(!e.runs(Scale::Larger, None).is_empty());
+    assert!(
+        out.contains(&format!("{} at scale larger (its check: declared, not made)", e.name())),
+        "{out}"
+    );
+    assert!(out.contains("0 finished"), "{out}");
+    assert!(out.contains(" missing"), "{out} ({runs} runs declared)");
+    let o = cellsort(&[
+        "figure",
+        e.name(),
+        "--scale",
+        "larger",
+        "--cache",
+        cache.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "figure refuses a declared check: {}",
+        stderr(&o)
+    );
+}
+
 /// `figure --dry-run` says what a figure would compute and runs nothing: from an empty
 /// cache all of it, after the figure none.
 #[test]

@@ -176,7 +176,8 @@ enum Command {
         index: usize,
     },
     /// How an experiment's runs stand in a cache: finished, running (with their
-    /// progress), interrupted and missing.
+    /// progress), interrupted and missing (at larger, also a check declared and not
+    /// made yet).
     Status {
         #[command(flatten)]
         plan: PlanArgs,
@@ -239,6 +240,33 @@ struct PlanArgs {
 }
 
 impl PlanArgs {
+    /// For `status`, which only reads: as [`PlanArgs::resolve`], but one experiment whose
+    /// check is declared and not made counts at `larger` with the runs it declares, so the
+    /// progress of a check being made can be followed. Whether it was such a one, the
+    /// runs, and the cache.
+    fn resolve_declared(&self, scale: Scale) -> Result<(bool, Vec<RunConfig>, PathBuf)> {
+        if self.name != "all" && scale == Scale::Larger {
+            let e = experiments::find(&self.name)?;
+            if matches!(e.check(), experiments::Check::Declared) {
+                if self.seeds == Some(0) {
+                    return Err(Error::invalid("--seeds", "must be at least 1"));
+                }
+                let mut seen = std::collections::HashSet::new();
+                let runs = (e.runs(scale, self.seeds).into_iter())
+                    .map(|p| p.config)
+                    .filter(|c| seen.insert(crate::jobs::run_key(c)))
+                    .collect();
+                return Ok((
+                    true,
+                    runs,
+                    self.cache.clone().unwrap_or_else(crate::jobs::default_cache_dir),
+                ));
+            }
+        }
+        let (_, runs, cache) = self.resolve(scale)?;
+        Ok((false, runs, cache))
+    }
+
     /// The experiments' names, their distinct runs at `scale` and the cache.
     fn resolve(&self, scale: Scale) -> Result<(Vec<String>, Vec<RunConfig>, PathBuf)> {
         let chosen = chosen(&self.name, scale)?;
@@ -546,7 +574,7 @@ fn dispatch(cli: Cli) -> Result<()> {
         }
         Command::RunOne { manifest, index } => slurm::run_one(&manifest, index).map(|_| ()),
         Command::Status { plan, scale } => {
-            let (_, runs, cache) = plan.resolve(scale)?;
+            let (declared, runs, cache) = plan.resolve_declared(scale)?;
             if !cache.is_dir() {
                 let said = if plan.cache.is_some() {
                     "--cache"
@@ -561,9 +589,14 @@ fn dispatch(cli: Cli) -> Result<()> {
                 });
             }
             let standing = slurm::Standing::of(&cache, &runs);
+            let declared = if declared {
+                " (its check: declared, not made)"
+            } else {
+                ""
+            };
             print!(
                 "{}",
-                standing.report(&format!("{} at scale {}", plan.name, scale.name()), &cache)
+                standing.report(&format!("{} at scale {}{declared}", plan.name, scale.name()), &cache)
             );
             Ok(())
         }
