@@ -251,16 +251,8 @@ impl PlanArgs {
                 if self.seeds == Some(0) {
                     return Err(Error::invalid("--seeds", "must be at least 1"));
                 }
-                let mut seen = std::collections::HashSet::new();
-                let runs = (e.runs(scale, self.seeds).into_iter())
-                    .map(|p| p.config)
-                    .filter(|c| seen.insert(crate::jobs::run_key(c)))
-                    .collect();
-                return Ok((
-                    true,
-                    runs,
-                    self.cache.clone().unwrap_or_else(crate::jobs::default_cache_dir),
-                ));
+                let runs = experiments::distinct_configs(e.runs(scale, self.seeds));
+                return Ok((true, runs, self.cache_dir()));
             }
         }
         let (_, runs, cache) = self.resolve(scale)?;
@@ -275,11 +267,11 @@ impl PlanArgs {
         }
         let names = chosen.iter().map(|e| e.name().to_string()).collect();
         let runs = experiments::distinct_runs(&chosen, scale, self.seeds);
-        Ok((
-            names,
-            runs,
-            self.cache.clone().unwrap_or_else(crate::jobs::default_cache_dir),
-        ))
+        Ok((names, runs, self.cache_dir()))
+    }
+
+    fn cache_dir(&self) -> PathBuf {
+        self.cache.clone().unwrap_or_else(crate::jobs::default_cache_dir)
     }
 }
 

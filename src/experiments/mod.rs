@@ -288,10 +288,13 @@ pub struct FigureOptions {
 /// The distinct runs (by cache key) the experiments need, in the order they first
 /// appear.
 pub fn distinct_runs(experiments: &[&dyn Experiment], scale: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+    distinct_configs(experiments.iter().flat_map(|e| e.plan(scale, seeds)))
+}
+
+/// The distinct runs (by cache key) of planned runs, in the order they first appear.
+pub fn distinct_configs(plan: impl IntoIterator<Item = Planned>) -> Vec<RunConfig> {
     let mut seen = std::collections::HashSet::new();
-    experiments
-        .iter()
-        .flat_map(|e| e.plan(scale, seeds))
+    plan.into_iter()
         .map(|p| p.config)
         .filter(|c| seen.insert(crate::jobs::run_key(c)))
         .collect()

@@ -88,6 +88,8 @@ pub(super) struct TargetShape {
     /// (`fig1::critical_points`: the scale study's larger arm, which s2 is compared with),
     /// not the whole grid.
     larger_on_critical_curves: bool,
+    /// Whether its larger check is made.
+    check: Check,
     /// The snapshot's point (replicate 0 at t_end).
     shown: (f64, f64),
     /// A dashed line on the ζe axis.
@@ -181,24 +183,14 @@ fn fig1_beside(source: &Path, rows: &[MixtureRow]) -> Result<std::result::Result
         )));
     }
     let mut fig1: Vec<MixtureRow> = Table::read(&path)?.records(&path)?;
-    if made_by == FIG1_LARGER {
-        fig1.retain(|r| setup(r) == ours);
-    }
-    match fig1.first() {
-        Some(a) if setup(a) == ours => Ok(Ok(fig1)),
-        Some(a) => Ok(Err(format!(
-            "undecided: {} has {} cells to t = {}, s2 {} to {}",
+    fig1.retain(|r| setup(r) == ours);
+    match fig1.is_empty() {
+        false => Ok(Ok(fig1)),
+        true => Ok(Err(format!(
+            "undecided: {} has no rows of s2's {} cells to t = {}",
             path.display(),
-            a.n_cells,
-            a.t_end,
             ours.0,
             ours.1
-        ))),
-        None => Ok(Err(format!(
-            "undecided: no rows of {} cells to t = {} to compare in {}",
-            ours.0,
-            ours.1,
-            path.display()
         ))),
     }
 }
@@ -422,11 +414,7 @@ impl Experiment for TargetShape {
     /// s3's larger check is its whole grid; s2's the critical curves of Fig. 1's grid, which
     /// it compares with fig1-scale's larger arm point by point.
     fn check(&self) -> Check {
-        if self.larger_on_critical_curves {
-            Check::Declared
-        } else {
-            Check::Made
-        }
+        self.check
     }
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         Ok(mixture_rows(self.family, plan, index, run))
@@ -487,6 +475,7 @@ static S2: TargetShape = TargetShape {
     p0: 3.85,
     grid: fig1_grid,
     larger_on_critical_curves: true,
+    check: Check::Declared,
     shown: fig1::SHOWCASE,
     threshold: None,
     judge: claims_2_and_3_hold_and_similar,
@@ -500,6 +489,7 @@ static S3: TargetShape = TargetShape {
     p0: 1.0,
     grid: s3_grid,
     larger_on_critical_curves: false,
+    check: Check::Made,
     shown: (0.6, -1.2),
     threshold: Some(THRESHOLD),
     judge: sorting_above_the_threshold_from,
@@ -541,8 +531,9 @@ pub(super) static CLAIM_TEXT_6: ClaimText = ClaimText {
               the same (ζe, ζc) (Fig. 1's runs from fig1d's committed table; at the larger check, whose 1024-cell \
               runs are Fig. 1's critical curves — the ζe = 0.8 curve over every ζc and the ζc = −0.8 curve over \
               every ζe — from the scale study's runs of those points in 1024 cells, fig1-scale's larger arm, with \
-              claim 2 judged on the one whole ζe curve there; one part per ζe curve: PASS when every point's 95 % interval of the difference lies within ±0.05, FAIL when some difference is shown beyond \
-              it, Bonferroni over the curve's points, UNDECIDED otherwise). ±0.05 is the tolerance the project \
+              claim 2 judged on the one whole ζe curve there; one part per ζe curve: PASS when every point's 95 % \
+              interval of the difference lies within ±0.05, FAIL when some difference is shown beyond it, \
+              Bonferroni over the curve's points, UNDECIDED otherwise). ±0.05 is the tolerance the project \
               reads SI's \"approximately the same\" with (claim 12): a tenth of the way from a random mix to full \
               separation, twice one run's seed-to-seed spread; fixed before the comparison was judged.",
     scale_checks: "Within its runs: read as if they had ended at 2×10⁴, every part's verdict is the same \
@@ -710,10 +701,7 @@ mod tests {
         assert_eq!(part(&c, "claim 2, ζe = 0.8").verdict, Verdict::Pass);
         assert!(c.parts.iter().all(|p| !p.scope.starts_with("claim 2, ζe = 0.1")));
         assert_eq!(part(&c, "claim 3, ζe = 0, ζc = -0.8").verdict, Verdict::Pass);
-        assert!(c
-            .parts
-            .iter()
-            .any(|p| p.scope.starts_with("claim 3, ") && p.scope.contains("-0.8")));
+        part(&c, "claim 3, peak at ζc = -0.8");
 
         // s2's ζe = 0.8 curve 0.2 below Fig. 1's: that curve is not similar, the others are.
         let c = judged(&rows_of("s2", 1024, -0.2));
