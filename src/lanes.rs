@@ -494,6 +494,30 @@ pub mod portable {
     }
 }
 
+// The gathers of the AVX2 and AVX-512 lanes are scalar loads: on the AMD CPUs measured
+// they beat the hardware gathers (`_mm256_i32gather_pd`, `_mm512_i32gather_pd`), which
+// made the AVX-512 force pass twice as slow (ARCHITECTURE.md, "Where the time goes").
+
+/// One vertex's (x, y) as one 128-bit load (bounds-checked).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn vertex_pair(positions: &[Vec2], i: u32) -> std::arch::x86_64::__m128d {
+    let r: &Vec2 = &positions[i as usize];
+    // SAFETY: a Vec2 is two contiguous f64 (and SSE2 is part of x86_64).
+    unsafe { std::arch::x86_64::_mm_loadu_pd(r as *const Vec2 as *const f64) }
+}
+
+/// `values[index_i]` for eight indices.
+///
+/// # Safety
+/// Every index must be inside `values`.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn values_at(values: &[f64], index: [u32; 8]) -> [f64; 8] {
+    // SAFETY: the caller's guarantee.
+    std::array::from_fn(|lane| unsafe { *values.get_unchecked(index[lane] as usize) })
+}
+
 /// Eight f64 lanes in one AVX-512 register.
 ///
 /// SAFETY (for every `unsafe` block below that only does register arithmetic): the type
@@ -608,14 +632,24 @@ mod avx512 {
         }
         #[inline(always)]
         fn gather(positions: &[Vec2], index: __m256i) -> (Self, Self) {
-            let base = positions.as_ptr() as *const f64;
-            // SAFETY: every index names a vertex (the rings' invariant), and a Vec2 is
-            // two contiguous f64, so offsets 2i and 2i + 1 are inside `positions`.
+            let i = indices(index);
+            let v = |k: usize| super::vertex_pair(positions, i[k]);
+            // SAFETY: register arithmetic (see the module's note).
             unsafe {
-                let twice = _mm256_slli_epi32::<1>(index);
-                let x = _mm512_i32gather_pd::<8>(twice, base);
-                let y = _mm512_i32gather_pd::<8>(twice, base.add(1));
-                (F64x8(x), F64x8(y))
+                // (x, y) of vertices 0 2 4 6 and 1 3 5 7, a vertex per 128-bit lane: the
+                // lane-wise unpacks put x0 … x7 and y0 … y7 in order.
+                let even = _mm512_insertf64x4::<1>(
+                    _mm512_castpd256_pd512(_mm256_set_m128d(v(2), v(0))),
+                    _mm256_set_m128d(v(6), v(4)),
+                );
+                let odd = _mm512_insertf64x4::<1>(
+                    _mm512_castpd256_pd512(_mm256_set_m128d(v(3), v(1))),
+                    _mm256_set_m128d(v(7), v(5)),
+                );
+                (
+                    F64x8(_mm512_unpacklo_pd(even, odd)),
+                    F64x8(_mm512_unpackhi_pd(even, odd)),
+                )
             }
         }
         #[inline(always)]
@@ -627,14 +661,13 @@ mod avx512 {
         }
         #[inline(always)]
         fn pick(rows: &[Self; MAX_SIDES], index: __m256i) -> Self {
-            // SAFETY: the row is clamped below MAX_SIDES, so element 8 row + i lies
+            let i = indices(index);
+            let base = rows.as_ptr() as *const f64;
+            // SAFETY: the row is clamped below MAX_SIDES, so element 8 row + lane lies
             // inside the MAX_SIDES rows of eight f64.
-            unsafe {
-                let row = _mm256_min_epu32(index, _mm256_set1_epi32(MAX_SIDES as i32 - 1));
-                let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-                let at = _mm256_add_epi32(_mm256_slli_epi32::<3>(row), lane);
-                F64x8(_mm512_i32gather_pd::<8>(at, rows.as_ptr() as *const f64))
-            }
+            let v: [f64; 8] =
+                std::array::from_fn(|lane| unsafe { *base.add(8 * (i[lane] as usize).min(MAX_SIDES - 1) + lane) });
+            Self::load(&v)
         }
         #[inline(always)]
         fn load_index(values: &[u32]) -> __m256i {
@@ -645,7 +678,7 @@ mod avx512 {
         #[inline(always)]
         unsafe fn gather_values(values: &[f64], index: __m256i) -> Self {
             // SAFETY: the caller guarantees that every index is inside `values`.
-            F64x8(unsafe { _mm512_i32gather_pd::<8>(index, values.as_ptr()) })
+            Self::load(&unsafe { super::values_at(values, indices(index)) })
         }
         #[inline(always)]
         fn store_vec2(x: Self, y: Self, out: &mut [Vec2]) {
@@ -659,6 +692,15 @@ mod avx512 {
                 _mm512_storeu_pd(p.add(8), _mm512_permutex2var_pd(x.0, high, y.0));
             }
         }
+    }
+
+    /// The eight indices of a vector, for scalar loads.
+    #[inline(always)]
+    fn indices(index: __m256i) -> [u32; 8] {
+        let mut out = [0u32; 8];
+        // SAFETY: `out` is eight u32.
+        unsafe { _mm256_storeu_si256(out.as_mut_ptr() as *mut __m256i, index) };
+        out
     }
 }
 
@@ -808,8 +850,7 @@ mod avx2 {
         #[inline(always)]
         unsafe fn gather_values(values: &[f64], index: [u32; 8]) -> Self {
             // SAFETY: the caller guarantees that every index is inside `values`.
-            let v: [f64; 8] = std::array::from_fn(|i| unsafe { *values.get_unchecked(index[i] as usize) });
-            Self::load(&v)
+            Self::load(&unsafe { super::values_at(values, index) })
         }
         #[inline(always)]
         fn store_vec2(x: Self, y: Self, out: &mut [Vec2]) {
@@ -841,21 +882,14 @@ mod avx2 {
         }
     }
 
-    /// One vertex's (x, y) as one 128-bit load (bounds-checked).
-    #[inline(always)]
-    fn vertex(positions: &[Vec2], i: u32) -> __m128d {
-        let r: &Vec2 = &positions[i as usize];
-        // SAFETY: a Vec2 is two contiguous f64.
-        unsafe { _mm_loadu_pd(r as *const Vec2 as *const f64) }
-    }
-
     /// x and y of four vertices: their (x, y) pairs, 0 and 2, 1 and 3, side by side in
     /// two registers, unpacked.
     #[inline(always)]
     fn gather4(positions: &[Vec2], index: [u32; 4]) -> (__m256d, __m256d) {
         unsafe {
-            let even = _mm256_set_m128d(vertex(positions, index[2]), vertex(positions, index[0]));
-            let odd = _mm256_set_m128d(vertex(positions, index[3]), vertex(positions, index[1]));
+            let v = |k: usize| super::vertex_pair(positions, index[k]);
+            let even = _mm256_set_m128d(v(2), v(0));
+            let odd = _mm256_set_m128d(v(3), v(1));
             (_mm256_unpacklo_pd(even, odd), _mm256_unpackhi_pd(even, odd))
         }
     }
@@ -937,10 +971,33 @@ mod tests {
         unsafe { avx2_matches_portable() }
     }
 
+    /// The same for the AVX-512 lanes.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx512_lanes_give_the_portable_bits() {
+        if !crate::kernel::Kernel::Avx512.available() {
+            eprintln!("skipped: this CPU has no AVX-512");
+            return;
+        }
+        // SAFETY: the CPU has avx512f, avx512vl, avx2 and fma (checked above).
+        unsafe { avx512_matches_portable() }
+    }
+
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn avx2_matches_portable() {
-        use avx2::F64x8 as A;
+        matches_portable::<avx2::F64x8>()
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512vl,avx2,fma")]
+    fn avx512_matches_portable() {
+        matches_portable::<avx512::F64x8>()
+    }
+
+    /// Lanes `A` against the portable lanes, operation by operation.
+    #[inline(always)]
+    fn matches_portable<A: Lanes>() {
         use portable::F64x8 as P;
         let bits = |a: A| {
             let mut out = [0.0; 8];
@@ -977,7 +1034,10 @@ mod tests {
                     P::lt(p, p + p.abs() + P::splat(1.0)),
                 ),
             ] {
-                assert_eq!(A::ordered_bits(ours, from, to), P::ordered_bits(theirs, from, to));
+                assert_eq!(
+                    A::ordered_bits(ours, A::load_index(&from), A::load_index(&to)),
+                    P::ordered_bits(theirs, from, to)
+                );
             }
         }
         assert_eq!(a.max_lane().to_bits(), p.max_lane().to_bits());
@@ -985,7 +1045,10 @@ mod tests {
         // Gathers of vertices and values, and the interleaved store.
         let positions: Vec<Vec2> = (0..20).map(|i| Vec2::new(0.1 * i as f64, -0.3 * i as f64)).collect();
         let index = [19, 0, 7, 7, 3, 12, 1, 18];
-        let ((ax, ay), (px, py)) = (A::gather(&positions, index), P::gather(&positions, index));
+        let ((ax, ay), (px, py)) = (
+            A::gather(&positions, A::load_index(&index)),
+            P::gather(&positions, index),
+        );
         same(ax, px, "gather x");
         same(ay, py, "gather y");
         let (mut one, mut two) = (vec![Vec2::zeros(); 8], vec![Vec2::zeros(); 8]);
@@ -995,13 +1058,13 @@ mod tests {
         let values: Vec<f64> = (0..20).map(|i| i as f64 * 0.5).collect();
         // SAFETY: every index is below 20.
         same(
-            unsafe { A::gather_values(&values, index) },
+            unsafe { A::gather_values(&values, A::load_index(&index)) },
             unsafe { P::gather_values(&values, index) },
             "values",
         );
         let rows_a: [A; MAX_SIDES] = std::array::from_fn(|k| A::splat(k as f64) + a);
         let rows_p: [P; MAX_SIDES] = std::array::from_fn(|k| P::splat(k as f64) + p);
-        same(A::pick(&rows_a, index), P::pick(&rows_p, index), "pick");
+        same(A::pick(&rows_a, A::load_index(&index)), P::pick(&rows_p, index), "pick");
         // The move, with its scalar tail.
         let bbox = PeriodicBox { lx: 3.0, ly: 2.0 };
         let start: Vec<Vec2> = (0..11)
