@@ -17,7 +17,7 @@
 
 use crate::error::Result;
 use crate::kernel::Kernel;
-use crate::layout::{Cells, Vec2, MAX_SIDES};
+use crate::layout::{Cells, PeriodicBox, Vec2, MAX_SIDES};
 use std::ops::{Add, Div, Mul, Sub};
 
 /// Code written once for every lane type (the step; tests that hold one kernel to
@@ -298,12 +298,7 @@ unsafe impl Lanes for f64 {
 /// `L::WIDTH / 2` vertices at a time (x and y interleaved). Returns √2 times the
 /// largest displacement component, a bound on the largest displacement.
 #[inline(always)]
-pub fn euler_move<L: Lanes>(
-    positions: &mut [Vec2],
-    forces: &[Vec2],
-    dt: f64,
-    bbox: &crate::tissue::PeriodicBox,
-) -> f64 {
+pub fn euler_move<L: Lanes>(positions: &mut [Vec2], forces: &[Vec2], dt: f64, bbox: &PeriodicBox) -> f64 {
     assert_eq!(positions.len(), forces.len());
     // SAFETY: a Vec2 is two contiguous f64 (nalgebra's column storage), so a slice of n
     // Vec2 is a slice of 2n f64 with the same alignment.
@@ -912,7 +907,6 @@ mod avx2 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tissue::PeriodicBox;
 
     #[test]
     fn inv_sqrt_is_accurate_and_the_same_at_every_width() {

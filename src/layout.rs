@@ -5,6 +5,7 @@
 //! `Tissue::refresh_slots_from`); the kernels only read them.
 
 use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
 
 /// A 2D vector.
 pub type Vec2 = Vector2<f64>;
@@ -66,4 +67,54 @@ pub(crate) fn slot_buffer_len(n_cells: usize) -> usize {
 pub(crate) struct Cells<'a> {
     pub slots: &'a SlotBatch,
     pub lane: usize,
+}
+
+/// A periodic rectangular box [0, lx) × [0, ly) (a torus).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PeriodicBox {
+    /// Box width L_x.
+    pub lx: f64,
+    /// Box height L_y.
+    pub ly: f64,
+}
+
+impl PeriodicBox {
+    /// The minimum image of a difference vector. Valid for |d| < 1.5 L (always true for
+    /// differences of positions inside the box).
+    #[inline(always)]
+    pub fn minimum_image(&self, mut d: Vec2) -> Vec2 {
+        let (hx, hy) = (0.5 * self.lx, 0.5 * self.ly);
+        if d.x > hx {
+            d.x -= self.lx;
+        } else if d.x < -hx {
+            d.x += self.lx;
+        }
+        if d.y > hy {
+            d.y -= self.ly;
+        } else if d.y < -hy {
+            d.y += self.ly;
+        }
+        d
+    }
+
+    /// Brings a position that is at most one box length outside back into the box.
+    #[inline(always)]
+    pub fn wrap(&self, mut r: Vec2) -> Vec2 {
+        if r.x >= self.lx {
+            r.x -= self.lx;
+        } else if r.x < 0.0 {
+            r.x += self.lx;
+        }
+        if r.y >= self.ly {
+            r.y -= self.ly;
+        } else if r.y < 0.0 {
+            r.y += self.ly;
+        }
+        r
+    }
+
+    pub fn area(&self) -> f64 {
+        self.lx * self.ly
+    }
 }

@@ -61,7 +61,7 @@
 
 use super::curves::mean_and_error;
 use super::paper::{ClaimText, Quote};
-use super::scales::{PerScale, RunScale, LARGER_NOTE, LARGER_REPLICATES, NO_CLAIM};
+use super::scales::{why, PerScale, RunScale, LARGER_NOTE, LARGER_REPLICATES, NO_CLAIM};
 use super::snapshot::{cell_rows, tissue_of};
 use super::stats::{at_least, final_window, interior_maximum, non_decreasing, within, Point};
 use super::sweep::{compared_si, curve, distinct, mixture_rows, MixtureRow, MixtureSweep, FINAL_WINDOW};
@@ -202,14 +202,10 @@ pub(super) const SI_DECLINE_THAT_MATTERS: f64 = 0.01;
 pub(super) const WELL_ABOVE: f64 = 0.15;
 
 fn note(s: Scale) -> String {
-    let why = match s {
-        Scale::Full => "the paper's sizes and times",
-        Scale::Reduced => {
-            "1/4 the cells, 1/20 the time; the scale study fig1-scale shows the ranking of the points has settled by then"
-        }
-        Scale::Smoke => "plumbing only",
-        Scale::Larger => LARGER_NOTE,
-    };
+    let why = why(
+        s,
+        "1/4 the cells, 1/20 the time; the scale study fig1-scale shows the ranking of the points has settled by then",
+    );
     let p = scale(s);
     format!(
         "{} cells, t_end = {}, {} × {} (ζe, ζc) grid, {} replicates per point — {why}",

@@ -29,7 +29,7 @@
 
 use super::curves::{mean_and_error, mean_trace, traces_of, Trace};
 use super::paper::{ClaimText, Quote};
-use super::scales::{PerScale, RunScale, LARGER_NOTE};
+use super::scales::{why, PerScale, RunScale};
 use super::stats::{at_least, exceeds, least_squares_slope, mean, within, Point};
 use super::{Claim, ClaimPart, Experiment, Planned, Scale, Table};
 use crate::error::Result;
@@ -321,15 +321,11 @@ impl Experiment for Motility {
     }
     fn scale_note(&self, s: Scale) -> String {
         let p = scale(s);
-        let why = match s {
-            Scale::Full => "the paper's sizes and times",
-            Scale::Reduced => {
-                "Fig. 1's reduction: 1/4 the cells, 1/20 the time; claim 4's parts pass alike on runs twice as long \
-                 and on 1024-cell runs (module doc)"
-            }
-            Scale::Smoke => "plumbing only",
-            Scale::Larger => LARGER_NOTE,
-        };
+        let why = why(
+            s,
+            "Fig. 1's reduction: 1/4 the cells, 1/20 the time; claim 4's parts pass alike on runs twice as long \
+             and on 1024-cell runs (module doc)",
+        );
         format!(
             "{} cells, t_end = {}, MSD from t0 = {}, {} replicates of each of the pure extensile, pure contractile \
              and mixed tissues — {why}",

@@ -20,58 +20,8 @@ pub use topology::TopologyError;
 
 use crate::lanes::{F64x8, Lanes};
 pub(crate) use crate::layout::{slot_buffer_len, slot_index, Cells, SlotBatch, NO_CELL};
-pub use crate::layout::{Vec2, MAX_SIDES};
+pub use crate::layout::{PeriodicBox, Vec2, MAX_SIDES};
 use serde::{Deserialize, Serialize};
-
-/// A periodic rectangular box [0, lx) × [0, ly) (a torus).
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct PeriodicBox {
-    /// Box width L_x.
-    pub lx: f64,
-    /// Box height L_y.
-    pub ly: f64,
-}
-
-impl PeriodicBox {
-    /// The minimum image of a difference vector. Valid for |d| < 1.5 L (always true for
-    /// differences of positions inside the box).
-    #[inline(always)]
-    pub fn minimum_image(&self, mut d: Vec2) -> Vec2 {
-        let (hx, hy) = (0.5 * self.lx, 0.5 * self.ly);
-        if d.x > hx {
-            d.x -= self.lx;
-        } else if d.x < -hx {
-            d.x += self.lx;
-        }
-        if d.y > hy {
-            d.y -= self.ly;
-        } else if d.y < -hy {
-            d.y += self.ly;
-        }
-        d
-    }
-
-    /// Brings a position that is at most one box length outside back into the box.
-    #[inline(always)]
-    pub fn wrap(&self, mut r: Vec2) -> Vec2 {
-        if r.x >= self.lx {
-            r.x -= self.lx;
-        } else if r.x < 0.0 {
-            r.x += self.lx;
-        }
-        if r.y >= self.ly {
-            r.y -= self.ly;
-        } else if r.y < 0.0 {
-            r.y += self.ly;
-        }
-        r
-    }
-
-    pub fn area(&self) -> f64 {
-        self.lx * self.ly
-    }
-}
 
 /// A cell's vertices in counter-clockwise order, stored inline (no heap), two AVX-512
 /// registers wide so that a T1's edit is a pair of permutes. The force pass reads the
