@@ -151,11 +151,20 @@ fn alpha(k: u32) -> f64 {
     k as f64 / STEPS_PER_UNIT
 }
 
-/// One run: the snapshot run (row 0) or a step of a scan.
+/// What a run is for (the table's `role` column: `snapshot` or `scan`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum Role {
+    /// The figure's snapshot run (row 0).
+    Snapshot,
+    /// A step of a scan.
+    Scan,
+}
+
+/// One run: the snapshot run or a step of a scan.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 struct PairRow {
-    /// `snapshot` or `scan`.
-    role: String,
+    role: Role,
     zeta_contractile: f64,
     polar_alpha: f64,
     replicate: usize,
@@ -188,7 +197,7 @@ fn scans(rows: &[PairRow]) -> Vec<Scan> {
     for &zc in ZETA_C {
         let steps: Vec<&PairRow> = rows
             .iter()
-            .filter(|r| r.role == "scan" && r.zeta_contractile == zc)
+            .filter(|r| r.role == Role::Scan && r.zeta_contractile == zc)
             .collect();
         let mut replicates: Vec<usize> = steps.iter().map(|r| r.replicate).collect();
         replicates.sort_unstable();
@@ -383,7 +392,7 @@ impl Experiment for PairApart {
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
         Ok(Table::of(&[PairRow {
-            role: if index == 0 { "snapshot" } else { "scan" }.into(),
+            role: if index == 0 { Role::Snapshot } else { Role::Scan },
             zeta_contractile: c.zeta_contractile,
             polar_alpha: c.polar_alpha,
             replicate: plan[index].replicate,
