@@ -952,29 +952,26 @@ mod tests {
         assert!((a - std::f64::consts::SQRT_2 * 0.4).abs() < 1e-12);
     }
 
-    /// The AVX2 lanes against the portable ones, operation by operation, bit for bit
-    /// (the whole step is checked under every kernel by the determinism guard's test).
+    /// The AVX2 and AVX-512 lanes (those this CPU has) against the portable ones,
+    /// operation by operation, bit for bit (the whole step is checked under every kernel
+    /// by the determinism guard's test).
     #[cfg(target_arch = "x86_64")]
     #[test]
-    fn the_avx2_lanes_give_the_portable_bits() {
-        if !crate::kernel::Kernel::Avx2.available() {
-            eprintln!("skipped: this CPU has no AVX2 and FMA");
-            return;
+    fn the_avx2_and_avx512_lanes_give_the_portable_bits() {
+        use crate::kernel::Kernel;
+        for kernel in [Kernel::Avx2, Kernel::Avx512] {
+            if !kernel.available() {
+                eprintln!("{kernel} skipped: this CPU lacks its instructions");
+                continue;
+            }
+            // SAFETY: the CPU has the kernel's instructions (checked above).
+            unsafe {
+                match kernel {
+                    Kernel::Avx2 => avx2_matches_portable(),
+                    _ => avx512_matches_portable(),
+                }
+            }
         }
-        // SAFETY: the CPU has avx2 and fma (checked above).
-        unsafe { avx2_matches_portable() }
-    }
-
-    /// The same for the AVX-512 lanes.
-    #[cfg(target_arch = "x86_64")]
-    #[test]
-    fn the_avx512_lanes_give_the_portable_bits() {
-        if !crate::kernel::Kernel::Avx512.available() {
-            eprintln!("skipped: this CPU has no AVX-512");
-            return;
-        }
-        // SAFETY: the CPU has avx512f, avx512vl, avx2 and fma (checked above).
-        unsafe { avx512_matches_portable() }
     }
 
     #[cfg(target_arch = "x86_64")]
