@@ -258,6 +258,20 @@ fn committed_checks_verify_to_their_prefixes_and_their_verdicts_are_the_snapshot
     });
 }
 
+/// The paper's own runs at the paper's scale (`figures/full/`, made by `figure paper-runs
+/// --scale full --local`): their plan and rows are the current code's, and the Fig. 1(b)
+/// run is re-simulated to its recorded prefix (a fiftieth of the run, about 1.2×10⁹
+/// cell-steps; the whole run, `cellsort verify paper-runs --scale full`, takes most of an
+/// hour on one core).
+#[test]
+fn the_committed_paper_runs_verify_to_their_prefix() {
+    let full = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures/full");
+    let paper_runs: Vec<&dyn Experiment> = registry().into_iter().filter(|e| e.name() == "paper-runs").collect();
+    let (files, rerun) = verify_committed(&paper_runs, Scale::Full, &full, 2, false, Resimulate::Prefixes)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((files.len(), rerun), (1, 1));
+}
+
 /// Movie S1 is fig1a/b's run with snapshots: its committed run must end in fig1b's
 /// committed final state, and its last frame must be that state.
 #[test]
