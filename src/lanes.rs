@@ -522,12 +522,14 @@ unsafe fn values_at(values: &[f64], index: [u32; 8]) -> [f64; 8] {
 /// intrinsics' target features are present.
 #[cfg(target_arch = "x86_64")]
 mod avx512 {
-    use super::Lanes;
+    use super::{values_at, vertex_pair, Lanes};
     use crate::layout::{Cells, Vec2, MAX_SIDES};
     use std::arch::x86_64::*;
     use std::ops::{Add, Div, Mul, Sub};
 
+    /// `repr(transparent)`: an array of them is an array of f64, which `pick` reads.
     #[derive(Debug, Clone, Copy)]
+    #[repr(transparent)]
     pub struct F64x8(__m512d);
 
     macro_rules! op {
@@ -627,19 +629,18 @@ mod avx512 {
         }
         #[inline(always)]
         fn gather(positions: &[Vec2], index: __m256i) -> (Self, Self) {
-            let i = indices(index);
-            let v = |k: usize| super::vertex_pair(positions, i[k]);
+            let [p0, p1, p2, p3, p4, p5, p6, p7] = indices(index).map(|k| vertex_pair(positions, k));
             // SAFETY: register arithmetic (see the module's note).
             unsafe {
                 // (x, y) of vertices 0 2 4 6 and 1 3 5 7, a vertex per 128-bit lane: the
                 // lane-wise unpacks put x0 … x7 and y0 … y7 in order.
                 let even = _mm512_insertf64x4::<1>(
-                    _mm512_castpd256_pd512(_mm256_set_m128d(v(2), v(0))),
-                    _mm256_set_m128d(v(6), v(4)),
+                    _mm512_castpd256_pd512(_mm256_set_m128d(p2, p0)),
+                    _mm256_set_m128d(p6, p4),
                 );
                 let odd = _mm512_insertf64x4::<1>(
-                    _mm512_castpd256_pd512(_mm256_set_m128d(v(3), v(1))),
-                    _mm256_set_m128d(v(7), v(5)),
+                    _mm512_castpd256_pd512(_mm256_set_m128d(p3, p1)),
+                    _mm256_set_m128d(p7, p5),
                 );
                 (
                     F64x8(_mm512_unpacklo_pd(even, odd)),
@@ -673,7 +674,7 @@ mod avx512 {
         #[inline(always)]
         unsafe fn gather_values(values: &[f64], index: __m256i) -> Self {
             // SAFETY: the caller guarantees that every index is inside `values`.
-            Self::load(&unsafe { super::values_at(values, indices(index)) })
+            Self::load(&unsafe { values_at(values, indices(index)) })
         }
         #[inline(always)]
         fn store_vec2(x: Self, y: Self, out: &mut [Vec2]) {
@@ -710,7 +711,7 @@ mod avx512 {
 /// features are present.
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::Lanes;
+    use super::{values_at, vertex_pair, Lanes};
     use crate::layout::{Cells, Vec2, MAX_SIDES};
     use std::arch::x86_64::*;
     use std::ops::{Add, Div, Mul, Sub};
@@ -845,7 +846,7 @@ mod avx2 {
         #[inline(always)]
         unsafe fn gather_values(values: &[f64], index: [u32; 8]) -> Self {
             // SAFETY: the caller guarantees that every index is inside `values`.
-            Self::load(&unsafe { super::values_at(values, index) })
+            Self::load(&unsafe { values_at(values, index) })
         }
         #[inline(always)]
         fn store_vec2(x: Self, y: Self, out: &mut [Vec2]) {
@@ -882,9 +883,8 @@ mod avx2 {
     #[inline(always)]
     fn gather4(positions: &[Vec2], index: [u32; 4]) -> (__m256d, __m256d) {
         unsafe {
-            let v = |k: usize| super::vertex_pair(positions, index[k]);
-            let even = _mm256_set_m128d(v(2), v(0));
-            let odd = _mm256_set_m128d(v(3), v(1));
+            let even = _mm256_set_m128d(vertex_pair(positions, index[2]), vertex_pair(positions, index[0]));
+            let odd = _mm256_set_m128d(vertex_pair(positions, index[3]), vertex_pair(positions, index[1]));
             (_mm256_unpacklo_pd(even, odd), _mm256_unpackhi_pd(even, odd))
         }
     }

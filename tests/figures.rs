@@ -3,7 +3,10 @@
 //! committed reduced-scale figures: their claims judged from their tables (snapshot in
 //! `expected/claims-reduced.snap`) and a sample of their runs re-simulated bit for bit.
 
-use cellsort::{make_figures, registry, verdict_lines, verify_committed, Experiment, FigureOptions, Resimulate, Scale};
+use cellsort::{
+    find_experiment, make_figures, registry, verdict_lines, verify_committed, Experiment, FigureOptions, Resimulate,
+    Scale,
+};
 use std::path::Path;
 
 /// A scratch directory of its own, removed when dropped.
@@ -266,8 +269,8 @@ fn committed_checks_verify_to_their_prefixes_and_their_verdicts_are_the_snapshot
 #[test]
 fn the_committed_paper_runs_verify_to_their_prefix() {
     let full = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures/full");
-    let paper_runs: Vec<&dyn Experiment> = registry().into_iter().filter(|e| e.name() == "paper-runs").collect();
-    let (files, rerun) = verify_committed(&paper_runs, Scale::Full, &full, 2, false, Resimulate::Prefixes)
+    let paper_runs = find_experiment("paper-runs").unwrap();
+    let (files, rerun) = verify_committed(&[paper_runs], Scale::Full, &full, 2, false, Resimulate::Prefixes)
         .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!((files.len(), rerun), (1, 1));
 }

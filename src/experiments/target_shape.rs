@@ -35,9 +35,10 @@
 //! point (the paper: 1024 cells, 6×10⁵). Fig. 1's scale study (`fig1_scale`) measures at
 //! p0 = 3.95 that the grid's ranking has settled by then. For s2 the measured check is
 //! within its runs (a copy of this module reading each run as if it had ended at
-//! 2×10⁴): every part claims 2 and 3 gave it is the same at 2×10⁴ as at 3×10⁴, and τ of the
+//! 2×10⁴): every part of claims 2 and 3 keeps its verdict at 2×10⁴, and Kendall τ of the
 //! 25 active points' means between the two is 0.83; no longer runs of its own. Its larger
-//! check is Fig. 1's critical curves (`fig1::critical_points`) in 1024 cells, claim 2 judged on the whole ζe curve among them, each point compared with
+//! check is Fig. 1's critical curves (`fig1::critical_points`) in 1024 cells, claim 2
+//! judged on the whole ζe curve among them, each point compared with
 //! fig1-scale's larger arm (docs/SCALES.md: "A stiffer target shape"). For s3 the same
 //! check, at 2×10⁴ and 2.5×10⁴: every part's verdict is the same as at 3×10⁴, and
 //! Kendall τ of the 30 active points' means is 0.96 and 0.97. At ζe = 0.4, the curve
