@@ -11,8 +11,8 @@ use rand_pcg::Pcg64;
 fn mixture(nx: usize, ny: usize, zeta_e: f64, zeta_c: f64, seed: u64) -> Simulation {
     let config = RunConfig {
         lattice: [nx, ny],
-        zeta_extensile: zeta_e,
-        zeta_contractile: zeta_c,
+        zeta_first: zeta_e,
+        zeta_second: zeta_c,
         seed,
         ..RunConfig::default()
     };

@@ -1,7 +1,8 @@
 //! Runs that start from a cluster of the second population in a bulk of the first
 //! (`initial = "cluster"`): the runs of Fig. 3 and of the supplement's cluster figures
-//! (s5, s9). The first population's ζ (`zeta_extensile`) is the bulk's, the second's
-//! (`zeta_contractile`) the cluster's, whatever their signs. This module holds the
+//! (s5, s9). The first population's ζ (`zeta_first`) is the bulk's, the second's
+//! (`zeta_second`) the cluster's, whatever their signs; the table keeps Fig. 1's column
+//! names for them (`zeta_extensile`, `zeta_contractile`). This module holds the
 //! per-sample record those experiments tabulate — the size of the largest connected
 //! cluster of the cluster's population — and what they read from it; it never steps a
 //! tissue.
@@ -17,9 +18,11 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ClusterRow {
     /// ζ of the bulk (the first population).
-    pub zeta_extensile: f64,
+    #[serde(rename = "zeta_extensile")]
+    pub zeta_bulk: f64,
     /// ζ of the cluster (the second population).
-    pub zeta_contractile: f64,
+    #[serde(rename = "zeta_contractile")]
+    pub zeta_cluster: f64,
     /// α of the cluster's cells.
     pub polar_alpha: f64,
     pub replicate: usize,
@@ -42,15 +45,15 @@ pub fn cluster_rows(plan: &[Planned], index: usize, run: &RunData) -> Table {
         .samples
         .iter()
         .map(|s| ClusterRow {
-            zeta_extensile: c.zeta_extensile,
-            zeta_contractile: c.zeta_contractile,
+            zeta_bulk: c.zeta_first,
+            zeta_cluster: c.zeta_second,
             polar_alpha: c.polar_alpha,
             replicate,
             seed: c.seed,
             n_cells: c.n_cells(),
             cluster_cells: c.cluster_cells,
             t: s.t,
-            largest_cluster: s.largest_cluster_contractile,
+            largest_cluster: s.largest_cluster_second,
             final_state_sha256: run.record.final_state_sha256.clone(),
         })
         .collect();
@@ -62,7 +65,7 @@ pub fn cluster_rows(plan: &[Planned], index: usize, run: &RunData) -> Table {
 pub fn traces(rows: &[ClusterRow], zeta_bulk: f64, zeta_cluster: f64) -> Vec<Trace> {
     traces_of(
         rows.iter()
-            .filter(|r| r.zeta_extensile == zeta_bulk && r.zeta_contractile == zeta_cluster),
+            .filter(|r| r.zeta_bulk == zeta_bulk && r.zeta_cluster == zeta_cluster),
         |r| r.replicate,
         |r| (r.t, r.largest_cluster as f64),
     )
@@ -86,8 +89,8 @@ pub fn compared_sizes(rows: &[ClusterRow]) -> super::Compared {
     // Each point once, in first-seen order (a plan may return to a point later).
     let mut points: Vec<(f64, f64)> = Vec::new();
     for r in rows {
-        if !points.contains(&(r.zeta_extensile, r.zeta_contractile)) {
-            points.push((r.zeta_extensile, r.zeta_contractile));
+        if !points.contains(&(r.zeta_bulk, r.zeta_cluster)) {
+            points.push((r.zeta_bulk, r.zeta_cluster));
         }
     }
     super::Compared::of(
@@ -123,8 +126,8 @@ mod tests {
 
     fn row(zc: f64, replicate: usize, t: f64, size: usize) -> ClusterRow {
         ClusterRow {
-            zeta_extensile: 0.2,
-            zeta_contractile: zc,
+            zeta_bulk: 0.2,
+            zeta_cluster: zc,
             polar_alpha: 0.0,
             replicate,
             seed: replicate as u64,

@@ -35,8 +35,8 @@ fn identity_columns(planned: &Planned, run: &RunRef) -> [(&'static str, String);
     [
         ("replicate", planned.replicate.to_string()),
         ("seed", config.seed.to_string()),
-        ("zeta_extensile", Table::cell(config.zeta_extensile)),
-        ("zeta_contractile", Table::cell(config.zeta_contractile)),
+        ("zeta_extensile", Table::cell(config.zeta_first)),
+        ("zeta_contractile", Table::cell(config.zeta_second)),
         ("n_cells", config.n_cells().to_string()),
         ("final_state_sha256", run.final_state_sha256.clone()),
     ]
@@ -370,8 +370,8 @@ pub fn verify_committed(
         let stale = |path: &Path, message: String| mismatch(path, name, scale, message);
         let what = format!(
             "run {i} of {name} (ζe = {}, ζc = {}, seed {})",
-            run.config().zeta_extensile,
-            run.config().zeta_contractile,
+            run.config().zeta_first,
+            run.config().zeta_second,
             run.config().seed
         );
         if run.record.final_state_sha256 != c.file.runs[i].final_state_sha256 {

@@ -265,8 +265,8 @@ impl Experiment for Snapshot {
         let c = run.config();
         let title = format!(
             "ζe = {}, ζc = {}, t = {}, SI = {:.3}",
-            c.zeta_extensile,
-            c.zeta_contractile,
+            c.zeta_first,
+            c.zeta_second,
             state.time,
             segregation_index(&tissue)
         );
@@ -376,15 +376,15 @@ impl Experiment for SiTrace {
             .samples
             .iter()
             .map(|s| TraceRow {
-                zeta_extensile: c.zeta_extensile,
-                zeta_contractile: c.zeta_contractile,
+                zeta_extensile: c.zeta_first,
+                zeta_contractile: c.zeta_second,
                 replicate,
                 seed: c.seed,
                 t: s.t,
                 si: s.si,
                 n_cells: c.n_cells(),
-                largest_extensile: s.largest_cluster_extensile,
-                largest_contractile: s.largest_cluster_contractile,
+                largest_extensile: s.largest_cluster_first,
+                largest_contractile: s.largest_cluster_second,
             })
             .collect();
         Ok(Table::of(&rows))

@@ -112,8 +112,8 @@ pub(super) fn run(s: Scale, tissue: usize, replicate: usize) -> RunConfig {
     RunConfig {
         msd_t0: p.t_end / 2.0,
         initial,
-        zeta_extensile: ZETA_E,
-        zeta_contractile: ZETA_C,
+        zeta_first: ZETA_E,
+        zeta_second: ZETA_C,
         seed: p.seed(FAMILY, name, replicate),
         ..p.config()
     }
@@ -154,8 +154,8 @@ pub(super) fn msd_samples(run: &RunData) -> Vec<(&'static str, f64, f64)> {
             Initial::Extensile => out.push(("extensile", lag, s.msd)),
             Initial::Contractile => out.push(("contractile", lag, s.msd)),
             _ => {
-                out.push(("extensile", lag, s.msd_extensile));
-                out.push(("contractile", lag, s.msd_contractile));
+                out.push(("extensile", lag, s.msd_first));
+                out.push(("contractile", lag, s.msd_second));
             }
         }
     }
@@ -174,8 +174,8 @@ fn rows(plan: &[Planned], index: usize, run: &RunData) -> Table {
         replicate: plan[index].replicate,
         seed: c.seed,
         n_cells: c.n_cells(),
-        zeta_extensile: c.zeta_extensile,
-        zeta_contractile: c.zeta_contractile,
+        zeta_extensile: c.zeta_first,
+        zeta_contractile: c.zeta_second,
         t0: c.msd_t0,
         lag,
         msd,

@@ -116,7 +116,7 @@ fn curve_runs(s: Scale, seeds: Option<usize>, ze: f64) -> Vec<Planned> {
 /// The position of the run of `point`, replicate 0, in a plan.
 fn position(plan: &[Planned], (ze, zc): (f64, f64)) -> Vec<usize> {
     plan.iter()
-        .position(|p| p.config.zeta_extensile == ze && p.config.zeta_contractile == zc)
+        .position(|p| p.config.zeta_first == ze && p.config.zeta_second == zc)
         .into_iter()
         .collect()
 }
@@ -225,7 +225,7 @@ impl Experiment for Snapshots {
     }
     fn rows(&self, _: Scale, _: &[Planned], _: usize, run: &RunData) -> Result<Table> {
         let tissue = tissue_of(run, &run.final_state)?;
-        let cluster = largest_cluster_cells(&tissue, CellType::CONTRACTILE);
+        let cluster = largest_cluster_cells(&tissue, CellType::SECOND);
         Ok(cell_rows(&tissue, run.final_state.time, Some(&cluster)))
     }
     fn plot(&self, runs: &[RunData], _: &Table, out: &Path) -> Result<()> {
@@ -242,7 +242,7 @@ impl Experiment for Snapshots {
                     t,
                     &format!(
                         "ζe = {}, ζc = {}, t = {}",
-                        c.zeta_extensile, c.zeta_contractile, r.final_state.time
+                        c.zeta_first, c.zeta_second, r.final_state.time
                     ),
                 ))
             })
@@ -394,7 +394,7 @@ impl Experiment for Map {
     }
     fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<ClusterRow> = table.records(&out.join("fig3d.csv"))?;
-        let zes = distinct(&rows, |r| r.zeta_extensile);
+        let zes = distinct(&rows, |r| r.zeta_bulk);
         let strengths: Vec<f64> = ZETA_C.iter().map(|z| z.abs()).collect();
         let values: Vec<Vec<f64>> = zes
             .iter()
@@ -492,7 +492,7 @@ mod tests {
         // At the reduced scale the map reads the curves' t_end: its ζe = 0.2 and 0.4 rows
         // are the curves' replicate 0. The snapshots are the paper's 1024 cells, their own
         // runs, with the seeds of the same points' replicate 0.
-        for run in map.iter().filter(|r| [ZETA_E_B, ZETA_E_C].contains(&r.zeta_extensile)) {
+        for run in map.iter().filter(|r| [ZETA_E_B, ZETA_E_C].contains(&r.zeta_first)) {
             assert!(b.contains(run) || c.contains(run));
         }
         assert_eq!(a.len(), SNAPSHOTS.len());
@@ -501,7 +501,7 @@ mod tests {
             let twin = map
                 .iter()
                 .chain(&c)
-                .find(|r| (r.zeta_extensile, r.zeta_contractile) == (run.zeta_extensile, run.zeta_contractile));
+                .find(|r| (r.zeta_first, r.zeta_second) == (run.zeta_first, run.zeta_second));
             assert!(twin.is_some_and(|r| r.lattice == [16, 16] && r.t_end == run.t_end));
         }
         // Distinct seeds for distinct replicates.

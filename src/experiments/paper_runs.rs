@@ -144,7 +144,7 @@ impl Experiment for PaperRuns {
             .find(|p| (p.config)(s, plan[index].replicate) == *c)
             .map_or("?", |p| p.name);
         let (t, si): (Vec<f64>, Vec<f64>) = run.samples.iter().map(|x| (x.t, x.si)).unzip();
-        let kinds = [CellType::EXTENSILE, CellType::CONTRACTILE];
+        let kinds = [CellType::FIRST, CellType::SECOND];
         let [(area_first, area_first_sd), (area_second, area_second_sd)] = kinds.map(|k| area_stats(&tissue, k));
         let [largest_cluster_first, largest_cluster_second] = kinds.map(|k| {
             let all = tissue.cell_types().iter().filter(|&&t| t == k).count();
@@ -158,8 +158,8 @@ impl Experiment for PaperRuns {
             t_end: c.t_end,
             p0: c.p0,
             k_area: c.k_area,
-            zeta_extensile: c.zeta_extensile,
-            zeta_contractile: c.zeta_contractile,
+            zeta_extensile: c.zeta_first,
+            zeta_contractile: c.zeta_second,
             area_first,
             area_first_sd,
             area_second,
@@ -225,7 +225,7 @@ mod tests {
         assert!(full.iter().all(|c| c.n_cells() == 1024 && c.t_end == 6e5));
         let points: Vec<(f64, f64, f64, f64)> = full
             .iter()
-            .map(|c| (c.p0, c.k_area, c.zeta_extensile, c.zeta_contractile))
+            .map(|c| (c.p0, c.k_area, c.zeta_first, c.zeta_second))
             .collect();
         assert_eq!(
             points,

@@ -152,11 +152,11 @@ pub(super) fn shown_run(s: Scale, which: usize, replicate: usize) -> RunConfig {
 /// Replicate `replicate` of the pure extensile tissue at `zeta`.
 fn pure_run(s: Scale, zeta: f64, replicate: usize) -> RunConfig {
     let fig2 = fig2::pure_extensile(s, replicate);
-    if zeta == fig2.zeta_extensile {
+    if zeta == fig2.zeta_first {
         return fig2;
     }
     RunConfig {
-        zeta_extensile: zeta,
+        zeta_first: zeta,
         seed: fig1::scale(s)
             .run
             .seed(FAMILY, &format!("pure extensile zeta_extensile={zeta}"), replicate),
@@ -169,8 +169,10 @@ fn pure_run(s: Scale, zeta: f64, replicate: usize) -> RunConfig {
 struct SiRow {
     /// The curve's name.
     curve: String,
-    zeta_extensile: f64,
-    zeta_contractile: f64,
+    #[serde(rename = "zeta_extensile")]
+    zeta_first: f64,
+    #[serde(rename = "zeta_contractile")]
+    zeta_second: f64,
     /// The curve's abscissa: the varied activity.
     zeta: f64,
     replicate: usize,
@@ -187,8 +189,10 @@ struct SiRow {
 struct MsdRow {
     /// `pure extensile`.
     curve: String,
-    zeta_extensile: f64,
-    zeta_contractile: f64,
+    #[serde(rename = "zeta_extensile")]
+    zeta_first: f64,
+    #[serde(rename = "zeta_contractile")]
+    zeta_second: f64,
     /// The tissue's ζe.
     zeta: f64,
     replicate: usize,
@@ -320,9 +324,9 @@ impl Experiment for SameSign {
                 .filter(|s| s.t > c.msd_t0)
                 .map(|s| MsdRow {
                     curve: PURE.into(),
-                    zeta_extensile: c.zeta_extensile,
-                    zeta_contractile: c.zeta_contractile,
-                    zeta: c.zeta_extensile,
+                    zeta_first: c.zeta_first,
+                    zeta_second: c.zeta_second,
+                    zeta: c.zeta_first,
                     replicate,
                     seed: c.seed,
                     n_cells: c.n_cells(),
@@ -339,7 +343,7 @@ impl Experiment for SameSign {
             .find_map(|m| {
                 m.varied
                     .iter()
-                    .find(|&&z| m.point(z) == (c.zeta_extensile, c.zeta_contractile))
+                    .find(|&&z| m.point(z) == (c.zeta_first, c.zeta_second))
                     .map(|&z| (m, z))
             })
             .expect("a mixture of the plan is on a curve");
@@ -348,8 +352,8 @@ impl Experiment for SameSign {
             &COLUMNS,
             &[SiRow {
                 curve: curve.name.into(),
-                zeta_extensile: c.zeta_extensile,
-                zeta_contractile: c.zeta_contractile,
+                zeta_first: c.zeta_first,
+                zeta_second: c.zeta_second,
                 zeta,
                 replicate,
                 seed: c.seed,
@@ -380,8 +384,8 @@ impl Experiment for SameSign {
                 let c = r.config();
                 let title = format!(
                     "{} / {}, t = {}, SI = {:.3}",
-                    c.zeta_extensile,
-                    c.zeta_contractile,
+                    c.zeta_first,
+                    c.zeta_second,
                     r.final_state.time,
                     segregation_index(t)
                 );
@@ -539,17 +543,15 @@ mod tests {
         assert_eq!(seeds.len(), plan.len(), "distinct seeds");
         for c in &plan {
             c.validate().unwrap();
-            let passive_half = c.initial == Initial::Mixture && (c.zeta_extensile == 0.0 || c.zeta_contractile == 0.0);
+            let passive_half = c.initial == Initial::Mixture && (c.zeta_first == 0.0 || c.zeta_second == 0.0);
             assert_eq!(fig1e.contains(c), passive_half, "{c:?}");
-            let fig2s = c.initial == Initial::Extensile && c.zeta_extensile == 0.1;
+            let fig2s = c.initial == Initial::Extensile && c.zeta_first == 0.1;
             assert_eq!(fig2a.contains(c), fig2s, "{c:?}");
             if c.initial == Initial::Mixture {
-                assert!(c.zeta_extensile * c.zeta_contractile >= 0.0, "same sign: {c:?}");
+                assert!(c.zeta_first * c.zeta_second >= 0.0, "same sign: {c:?}");
             }
         }
-        assert!(plan
-            .iter()
-            .any(|c| (c.zeta_extensile, c.zeta_contractile) == (-0.1, -0.4)));
+        assert!(plan.iter().any(|c| (c.zeta_first, c.zeta_second) == (-0.1, -0.4)));
         assert_eq!(plan.iter().filter(|c| c.initial == Initial::Extensile).count(), 4 * 5);
     }
 
@@ -565,8 +567,8 @@ mod tests {
                     let (ze, zc) = c.point(z);
                     mixtures.push(SiRow {
                         curve: c.name.into(),
-                        zeta_extensile: ze,
-                        zeta_contractile: zc,
+                        zeta_first: ze,
+                        zeta_second: zc,
                         zeta: z,
                         replicate: r,
                         seed: r as u64,
@@ -585,8 +587,8 @@ mod tests {
                 for lag in [100.0, 200.0] {
                     pure.push(MsdRow {
                         curve: PURE.into(),
-                        zeta_extensile: z,
-                        zeta_contractile: -0.4,
+                        zeta_first: z,
+                        zeta_second: -0.4,
                         zeta: z,
                         replicate: r,
                         seed: r as u64,

@@ -127,12 +127,12 @@ impl Experiment for PolarCluster {
     fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
         std::iter::once(INITIAL_SHOWN)
             .chain(SHOWN)
-            .filter_map(|zc| first_where(plan, |c| c.zeta_contractile == zc))
+            .filter_map(|zc| first_where(plan, |c| c.zeta_second == zc))
             .collect()
     }
     fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
         let rows: Vec<ClusterRow> = table.records(&out.join("s5.csv"))?;
-        let first = |zc: f64| runs.iter().find(|r| r.config().zeta_contractile == zc);
+        let first = |zc: f64| runs.iter().find(|r| r.config().zeta_second == zc);
         let mut tissues = Vec::new();
         if let Some(r) = first(INITIAL_SHOWN) {
             tissues.push((tissue_of(r, &r.initial_state)?, r, true));
@@ -145,7 +145,7 @@ impl Experiment for PolarCluster {
         let snapshots: Vec<Panel> = tissues
             .iter()
             .map(|(t, r, initial)| {
-                let zc = r.config().zeta_contractile;
+                let zc = r.config().zeta_second;
                 Panel::Tissue(if *initial {
                     Snapshot {
                         arrows: polar_arrows(t, MARK_RED),
@@ -198,7 +198,7 @@ impl Experiment for PolarCluster {
     /// Replicate 0 of ζc = −0.8.
     fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
         plan.iter()
-            .position(|p| p.config.zeta_contractile == -0.8)
+            .position(|p| p.config.zeta_second == -0.8)
             .into_iter()
             .collect()
     }
@@ -232,7 +232,7 @@ mod tests {
         assert_eq!(p.len(), ZETA_C.len() * 4);
         assert!(p.iter().all(|c| c.initial == Initial::Cluster
             && c.polar_alpha == ALPHA
-            && c.zeta_extensile == 0.0
+            && c.zeta_first == 0.0
             && c.t_end == 2.5e4));
         let mut seeds: Vec<u64> = p.iter().map(|c| c.seed).collect();
         seeds.sort_unstable();

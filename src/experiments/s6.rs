@@ -130,8 +130,8 @@ fn run(s: Scale, zc: f64, alpha: f64, replicate: usize) -> Planned {
     let p = scale(s).run;
     let config = RunConfig {
         initial: Initial::Pair,
-        zeta_extensile: 0.0,
-        zeta_contractile: zc,
+        zeta_first: 0.0,
+        zeta_second: zc,
         polar_alpha: alpha,
         // "apart" needs a polar force: α = 0 keeps the default.
         polar_angle: if alpha == 0.0 {
@@ -393,7 +393,7 @@ impl Experiment for PairApart {
         let c = run.config();
         Ok(Table::of(&[PairRow {
             role: if index == 0 { Role::Snapshot } else { Role::Scan },
-            zeta_contractile: c.zeta_contractile,
+            zeta_contractile: c.zeta_second,
             polar_alpha: c.polar_alpha,
             replicate: plan[index].replicate,
             seed: c.seed,
@@ -401,7 +401,7 @@ impl Experiment for PairApart {
             separated_at: run
                 .samples
                 .iter()
-                .find(|x| x.largest_cluster_contractile <= 1)
+                .find(|x| x.largest_cluster_second <= 1)
                 .map_or(f64::NAN, |x| x.t),
             final_state_sha256: run.record.final_state_sha256.clone(),
         }]))
@@ -499,7 +499,7 @@ impl Experiment for PairApart {
                 &tissue,
                 format!(
                     "α = {}, ζc = {}, t = {}: polar (red), contractile (blue) vertex forces",
-                    c.polar_alpha, c.zeta_contractile, shown.final_state.time
+                    c.polar_alpha, c.zeta_second, shown.final_state.time
                 ),
             )
         };

@@ -84,7 +84,7 @@ impl Start {
     fn of(run: &RunData) -> Result<Start> {
         let c = run.config();
         let swapped = (SHOWCASE.1, SHOWCASE.0);
-        match (c.initial, (c.zeta_extensile, c.zeta_contractile)) {
+        match (c.initial, (c.zeta_first, c.zeta_second)) {
             (Initial::Mixture, _) => Ok(Start::Mixed),
             (Initial::Stripes, _) => Ok(Start::Stripes),
             (Initial::Cluster, z) if z == SHOWCASE => Ok(Start::ContractileDisk),
@@ -94,7 +94,7 @@ impl Start {
                 message: format!(
                     "not one of s7's starts: {:?} at {:?}",
                     c.initial,
-                    (c.zeta_extensile, c.zeta_contractile)
+                    (c.zeta_first, c.zeta_second)
                 ),
             }),
         }
@@ -115,18 +115,19 @@ impl Start {
     fn run(self, s: Scale, replicate: usize) -> RunConfig {
         let fig1 = fig1::showcase_run(s, replicate);
         let half = fig1.n_cells() / 2;
-        let (initial, cluster_cells, (ze, zc)) = match self {
+        // The first population's ζ and the second's (the disk's, or the stripes').
+        let (initial, cluster_cells, (first, second)) = match self {
             Start::Mixed => return fig1,
             Start::Stripes => (Initial::Stripes, fig1.cluster_cells, SHOWCASE),
             Start::ContractileDisk => (Initial::Cluster, half, SHOWCASE),
             Start::ExtensileDisk => (Initial::Cluster, half, (SHOWCASE.1, SHOWCASE.0)),
         };
-        let point = format!("start={} {}", self.name(), mixture_point(ze, zc));
+        let point = format!("start={} {}", self.name(), mixture_point(first, second));
         RunConfig {
             initial,
             cluster_cells,
-            zeta_extensile: ze,
-            zeta_contractile: zc,
+            zeta_first: first,
+            zeta_second: second,
             seed: fig1::scale(s).run.seed(FAMILY, &point, replicate),
             ..fig1
         }
@@ -146,8 +147,10 @@ fn replicates(s: Scale) -> usize {
 struct EnergyRow {
     start: String,
     /// ζ of the first population (the bulk of a disk start) and of the second.
-    zeta_extensile: f64,
-    zeta_contractile: f64,
+    #[serde(rename = "zeta_extensile")]
+    zeta_first: f64,
+    #[serde(rename = "zeta_contractile")]
+    zeta_second: f64,
     replicate: usize,
     seed: u64,
     n_cells: usize,
@@ -237,8 +240,8 @@ impl Experiment for PassiveEnergy {
             .iter()
             .map(|s| EnergyRow {
                 start: start.name().into(),
-                zeta_extensile: c.zeta_extensile,
-                zeta_contractile: c.zeta_contractile,
+                zeta_first: c.zeta_first,
+                zeta_second: c.zeta_second,
                 replicate: plan[index].replicate,
                 seed: c.seed,
                 n_cells,
@@ -459,8 +462,8 @@ mod tests {
                     let mixed = *start == Start::Mixed;
                     rows.push(EnergyRow {
                         start: start.name().into(),
-                        zeta_extensile: 0.1,
-                        zeta_contractile: -0.4,
+                        zeta_first: 0.1,
+                        zeta_second: -0.4,
                         replicate: r,
                         seed: r as u64,
                         n_cells: 256,
@@ -538,15 +541,15 @@ mod tests {
         assert_eq!(seeds.len(), plan.len(), "distinct seeds");
         for c in &plan[10..] {
             c.validate().unwrap();
-            let activities = [c.zeta_extensile, c.zeta_contractile];
+            let activities = [c.zeta_first, c.zeta_second];
             assert!(activities == [0.1, -0.4] || activities == [-0.4, 0.1], "{activities:?}");
             assert_eq!(
                 RunConfig {
                     seed: 0,
                     initial: Initial::Mixture,
                     cluster_cells: 64,
-                    zeta_extensile: 0.1,
-                    zeta_contractile: -0.4,
+                    zeta_first: 0.1,
+                    zeta_second: -0.4,
                     ..c.clone()
                 },
                 RunConfig {
@@ -559,6 +562,6 @@ mod tests {
         assert!(plan[20..]
             .iter()
             .all(|c| c.initial == Initial::Cluster && c.cluster_cells == 128));
-        assert!(plan[30..].iter().all(|c| c.zeta_contractile == 0.1));
+        assert!(plan[30..].iter().all(|c| c.zeta_second == 0.1));
     }
 }

@@ -132,7 +132,7 @@ impl Experiment for AreaElasticity {
         let at_end = |v: &dyn Fn(&crate::run::Sample) -> f64| {
             final_window(&t, &run.samples.iter().map(v).collect::<Vec<_>>(), FINAL_WINDOW).value
         };
-        let (e, k) = (at_end(&|s| s.area_mean_extensile), at_end(&|s| s.area_mean_contractile));
+        let (e, k) = (at_end(&|s| s.area_mean_first), at_end(&|s| s.area_mean_second));
         Ok(Table::of(&[AreaRow {
             k_area: c.k_area,
             replicate: plan[index].replicate,

@@ -95,8 +95,8 @@ fn run(s: Scale, (bulk, cluster): (f64, f64), replicate: usize) -> RunConfig {
     let p = scale(s);
     RunConfig {
         initial: Initial::Cluster,
-        zeta_extensile: bulk,
-        zeta_contractile: cluster,
+        zeta_first: bulk,
+        zeta_second: cluster,
         seed: p.seed(FAMILY, &mixture_point(bulk, cluster), replicate),
         ..p.config()
     }
@@ -215,7 +215,7 @@ impl Experiment for Dispersion {
                     t,
                     &format!(
                         "ζbu = {}, ζcl = {}, t = {}",
-                        c.zeta_extensile, c.zeta_contractile, r.final_state.time
+                        c.zeta_first, c.zeta_second, r.final_state.time
                     ),
                 ))
             })
@@ -271,7 +271,7 @@ impl Experiment for Dispersion {
     /// Replicate 0 of (−0.1, −0.8), the contractile pair (the least T1-heavy claim point).
     fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
         plan.iter()
-            .position(|p| (p.config.zeta_extensile, p.config.zeta_contractile) == (-0.1, -0.8))
+            .position(|p| (p.config.zeta_first, p.config.zeta_second) == (-0.1, -0.8))
             .into_iter()
             .collect()
     }
@@ -308,10 +308,7 @@ mod tests {
         let p = super::super::configs(&Dispersion.runs(Scale::Reduced, None));
         assert_eq!(p.len(), GRID.len() * GRID.len() + CLAIM_POINTS.len() * 3);
         for &point in &CLAIM_POINTS {
-            let n = p
-                .iter()
-                .filter(|c| (c.zeta_extensile, c.zeta_contractile) == point)
-                .count();
+            let n = p.iter().filter(|c| (c.zeta_first, c.zeta_second) == point).count();
             assert_eq!(n, 4, "{point:?}");
         }
         let mut seeds: Vec<u64> = p.iter().map(|c| c.seed).collect();

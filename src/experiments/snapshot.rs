@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 /// final tissue rebuilt; None if no run is there (e.g. at a scale that leaves it out).
 pub fn final_at(runs: &[RunData], point: (f64, f64)) -> Result<Option<(Tissue, &RunData)>> {
     runs.iter()
-        .find(|r| (r.config().zeta_extensile, r.config().zeta_contractile) == point)
+        .find(|r| (r.config().zeta_first, r.config().zeta_second) == point)
         .map(|r| Ok((tissue_of(r, &r.final_state)?, r)))
         .transpose()
 }
@@ -27,7 +27,7 @@ pub fn first_where(plan: &[Planned], at: impl Fn(&RunConfig) -> bool) -> Option<
 
 /// The first run of `plan` at (ζe, ζc) = `point`, the one [`final_at`] finds, as an index.
 pub fn first_at(plan: &[Planned], point: (f64, f64)) -> Option<usize> {
-    first_where(plan, |c| (c.zeta_extensile, c.zeta_contractile) == point)
+    first_where(plan, |c| (c.zeta_first, c.zeta_second) == point)
 }
 
 /// A saved tissue of a run, rebuilt (its topology checked).
@@ -97,7 +97,7 @@ pub fn cell_rows(tissue: &Tissue, t: f64, cluster: Option<&[usize]>) -> Table {
 /// cluster's, in the cluster runs) in full colour and every other cell pale; its title
 /// ends with the cluster's size.
 pub fn cluster_panel<'a>(tissue: &'a Tissue, title: &str) -> Snapshot<'a> {
-    let cluster = largest_cluster_cells(tissue, CellType::CONTRACTILE);
+    let cluster = largest_cluster_cells(tissue, CellType::SECOND);
     Snapshot {
         title: format!("{title}: largest cluster {} cells", cluster.len()),
         highlight: Some(cluster),
@@ -110,18 +110,15 @@ pub fn cluster_panel<'a>(tissue: &'a Tissue, title: &str) -> Snapshot<'a> {
 /// both activities have one sign, and so one colour, the second population
 /// (`zeta_contractile`'s) in full colour and the first pale, the title saying so.
 pub fn mixture_panel<'a>(tissue: &'a Tissue, config: &RunConfig, title: String) -> Snapshot<'a> {
-    if config.zeta_extensile * config.zeta_contractile <= 0.0 {
+    if config.zeta_first * config.zeta_second <= 0.0 {
         return Snapshot::plain(tissue, title);
     }
     let second = (0..tissue.n_cells())
-        .filter(|&k| tissue.cell_types()[k] == CellType::CONTRACTILE)
+        .filter(|&k| tissue.cell_types()[k] == CellType::SECOND)
         .collect();
     Snapshot {
         highlight: Some(second),
-        ..Snapshot::plain(
-            tissue,
-            format!("{title} (full colour: ζ = {})", config.zeta_contractile),
-        )
+        ..Snapshot::plain(tissue, format!("{title} (full colour: ζ = {})", config.zeta_second))
     }
 }
 

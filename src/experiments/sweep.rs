@@ -58,8 +58,8 @@ impl MixtureSweep {
     pub fn run(&self, (ze, zc): (f64, f64), replicate: usize) -> RunConfig {
         RunConfig {
             seed: replicate_seed(self.family, &mixture_point(ze, zc), self.first_replicate + replicate),
-            zeta_extensile: ze,
-            zeta_contractile: zc,
+            zeta_first: ze,
+            zeta_second: zc,
             ..self.base.clone()
         }
     }
@@ -117,8 +117,8 @@ impl MixtureRow {
         let end = final_window(&t, &si, FINAL_WINDOW);
         MixtureRow {
             family: family.into(),
-            zeta_extensile: c.zeta_extensile,
-            zeta_contractile: c.zeta_contractile,
+            zeta_extensile: c.zeta_first,
+            zeta_contractile: c.zeta_second,
             replicate,
             seed: c.seed,
             n_cells: c.n_cells(),
@@ -212,7 +212,7 @@ mod tests {
         let runs = sweep.runs();
         assert_eq!(runs.len(), 12);
         let c = &runs[3].config;
-        assert_eq!((c.zeta_extensile, c.zeta_contractile), (0.0, -0.4));
+        assert_eq!((c.zeta_first, c.zeta_second), (0.0, -0.4));
         let seeds: std::collections::HashSet<u64> = runs.iter().map(|p| p.config.seed).collect();
         assert_eq!(seeds.len(), 12);
         assert_eq!(runs[4].config, sweep.run((0.0, -0.4), 1));

@@ -451,7 +451,7 @@ impl Experiment for TargetShape {
         // The snapshot's run: both activities on, at the figure's target shape; where the
         // snapshot's point is not run (s2's critical curves), the first run with both on.
         let probe = self.sweep(s, None).run(self.shown, 0);
-        let both_on = |p: &Planned| p.config.zeta_extensile != 0.0 && p.config.zeta_contractile != 0.0;
+        let both_on = |p: &Planned| p.config.zeta_first != 0.0 && p.config.zeta_second != 0.0;
         plan.iter()
             .position(|p| p.config == probe)
             .or_else(|| plan.iter().position(both_on))
@@ -618,7 +618,7 @@ mod tests {
         let plan = S2.runs(Scale::Larger, None);
         let mut points: Vec<(f64, f64)> = plan
             .iter()
-            .map(|p| (p.config.zeta_extensile, p.config.zeta_contractile))
+            .map(|p| (p.config.zeta_first, p.config.zeta_second))
             .collect();
         points.dedup();
         let mut expected = on_critical_curves();

@@ -437,8 +437,8 @@ mod tests {
             t_end: 130.0,
             sample_every: 10.0,
             seed: 11,
-            zeta_extensile: 0.4,
-            zeta_contractile: -0.8,
+            zeta_first: 0.4,
+            zeta_second: -0.8,
             ..RunConfig::default()
         };
         let scratch = tempfile::Builder::new().prefix("cellsort-prefix-").tempdir().unwrap();

@@ -355,8 +355,8 @@ pub fn run_one(manifest: &Path, index: usize) -> Result<TaskOutcome> {
         run.key,
         c.lattice[0],
         c.lattice[1],
-        c.zeta_extensile,
-        c.zeta_contractile,
+        c.zeta_first,
+        c.zeta_second,
         c.seed,
         c.t_end,
         m.cache.display()

@@ -34,10 +34,16 @@ pub struct RunConfig {
     pub t1_threshold: f64,
     /// ℓ'_T1. Default 0.011.
     pub t1_new_length: f64,
-    /// ζ_e, activity of the extensile half of the random 50:50 mixture. Default 0.1.
-    pub zeta_extensile: f64,
-    /// ζ_c, activity of the contractile half. Default −0.4.
-    pub zeta_contractile: f64,
+    /// ζ of the first population (`CellType::FIRST`; key `zeta_extensile`): in Fig. 1's
+    /// mixtures the extensile half, ζ_e; elsewhere whatever the first population is (a
+    /// passive or contractile bulk, a contractile half). Default 0.1.
+    #[serde(rename = "zeta_extensile")]
+    pub zeta_first: f64,
+    /// ζ of the second population (`CellType::SECOND`; key `zeta_contractile`): in Fig. 1's
+    /// mixtures the contractile half, ζ_c; elsewhere the cluster, the pair, the stripes or
+    /// the other half, of any sign. Default −0.4.
+    #[serde(rename = "zeta_contractile")]
+    pub zeta_second: f64,
     /// t0 of the mean squared displacement (the paper uses 3×10⁵). Default 0.
     pub msd_t0: f64,
     /// Steps between sanity checks (NaN, inverted cells). Default 10000.
@@ -103,8 +109,8 @@ impl Default for RunConfig {
             p0: m.target_perimeter,
             t1_threshold: m.t1_threshold,
             t1_new_length: m.t1_new_length,
-            zeta_extensile: 0.1,
-            zeta_contractile: -0.4,
+            zeta_first: 0.1,
+            zeta_second: -0.4,
             msd_t0: 0.0,
             check_every: 10_000,
             initial: Initial::Mixture,
@@ -190,8 +196,8 @@ impl RunConfig {
             ));
         }
         for (name, v) in [
-            ("zeta_extensile", self.zeta_extensile),
-            ("zeta_contractile", self.zeta_contractile),
+            ("zeta_extensile", self.zeta_first),
+            ("zeta_contractile", self.zeta_second),
         ] {
             if !v.is_finite() {
                 return Err(Error::invalid(name, format!("{v} is not a finite number")));

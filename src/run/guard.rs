@@ -40,8 +40,8 @@ fn guard_configs() -> Vec<RunConfig> {
             t_end: 150.0,
             sample_every: 10.0,
             seed: 7,
-            zeta_extensile: 0.4,
-            zeta_contractile: -0.6,
+            zeta_first: 0.4,
+            zeta_second: -0.6,
             msd_t0: 35.0,
             check_every: 700,
             ..RunConfig::default()
@@ -65,8 +65,8 @@ fn initial_condition_configs() -> Vec<RunConfig> {
         lattice: [8, 8],
         t_end: 60.0,
         sample_every: 10.0,
-        zeta_extensile: 0.0,
-        zeta_contractile: -0.5,
+        zeta_first: 0.0,
+        zeta_second: -0.5,
         ..RunConfig::default()
     };
     vec![
@@ -102,8 +102,8 @@ pub(super) fn stop_config() -> RunConfig {
         t_end: 300.0,
         sample_every: 1.0,
         seed: 24,
-        zeta_extensile: 0.0,
-        zeta_contractile: -0.1,
+        zeta_first: 0.0,
+        zeta_second: -0.1,
         initial: Initial::Pair,
         polar_alpha: 0.3,
         polar_angle: PolarAngle::Apart,
@@ -119,8 +119,8 @@ fn stripes_config() -> RunConfig {
         t_end: 60.0,
         sample_every: 10.0,
         seed: 25,
-        zeta_extensile: 0.3,
-        zeta_contractile: -0.5,
+        zeta_first: 0.3,
+        zeta_second: -0.5,
         initial: super::initial::Initial::Stripes,
         ..RunConfig::default()
     }
@@ -135,8 +135,8 @@ fn snapshots_config() -> RunConfig {
         sample_every: 2.5,
         snapshot_every: 7.5,
         seed: 26,
-        zeta_extensile: 0.3,
-        zeta_contractile: -0.5,
+        zeta_first: 0.3,
+        zeta_second: -0.5,
         ..RunConfig::default()
     }
 }

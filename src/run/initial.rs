@@ -4,8 +4,9 @@
 //! (A disk of half the tissue, s7's separated start, is `cluster` with `cluster_cells`
 //! = n/2.)
 //!
-//! The two populations are the lattice's two cell types: the first (`CellType::EXTENSILE`,
-//! ζ = `zeta_extensile`) and the second (`CellType::CONTRACTILE`, ζ = `zeta_contractile`).
+//! The two populations are the lattice's two cell types: the first (`CellType::FIRST`,
+//! ζ = `zeta_first`, key `zeta_extensile`) and the second (`CellType::SECOND`, ζ =
+//! `zeta_second`, key `zeta_contractile`).
 //! The names are the paper's mixture's; an activity may have either sign (a passive
 //! bulk is the first type with ζ = 0).
 
@@ -47,9 +48,9 @@ pub fn initial_tissue(config: &RunConfig, rng: &mut Pcg64) -> Result<Tissue> {
     }
     for (c, &s) in is_second.iter().enumerate() {
         if s {
-            tissue.set_cell(c, CellType::CONTRACTILE, config.zeta_contractile);
+            tissue.set_cell(c, CellType::SECOND, config.zeta_second);
         } else {
-            tissue.set_cell(c, CellType::EXTENSILE, config.zeta_extensile);
+            tissue.set_cell(c, CellType::FIRST, config.zeta_first);
         }
     }
     if config.polar_alpha != 0.0 {
@@ -97,8 +98,8 @@ mod tests {
         RunConfig {
             lattice: [16, 16],
             initial,
-            zeta_extensile: 0.0,
-            zeta_contractile: -0.3,
+            zeta_first: 0.0,
+            zeta_second: -0.3,
             seed: 5,
             ..RunConfig::default()
         }
@@ -110,7 +111,7 @@ mod tests {
 
     fn second(t: &Tissue) -> Vec<usize> {
         (0..t.n_cells())
-            .filter(|&c| t.cell_types()[c] == CellType::CONTRACTILE)
+            .filter(|&c| t.cell_types()[c] == CellType::SECOND)
             .collect()
     }
 
@@ -154,7 +155,7 @@ mod tests {
             .fold(f64::INFINITY, f64::min);
         assert!(farthest_in <= nearest_out, "{farthest_in} > {nearest_out}");
         // One piece, and round: 64 cells of area ~1 fill a disc of radius √(64/π) ≈ 4.5.
-        assert_eq!(largest_cluster(&t, CellType::CONTRACTILE), 64);
+        assert_eq!(largest_cluster(&t, CellType::SECOND), 64);
         assert!(
             farthest_in < 1.25 * (64.0 / std::f64::consts::PI).sqrt(),
             "{farthest_in}"
@@ -185,8 +186,8 @@ mod tests {
         let mean_offset = inside.iter().map(|&c| offset(c)).sum::<f64>() / 128.0;
         assert!(mean_offset.abs() < 0.1, "{mean_offset}");
         // Each stripe is one piece spanning the box: every row of cells meets both.
-        assert_eq!(largest_cluster(&t, CellType::CONTRACTILE), 128);
-        assert_eq!(largest_cluster(&t, CellType::EXTENSILE), 128);
+        assert_eq!(largest_cluster(&t, CellType::SECOND), 128);
+        assert_eq!(largest_cluster(&t, CellType::FIRST), 128);
         // (The lattice's rows are 0.93 apart and its perturbation 0.03: by height, every
         // 16 cells are a row.)
         let mut by_height: Vec<usize> = (0..256).collect();
@@ -217,8 +218,8 @@ mod tests {
         };
         let t = build(&c);
         assert_eq!(second(&t).len(), 128);
-        assert_eq!(largest_cluster(&t, CellType::CONTRACTILE), 128);
-        assert_eq!(largest_cluster(&t, CellType::EXTENSILE), 128);
+        assert_eq!(largest_cluster(&t, CellType::SECOND), 128);
+        assert_eq!(largest_cluster(&t, CellType::FIRST), 128);
     }
 
     #[test]

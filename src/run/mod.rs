@@ -65,22 +65,36 @@ pub struct Sample {
     pub si: f64,
     /// Passive energy e_VM.
     pub energy: f64,
-    pub area_mean_extensile: f64,
-    pub area_std_extensile: f64,
-    pub area_mean_contractile: f64,
-    pub area_std_contractile: f64,
-    pub largest_cluster_extensile: usize,
-    pub largest_cluster_contractile: usize,
+    // Each population's measures; the columns keep Fig. 1's names (the first population
+    // "extensile", the second "contractile"), whatever the populations are.
+    /// Mean and standard deviation of the first population's cell areas.
+    #[serde(rename = "area_mean_extensile")]
+    pub area_mean_first: f64,
+    #[serde(rename = "area_std_extensile")]
+    pub area_std_first: f64,
+    /// Of the second population's.
+    #[serde(rename = "area_mean_contractile")]
+    pub area_mean_second: f64,
+    #[serde(rename = "area_std_contractile")]
+    pub area_std_second: f64,
+    /// Cells in the largest connected cluster of the first population, of the second.
+    #[serde(rename = "largest_cluster_extensile")]
+    pub largest_cluster_first: usize,
+    #[serde(rename = "largest_cluster_contractile")]
+    pub largest_cluster_second: usize,
     /// MSD of all cells since t0 (NaN before t0).
     pub msd: f64,
-    pub msd_extensile: f64,
-    pub msd_contractile: f64,
+    /// Of the first population's cells, of the second's.
+    #[serde(rename = "msd_extensile")]
+    pub msd_first: f64,
+    #[serde(rename = "msd_contractile")]
+    pub msd_second: f64,
     /// T1s made since the start.
     pub t1_count: u64,
 }
 
 /// A random 50:50 mixture on the perturbed lattice: half the cells (chosen at random)
-/// are of type EXTENSILE with ζ_e, the rest CONTRACTILE with ζ_c.
+/// are of the first population (`CellType::FIRST`, ζ_e), the rest of the second (ζ_c).
 pub fn random_mixture(config: &RunConfig, rng: &mut Pcg64) -> Result<Tissue> {
     let mixture = RunConfig {
         initial: initial::Initial::Mixture,
@@ -118,21 +132,21 @@ pub struct RunOutput {
 
 fn sample(sim: &Simulation, tracker: &CentreTracker, elastic: &Elastic) -> Sample {
     let t = sim.tissue();
-    let (ame, ase) = area_stats(t, CellType::EXTENSILE);
-    let (amc, asc) = area_stats(t, CellType::CONTRACTILE);
+    let (ame, ase) = area_stats(t, CellType::FIRST);
+    let (amc, asc) = area_stats(t, CellType::SECOND);
     Sample {
         t: sim.time(),
         si: segregation_index(t),
         energy: elastic.energy(t),
-        area_mean_extensile: ame,
-        area_std_extensile: ase,
-        area_mean_contractile: amc,
-        area_std_contractile: asc,
-        largest_cluster_extensile: largest_cluster(t, CellType::EXTENSILE),
-        largest_cluster_contractile: largest_cluster(t, CellType::CONTRACTILE),
+        area_mean_first: ame,
+        area_std_first: ase,
+        area_mean_second: amc,
+        area_std_second: asc,
+        largest_cluster_first: largest_cluster(t, CellType::FIRST),
+        largest_cluster_second: largest_cluster(t, CellType::SECOND),
         msd: tracker.msd(t, None),
-        msd_extensile: tracker.msd(t, Some(CellType::EXTENSILE)),
-        msd_contractile: tracker.msd(t, Some(CellType::CONTRACTILE)),
+        msd_first: tracker.msd(t, Some(CellType::FIRST)),
+        msd_second: tracker.msd(t, Some(CellType::SECOND)),
         t1_count: sim.t1_stats().made,
     }
 }
@@ -212,7 +226,7 @@ fn drive(
                 recorder.snapshot(step / k, TissueState::of(&state.sim))?;
             }
             state.self_intersections.record(state.sim.self_intersecting_cells());
-            if config.stop_when_apart && now.largest_cluster_contractile <= 1 {
+            if config.stop_when_apart && now.largest_cluster_second <= 1 {
                 progress.inc(total - step);
                 break;
             }
@@ -684,7 +698,7 @@ mod tests {
         let apart = full
             .samples
             .iter()
-            .position(|s| s.largest_cluster_contractile <= 1)
+            .position(|s| s.largest_cluster_second <= 1)
             .expect("the pair separates");
         assert!(apart > 0 && apart + 1 < full.samples.len(), "apart at sample {apart}");
         assert_eq!(stopped.samples[..], full.samples[..=apart]);

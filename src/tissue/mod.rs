@@ -256,10 +256,12 @@ const SEAM_MARGIN: f64 = 0.5;
 pub struct CellType(pub u8);
 
 impl CellType {
-    /// The ζ_e population of a two-population mixture.
-    pub const EXTENSILE: CellType = CellType(0);
-    /// The ζ_c population of a two-population mixture.
-    pub const CONTRACTILE: CellType = CellType(1);
+    /// The first population (ζ = `RunConfig::zeta_first`): Fig. 1's extensile cells, or a
+    /// figure's bulk.
+    pub const FIRST: CellType = CellType(0);
+    /// The second population (ζ = `RunConfig::zeta_second`): Fig. 1's contractile cells, or
+    /// a figure's cluster, pair or stripes.
+    pub const SECOND: CellType = CellType(1);
 }
 
 /// The vertex model's state: geometry, topology and per-cell attributes.
