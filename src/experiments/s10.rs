@@ -30,7 +30,10 @@
 //! ended at 2×10⁴ or 2.5×10⁴ gives claim 14 PASS for every pair, with the best lower
 //! bounds rising with time (0.739, 0.679, 0.695, 0.709 at 2×10⁴; 0.780, 0.727, 0.729,
 //! 0.737 at 3×10⁴), and the 40 cut points' means keep their order (Kendall τ = 0.92 from
-//! 2×10⁴ to 3×10⁴). Those pairs have no check of their own at a larger scale yet.
+//! 2×10⁴ to 3×10⁴). Its larger check (`figure s10 --scale larger`) is every cut point
+//! and Fig. 2's tissues under each pair in 1024 cells to 3×10⁴, 3 replicates with seeds
+//! of their own (156 runs; under the default pair, the runs Fig. 1's and Fig. 2's
+//! `larger` configs give at those points); its verdicts are on the checks page.
 
 use super::curves::{mean_and_error, mean_series, traces_of, Trace};
 use super::fig1;
@@ -40,7 +43,7 @@ use super::scales::why;
 use super::stats::{mean, more_often, some_named_at_least, Point};
 use super::sweep::{distinct, mixture_point, points_of, MixtureRow};
 use super::table::{Union, NO_NUMBER};
-use super::{Check, Claim, ClaimPart, Experiment, Planned, Scale, Table};
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, Legend, LinePlot, Panel, Series};
@@ -320,9 +323,9 @@ impl Experiment for T1Thresholds {
             })
             .collect()
     }
-    /// Declared: every cut point and Fig. 2's tissues under each pair at 1024 cells.
+    /// Made: every cut point and Fig. 2's tissues under each pair at 1024 cells.
     fn check(&self) -> Check {
-        Check::Declared
+        Check::Made
     }
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
@@ -459,6 +462,21 @@ impl Experiment for T1Thresholds {
         let probe = mixture_run(s, PAIRS[3], fig1::SHOWCASE, 0);
         plan.iter().position(|p| p.config == probe).into_iter().collect()
     }
+    /// SI at t_end of every cut point under every pair: what claim 14's sorting parts
+    /// read.
+    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
+        let (cuts, _) = kinds(table, source)?;
+        Ok(Some(Compared::of(
+            "SI at t_end",
+            cuts.iter().map(|r| {
+                let point = format!("(ζe, ζc) = ({}, {})", r.zeta_extensile, r.zeta_contractile);
+                (
+                    format!("{}: {point}", pair_label((r.t1_threshold, r.t1_new_length))),
+                    r.si_end,
+                )
+            }),
+        )))
+    }
     fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
         let (rows, msd) = kinds(table, source)?;
         let threshold = 0.5 + fig1::WELL_ABOVE;
@@ -514,9 +532,8 @@ pub(super) static CLAIM_TEXT_14: ClaimText = ClaimText {
               ones: weaker than the words' \"at some lower activity magnitudes\" in where it looks, stricter in \
               asking it of the counts). \"The qualitative results remain similar\" — claims 2–4 under each pair — \
               is not judged yet.",
-    scale_checks: "Within its runs only: read as if they had ended at 2×10⁴ or 2.5×10⁴, the sorting part passes \
-                   for every pair (docs/SCALES.md, \"T1 thresholds\"). The non-default pairs have no \
-                   larger check yet.",
+    scale_checks: "Within its runs: read as if they had ended at 2×10⁴ or 2.5×10⁴, the sorting part passes for \
+                   every pair (docs/SCALES.md, \"T1 thresholds\"). The paper's 6×10⁵ is not checked.",
     deviations: "The paper repeats Figs. 1(d),(e) and 2 in full for each pair (its text says \"Figs. 1(e),(f)\", \
                  a slip: Fig. 1 has no panel (f), and the Fig. S10 caption plots SI against each activity, Fig. \
                  1(d),(e)'s content); here Fig. 1's two cuts through the showcase point and Fig. 2's tissues. The arrest threshold 0.001 is the paper's, over the last third \
