@@ -164,10 +164,10 @@ fn cases() -> Vec<Case> {
             Usage("s1 has no runs at scale larger: no check: it judges no claim"),
         ),
         case(
-            "verify a check not declared",
+            "verify a check declared but not made",
             &[],
-            &["verify", "s10", "--scale", "larger"],
-            Usage("s10 has no runs at scale larger"),
+            &["verify", "s6", "--scale", "larger"],
+            Usage("s6 has no runs at scale larger"),
         ),
         case("unknown command", &[], &["simulat"], Usage("unrecognized subcommand")),
         case(
