@@ -43,7 +43,7 @@ use super::scales::why;
 use super::stats::{mean, more_often, some_named_at_least, Point};
 use super::sweep::{distinct, mixture_point, points_of, MixtureRow};
 use super::table::{Union, NO_NUMBER};
-use super::{Check, Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
+use super::{Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, Legend, LinePlot, Panel, Series};
@@ -229,6 +229,11 @@ fn si_cut(rows: &[CutRow], pair: (f64, f64), versus_contractile: bool, value: fn
     points_of(rows.iter().filter(on_cut), x, |r| value(r))
 }
 
+/// A cut point's name in the claim's numbers and the checks page.
+fn point_name(zeta_e: f64, zeta_c: f64) -> String {
+    format!("(ζe, ζc) = ({zeta_e}, {zeta_c})")
+}
+
 /// Every distinct point of a pair's two cuts, named by its (ζe, ζc): SI at t_end over
 /// its replicates.
 fn all_cut_points(rows: &[CutRow], pair: (f64, f64)) -> Vec<(String, Point)> {
@@ -242,7 +247,7 @@ fn all_cut_points(rows: &[CutRow], pair: (f64, f64)) -> Vec<(String, Point)> {
                 .map(|r| r.si_end)
                 .collect();
             if !values.is_empty() {
-                points.push((format!("(ζe, ζc) = ({ze}, {zc})"), Point { x: ze, values }));
+                points.push((point_name(ze, zc), Point { x: ze, values }));
             }
         }
     }
@@ -322,10 +327,6 @@ impl Experiment for T1Thresholds {
                 cuts.chain(tissues).collect::<Vec<_>>()
             })
             .collect()
-    }
-    /// Made: every cut point and Fig. 2's tissues under each pair at 1024 cells.
-    fn check(&self) -> Check {
-        Check::Made
     }
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
@@ -469,9 +470,9 @@ impl Experiment for T1Thresholds {
         Ok(Some(Compared::of(
             "SI at t_end",
             cuts.iter().map(|r| {
-                let point = format!("(ζe, ζc) = ({}, {})", r.zeta_extensile, r.zeta_contractile);
+                let pair = pair_label((r.t1_threshold, r.t1_new_length));
                 (
-                    format!("{}: {point}", pair_label((r.t1_threshold, r.t1_new_length))),
+                    format!("{pair}: {}", point_name(r.zeta_extensile, r.zeta_contractile)),
                     r.si_end,
                 )
             }),
