@@ -166,8 +166,8 @@ fn cases() -> Vec<Case> {
         case(
             "verify a check declared but not made",
             &[],
-            &["verify", "s6", "--scale", "larger"],
-            Usage("s6 has no runs at scale larger"),
+            &["verify", "s4", "--scale", "longer"],
+            Usage("s4 has no runs at scale longer"),
         ),
         case("unknown command", &[], &["simulat"], Usage("unrecognized subcommand")),
         case(

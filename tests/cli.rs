@@ -445,10 +445,11 @@ fn rejudge_redraw_draws_a_plot_again_from_the_runs_it_shows() {
 #[test]
 fn status_follows_a_declared_check() {
     use cellsort::{registry, Check, Scale};
-    let declared = registry().into_iter().find(|e| matches!(e.check(), Check::Declared));
-    let Some(e) = declared else {
-        return; // every check is made: nothing declared to follow
-    };
+    let (e, scale) = registry()
+        .into_iter()
+        .flat_map(|e| [Scale::Larger, Scale::Longer].map(|s| (e, s)))
+        .find(|(e, s)| matches!(e.check_at(*s), Some(Check::Declared)))
+        .expect("a check declared and not made (s4's longer one, say)");
     let scratch_dir = scratch("status-declared");
     let cache = scratch_dir.path().join("cache");
     std::fs::create_dir(&cache).unwrap();
@@ -456,16 +457,20 @@ fn status_follows_a_declared_check() {
         "status",
         e.name(),
         "--scale",
-        "larger",
+        scale.name(),
         "--cache",
         cache.to_str().unwrap(),
     ]);
     let out = String::from_utf8_lossy(&o.stdout).into_owned();
     assert!(o.status.success(), "{}", stderr(&o));
-    let runs = e.runs(Scale::Larger, None).len();
-    assert!(!e.runs(Scale::Larger, None).is_empty());
+    let runs = e.runs(scale, None).len();
+    assert!(runs > 0);
     assert!(
-        out.contains(&format!("{} at scale larger (its check: declared, not made)", e.name())),
+        out.contains(&format!(
+            "{} at scale {} (its check: declared, not made)",
+            e.name(),
+            scale.name()
+        )),
         "{out}"
     );
     assert!(out.contains("0 finished"), "{out}");
@@ -474,7 +479,7 @@ fn status_follows_a_declared_check() {
         "figure",
         e.name(),
         "--scale",
-        "larger",
+        scale.name(),
         "--cache",
         cache.to_str().unwrap(),
     ]);

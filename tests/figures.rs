@@ -239,26 +239,32 @@ fn committed_reduced_figures_verify_and_their_verdicts_are_the_snapshot() {
     });
 }
 
-/// The committed checks (`figures/checks/`, the check scale `larger`: 1024-cell runs)
-/// are judged here from their tables, their plans and rows proved to be the current
-/// code's, and their spot checks re-simulated to their recorded prefixes (a whole spot
-/// check at 1024 cells takes minutes: `cellsort verify --scale larger` runs them); their
-/// verdicts are the snapshot.
+/// The committed checks (`figures/checks/`, the check scale `larger`: 1024-cell runs;
+/// `figures/checks/longer/`, the check scale `longer`) are judged here from their
+/// tables, their plans and rows proved to be the current code's, and their spot checks
+/// re-simulated to their recorded prefixes (a whole spot check at 1024 cells takes
+/// minutes: `cellsort verify --scale larger` runs them); their verdicts are the
+/// snapshots.
 #[test]
 fn committed_checks_verify_to_their_prefixes_and_their_verdicts_are_the_snapshot() {
-    let checks = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures/checks");
-    let declared: Vec<&dyn Experiment> = registry()
-        .into_iter()
-        .filter(|e| !e.plan(Scale::Larger, None).is_empty())
-        .collect();
-    assert!(declared.len() >= 5, "{} checks declared", declared.len());
-    let (files, rerun) = verify_committed(&declared, Scale::Larger, &checks, 2, false, Resimulate::Prefixes)
-        .unwrap_or_else(|e| panic!("{e}"));
-    assert!(rerun >= 5, "{rerun} runs re-simulated to their prefixes");
-    let report = verdict_lines(&files).join("\n");
-    insta::with_settings!({ snapshot_path => "../expected", prepend_module_to_snapshot => false }, {
-        insta::assert_snapshot!("claims-larger", report);
-    });
+    let figures = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures");
+    for (scale, dir, at_least) in [(Scale::Larger, "checks", 5), (Scale::Longer, "checks/longer", 3)] {
+        let made: Vec<&dyn Experiment> = registry()
+            .into_iter()
+            .filter(|e| !e.plan(scale, None).is_empty())
+            .collect();
+        assert!(made.len() >= at_least, "{} checks made at {scale:?}", made.len());
+        let (files, rerun) = verify_committed(&made, scale, &figures.join(dir), 2, false, Resimulate::Prefixes)
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(
+            rerun >= at_least,
+            "{rerun} runs re-simulated to their prefixes at {scale:?}"
+        );
+        let report = verdict_lines(&files).join("\n");
+        insta::with_settings!({ snapshot_path => "../expected", prepend_module_to_snapshot => false }, {
+            insta::assert_snapshot!(format!("claims-{}", scale.name()), report);
+        });
+    }
 }
 
 /// The paper's own runs at the paper's scale (`figures/full/`, made by `figure paper-runs

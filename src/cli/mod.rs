@@ -176,7 +176,7 @@ enum Command {
         index: usize,
     },
     /// How an experiment's runs stand in a cache: finished, running (with their
-    /// progress), interrupted and missing (at larger, also a check declared and not
+    /// progress), interrupted and missing (at a check scale, also a check declared and not
     /// made yet).
     Status {
         #[command(flatten)]
@@ -241,13 +241,13 @@ struct PlanArgs {
 
 impl PlanArgs {
     /// For `status`, which only reads: as [`PlanArgs::resolve`], but one experiment whose
-    /// check is declared and not made counts at `larger` with the runs it declares, so the
+    /// check is declared and not made counts at a check scale (`larger`, `longer`) with the runs it declares, so the
     /// progress of a check being made can be followed. Whether it was such a one, the
     /// runs, and the cache.
     fn resolve_declared(&self, scale: Scale) -> Result<(bool, Vec<RunConfig>, PathBuf)> {
-        if self.name != "all" && scale == Scale::Larger {
+        if self.name != "all" && scale.is_check() {
             let e = experiments::find(&self.name)?;
-            if matches!(e.check(), experiments::Check::Declared) {
+            if matches!(e.check_at(scale), Some(experiments::Check::Declared)) {
                 if self.seeds == Some(0) {
                     return Err(Error::invalid("--seeds", "must be at least 1"));
                 }
@@ -278,7 +278,8 @@ impl PlanArgs {
 #[derive(Debug, clap::Args)]
 struct FigureArgs {
     /// smoke (seconds, plumbing only), reduced (claims judged; CPU-hours: `cellsort list`), full (the paper's),
-    /// larger (the reduced scale's check: the paper's 32 × 32 tissue at the reduced t_end, seeds of its own).
+    /// larger (the reduced scale's check: the paper's 32 × 32 tissue at the reduced t_end, seeds of its own),
+    /// longer (its check where time matters: the reduced tissue to twice the reduced t_end, seeds of its own).
     #[arg(long, value_enum, default_value_t = Scale::Reduced)]
     scale: Scale,
     /// Repeats per parameter point (default: the experiment's, per scale).
@@ -288,7 +289,7 @@ struct FigureArgs {
     #[arg(long)]
     jobs: Option<usize>,
     /// Where the figure files go [default: figures/ at the reduced scale and
-    /// figures/checks/ at larger, with the experiments' own replicates, the committed
+    /// figures/checks/ at larger and figures/checks/longer/ at longer, with the experiments' own replicates, the committed
     /// record; else figures/smoke/, figures/full/ or figures/SCALE-seeds-K/, so that
     /// they never replace it]. A
     /// directory given here that already holds figure results is refused unless
@@ -700,19 +701,20 @@ fn validate(opts: FigureOptions, expected: Option<PathBuf>, update: bool) -> Res
     })
 }
 
-/// Where figures go by default: `figures/` at the reduced scale and `figures/checks/` at
-/// its check `larger` (the committed record), `figures/SCALE/` at the others, so that
-/// they never replace it.
+/// Where figures go by default: `figures/` at the reduced scale, `figures/checks/` at
+/// its check `larger` and `figures/checks/longer/` at `longer` (the committed record),
+/// `figures/SCALE/` at the others, so that they never replace it.
 fn default_figures(scale: Scale) -> PathBuf {
     match scale {
         Scale::Reduced => PathBuf::from("figures"),
         Scale::Larger => PathBuf::from("figures").join("checks"),
+        Scale::Longer => PathBuf::from("figures").join("checks").join("longer"),
         other => PathBuf::from("figures").join(other.name()),
     }
 }
 
 /// The experiments `name` means at `scale`: one, or with `all` every one that asks for
-/// runs there (at the check scale `larger`, only those whose check is declared; naming
+/// runs there (at a check scale, only those whose check there is made; naming
 /// one that is not is an error saying so).
 fn chosen(name: &str, scale: Scale) -> Result<Vec<&'static dyn experiments::Experiment>> {
     let has_runs = |e: &&dyn experiments::Experiment| !e.plan(scale, None).is_empty();
@@ -872,6 +874,7 @@ mod tests {
         assert_eq!(out(Scale::Reduced, Some(3)), PathBuf::from("figures/reduced-seeds-3"));
         assert_eq!(out(Scale::Smoke, None), PathBuf::from("figures/smoke"));
         assert_eq!(out(Scale::Larger, None), PathBuf::from("figures/checks"));
+        assert_eq!(out(Scale::Longer, None), PathBuf::from("figures/checks/longer"));
         assert_eq!(out(Scale::Larger, Some(5)), PathBuf::from("figures/larger-seeds-5"));
         assert_eq!(out(Scale::Full, Some(2)), PathBuf::from("figures/full-seeds-2"));
     }

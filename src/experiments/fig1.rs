@@ -61,7 +61,7 @@
 
 use super::curves::mean_and_error;
 use super::paper::{ClaimText, Quote};
-use super::scales::{why, PerScale, RunScale, LARGER_NOTE, LARGER_REPLICATES, NO_CLAIM};
+use super::scales::{why, PerScale, RunScale, LARGER_REPLICATES, NO_CLAIM};
 use super::snapshot::{cell_rows, tissue_of};
 use super::stats::{at_least, final_window, interior_maximum, non_decreasing, within, Point};
 use super::sweep::{compared_si, curve, distinct, mixture_rows, MixtureRow, MixtureSweep, FINAL_WINDOW};
@@ -141,6 +141,14 @@ const SCALES: PerScale<Fig1Scale> = PerScale {
         showcase_replicates: LARGER_REPLICATES,
         zeta_extensile: &[],
         zeta_contractile: &[],
+    },
+    // The reduced grid and replicates to twice the time (s7's, s8's and s10's runs
+    // derive from these; fig1d's own longer check is fig1-scale's).
+    longer: Fig1Scale {
+        run: REDUCED.longer(),
+        showcase_replicates: SHOWCASE_REPLICATES,
+        zeta_extensile: PAPER_ZETA_E,
+        zeta_contractile: PAPER_ZETA_C,
     },
 };
 
@@ -349,8 +357,8 @@ impl Experiment for SiTrace {
     }
     fn scale_note(&self, s: Scale) -> String {
         let p = scale(s);
-        let shared = if s == Scale::Larger {
-            LARGER_NOTE.to_string()
+        let shared = if s.is_check() {
+            why(s, "").to_string()
         } else {
             format!(
                 "the first {} are the grid's; replicate 0 is the fig1a/b run",
@@ -368,6 +376,10 @@ impl Experiment for SiTrace {
         let sw = sweep(s, seeds);
         let n = seeds.unwrap_or(scale(s).showcase_replicates);
         (0..n).map(|r| sw.planned(SHOWCASE, r)).collect()
+    }
+    /// Time matters here: SI rises over the run, and contiguity is read at its end.
+    fn longer(&self) -> Check {
+        Check::Made
     }
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
@@ -797,8 +809,10 @@ pub(super) static CLAIM_TEXT_1: ClaimText = ClaimText {
               (stricter). Contiguity is reached late: short of the paper's t = 6×10⁵ a low fraction is UNDECIDED, \
               not FAIL.",
     scale_checks: "fig1-scale: SI at t_end of the showcase point passes at every horizon from 2×10⁴ to 5×10⁴ in \
-                   256 cells (it fails at 10⁴, a horizon shorter than the reduced scale's). The Fig. 1(b) run at the \
-                   paper's size and time is paper-runs' (the table of the paper's numbers).",
+                   256 cells (it fails at 10⁴, a horizon shorter than the reduced scale's). fig1c's own checks: in \
+                   1024 cells with 3 replicates the contiguity parts are UNDECIDED; to twice the time with 10 \
+                   replicates every part passes. The Fig. 1(b) run at the paper's size and time is paper-runs' (the \
+                   table of the paper's numbers).",
     deviations: "Fig. 1(c) shows one run; fig1c draws replicate 0 (the fig1a/b run) over the other replicates, pale.",
 };
 

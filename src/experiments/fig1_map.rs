@@ -31,7 +31,7 @@ fn sweep(s: Scale, seeds: Option<usize>) -> MixtureSweep {
     let (zes, zcs) = match s {
         // Plumbing only, but holding the showcase point (0.1, −0.4), the spot check.
         Scale::Smoke => (&MAP_ZETA_E[..2], &[0.0, -0.2, -0.4][..]),
-        Scale::Reduced | Scale::Full | Scale::Larger => (MAP_ZETA_E, MAP_ZETA_C),
+        Scale::Reduced | Scale::Full | Scale::Larger | Scale::Longer => (MAP_ZETA_E, MAP_ZETA_C),
     };
     fig1::sweep_over(s, Some(seeds.unwrap_or(MAP_REPLICATES)), MixtureSweep::grid(zes, zcs))
 }

@@ -46,7 +46,7 @@ struct StudyScale {
 fn scale(s: Scale) -> StudyScale {
     match s {
         // The study is defined against the reduced scale; at full scale it is the same.
-        Scale::Reduced | Scale::Full | Scale::Larger => StudyScale {
+        Scale::Reduced | Scale::Full | Scale::Larger | Scale::Longer => StudyScale {
             replicates: 3,
             longer_lattice: [16, 16],
             longer_t_end: 5e4,

@@ -16,22 +16,18 @@
 //!   per-run difference, paired, has its 95 % interval at or above 0).
 //!
 //! The reduced scale (256 cells to t = 3×10⁴, MSD from 1.5×10⁴) is 1/4 of the paper's
-//! cells and 1/20 of its time, Fig. 1's reduction. Measured (session 18, a copy of this
-//! module with the reduced scale's lattice and t_end changed, `--seeds 5`): every part
-//! of claim 4 passes, with the same numbers within their errors, on runs twice as long
-//! (256 cells to 6×10⁴, MSD from 3×10⁴: 2.15 ± 0.06 decades, slope 1.016 ± 0.055,
-//! +1.51 ± 0.07, +0.37 ± 0.06) and on runs four times as large (1024 cells to 3×10⁴:
-//! 1.99 ± 0.05 decades, slope 1.113 ± 0.031, +1.50 ± 0.06, +0.29 ± 0.03), against the
-//! reduced scale's 2.12 ± 0.03, 1.061 ± 0.012, +1.59 ± 0.03, +0.31 ± 0.05. (With 3
-//! replicates, the slope's interval is too wide to pass at either size: 5 are needed.)
-//! The slope rises a little with the tissue's size (1.06 → 1.11): at 1024 cells the
-//! extensile tissue moves slightly super-diffusively over this window.
+//! cells and 1/20 of its time, Fig. 1's reduction. Its two checks, each with 5 replicates
+//! of seeds of their own (with 3, the slope's interval is too wide to pass at either
+//! size), pass every part of claim 4 as the reduced scale does (figures/checks/README.md):
+//! `--scale larger` (1024 cells to 3×10⁴) and `--scale longer` (256 cells to 6×10⁴, the
+//! MSD from 3×10⁴). The slope rises a little with the tissue's size (1.06 → 1.10): at
+//! 1024 cells the extensile tissue moves slightly super-diffusively over this window.
 
 use super::curves::{mean_and_error, mean_trace, traces_of, Trace};
 use super::paper::{ClaimText, Quote};
 use super::scales::{why, PerScale, RunScale};
 use super::stats::{at_least, exceeds, least_squares_slope, mean, within, Point};
-use super::{Claim, ClaimPart, Experiment, Planned, Scale, Table};
+use super::{Check, Claim, ClaimPart, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{line_plot, Legend, LinePlot, Series};
@@ -92,6 +88,8 @@ const SCALES: PerScale<RunScale> = PerScale {
         replicates: 5,
         ..REDUCED.larger()
     },
+    // The reduced tissues to 6×10⁴, the MSD from 3×10⁴ (t0 = t_end / 2 at every scale).
+    longer: REDUCED.longer(),
 };
 
 fn scale(s: Scale) -> RunScale {
@@ -338,6 +336,10 @@ impl Experiment for Motility {
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         plan(s, seeds)
     }
+    /// Time matters here: the MSD's slope is read over the second half of the run.
+    fn longer(&self) -> Check {
+        Check::Made
+    }
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         Ok(rows(plan, index, run))
     }
@@ -433,8 +435,8 @@ pub(super) static CLAIM_TEXT_4: ClaimText = ClaimText {
               against lag within 1 ± 0.25; \"become more motile\" as the mixture's contractile cells' log₁₀ MSD \
               above the pure contractile tissue's; \"still move less\" as below the mixture's extensile cells' \
               (paired per run). The paper's MSD starts at t0 = 3×10⁵ of 6×10⁵; here at half the run too.",
-    scale_checks: "By hand (a copy of the module, not yet a command; docs/SCALES.md, \"Fig. 2\"): runs twice as long \
-                   (256 cells to 6×10⁴, 5 replicates) pass every part with the same numbers within their errors.",
+    scale_checks: "Both checks use 5 replicates, as the reduced scale does (with 3 the slope's interval is too wide \
+                   to pass at any size); docs/SCALES.md, \"Fig. 2\", compares their numbers.",
     deviations: "None beyond the scale.",
 };
 

@@ -37,7 +37,7 @@
 use super::cluster::{cluster_rows, compared_sizes, final_curve, size_plot, traces, ClusterRow};
 use super::curves::{mean_series, point, Trace};
 use super::paper::{ClaimText, Quote};
-use super::scales::{PerScale, RunScale, CLUSTER_REDUCED, CLUSTER_SMOKE, LARGER_NOTE, NO_CLAIM};
+use super::scales::{PerScale, RunScale, CLUSTER_REDUCED, CLUSTER_SMOKE, LARGER_NOTE, LONGER_NOTE, NO_CLAIM};
 use super::snapshot::{cell_rows, cluster_panel, tissue_of};
 use super::stats::{exceeds, rising};
 use super::sweep::{distinct, MixtureSweep};
@@ -78,6 +78,7 @@ const CURVES: PerScale<RunScale> = PerScale {
     },
     // fig3b's and fig3c's curves at 1024 cells.
     larger: CLUSTER_REDUCED.larger(),
+    longer: CLUSTER_REDUCED.longer(),
 };
 
 /// fig3a's runs, replicate 0 of each point: the paper's tissue and time (it reads its
@@ -92,6 +93,7 @@ const SNAPSHOT_RUNS: PerScale<RunScale> = PerScale {
     reduced: PAPER_TISSUE,
     full: PAPER_TISSUE,
     larger: PAPER_TISSUE.larger(),
+    longer: PAPER_TISSUE.longer(),
 };
 
 /// The cluster runs of `points` at run scale `p` (`seeds` overrides the replicates).
@@ -190,6 +192,7 @@ fn why(s: Scale) -> &'static str {
         }
         Scale::Smoke => "plumbing only",
         Scale::Larger => LARGER_NOTE,
+        Scale::Longer => LONGER_NOTE,
     }
 }
 

@@ -62,10 +62,19 @@ pub enum Scale {
     /// reduced t_end, with replicates of its own seeds, on the points that decide each
     /// claim part — judged by the same rules and set beside the reduced verdicts.
     Larger,
+    /// A check of the reduced scale's time (`figures/checks/longer/`), where time matters:
+    /// the reduced tissue to twice the reduced t_end, with replicates of its own seeds,
+    /// judged by the same rules and set beside the reduced verdicts.
+    Longer,
 }
 
 impl Scale {
-    pub const ALL: [Scale; 4] = [Scale::Smoke, Scale::Reduced, Scale::Full, Scale::Larger];
+    pub const ALL: [Scale; 5] = [Scale::Smoke, Scale::Reduced, Scale::Full, Scale::Larger, Scale::Longer];
+
+    /// Whether it is a check of the reduced scale (`larger`, `longer`).
+    pub fn is_check(self) -> bool {
+        matches!(self, Scale::Larger | Scale::Longer)
+    }
 
     pub fn name(self) -> &'static str {
         match self {
@@ -73,6 +82,7 @@ impl Scale {
             Scale::Reduced => "reduced",
             Scale::Full => "full",
             Scale::Larger => "larger",
+            Scale::Longer => "longer",
         }
     }
 }
@@ -117,20 +127,39 @@ pub trait Experiment: Sync {
     fn check(&self) -> Check {
         Check::Made
     }
-    /// The runs the harness makes at a scale: `runs`, but none at `larger` for a check
-    /// that is not made ([`Experiment::check`]).
+    /// Whether its check of the reduced scale's time (`Scale::Longer`) is made: by default
+    /// it is declared (what `runs` gives there) but not made, and an experiment without a
+    /// larger check has no longer one either, for the same reason.
+    fn longer(&self) -> Check {
+        match self.check() {
+            Check::None(why) => Check::None(why),
+            Check::Made | Check::Declared => Check::Declared,
+        }
+    }
+    /// Whether its check at a check scale is made ([`Experiment::check`],
+    /// [`Experiment::longer`]); None at the other scales.
+    fn check_at(&self, scale: Scale) -> Option<Check> {
+        match scale {
+            Scale::Larger => Some(self.check()),
+            Scale::Longer => Some(self.longer()),
+            Scale::Smoke | Scale::Reduced | Scale::Full => None,
+        }
+    }
+    /// The runs the harness makes at a scale: `runs`, but none at a check scale for a
+    /// check that is not made ([`Experiment::check_at`]).
     fn plan(&self, scale: Scale, seeds: Option<usize>) -> Vec<Planned> {
-        match (scale, self.check()) {
-            (Scale::Larger, Check::Declared | Check::None(_)) => Vec::new(),
+        match self.check_at(scale) {
+            Some(Check::Declared | Check::None(_)) => Vec::new(),
             _ => self.runs(scale, seeds),
         }
     }
-    /// The scale note the harness shows: `scale_note`, but at `larger` for a check that is
-    /// not made, why not (and for a declared one, also its runs and their estimated cost).
+    /// The scale note the harness shows: `scale_note`, but at a check scale for a check
+    /// that is not made, why not (and for a declared one, also its runs and their
+    /// estimated cost).
     fn note(&self, scale: Scale) -> String {
-        match (scale, self.check()) {
-            (Scale::Larger, Check::None(why)) => format!("no check: {why}"),
-            (Scale::Larger, Check::Declared) => format!(
+        match self.check_at(scale) {
+            Some(Check::None(why)) => format!("no check: {why}"),
+            Some(Check::Declared) => format!(
                 "{} — declared, not run yet: {}",
                 self.scale_note(scale),
                 run_cost(&configs(&self.runs(scale, None)))
@@ -426,7 +455,9 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
                     prefix: Some(prefix),
                 })
                 .collect(),
-            cpu_hours: (opts.scale == Scale::Larger)
+            cpu_hours: opts
+                .scale
+                .is_check()
                 .then(|| runs.iter().map(|r| r.record.wall_seconds).sum::<f64>() / 3600.0),
         };
         let path = opts.out.join(format!("{}.claims.json", exp.name()));
@@ -604,10 +635,11 @@ mod tests {
         }
     }
 
-    /// A check draws seeds of its own: no run of the `larger` plan has the seed of any
-    /// run at another scale (so none shares a tissue or, at the same size, a trajectory).
+    /// A check draws seeds of its own: no run of the `larger` or the `longer` plan has the
+    /// seed of any run at another scale (so none shares a tissue or, at the same size, a
+    /// trajectory).
     #[test]
-    fn the_larger_check_shares_no_seed_with_the_other_scales() {
+    fn the_checks_share_no_seed_with_the_other_scales() {
         let seeds = |s: Scale| -> std::collections::HashSet<u64> {
             registry()
                 .into_iter()
@@ -616,22 +648,45 @@ mod tests {
                 .map(|p| p.config.seed)
                 .collect()
         };
-        let larger = seeds(Scale::Larger);
-        assert!(larger.len() >= 20, "{} seeds", larger.len());
+        let (larger, longer) = (seeds(Scale::Larger), seeds(Scale::Longer));
+        assert!(
+            larger.len() >= 20 && longer.len() >= 20,
+            "{} and {} seeds",
+            larger.len(),
+            longer.len()
+        );
+        assert!(larger.is_disjoint(&longer));
         for s in [Scale::Smoke, Scale::Reduced, Scale::Full] {
-            assert!(larger.is_disjoint(&seeds(s)), "{s:?}");
+            assert!(larger.is_disjoint(&seeds(s)), "larger, {s:?}");
+            assert!(longer.is_disjoint(&seeds(s)), "longer, {s:?}");
         }
         for e in registry().into_iter().filter(|e| declares(*e, Scale::Larger)) {
             for p in e.runs(Scale::Larger, None) {
                 assert_eq!(p.config.lattice, [32, 32], "{}", e.name());
             }
         }
+        // The reduced tissue, to twice the reduced t_end.
+        for e in registry().into_iter().filter(|e| declares(*e, Scale::Longer)) {
+            let reduced = configs(&e.runs(Scale::Reduced, None));
+            for p in e.runs(Scale::Longer, None) {
+                let c = p.config;
+                assert!(
+                    reduced
+                        .iter()
+                        .any(|r| r.lattice == c.lattice && 2.0 * r.t_end == c.t_end),
+                    "{}: {:?} to {}",
+                    e.name(),
+                    c.lattice,
+                    c.t_end
+                );
+            }
+        }
     }
 
-    /// Whether `e` declares runs at `s`: every experiment at every scale but `larger`,
-    /// where those whose check is made or declared.
+    /// Whether `e` declares runs at `s`: every experiment at every scale but the checks,
+    /// where those whose check there is made or declared.
     fn declares(e: &dyn Experiment, s: Scale) -> bool {
-        s != Scale::Larger || !matches!(e.check(), Check::None(_))
+        !matches!(e.check_at(s), Some(Check::None(_)))
     }
 
     #[test]
@@ -648,22 +703,28 @@ mod tests {
     #[test]
     fn a_check_not_made_asks_for_no_runs_and_its_note_says_why() {
         for e in registry() {
-            let (plan, note) = (e.plan(Scale::Larger, None), e.note(Scale::Larger));
-            match e.check() {
-                Check::Made => {
-                    assert!(!plan.is_empty(), "{}", e.name());
-                    assert_eq!(note, e.scale_note(Scale::Larger));
+            for scale in [Scale::Larger, Scale::Longer] {
+                let (plan, note) = (e.plan(scale, None), e.note(scale));
+                match e.check_at(scale).expect("a check scale") {
+                    Check::Made => {
+                        assert!(!plan.is_empty(), "{}", e.name());
+                        assert_eq!(note, e.scale_note(scale));
+                    }
+                    Check::Declared => {
+                        assert!(plan.is_empty(), "{}", e.name());
+                        let runs = e.runs(scale, None).len();
+                        assert!(runs > 0, "{}", e.name());
+                        assert!(note.contains(&format!("not run yet: {runs} runs, ")), "{note}");
+                    }
+                    Check::None(why) => {
+                        assert!(plan.is_empty(), "{}", e.name());
+                        assert_eq!(note, format!("no check: {why}"));
+                    }
                 }
-                Check::Declared => {
-                    assert!(plan.is_empty(), "{}", e.name());
-                    let runs = e.runs(Scale::Larger, None).len();
-                    assert!(runs > 0, "{}", e.name());
-                    assert!(note.contains(&format!("not run yet: {runs} runs, ")), "{note}");
-                }
-                Check::None(why) => {
-                    assert!(plan.is_empty(), "{}", e.name());
-                    assert_eq!(note, format!("no check: {why}"));
-                }
+            }
+            for scale in [Scale::Smoke, Scale::Reduced, Scale::Full] {
+                assert_eq!(e.check_at(scale), None);
+                assert_eq!(e.plan(scale, None), e.runs(scale, None), "{}", e.name());
             }
         }
     }

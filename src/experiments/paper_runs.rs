@@ -123,7 +123,7 @@ impl Experiment for PaperRuns {
                 Scale::Full => "the paper's sizes and times: the paper's numbers at its scale",
                 Scale::Reduced => "the reduced scale's runs of the same points (no run of its own)",
                 Scale::Smoke => "plumbing only",
-                Scale::Larger => "",
+                Scale::Larger | Scale::Longer => "",
             }
         )
     }

@@ -129,7 +129,7 @@ impl Page {
 fn claim_section(
     page: Page,
     files: &[(&'static str, Option<ClaimsFile>)],
-    checks: &[(&'static str, Option<ClaimsFile>)],
+    checks: &[(&'static str, Scale, Option<ClaimsFile>)],
     t: &ClaimText,
 ) -> String {
     let mut s = format!(
@@ -173,22 +173,30 @@ fn claim_section(
         }
     }
     s += &format!("**Scale checks.** {}", t.scale_checks);
-    // The committed checks at the paper's tissue size, part by part (from figures/checks/).
+    // The committed checks, part by part (from figures/checks/ and figures/checks/longer/).
     for name in t.judged_by {
-        let Some(check) = checks.iter().find(|(n, _)| n == name).and_then(|(_, f)| f.as_ref()) else {
-            continue;
-        };
-        for c in check.claims.iter().filter(|c| c.id == t.id) {
-            let parts: Vec<String> = c
-                .parts
-                .iter()
-                .map(|p| format!("{} {}", cell(&p.scope), badge(p.verdict)))
-                .collect();
-            s += &format!(
-                " Checked on 1024 cells ([{name} at scale larger]({})): {}.",
-                page.figure("checks/README.md".to_string()),
-                parts.join("; ")
-            );
+        for (scale, check) in checks
+            .iter()
+            .filter(|(n, _, _)| n == name)
+            .filter_map(|(_, scale, f)| f.as_ref().map(|f| (scale, f)))
+        {
+            let on = match scale {
+                Scale::Longer => "runs twice as long",
+                _ => "1024 cells",
+            };
+            for c in check.claims.iter().filter(|c| c.id == t.id) {
+                let parts: Vec<String> = c
+                    .parts
+                    .iter()
+                    .map(|p| format!("{} {}", cell(&p.scope), badge(p.verdict)))
+                    .collect();
+                s += &format!(
+                    " Checked on {on} ([{name} at scale {}]({})): {}.",
+                    scale.name(),
+                    page.figure("checks/README.md".to_string()),
+                    parts.join("; ")
+                );
+            }
         }
     }
     s += "\n\n";
@@ -252,12 +260,13 @@ fn committed(dir: &Path) -> Result<Vec<(&'static str, &'static str, Option<Claim
         .collect()
 }
 
-/// The committed checks (`dir/checks/`, scale `larger`) of the registry's experiments.
-fn checked(dir: &Path) -> Result<Vec<(&'static str, Option<ClaimsFile>)>> {
-    let checks = dir.join("checks");
+/// The committed checks of the registry's experiments, per check scale ([`CHECK_SCALES`]:
+/// `dir/checks/` at `larger`, `dir/checks/longer/` at `longer`).
+fn checked(dir: &Path) -> Result<Vec<(&'static str, Scale, Option<ClaimsFile>)>> {
     registry()
         .into_iter()
-        .map(|e| Ok((e.name(), read(&checks, e.name())?)))
+        .flat_map(|e| CHECK_SCALES.map(|(scale, sub)| (e, scale, sub)))
+        .map(|(e, scale, sub)| Ok((e.name(), scale, read(&dir.join(sub), e.name())?)))
         .collect()
 }
 
@@ -291,7 +300,8 @@ pub fn review_page(dir: &Path) -> Result<String> {
          figures depart from its captions. `cargo run --release -- verify` proves the committed files come from the \
          current code (it re-judges every claim from its table and re-simulates a sample of the runs, bit for \
          bit). [checks/README.md](checks/README.md) sets every part's verdict beside its verdict on the paper's \
-         1024-cell tissue (the check scale `larger`), where that check is made.\n\n{VERDICTS}\n\n{HORIZONS}\n\n## The claims\n\n| claim | verdict | judged in |\n|---|---|---|\n",
+         1024-cell tissue (the check scale `larger`) and on runs twice as long (`longer`), where those checks are \
+         made.\n\n{VERDICTS}\n\n{HORIZONS}\n\n## The claims\n\n| claim | verdict | judged in |\n|---|---|---|\n",
         tally(Verdict::Pass),
         tally(Verdict::Fail),
         tally(Verdict::Undecided)
@@ -399,11 +409,11 @@ pub fn claims_document(dir: &Path) -> Result<String> {
 pub const README_TABLE: [&str; 2] = ["<!-- experiments:begin -->", "<!-- experiments:end -->"];
 
 /// The README's table of experiments: each one's claims and its runs and estimated
-/// CPU-hours at the reduced scale, its larger check and the full scale, then all of them
+/// CPU-hours at the reduced scale, its larger and longer checks and the full scale, then all of them
 /// (their shared runs once). From the registry and the claim texts alone.
 pub fn experiments_table() -> String {
     let mut s = String::from(
-        "| experiment | what | claims | reduced | larger check | full (the paper's) |\n|---|---|---|---|---|---|\n",
+        "| experiment | what | claims | reduced | larger check | longer check | full (the paper's) |\n|---|---|---|---|---|---|---|\n",
     );
     for e in registry() {
         let claims: Vec<&str> = claim_texts()
@@ -411,14 +421,15 @@ pub fn experiments_table() -> String {
             .filter(|t| t.judged_by.contains(&e.name()))
             .map(|t| t.id)
             .collect();
-        let larger = match e.check() {
-            Check::Made => plan_cost(&[e], Scale::Larger),
-            Check::Declared => format!(
+        let check = |scale: Scale| match e.check_at(scale) {
+            Some(Check::Made) => plan_cost(&[e], scale),
+            Some(Check::Declared) => format!(
                 "not made yet ({})",
-                super::run_cost(&super::configs(&e.runs(Scale::Larger, None)))
+                super::run_cost(&super::configs(&e.runs(scale, None)))
             ),
-            Check::None(_) => "—".into(),
+            Some(Check::None(_)) | None => "—".into(),
         };
+        let (larger, longer) = (check(Scale::Larger), check(Scale::Longer));
         // The caption up to its first clause.
         let caption = e.caption();
         let mut what = &caption[..[": ", "; "]
@@ -431,7 +442,7 @@ pub fn experiments_table() -> String {
         }
         let what = what.trim();
         s += &format!(
-            "| [{0}](figures/README.md#{0}) | {1} | {2} | {3} | {larger} | {4} |\n",
+            "| [{0}](figures/README.md#{0}) | {1} | {2} | {3} | {larger} | {longer} | {4} |\n",
             e.name(),
             cell(what),
             if claims.is_empty() {
@@ -444,9 +455,10 @@ pub fn experiments_table() -> String {
         );
     }
     s += &format!(
-        "| all | every experiment, shared runs once | 1–14 | {} | {} | {} |\n",
+        "| all | every experiment, shared runs once | 1–14 | {} | {} | {} | {} |\n",
         plan_cost(&registry(), Scale::Reduced),
         plan_cost(&registry(), Scale::Larger),
+        plan_cost(&registry(), Scale::Longer),
         plan_cost(&registry(), Scale::Full)
     );
     s
@@ -466,28 +478,42 @@ pub fn with_experiments_table(readme: &str) -> Option<String> {
     ))
 }
 
-/// The checks page, `figures/checks/README.md`: every claim part judged both at the
-/// reduced scale (`dir`) and at its check `larger` (`dir/checks`), side by side and
-/// marked where the verdicts differ; the checks made, with their runs and CPU-hours; and
-/// the experiments without a larger check, with why.
+/// The check scales, each with the directory (under `figures/`) its files are in.
+const CHECK_SCALES: [(Scale, &str); 2] = [(Scale::Larger, "checks"), (Scale::Longer, "checks/longer")];
+
+/// The checks page, `figures/checks/README.md`: every claim part judged at the reduced
+/// scale (`dir`) and at its checks `larger` (`dir/checks`) and `longer`
+/// (`dir/checks/longer`), side by side and marked where the verdicts differ; the checks
+/// made, with their runs and CPU-hours; and the checks not made, with why.
 pub fn checks_page(dir: &Path) -> Result<String> {
-    let checks = dir.join("checks");
-    let mut made = Vec::new();
-    let mut not_made = Vec::new();
+    // Per experiment with a check made: its reduced file and, per check scale, its file.
+    let mut made: Vec<(ClaimsFile, Vec<Option<ClaimsFile>>)> = Vec::new();
+    let mut not_made: Vec<(&str, Scale, String)> = Vec::new();
     for e in registry() {
-        if e.plan(Scale::Larger, None).is_empty() {
-            not_made.push((e.name(), e.note(Scale::Larger)));
-            continue;
+        let mut checks = Vec::new();
+        for (scale, sub) in CHECK_SCALES {
+            if e.plan(scale, None).is_empty() {
+                not_made.push((e.name(), scale, e.note(scale)));
+                checks.push(None);
+                continue;
+            }
+            let file = read(&dir.join(sub), e.name())?;
+            if file.is_none() {
+                not_made.push((
+                    e.name(),
+                    scale,
+                    format!(
+                        "declared, not made yet: `cargo run --release -- figure {} --scale {}`",
+                        e.name(),
+                        scale.name()
+                    ),
+                ));
+            }
+            checks.push(file);
         }
-        match (read(dir, e.name())?, read(&checks, e.name())?) {
-            (Some(reduced), Some(larger)) => made.push((reduced, larger)),
-            _ => not_made.push((
-                e.name(),
-                format!(
-                    "declared, not made yet: `cargo run --release -- figure {} --scale larger`",
-                    e.name()
-                ),
-            )),
+        match read(dir, e.name())? {
+            Some(reduced) if checks.iter().any(Option::is_some) => made.push((reduced, checks)),
+            _ => {}
         }
     }
     let mut s = String::from(
@@ -497,89 +523,116 @@ pub fn checks_page(dir: &Path) -> Result<String> {
          6×10⁵). A check judges the same claim parts by the same rules on runs the reduced scale does not have. \
          **larger**: the paper's 32 × 32 tissue (1024 cells) at the reduced t_end, with replicates of seeds of their \
          own (replicates 100, 101, … of each point, so no run shares a tissue with the reduced scale's), 3 per point \
-         unless the experiment needs as many as its reduced scale has. A part whose verdict differs between the \
-         scales is a finding, reported with its numbers.\n\n\
-         Make a check with `cargo run --release -- figure NAME --scale larger` (it writes here); \
-         `cargo run --release -- verify NAME --scale larger` proves it comes from the current code (its plan, its \
-         rows' runs and its claims from its table; then it re-simulates its spot-check runs, minutes each at 1024 \
-         cells; with `--prefixes`, as CI does, only to the state each records after a fiftieth of its steps, \
-         seconds each). The scale study [fig1-scale](../README.md#fig1-scale) is \
-         claims 1–3's check on larger and longer runs.\n\n\
+         unless the experiment needs as many as its reduced scale has. **longer**, where time matters: the reduced \
+         tissue to twice the reduced t_end (sampled half as often), as many replicates as the reduced scale, of \
+         seeds of their own (replicates 200, 201, …; files in [longer/](longer/)). A part whose verdict differs \
+         between the scales is a finding, reported with its numbers.\n\n\
+         Make a check with `cargo run --release -- figure NAME --scale larger` (or `--scale longer`; it writes \
+         here); `cargo run --release -- verify NAME --scale larger` proves it comes from the current code (its \
+         plan, its rows' runs and its claims from its table; then it re-simulates its spot-check runs, minutes each \
+         at 1024 cells; with `--prefixes`, as CI does, only to the state each records after a fiftieth of its \
+         steps, seconds each). The scale study [fig1-scale](../README.md#fig1-scale) is claims 1–3's check on \
+         larger and longer runs.\n\n\
          ## Verdicts side by side\n\n\
-         | claim | figure | part | reduced | larger | |\n|---|---|---|---|---|---|\n",
+         | claim | figure | part | reduced | larger | longer | |\n|---|---|---|---|---|---|---|\n",
     );
-    for (reduced, larger) in &made {
+    for (reduced, checks) in &made {
         for c in &reduced.claims {
-            let there = larger.claims.iter().find(|l| l.id == c.id);
             for p in &c.parts {
-                let q = there.and_then(|l| l.parts.iter().find(|q| q.scope == p.scope));
-                let (verdict, same) = match q {
-                    Some(q) => (
-                        format!("{}: {}", badge(q.verdict), cell(&q.numbers)),
-                        if q.verdict == p.verdict { "same" } else { "**differs**" },
-                    ),
-                    None => ("— (not judged)".to_string(), ""),
+                let mut cells = Vec::new();
+                let mut differs = false;
+                for check in checks {
+                    let q = check
+                        .as_ref()
+                        .and_then(|f| f.claims.iter().find(|l| l.id == c.id))
+                        .and_then(|l| l.parts.iter().find(|q| q.scope == p.scope));
+                    cells.push(match (check, q) {
+                        (None, _) => "—".to_string(),
+                        (Some(_), None) => "— (not judged)".to_string(),
+                        (Some(_), Some(q)) => {
+                            differs |= q.verdict != p.verdict;
+                            format!("{}: {}", badge(q.verdict), cell(&q.numbers))
+                        }
+                    });
+                }
+                let judged = cells.iter().any(|c| c != "—" && c != "— (not judged)");
+                let same = match (judged, differs) {
+                    (false, _) => "",
+                    (true, false) => "same",
+                    (true, true) => "**differs**",
                 };
                 s += &format!(
-                    "| {} | {} | {} | {}: {} | {verdict} | {same} |\n",
+                    "| {} | {} | {} | {}: {} | {} | {same} |\n",
                     c.id,
                     reduced.experiment,
                     cell(&p.scope),
                     badge(p.verdict),
-                    cell(&p.numbers)
+                    cell(&p.numbers),
+                    cells.join(" | ")
                 );
             }
         }
     }
     s += "\n## Does the check keep the reduced scale's order?\n\n\
           Over the points both scales have (each with at least two replicates), every pair the reduced scale orders \
-          significantly (the 95 % Welch interval of the difference excluding 0) is *reversed* at larger if \
+          significantly (the 95 % Welch interval of the difference excluding 0) is *reversed* at the check if \
           significantly ordered the other way there, *not resolved* if not significantly ordered; with Kendall's τ \
           of the two scales' point means.\n\n\
-          | figure | compared | points in both | pairs ordered at reduced | reversed at larger | not resolved at larger | Kendall τ |\n\
-          |---|---|---|---|---|---|---|\n";
-    for (reduced, _) in &made {
+          | figure | check | compared | points in both | pairs ordered at reduced | reversed at the check | not resolved at the check | Kendall τ |\n\
+          |---|---|---|---|---|---|---|---|\n";
+    for (reduced, checks) in &made {
         let name = reduced.experiment.as_str();
         let e = find(name)?;
         let compared = |d: &Path| -> Result<Option<super::Compared>> {
             let path = d.join(format!("{name}.csv"));
             e.compared(&Table::read(&path)?, &path)
         };
-        match (compared(dir)?, compared(&checks)?) {
-            (Some(a), Some(b)) => {
-                let r = ranking(&a.points, &b.points);
-                let reversed = if r.reversed_pairs.is_empty() {
-                    "0".to_string()
-                } else {
-                    let pairs: Vec<String> = r.reversed_pairs.iter().map(|(h, l)| format!("{h} > {l}")).collect();
-                    format!("{} (reduced: {})", r.reversed, pairs.join("; "))
-                };
-                s += &format!(
-                    "| {name} | {} | {} | {} | {reversed} | {} | {:.2} |\n",
-                    cell(a.what),
-                    r.common,
-                    r.ordered,
-                    r.unresolved,
-                    r.tau
-                );
+        for ((scale, sub), _) in CHECK_SCALES.iter().zip(checks).filter(|(_, c)| c.is_some()) {
+            let check = scale.name();
+            match (compared(dir)?, compared(&dir.join(sub))?) {
+                (Some(a), Some(b)) => {
+                    let r = ranking(&a.points, &b.points);
+                    let reversed = if r.reversed_pairs.is_empty() {
+                        "0".to_string()
+                    } else {
+                        let pairs: Vec<String> = r.reversed_pairs.iter().map(|(h, l)| format!("{h} > {l}")).collect();
+                        format!("{} (reduced: {})", r.reversed, pairs.join("; "))
+                    };
+                    s += &format!(
+                        "| {name} | {check} | {} | {} | {} | {reversed} | {} | {:.2} |\n",
+                        cell(a.what),
+                        r.common,
+                        r.ordered,
+                        r.unresolved,
+                        r.tau
+                    );
+                }
+                _ => s += &format!("| {name} | {check} | — (one point, or nothing to order) | | | | | |\n"),
             }
-            _ => s += &format!("| {name} | — (one point, or nothing to order) | | | | | |\n"),
         }
     }
-    s += "\n## The checks made\n\n| figure | larger | runs | CPU-hours |\n|---|---|---|---|\n";
-    for (_, larger) in &made {
-        s += &format!(
-            "| [{n}]({n}.svg) | {} | {} | {} |\n",
-            cell(&larger.scale_note),
-            larger.runs.len(),
-            larger.cpu_hours.map_or("?".into(), |h| format!("{h:.2}")),
-            n = larger.experiment
-        );
+    s += "\n## The checks made\n\n| figure | check | setup | runs | CPU-hours |\n|---|---|---|---|---|\n";
+    for (_, checks) in &made {
+        for ((scale, sub), file) in CHECK_SCALES.iter().zip(checks) {
+            let Some(f) = file else { continue };
+            let svg = match scale {
+                Scale::Larger => format!("{}.svg", f.experiment),
+                _ => format!("{}/{}.svg", &sub["checks/".len()..], f.experiment),
+            };
+            s += &format!(
+                "| [{}]({svg}) | {} | {} | {} | {} |\n",
+                f.experiment,
+                scale.name(),
+                cell(&f.scale_note),
+                f.runs.len(),
+                f.cpu_hours.map_or("?".into(), |h| format!("{h:.2}")),
+            );
+        }
     }
     s += "\nCPU-hours: the runs' recorded wall times, each run on one core of the machine that made it (runs \
-          shared between figures are counted in each).\n\n## Not checked here\n\n| figure | why |\n|---|---|\n";
-    for (name, why) in &not_made {
-        s += &format!("| {name} | {} |\n", cell(why));
+          shared between figures are counted in each).\n\n## Not checked here\n\n| figure | check | why |\n|---|---|---|\n";
+    for (name, scale, why) in &not_made {
+        s += &format!("| {name} | {} | {} |\n", scale.name(), cell(why));
     }
     Ok(s)
 }

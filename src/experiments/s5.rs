@@ -22,7 +22,7 @@
 use super::cluster::{cluster_rows, compared_sizes, final_curve, size_plot, traces, ClusterRow};
 use super::curves::mean_series;
 use super::paper::{ClaimText, Quote};
-use super::scales::{PerScale, RunScale, CLUSTER_SMOKE, LARGER_NOTE};
+use super::scales::{PerScale, RunScale, CLUSTER_SMOKE, LARGER_NOTE, LONGER_NOTE};
 use super::snapshot::{cluster_panel, first_where, polar_arrows, tissue_of};
 use super::stats::rising;
 use super::sweep::MixtureSweep;
@@ -69,6 +69,7 @@ const SCALES: PerScale<RunScale> = PerScale {
         first_replicate: 0,
     },
     larger: REDUCED.larger(),
+    longer: REDUCED.longer(),
 };
 
 fn scale(s: Scale) -> RunScale {
@@ -114,6 +115,7 @@ impl Experiment for PolarCluster {
                     "1/4 the cells, the paper's cluster, α and time (docs/SCALES.md: the cluster figures)",
                 Scale::Smoke => "plumbing only",
                 Scale::Larger => LARGER_NOTE,
+                Scale::Longer => LONGER_NOTE,
             }
         )
     }

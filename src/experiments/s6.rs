@@ -39,10 +39,10 @@
 
 use super::curves::mean_and_error;
 use super::paper::{ClaimText, Quote};
-use super::scales::{PerScale, RunScale};
+use super::scales::{PerScale, RunScale, LONGER_NOTE};
 use super::stats::{least_squares_slope, mean, t_quantile, Point};
 use super::sweep::mixture_point;
-use super::{Check, Claim, ClaimPart, Experiment, Planned, Scale, Table};
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::active_forces_on;
@@ -108,10 +108,12 @@ const SCALES: PerScale<S6Scale> = PerScale {
         },
         max_alpha: 1.0,
     },
-    // Declared, but not run yet (`runs` asks for nothing at `larger`): a scan of
-    // 1024-cell runs, about 5 CPU-hours; claim 10's check is docs/SCALES.md's, made run by run.
     larger: S6Scale {
         run: REDUCED.run.larger(),
+        ..REDUCED
+    },
+    longer: S6Scale {
+        run: REDUCED.run.longer(),
         ..REDUCED
     },
 };
@@ -356,6 +358,7 @@ impl Experiment for PairApart {
                 Scale::Reduced => "1/4 the cells, 1/5 the time (docs/SCALES.md: the cluster figures)",
                 Scale::Smoke => "plumbing only",
                 Scale::Larger => LARGER_SCAN_NOTE,
+                Scale::Longer => LONGER_NOTE,
             }
         )
     }
@@ -388,6 +391,15 @@ impl Experiment for PairApart {
     }
     fn check(&self) -> Check {
         Check::Declared
+    }
+    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
+        let rows: Vec<PairRow> = table.records(source)?;
+        Ok(Some(Compared::of(
+            "α*",
+            scans(&rows)
+                .iter()
+                .map(|s| (format!("|ζc| = {}", s.zeta_contractile.abs()), s.alpha_star)),
+        )))
     }
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();

@@ -28,22 +28,26 @@
 //!
 //! The reduced scale is Fig. 1's: 256 cells (16 × 16), t_end = 3×10⁴, 10 replicates per
 //! start — fig1c's 10 runs of the point are the mixed start's (the paper: 1024 cells,
-//! 6×10⁵, 20 runs). Measured at the paper's 1024 cells to the same time (README,
-//! "Passive energy at the reduced scale (s7)"; 8 replicates of the mixed and stripes
-//! starts, 5 of the disks): every part passes, each estimate with the reduced scale's
-//! sign, but the stripes' excess (0.053 against 0.097 ×10⁻³) and the mixed start's rise
-//! (0.035 against 0.069) are about half as large — the reduction judges the signs the
-//! claim is about, not their size. Runs twice as long (256 cells, 3 replicates) agree
-//! in sign; the paper's 6×10⁵ is not checked.
+//! 6×10⁵, 20 runs). Measured by hand at the paper's 1024 cells to the same time
+//! (docs/SCALES.md, "Passive energy"; 8 replicates of the mixed and stripes starts, 5 of
+//! the disks): every part passes, each estimate with the reduced scale's sign, but the
+//! stripes' excess (0.053 against 0.097 ×10⁻³) and the mixed start's rise (0.035
+//! against 0.069) are about half as large — the reduction judges the signs the claim is
+//! about, not their size. The checks (`--scale larger`, 3 replicates; `--scale longer`,
+//! 256 cells to 6×10⁴, 10 replicates) fail two parts each: every estimate keeps its
+//! sign, but at 1024 cells the rise is not resolved with 3 replicates, and by 6×10⁴ the
+//! mixed tissue has sorted nearly as far as the separated starts, so the contractile
+//! disk's excess and the mixed start's own rise are not resolved; the paper's 6×10⁵ is
+//! not checked.
 
 use super::curves::{mean_series, traces_of, Trace};
 use super::fig1::{self, SHOWCASE};
 use super::paper::{ClaimText, Quote};
-use super::scales::LARGER_NOTE;
+use super::scales::{LARGER_NOTE, LONGER_NOTE};
 use super::snapshot::tissue_of;
 use super::stats::{at_least, exceeds, Point};
 use super::sweep::{mixture_point, FINAL_WINDOW};
-use super::{Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
 use crate::error::{Error, Result};
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -137,7 +141,7 @@ impl Start {
 fn replicates(s: Scale) -> usize {
     match s {
         Scale::Full => 20,
-        Scale::Reduced | Scale::Larger => fig1::scale(s).showcase_replicates,
+        Scale::Reduced | Scale::Larger | Scale::Longer => fig1::scale(s).showcase_replicates,
         Scale::Smoke => 3,
     }
 }
@@ -221,6 +225,7 @@ impl Experiment for PassiveEnergy {
                 Scale::Reduced => "Fig. 1's reduced scale (docs/SCALES.md: passive energy)",
                 Scale::Smoke => "plumbing only",
                 Scale::Larger => LARGER_NOTE,
+                Scale::Longer => LONGER_NOTE,
             }
         )
     }
@@ -230,6 +235,10 @@ impl Experiment for PassiveEnergy {
             .iter()
             .flat_map(|&start| (0..n).map(move |r| Planned::new(start.run(s, r), r)))
             .collect()
+    }
+    /// Time matters here: the mixed start's energy is judged on its rise over the run.
+    fn longer(&self) -> Check {
+        Check::Made
     }
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         let start = Start::of(run)?;
@@ -432,7 +441,9 @@ pub(super) static CLAIM_TEXT_11: ClaimText = ClaimText {
               mixed start's e_VM per cell rising from the fifth after that onset to the final fifth, by more than \
               the stripes start's over the same windows (the control for the drift every start shares, added in \
               December 2026), while its SI rises.",
-    scale_checks: "By hand (a copy of the module, not yet a command; docs/SCALES.md, \"Passive energy\"): in 1024 \
+    scale_checks: "Runs twice as long (the longer check) have the reduced scale's signs, but the mixed tissue has \
+                   sorted nearly as far as the separated starts by then and two contrasts are no longer resolved \
+                   (docs/SCALES.md, \"Passive energy\"). By hand (a copy of the module, not yet a command): in 1024 \
                    cells with 8 replicates of the mixed and stripes starts the mixed start's rise was resolved, about \
                    half the reduced scale's; the stripes' own energy drifted by +0.020 ± 0.016 ×10⁻³ there. The \
                    paper's 6×10⁵ is not checked.",

@@ -22,7 +22,7 @@ use super::paper::{ClaimText, Quote};
 use super::scales::{why, LARGER_REPLICATES};
 use super::stats::{final_window, level, rising, Point};
 use super::sweep::{distinct, mixture_point, points_of, FINAL_WINDOW};
-use super::{Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, Legend, LinePlot, Panel};
@@ -43,7 +43,7 @@ struct S8Scale {
 
 fn scale(s: Scale) -> S8Scale {
     match s {
-        Scale::Full | Scale::Reduced => S8Scale {
+        Scale::Full | Scale::Reduced | Scale::Longer => S8Scale {
             replicates: 5,
             k_area: K_AREA,
         },
@@ -125,6 +125,11 @@ impl Experiment for AreaElasticity {
             .iter()
             .flat_map(|&k| (0..n).map(move |r| Planned::new(run(s, k, r), r)))
             .collect()
+    }
+    /// Whether the areas and SI read at t_end are steady: at k_A = 1 its runs are
+    /// fig1c's longer ones.
+    fn longer(&self) -> Check {
+        Check::Made
     }
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();

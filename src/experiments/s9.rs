@@ -85,6 +85,7 @@ const SCALES: PerScale<RunScale> = PerScale {
     },
     // Only the claim's points (the map's others are the reduced scale's).
     larger: CLUSTER_REDUCED.larger(),
+    longer: CLUSTER_REDUCED.longer(),
 };
 
 fn scale(s: Scale) -> RunScale {
@@ -162,7 +163,7 @@ impl Experiment for Dispersion {
     fn scale_note(&self, s: Scale) -> String {
         let p = scale(s);
         let map = match s {
-            Scale::Larger => "the map's other points not run".to_string(),
+            Scale::Larger | Scale::Longer => "the map's other points not run".to_string(),
             _ => format!("ζbu, ζcl ∈ {GRID:?}: one run per point"),
         };
         format!(
@@ -178,10 +179,10 @@ impl Experiment for Dispersion {
         )
     }
     /// The map (ζbu outermost, replicate 0), then the claim points' other replicates;
-    /// at `larger` only the claim's points, replicate by replicate.
+    /// at the checks (`larger`, `longer`) only the claim's points, replicate by replicate.
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         let n = scale(s).replicates(seeds);
-        if s == Scale::Larger {
+        if s.is_check() {
             return (0..n)
                 .flat_map(|r| CLAIM_POINTS.iter().map(move |&p| Planned::new(run(s, p, r), r)))
                 .collect();

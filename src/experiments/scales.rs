@@ -16,6 +16,9 @@ pub(super) struct PerScale<T> {
     /// The check of the reduced scale (`Scale::Larger`): usually the reduced value with
     /// [`RunScale::larger`] runs, on the points that decide the claims.
     pub larger: T,
+    /// The check of the reduced scale's time (`Scale::Longer`): usually the reduced value
+    /// with [`RunScale::longer`] runs.
+    pub longer: T,
 }
 
 impl<T: Copy> PerScale<T> {
@@ -25,6 +28,7 @@ impl<T: Copy> PerScale<T> {
             Scale::Reduced => self.reduced,
             Scale::Full => self.full,
             Scale::Larger => self.larger,
+            Scale::Longer => self.longer,
         }
     }
 }
@@ -50,6 +54,12 @@ pub(super) const LARGER_FIRST_REPLICATE: usize = 100;
 /// What the `larger` check is, for the scale notes.
 pub(super) const LARGER_NOTE: &str =
     "the check of the reduced scale: the paper's 32 × 32 tissue at the reduced t_end, replicates of seeds of their own";
+/// The seeds of the `longer` check: replicates 200, 201, … of each point, so none
+/// shares a seed, or a trajectory, with the reduced scale's runs of the same tissue.
+pub(super) const LONGER_FIRST_REPLICATE: usize = 200;
+/// What the `longer` check is, for the scale notes.
+pub(super) const LONGER_NOTE: &str =
+    "the check of the reduced scale's time: the reduced tissue to twice the reduced t_end, replicates of seeds of their own";
 /// Why an experiment that judges no claim has no check ([`super::Check::None`]).
 pub(super) const NO_CLAIM: &str = "it judges no claim";
 /// The `larger` check's replicates per point (`--seeds` overrides them).
@@ -64,6 +74,7 @@ pub(super) fn why(s: Scale, reduced: &'static str) -> &'static str {
         Scale::Reduced => reduced,
         Scale::Smoke => "plumbing only",
         Scale::Larger => LARGER_NOTE,
+        Scale::Longer => LONGER_NOTE,
     }
 }
 
@@ -100,6 +111,18 @@ impl RunScale {
             lattice: [32, 32],
             replicates: LARGER_REPLICATES,
             first_replicate: LARGER_FIRST_REPLICATE,
+            ..self
+        }
+    }
+
+    /// The `longer` check of this (reduced) scale: the same tissue to twice the t_end,
+    /// sampled half as often (as many samples per run), the same number of replicates,
+    /// of seeds of its own.
+    pub const fn longer(self) -> RunScale {
+        RunScale {
+            t_end: 2.0 * self.t_end,
+            sample_every: 2.0 * self.sample_every,
+            first_replicate: LONGER_FIRST_REPLICATE,
             ..self
         }
     }
@@ -158,12 +181,18 @@ mod tests {
             reduced: 2,
             full: 3,
             larger: 4,
+            longer: 5,
         };
-        assert_eq!(Scale::ALL.map(|s| per.at(s)), [1, 2, 3, 4]);
+        assert_eq!(Scale::ALL.map(|s| per.at(s)), [1, 2, 3, 4, 5]);
         let l = s.larger();
         assert_eq!(
             (l.lattice, l.t_end, l.sample_every, l.replicates, l.first_replicate),
             ([32, 32], 120.0, 7.5, LARGER_REPLICATES, LARGER_FIRST_REPLICATE)
+        );
+        let l = s.longer();
+        assert_eq!(
+            (l.lattice, l.t_end, l.sample_every, l.replicates, l.first_replicate),
+            ([4, 6], 240.0, 15.0, 3, LONGER_FIRST_REPLICATE)
         );
     }
 }
