@@ -25,24 +25,19 @@
 //! The reduced scale: 256 cells (16 × 16), t_end = 10⁴ (the paper: 1024 cells,
 //! 5×10⁴), 3 replicate scans per ζc, α up to 1 (as at the full scale). Scans are many
 //! short runs (one per α step), so the time is cut further than in the cluster
-//! figures. Measured (docs/SCALES.md, "The cluster figures"): the same
-//! scans in 144 cells to t = 5×10³ give the same α* at ζc = 0 and −0.1, within two
-//! steps at −0.2 and −0.4, 0.57–0.67 against 0.58–0.64 at −0.8, and the same verdict;
-//! in the paper's 1024 cells to t = 5×10⁴, run around these α*, the three ζc = −0.2
-//! tissues separate first at α = 0.16, 0.18, 0.17 (0.18, 0.17, 0.18 here) and the
-//! three ζc = −0.8 ones at 0.57, 0.57, 0.59 (0.59, 0.64, 0.58 here). At ζc = −0.8
-//! separation is sporadic in α at every size: above α* most α's pairs hold, stretched
-//! (144 cells: 3 of 41 runs in 0.56–0.80 separate; 256 cells: 4 of 36 in 0.56–0.72;
-//! 1024 cells: 5 of one tissue's 15 in 0.56–0.70), so α* there is the first α whose
-//! pair separates, not a threshold above which all do. The 1024-cell runs start near
-//! the smaller boxes' onset, not at α = 0 (docs/SCALES.md).
+//! figures. Its larger check (`--scale larger`: the same scans from α = 0 in 1024
+//! cells, 3 replicates of seeds of their own) passes as the reduced scale does, with the
+//! same α* at ζc = 0 and −0.1, within a step or two at −0.2 and −0.4, and 0.62–0.67
+//! against 0.58–0.64 at −0.8 (docs/SCALES.md, "The cluster figures"). At ζc = −0.8
+//! separation is sporadic in α at every size: above α* most α's pairs hold, stretched,
+//! so α* there is the first α whose pair separates, not a threshold above which all do.
 
 use super::curves::mean_and_error;
 use super::paper::{ClaimText, Quote};
 use super::scales::{PerScale, RunScale, LONGER_NOTE};
 use super::stats::{least_squares_slope, mean, t_quantile, Point};
 use super::sweep::mixture_point;
-use super::{Check, Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
+use super::{Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::active_forces_on;
@@ -389,9 +384,6 @@ impl Experiment for PairApart {
             })
             .collect()
     }
-    fn check(&self) -> Check {
-        Check::Declared
-    }
     fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
         let rows: Vec<PairRow> = table.records(source)?;
         Ok(Some(Compared::of(
@@ -561,10 +553,9 @@ pub(super) static CLAIM_TEXT_10: ClaimText = ClaimText {
     reading: "\"Increases\" is read as the least-squares slope of α* against |ζc| above 0 (95 % interval); \
               \"approximately linearly\" as the line explaining at least 90 % of the variance of the per-ζc means \
               (R² ≥ 0.9).",
-    scale_checks: "The same scans in 144 cells give the same verdict and α* within two steps; in the paper's 1024 \
-                   cells to t = 5×10⁴, run around these α* with `cellsort simulate`, the ζc = −0.2 and −0.8 \
-                   tissues first separate at α = 0.16–0.18 and 0.57–0.59, against 0.17–0.18 and 0.58–0.64 here \
-                   (docs/SCALES.md, \"The cluster figures\"; not yet a command). At ζc = −0.8 \
-                   separation is sporadic in α at every size.",
+    scale_checks: "The same scans in the paper's 1024 cells (the larger check) give the same verdict, with α* the \
+                   same at ζc = 0 and −0.1, within a step or two at −0.2 and −0.4, and 0.62–0.67 against 0.58–0.64 \
+                   at −0.8 (docs/SCALES.md, \"The cluster figures\"). At ζc = −0.8 separation is sporadic in α at \
+                   every size.",
     deviations: "The reduced scans run to t = 10⁴, a fifth of the paper's time.",
 };
