@@ -300,6 +300,11 @@ impl Experiment for Curves {
         }
         plan
     }
+    /// Time matters here: the cluster breaks up over the run, and twice the reduced
+    /// time is the paper's for these curves (10⁵).
+    fn longer(&self) -> Check {
+        Check::Made
+    }
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         Ok(cluster_rows(plan, index, run))
     }
