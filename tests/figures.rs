@@ -248,7 +248,8 @@ fn committed_reduced_figures_verify_and_their_verdicts_are_the_snapshot() {
 #[test]
 fn committed_checks_verify_to_their_prefixes_and_their_verdicts_are_the_snapshot() {
     let figures = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures");
-    for (scale, dir, at_least) in [(Scale::Larger, "checks", 5), (Scale::Longer, "checks/longer", 3)] {
+    for (scale, at_least) in [(Scale::Larger, 5), (Scale::Longer, 3)] {
+        let dir = scale.check_dir().expect("a check scale");
         let made: Vec<&dyn Experiment> = registry()
             .into_iter()
             .filter(|e| !e.plan(scale, None).is_empty())

@@ -705,11 +705,10 @@ fn validate(opts: FigureOptions, expected: Option<PathBuf>, update: bool) -> Res
 /// its check `larger` and `figures/checks/longer/` at `longer` (the committed record),
 /// `figures/SCALE/` at the others, so that they never replace it.
 fn default_figures(scale: Scale) -> PathBuf {
-    match scale {
-        Scale::Reduced => PathBuf::from("figures"),
-        Scale::Larger => PathBuf::from("figures").join("checks"),
-        Scale::Longer => PathBuf::from("figures").join("checks").join("longer"),
-        other => PathBuf::from("figures").join(other.name()),
+    match (scale, scale.check_dir()) {
+        (Scale::Reduced, _) => PathBuf::from("figures"),
+        (_, Some(dir)) => PathBuf::from("figures").join(dir),
+        (other, None) => PathBuf::from("figures").join(other.name()),
     }
 }
 

@@ -71,9 +71,19 @@ pub enum Scale {
 impl Scale {
     pub const ALL: [Scale; 5] = [Scale::Smoke, Scale::Reduced, Scale::Full, Scale::Larger, Scale::Longer];
 
+    /// Where a check of the reduced scale (`larger`, `longer`) keeps its committed files,
+    /// under `figures/`; None for the other scales.
+    pub const fn check_dir(self) -> Option<&'static str> {
+        match self {
+            Scale::Larger => Some("checks"),
+            Scale::Longer => Some("checks/longer"),
+            Scale::Smoke | Scale::Reduced | Scale::Full => None,
+        }
+    }
+
     /// Whether it is a check of the reduced scale (`larger`, `longer`).
     pub fn is_check(self) -> bool {
-        matches!(self, Scale::Larger | Scale::Longer)
+        self.check_dir().is_some()
     }
 
     pub fn name(self) -> &'static str {

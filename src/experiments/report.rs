@@ -478,8 +478,16 @@ pub fn with_experiments_table(readme: &str) -> Option<String> {
     ))
 }
 
-/// The check scales, each with the directory (under `figures/`) its files are in.
-const CHECK_SCALES: [(Scale, &str); 2] = [(Scale::Larger, "checks"), (Scale::Longer, "checks/longer")];
+/// The check scales, each with the directory (under `figures/`) its files are in
+/// ([`Scale::check_dir`]).
+const CHECK_SCALES: [(Scale, &str); 2] = [check_scale(Scale::Larger), check_scale(Scale::Longer)];
+
+const fn check_scale(scale: Scale) -> (Scale, &'static str) {
+    match scale.check_dir() {
+        Some(dir) => (scale, dir),
+        None => panic!("not a check scale"),
+    }
+}
 
 /// The checks page, `figures/checks/README.md`: every claim part judged at the reduced
 /// scale (`dir`) and at its checks `larger` (`dir/checks`) and `longer`
@@ -540,7 +548,7 @@ pub fn checks_page(dir: &Path) -> Result<String> {
         for c in &reduced.claims {
             for p in &c.parts {
                 let mut cells = Vec::new();
-                let mut differs = false;
+                let (mut judged, mut differs) = (false, false);
                 for check in checks {
                     let q = check
                         .as_ref()
@@ -550,12 +558,12 @@ pub fn checks_page(dir: &Path) -> Result<String> {
                         (None, _) => "—".to_string(),
                         (Some(_), None) => "— (not judged)".to_string(),
                         (Some(_), Some(q)) => {
+                            judged = true;
                             differs |= q.verdict != p.verdict;
                             format!("{}: {}", badge(q.verdict), cell(&q.numbers))
                         }
                     });
                 }
-                let judged = cells.iter().any(|c| c != "—" && c != "— (not judged)");
                 let same = match (judged, differs) {
                     (false, _) => "",
                     (true, false) => "same",
@@ -587,9 +595,10 @@ pub fn checks_page(dir: &Path) -> Result<String> {
             let path = d.join(format!("{name}.csv"));
             e.compared(&Table::read(&path)?, &path)
         };
+        let at_reduced = compared(dir)?;
         for ((scale, sub), _) in CHECK_SCALES.iter().zip(checks).filter(|(_, c)| c.is_some()) {
             let check = scale.name();
-            match (compared(dir)?, compared(&dir.join(sub))?) {
+            match (&at_reduced, compared(&dir.join(sub))?) {
                 (Some(a), Some(b)) => {
                     let r = ranking(&a.points, &b.points);
                     let reversed = if r.reversed_pairs.is_empty() {
@@ -615,13 +624,15 @@ pub fn checks_page(dir: &Path) -> Result<String> {
     for (_, checks) in &made {
         for ((scale, sub), file) in CHECK_SCALES.iter().zip(checks) {
             let Some(f) = file else { continue };
-            let svg = match scale {
-                Scale::Larger => format!("{}.svg", f.experiment),
-                _ => format!("{}/{}.svg", &sub["checks/".len()..], f.experiment),
-            };
+            // The page is in figures/checks/: a link relative to it.
+            let svg = Path::new(sub)
+                .strip_prefix("checks")
+                .expect("every check's files are under figures/checks/")
+                .join(format!("{}.svg", f.experiment));
             s += &format!(
-                "| [{}]({svg}) | {} | {} | {} | {} |\n",
+                "| [{}]({}) | {} | {} | {} | {} |\n",
                 f.experiment,
+                svg.display(),
                 scale.name(),
                 cell(&f.scale_note),
                 f.runs.len(),
