@@ -19,6 +19,7 @@
 
 use super::curves::mean_and_error;
 use super::fig1::{self, interior_maximum_in_extensility, monotonic_in_contractility, sorted_well, SHOWCASE};
+use super::scales::PerScale;
 use super::stats::{ranking, Point};
 use super::sweep::{curve, distinct, MixtureRow, MixtureSweep};
 use super::{Check, Claim, ClaimPart, Experiment, Planned, Scale, Table, Verdict};
@@ -32,6 +33,7 @@ use std::path::Path;
 const FAMILY: &str = "fig1-scale";
 
 /// Everything that differs between scales.
+#[derive(Clone, Copy)]
 struct StudyScale {
     replicates: usize,
     /// The longer runs: lattice, t_end, and the horizons they are read at.
@@ -43,26 +45,34 @@ struct StudyScale {
     larger_t_end: f64,
 }
 
+/// The study is defined against the reduced scale; at every other scale but smoke it is
+/// the same.
+const REDUCED: StudyScale = StudyScale {
+    replicates: 3,
+    longer_lattice: [16, 16],
+    longer_t_end: 5e4,
+    horizons: &[1e4, 2e4, 3e4, 4e4, 5e4],
+    larger_lattice: [32, 32],
+    larger_t_end: fig1::REDUCED_T_END,
+};
+
+const SCALES: PerScale<StudyScale> = PerScale {
+    smoke: StudyScale {
+        replicates: 3,
+        longer_lattice: [6, 6],
+        longer_t_end: 100.0,
+        horizons: &[50.0, 100.0],
+        larger_lattice: [8, 8],
+        larger_t_end: 50.0,
+    },
+    reduced: REDUCED,
+    full: REDUCED,
+    larger: REDUCED,
+    longer: REDUCED,
+};
+
 fn scale(s: Scale) -> StudyScale {
-    match s {
-        // The study is defined against the reduced scale; at full scale it is the same.
-        Scale::Reduced | Scale::Full | Scale::Larger | Scale::Longer => StudyScale {
-            replicates: 3,
-            longer_lattice: [16, 16],
-            longer_t_end: 5e4,
-            horizons: &[1e4, 2e4, 3e4, 4e4, 5e4],
-            larger_lattice: [32, 32],
-            larger_t_end: fig1::REDUCED_T_END,
-        },
-        Scale::Smoke => StudyScale {
-            replicates: 3,
-            longer_lattice: [6, 6],
-            longer_t_end: 100.0,
-            horizons: &[50.0, 100.0],
-            larger_lattice: [8, 8],
-            larger_t_end: 50.0,
-        },
-    }
+    SCALES.at(s)
 }
 
 /// The scale the study stands on: the reduced one (the smoke one for plumbing tests).

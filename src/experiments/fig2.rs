@@ -52,8 +52,8 @@ pub(super) const CLAIM_4: &str = "pure extensile cells are far more motile than 
 
 /// The three tissues, in the order of the run list.
 pub(super) const TISSUES: [(&str, Initial); 3] = [
-    ("pure extensile", Initial::Extensile),
-    ("pure contractile", Initial::Contractile),
+    ("pure extensile", Initial::PureFirst),
+    ("pure contractile", Initial::PureSecond),
     ("mixture", Initial::Mixture),
 ];
 
@@ -149,8 +149,8 @@ pub(super) fn msd_samples(run: &RunData) -> Vec<(&'static str, f64, f64)> {
     for s in run.samples.iter().filter(|s| s.t > c.msd_t0) {
         let lag = s.t - c.msd_t0;
         match c.initial {
-            Initial::Extensile => out.push(("extensile", lag, s.msd)),
-            Initial::Contractile => out.push(("contractile", lag, s.msd)),
+            Initial::PureFirst => out.push(("extensile", lag, s.msd)),
+            Initial::PureSecond => out.push(("contractile", lag, s.msd)),
             _ => {
                 out.push(("extensile", lag, s.msd_first));
                 out.push(("contractile", lag, s.msd_second));
@@ -465,8 +465,8 @@ mod tests {
         seeds.dedup();
         assert_eq!(seeds.len(), 15, "distinct seeds");
         assert!(p.iter().all(|c| c.msd_t0 == c.t_end / 2.0));
-        assert_eq!(p[0].initial, Initial::Extensile);
-        assert_eq!(p[5].initial, Initial::Contractile);
+        assert_eq!(p[0].initial, Initial::PureFirst);
+        assert_eq!(p[5].initial, Initial::PureSecond);
         assert_eq!(p[10].initial, Initial::Mixture);
     }
 }

@@ -92,7 +92,7 @@ impl Experiment for T1Schematic {
             lattice: [6, 6],
             perturbation: 0.0,
             t_end: 0.0,
-            initial: Initial::Extensile,
+            initial: Initial::PureFirst,
             ..RunConfig::default()
         };
         vec![Planned::new(config, 0)]

@@ -360,8 +360,8 @@ impl Experiment for T1Thresholds {
             return Ok(Table::of_kind(&COLUMNS, &[row]));
         }
         let tissue = match c.initial {
-            Initial::Extensile => fig2::TISSUES[0].0,
-            Initial::Contractile => fig2::TISSUES[1].0,
+            Initial::PureFirst => fig2::TISSUES[0].0,
+            Initial::PureSecond => fig2::TISSUES[1].0,
             _ => MIXTURE_MSD,
         };
         let out: Vec<MsdRow> = fig2::msd_samples(run)

@@ -317,7 +317,7 @@ impl Experiment for SameSign {
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         let c = run.config();
         let replicate = plan[index].replicate;
-        if c.initial == Initial::Extensile {
+        if c.initial == Initial::PureFirst {
             let rows: Vec<MsdRow> = run
                 .samples
                 .iter()
@@ -545,14 +545,14 @@ mod tests {
             c.validate().unwrap();
             let passive_half = c.initial == Initial::Mixture && (c.zeta_first == 0.0 || c.zeta_second == 0.0);
             assert_eq!(fig1e.contains(c), passive_half, "{c:?}");
-            let fig2s = c.initial == Initial::Extensile && c.zeta_first == 0.1;
+            let fig2s = c.initial == Initial::PureFirst && c.zeta_first == 0.1;
             assert_eq!(fig2a.contains(c), fig2s, "{c:?}");
             if c.initial == Initial::Mixture {
                 assert!(c.zeta_first * c.zeta_second >= 0.0, "same sign: {c:?}");
             }
         }
         assert!(plan.iter().any(|c| (c.zeta_first, c.zeta_second) == (-0.1, -0.4)));
-        assert_eq!(plan.iter().filter(|c| c.initial == Initial::Extensile).count(), 4 * 5);
+        assert_eq!(plan.iter().filter(|c| c.initial == Initial::PureFirst).count(), 4 * 5);
     }
 
     /// Rows of five replicates: every mixture point rising by `contractile` (the

@@ -19,7 +19,7 @@
 use super::curves::mean_and_error;
 use super::fig1::{self, MIXED_BAND, SHOWCASE};
 use super::paper::{ClaimText, Quote};
-use super::scales::{why, LARGER_REPLICATES};
+use super::scales::{why, PerScale, LARGER_REPLICATES};
 use super::stats::{final_window, level, rising, Point};
 use super::sweep::{distinct, mixture_point, points_of, FINAL_WINDOW};
 use super::{Check, Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
@@ -36,27 +36,34 @@ const K_AREA: &[f64] = &[1.0, 2.0, 3.0, 4.0, 5.0];
 
 const CLAIM_12: &str = "a larger kA shrinks the area difference between the types but leaves SI about the same";
 
+#[derive(Clone, Copy)]
 struct S8Scale {
     replicates: usize,
     k_area: &'static [f64],
 }
 
+const REDUCED: S8Scale = S8Scale {
+    replicates: 5,
+    k_area: K_AREA,
+};
+
+const SCALES: PerScale<S8Scale> = PerScale {
+    smoke: S8Scale {
+        replicates: 3,
+        k_area: &[1.0, 3.0, 5.0],
+    },
+    reduced: REDUCED,
+    full: REDUCED,
+    // At k_A = 1 these are fig1c's larger runs.
+    larger: S8Scale {
+        replicates: LARGER_REPLICATES,
+        k_area: K_AREA,
+    },
+    longer: REDUCED,
+};
+
 fn scale(s: Scale) -> S8Scale {
-    match s {
-        Scale::Full | Scale::Reduced | Scale::Longer => S8Scale {
-            replicates: 5,
-            k_area: K_AREA,
-        },
-        // At k_A = 1 these are fig1c's larger runs.
-        Scale::Larger => S8Scale {
-            replicates: LARGER_REPLICATES,
-            k_area: K_AREA,
-        },
-        Scale::Smoke => S8Scale {
-            replicates: 3,
-            k_area: &[1.0, 3.0, 5.0],
-        },
-    }
+    SCALES.at(s)
 }
 
 /// Replicate `replicate` at k_A: Fig. 1's tissue, times and activities at the scale.

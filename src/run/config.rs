@@ -259,10 +259,13 @@ pub enum Initial {
     /// A random half (the paper's 50:50 mixture).
     #[default]
     Mixture,
-    /// None: a pure tissue of the first population.
-    Extensile,
-    /// All: a pure tissue of the second population.
-    Contractile,
+    /// None: a pure tissue of the first population. Written `"extensile"` (Fig. 2's
+    /// pure extensile tissue; the name the cache keys and seeds hash).
+    #[serde(rename = "extensile")]
+    PureFirst,
+    /// All: a pure tissue of the second population, written `"contractile"`.
+    #[serde(rename = "contractile")]
+    PureSecond,
     /// The `cluster_cells` cells nearest the box centre: a roughly circular cluster.
     Cluster,
     /// The cell nearest the box centre and its neighbour nearest the centre.
@@ -315,7 +318,7 @@ fn validate_initial(c: &RunConfig) -> Result<()> {
             format!("{} is not a finite number", c.polar_alpha),
         ));
     }
-    if c.polar_alpha != 0.0 && c.initial == Initial::Extensile {
+    if c.polar_alpha != 0.0 && c.initial == Initial::PureFirst {
         return Err(Error::invalid(
             "polar_alpha",
             "acts on the second population, and initial = \"extensile\" has none",

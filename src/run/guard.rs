@@ -85,7 +85,7 @@ fn initial_condition_configs() -> Vec<RunConfig> {
             ..base.clone()
         },
         RunConfig {
-            initial: Initial::Contractile,
+            initial: Initial::PureSecond,
             msd_t0: 15.0,
             seed: 23,
             ..base

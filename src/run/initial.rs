@@ -29,8 +29,8 @@ pub fn initial_tissue(config: &RunConfig, rng: &mut Pcg64) -> Result<Tissue> {
             cells.shuffle(rng);
             cells.split_off(n / 2)
         }
-        Initial::Extensile => Vec::new(),
-        Initial::Contractile => (0..n).collect(),
+        Initial::PureFirst => Vec::new(),
+        Initial::PureSecond => (0..n).collect(),
         Initial::Cluster => nearest_centre(&tissue, 0..n)
             .into_iter()
             .take(config.cluster_cells)
@@ -117,9 +117,9 @@ mod tests {
 
     #[test]
     fn pure_tissues_are_all_one_population_with_its_activity() {
-        let t = build(&config(Initial::Extensile));
+        let t = build(&config(Initial::PureFirst));
         assert!(second(&t).is_empty() && t.activities().iter().all(|&z| z == 0.0));
-        let t = build(&config(Initial::Contractile));
+        let t = build(&config(Initial::PureSecond));
         assert_eq!(second(&t).len(), 256);
         assert!(t.activities().iter().all(|&z| z == -0.3));
         assert!(t.polar_activities().iter().all(|&a| a == 0.0));
@@ -295,7 +295,7 @@ mod tests {
             (
                 RunConfig {
                     polar_alpha: 0.1,
-                    ..config(Initial::Extensile)
+                    ..config(Initial::PureFirst)
                 },
                 "polar_alpha",
             ),
