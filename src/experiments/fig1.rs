@@ -811,8 +811,8 @@ pub(super) static CLAIM_TEXT_1: ClaimText = ClaimText {
     scale_checks: "fig1-scale: SI at t_end of the showcase point passes at every horizon from 2×10⁴ to 5×10⁴ in \
                    256 cells (it fails at 10⁴, a horizon shorter than the reduced scale's). fig1c's own checks: in \
                    1024 cells with 3 replicates the contiguity parts are UNDECIDED; to twice the time with 10 \
-                   replicates every part passes. The Fig. 1(b) run at the paper's size and time is paper-runs' (the \
-                   table of the paper's numbers).",
+                   replicates every part passes. The Fig. 1(b) tissue at the paper's size and time, with two seeds, is \
+                   paper-runs' (the table of the paper's numbers).",
     deviations: "Fig. 1(c) shows one run; fig1c draws replicate 0 (the fig1a/b run) over the other replicates, pale.",
 };
 

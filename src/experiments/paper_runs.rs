@@ -18,8 +18,9 @@
 //! as the paper gives them; SI of the final tissue, as a snapshot's caption prints it,
 //! and over the final fifth) and its final state's sha256; the figure draws each final
 //! tissue. It judges no claim: the review page sets its numbers beside the paper's
-//! (`paper_numbers`). One replicate per run, the paper's; `--seeds 2` adds a second
-//! seed, so the seed-to-seed spread is seen.
+//! (`paper_numbers`). One replicate per run below the full scale (the figure's own run);
+//! two at the full scale, the paper's seed and a second, so the seed-to-seed spread of
+//! each printed number is seen (`--seeds` sets another count).
 
 use super::scales::NO_CLAIM;
 use super::snapshot::{mixture_panel, tissue_of};
@@ -70,8 +71,14 @@ const RUNS: [PaperRun; 6] = [
     },
 ];
 
-/// Replicates per run: the paper's one.
-const REPLICATES: usize = 1;
+/// Replicates per run: at the full scale two (the paper prints one run's numbers; a second
+/// seed shows how far another run's fall from them), elsewhere one (the figure's own run).
+fn replicates(s: Scale) -> usize {
+    match s {
+        Scale::Full => 2,
+        _ => 1,
+    }
+}
 
 /// One run's final tissue. "First" and "second" are the two populations (`zeta_extensile`'s
 /// and `zeta_contractile`'s: the extensile and contractile cells of Fig. 1).
@@ -116,9 +123,13 @@ impl Experiment for PaperRuns {
     fn scale_note(&self, s: Scale) -> String {
         let c = (RUNS[0].config)(s, 0);
         format!(
-            "{} cells, t_end = {}, one run each, its figure's own (shared through the cache) — {}",
+            "{} cells, t_end = {}, {}, its figure's own (shared through the cache) — {}",
             c.n_cells(),
             c.t_end,
+            match replicates(s) {
+                1 => "one run each".to_string(),
+                n => format!("{n} runs each (replicates 0 to {})", n - 1),
+            },
             match s {
                 Scale::Full => "the paper's sizes and times: the paper's numbers at its scale",
                 Scale::Reduced => "the reduced scale's runs of the same points (no run of its own)",
@@ -128,7 +139,7 @@ impl Experiment for PaperRuns {
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
-        let n = seeds.unwrap_or(REPLICATES);
+        let n = seeds.unwrap_or(replicates(s));
         RUNS.iter()
             .flat_map(|p| (0..n).map(move |r| Planned::new((p.config)(s, r), r)))
             .collect()
@@ -206,15 +217,16 @@ mod tests {
     use super::*;
 
     /// Each run is its figure's own, so the cache shares it (at the reduced scale this
-    /// experiment asks for no run of its own), with the paper's parameters.
+    /// experiment asks for no run of its own), with the paper's parameters; at the full
+    /// scale two replicates of each, of different seeds.
     #[test]
     fn every_run_is_its_figures_own_at_the_papers_parameters() {
         for s in [Scale::Smoke, Scale::Reduced, Scale::Full] {
             let plan = super::super::configs(&PaperRuns.runs(s, None));
-            assert_eq!(plan.len(), RUNS.len());
+            assert_eq!(plan.len(), RUNS.len() * replicates(s));
             let theirs: Vec<RunConfig> = ["fig1b", "s2", "s3", "s4", "s8"]
                 .iter()
-                .flat_map(|n| super::super::find(n).unwrap().runs(s, None))
+                .flat_map(|n| super::super::find(n).unwrap().runs(s, Some(replicates(s))))
                 .map(|p| p.config)
                 .collect();
             for c in &plan {
@@ -223,8 +235,13 @@ mod tests {
         }
         let full = super::super::configs(&PaperRuns.runs(Scale::Full, None));
         assert!(full.iter().all(|c| c.n_cells() == 1024 && c.t_end == 6e5));
+        for pair in full.chunks(2) {
+            assert_ne!(pair[0].seed, pair[1].seed);
+            assert_eq!(pair[0].zeta_first, pair[1].zeta_first);
+        }
         let points: Vec<(f64, f64, f64, f64)> = full
             .iter()
+            .step_by(2)
             .map(|c| (c.p0, c.k_area, c.zeta_first, c.zeta_second))
             .collect();
         assert_eq!(
@@ -238,8 +255,7 @@ mod tests {
                 (3.95, 5.0, 0.1, -0.4),
             ]
         );
-        let two = super::super::configs(&PaperRuns.runs(Scale::Full, Some(2)));
-        assert_eq!(two.len(), 12);
-        assert_ne!(two[0].seed, two[1].seed);
+        let three = super::super::configs(&PaperRuns.runs(Scale::Full, Some(3)));
+        assert_eq!(three.len(), 18);
     }
 }

@@ -26,7 +26,7 @@ use super::scales::{PerScale, RunScale, CLUSTER_SMOKE, LARGER_NOTE, LONGER_NOTE}
 use super::snapshot::{cluster_panel, first_where, polar_arrows, tissue_of};
 use super::stats::rising;
 use super::sweep::MixtureSweep;
-use super::{Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, Panel, Snapshot, MARK_RED};
@@ -121,6 +121,10 @@ impl Experiment for PolarCluster {
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         sweep(s, seeds).runs()
+    }
+    /// The reduced runs already reach the paper's time.
+    fn longer(&self) -> Check {
+        Check::None("its reduced runs already reach the paper's time, 2.5×10⁴")
     }
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         Ok(cluster_rows(plan, index, run))

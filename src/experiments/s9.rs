@@ -38,7 +38,7 @@ use super::scales::{why, PerScale, RunScale, CLUSTER_REDUCED, CLUSTER_SMOKE};
 use super::snapshot::{cluster_panel, final_at, first_at};
 use super::stats::{at_least, at_most, exceeds};
 use super::sweep::mixture_point;
-use super::{Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, HeatMap, Panel};
@@ -195,6 +195,10 @@ impl Experiment for Dispersion {
             .flat_map(|&p| (1..n).map(move |r| Planned::new(run(s, p, r), r)));
         map.chain(more).collect()
     }
+    /// Time matters here: the paper reads the clusters at 10⁵, twice the reduced t_end.
+    fn longer(&self) -> Check {
+        Check::Made
+    }
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
         Ok(cluster_rows(plan, index, run))
     }
@@ -295,7 +299,13 @@ pub(super) static CLAIM_TEXT_13: ClaimText = ClaimText {
               above three quarters, each with its 95 % interval over replicates; \"always\" as at every \
               extensile-in-extensile point of the map (each with replicates; until December 2026 only (0.1, 0.4) was \
               judged); \"aids\" as a significant difference of the size at t_end between the two points compared.",
-    scale_checks: "The paper's time (10⁵) is not checked.",
+    scale_checks: "The longer check runs the claim's eight points in 256 cells to the paper's 10⁵ (4 replicates of \
+                   seeds of its own): every part keeps its verdict but \"held by the more contractile bulk\", which \
+                   FAILs there, not because the −0.8 bulk lets the cluster go (three of its four stay at 59–64 cells) \
+                   but because in these seeds the cluster in the −0.1 bulk stops dispersing by t ≈ 2.5×10⁴ (51–60 \
+                   cells from then on, against 18–35 at 5×10⁴ in the reduced scale's seeds): the part's reduced \
+                   verdict rests on a seed-to-seed spread wider than its four replicates show (docs/SCALES.md, \"The \
+                   cluster figures\").",
     deviations: "The paper runs to t = 10⁵ and draws panels (a)–(d) at 5×10⁴; here every run ends at 5×10⁴ and the \
                  map is read there. The paper's map is one run per point; here the claim's points have 4.",
 };
