@@ -122,7 +122,6 @@ impl Experiment for PolarCluster {
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         sweep(s, seeds).runs()
     }
-    /// The reduced runs already reach the paper's time.
     fn longer(&self) -> Check {
         Check::None("its reduced runs already reach the paper's time, 2.5×10⁴")
     }

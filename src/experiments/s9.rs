@@ -300,12 +300,10 @@ pub(super) static CLAIM_TEXT_13: ClaimText = ClaimText {
               extensile-in-extensile point of the map (each with replicates; until December 2026 only (0.1, 0.4) was \
               judged); \"aids\" as a significant difference of the size at t_end between the two points compared.",
     scale_checks: "The longer check runs the claim's eight points in 256 cells to the paper's 10⁵ (4 replicates of \
-                   seeds of its own): every part keeps its verdict but \"held by the more contractile bulk\", which \
-                   FAILs there, not because the −0.8 bulk lets the cluster go (three of its four stay at 59–64 cells) \
-                   but because in these seeds the cluster in the −0.1 bulk stops dispersing by t ≈ 2.5×10⁴ (51–60 \
-                   cells from then on, against 18–35 at 5×10⁴ in the reduced scale's seeds): the part's reduced \
-                   verdict rests on a seed-to-seed spread wider than its four replicates show (docs/SCALES.md, \"The \
-                   cluster figures\").",
+                   seeds of its own). \"Held by the more contractile bulk\" FAILs there, not because the −0.8 bulk \
+                   lets the cluster go but because in these seeds the cluster in the −0.1 bulk stops dispersing early: \
+                   the part's reduced verdict rests on a seed-to-seed spread wider than its four replicates show (the \
+                   runs' sizes in docs/SCALES.md, \"The cluster figures\").",
     deviations: "The paper runs to t = 10⁵ and draws panels (a)–(d) at 5×10⁴; here every run ends at 5×10⁴ and the \
                  map is read there. The paper's map is one run per point; here the claim's points have 4.",
 };
