@@ -21,8 +21,8 @@ mod tissue;
 pub use error::{Error, Result};
 pub use experiments::{
     find as find_experiment, make_figures, registry, rejudge_committed, verdict_lines, verdict_snapshot,
-    verify_committed, Check, Claim, ClaimPart, ClaimsFile, Experiment, FigureOptions, Resimulate, RunRef, Scale, Table,
-    Verdict,
+    verify_committed, Check, Claim, ClaimPart, ClaimsFile, Experiment, Figure, FigureOptions, Resimulate, RunRef,
+    Scale, Table, Tabled, Verdict,
 };
 pub use forces::elastic::Elastic;
 pub use forces::{compute_forces, ForceBuffers, ForceTerms};

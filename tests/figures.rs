@@ -4,8 +4,7 @@
 //! `expected/claims-reduced.snap`) and a sample of their runs re-simulated bit for bit.
 
 use cellsort::{
-    find_experiment, make_figures, registry, verdict_lines, verify_committed, Experiment, FigureOptions, Resimulate,
-    Scale,
+    find_experiment, make_figures, registry, verdict_lines, verify_committed, FigureOptions, Resimulate, Scale, Tabled,
 };
 use std::path::Path;
 
@@ -31,7 +30,7 @@ fn options(scale: Scale, dir: &Path) -> FigureOptions {
 }
 
 /// The error `verify_committed` gives for one experiment's files in `dir` at smoke scale.
-fn verify_error(exp: &dyn Experiment, dir: &Path) -> String {
+fn verify_error(exp: &dyn Tabled, dir: &Path) -> String {
     match verify_committed(&[exp], Scale::Smoke, dir, 2, false, Resimulate::SpotChecks) {
         Ok(_) => panic!("{}: verify accepted tampered files", exp.name()),
         Err(e) => e.to_string(),
@@ -209,14 +208,14 @@ const WHOLE_SPOT_CHECKS_UP_TO: f64 = 2e9;
 #[test]
 fn committed_reduced_figures_verify_and_their_verdicts_are_the_snapshot() {
     let figures = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures");
-    let cost = |e: &&dyn Experiment| -> f64 {
+    let cost = |e: &&dyn Tabled| -> f64 {
         let plan = e.plan(Scale::Reduced, None);
         e.spot_checks(Scale::Reduced, &plan)
             .into_iter()
             .map(|i| plan[i].config.cell_steps())
             .fold(0.0, f64::max)
     };
-    let (whole, costly): (Vec<&dyn Experiment>, Vec<&dyn Experiment>) =
+    let (whole, costly): (Vec<&dyn Tabled>, Vec<&dyn Tabled>) =
         registry().into_iter().partition(|e| cost(e) <= WHOLE_SPOT_CHECKS_UP_TO);
     assert!(
         !costly.is_empty() && whole.len() > 20,
@@ -224,7 +223,7 @@ fn committed_reduced_figures_verify_and_their_verdicts_are_the_snapshot() {
         whole.len(),
         costly.len()
     );
-    let verify = |experiments: &[&dyn Experiment], how| {
+    let verify = |experiments: &[&dyn Tabled], how| {
         verify_committed(experiments, Scale::Reduced, &figures, 2, false, how).unwrap_or_else(|e| panic!("{e}"))
     };
     let (mut files, rerun) = verify(&whole, Resimulate::SpotChecks);
@@ -250,7 +249,7 @@ fn committed_checks_verify_to_their_prefixes_and_their_verdicts_are_the_snapshot
     let figures = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures");
     for (scale, at_least) in [(Scale::Larger, 5), (Scale::Longer, 3)] {
         let dir = scale.check_dir().expect("a check scale");
-        let made: Vec<&dyn Experiment> = registry()
+        let made: Vec<&dyn Tabled> = registry()
             .into_iter()
             .filter(|e| !e.plan(scale, None).is_empty())
             .collect();
@@ -322,7 +321,7 @@ fn committed_plots_of_the_table_alone_are_what_the_code_draws() {
             let table = cellsort::Table::read(&dir.join(format!("{name}.csv"))).unwrap();
             let out = scratch_dir.path().join(scale.name());
             std::fs::create_dir_all(&out).unwrap();
-            e.plot(&[], &table, &out).unwrap();
+            e.plot_table(&[], &table, &out).unwrap();
             let svg = format!("{name}.svg");
             assert!(
                 std::fs::read(out.join(&svg)).unwrap() == std::fs::read(dir.join(&svg)).unwrap(),

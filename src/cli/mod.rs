@@ -715,8 +715,8 @@ fn default_figures(scale: Scale) -> PathBuf {
 /// The experiments `name` means at `scale`: one, or with `all` every one that asks for
 /// runs there (at a check scale, only those whose check there is made; naming
 /// one that is not is an error saying so).
-fn chosen(name: &str, scale: Scale) -> Result<Vec<&'static dyn experiments::Experiment>> {
-    let has_runs = |e: &&dyn experiments::Experiment| !e.plan(scale, None).is_empty();
+fn chosen(name: &str, scale: Scale) -> Result<Vec<&'static dyn experiments::Tabled>> {
+    let has_runs = |e: &&dyn experiments::Tabled| !e.plan(scale, None).is_empty();
     if name == "all" {
         return Ok(experiments::registry().into_iter().filter(has_runs).collect());
     }

@@ -9,7 +9,8 @@
 
 use super::curves::{point, traces_of, Trace};
 use super::stats::Point;
-use super::{Planned, Table};
+use super::table::Record;
+use super::Planned;
 use crate::jobs::RunData;
 use crate::plot::{Legend, LinePlot, Series};
 use serde::{Deserialize, Serialize};
@@ -37,12 +38,13 @@ pub struct ClusterRow {
     pub final_state_sha256: String,
 }
 
+impl Record for ClusterRow {}
+
 /// The table rows of run `index` of a plan of cluster runs: one per sample.
-pub fn cluster_rows(plan: &[Planned], index: usize, run: &RunData) -> Table {
+pub fn cluster_rows(plan: &[Planned], index: usize, run: &RunData) -> Vec<ClusterRow> {
     let c = run.config();
     let replicate = plan[index].replicate;
-    let rows: Vec<ClusterRow> = run
-        .samples
+    run.samples
         .iter()
         .map(|s| ClusterRow {
             zeta_bulk: c.zeta_first,
@@ -56,8 +58,7 @@ pub fn cluster_rows(plan: &[Planned], index: usize, run: &RunData) -> Table {
             largest_cluster: s.largest_cluster_second,
             final_state_sha256: run.record.final_state_sha256.clone(),
         })
-        .collect();
-    Table::of(&rows)
+        .collect()
 }
 
 /// The traces of the runs at one (bulk ζ, cluster ζ) point, one per replicate, in

@@ -3,7 +3,7 @@
 //! and (in `verify`) a sample of its runs re-simulated bit for bit — and its claims judged
 //! again from its table under the current rules (`rejudge`).
 
-use super::{ClaimsFile, Experiment, Planned, RunRef, Scale, Table};
+use super::{ClaimsFile, Planned, RunRef, Scale, Table, Tabled};
 use crate::error::{Error, Result};
 use crate::jobs::{Cache, RunData};
 use crate::run::{write_atomic, RunConfig};
@@ -49,7 +49,7 @@ fn identity_columns(planned: &Planned, run: &RunRef) -> [(&'static str, String);
 /// for (by config sha256, in order); the table has rows of each of them, in run order,
 /// whose replicate, seed, activities, size and final-state sha256 (where the table has them) are
 /// those runs'; and its claims are what the table gives.
-fn read_committed(exp: &dyn Experiment, scale: Scale, dir: &Path) -> Result<Committed> {
+fn read_committed(exp: &dyn Tabled, scale: Scale, dir: &Path) -> Result<Committed> {
     read_committed_as(exp, scale, dir, Reading::Verify)
 }
 
@@ -61,7 +61,7 @@ enum Reading {
     Rejudge,
 }
 
-fn read_committed_as(exp: &dyn Experiment, scale: Scale, dir: &Path, reading: Reading) -> Result<Committed> {
+fn read_committed_as(exp: &dyn Tabled, scale: Scale, dir: &Path, reading: Reading) -> Result<Committed> {
     let name = exp.name();
     let claims_path = dir.join(format!("{name}.claims.json"));
     let csv_path = dir.join(format!("{name}.csv"));
@@ -90,7 +90,7 @@ fn read_committed_as(exp: &dyn Experiment, scale: Scale, dir: &Path, reading: Re
     // A scan's plan replayed from the committed table, stage by stage.
     let mut plan = exp.plan(scale, None);
     loop {
-        let more = exp.more_runs(scale, None, &plan, &table.first_runs(plan.len()));
+        let more = exp.more_runs_table(scale, None, &plan, &table.first_runs(plan.len()));
         if more.is_empty() || plan.len() > file.runs.len() {
             break;
         }
@@ -158,7 +158,7 @@ fn read_committed_as(exp: &dyn Experiment, scale: Scale, dir: &Path, reading: Re
         }
     }
     // `rejudge` judges the table itself, once, to rewrite the claims.
-    if reading == Reading::Verify && exp.judge(&table, &csv_path)? != file.claims {
+    if reading == Reading::Verify && exp.judge_table(&table, &csv_path)? != file.claims {
         return Err(stale(
             &claims_path,
             "its claims are not what its table gives under the current rules".into(),
@@ -210,7 +210,7 @@ pub struct Rejudged {
 /// simulated into it. Refuses (changing nothing) when a committed file's runs or table
 /// are not what the current code asks for — that takes `figure`.
 pub fn rejudge_committed(
-    experiments: &[&dyn Experiment],
+    experiments: &[&dyn Tabled],
     scale: Scale,
     dir: &Path,
     redraw: Option<&Redraw>,
@@ -293,7 +293,7 @@ pub fn rejudge_committed(
         let file = ClaimsFile {
             caption: exp.caption().into(),
             scale_note: exp.note(scale),
-            claims: exp.judge(&c.table, &c.csv_path)?,
+            claims: exp.judge_table(&c.table, &c.csv_path)?,
             ..c.file
         };
         write_atomic(
@@ -301,7 +301,7 @@ pub fn rejudge_committed(
             serde_json::to_string_pretty(&file).expect("serialisable").as_bytes(),
         )?;
         if let Some(runs) = shown {
-            exp.plot(&runs, &c.table, dir)?;
+            exp.plot_table(&runs, &c.table, dir)?;
         }
         files.push(file);
     }
@@ -331,7 +331,7 @@ pub enum Resimulate {
 /// to their recorded prefixes only and must reach those states. Returns the committed claims files and the
 /// number of runs re-simulated.
 pub fn verify_committed(
-    experiments: &[&dyn Experiment],
+    experiments: &[&dyn Tabled],
     scale: Scale,
     dir: &Path,
     jobs: usize,
@@ -383,7 +383,7 @@ pub fn verify_committed(
                 ),
             ));
         }
-        let rows = experiments[k].rows(scale, &c.plan, i, run)?;
+        let rows = experiments[k].rows_table(scale, &c.plan, i, run)?;
         if rows != c.table.run_rows(i) {
             return Err(stale(
                 &c.csv_path,
@@ -398,7 +398,7 @@ pub fn verify_committed(
 /// [`verify_committed`]'s `Prefixes`: each spot check's prefix simulated afresh (on `jobs`
 /// threads) must be the one its claims file records.
 fn verify_prefixes(
-    experiments: &[&dyn Experiment],
+    experiments: &[&dyn Tabled],
     scale: Scale,
     committed: &[Committed],
     checks: &[(usize, usize)],

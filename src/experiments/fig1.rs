@@ -62,10 +62,11 @@
 use super::curves::mean_and_error;
 use super::paper::{ClaimText, Quote};
 use super::scales::{why, PerScale, RunScale, LARGER_REPLICATES, NO_CLAIM};
-use super::snapshot::{cell_rows, tissue_of};
+use super::snapshot::{cell_rows, tissue_of, CellRow};
 use super::stats::{at_least, final_window, interior_maximum, non_decreasing, within, Point};
 use super::sweep::{compared_si, curve, distinct, mixture_rows, MixtureRow, MixtureSweep, FINAL_WINDOW};
-use super::{Check, Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
+use super::table::Record;
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale, Table, Tabled};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -262,11 +263,15 @@ impl Experiment for Snapshot {
     fn check(&self) -> Check {
         Check::None(NO_CLAIM)
     }
-    fn rows(&self, _: Scale, _: &[Planned], _: usize, run: &RunData) -> Result<Table> {
+}
+
+impl Figure for Snapshot {
+    type Rows = Vec<CellRow>;
+    fn rows(&self, _: Scale, _: &[Planned], _: usize, run: &RunData) -> Result<Self::Rows> {
         let state = self.state(run);
         Ok(cell_rows(&tissue_of(run, state)?, state.time, None))
     }
-    fn plot(&self, runs: &[RunData], _: &Table, out: &Path) -> Result<()> {
+    fn plot(&self, runs: &[RunData], _: &Self::Rows, out: &Path) -> Result<()> {
         let run = &runs[0];
         let state = self.state(run);
         let tissue = tissue_of(run, state)?;
@@ -280,7 +285,7 @@ impl Experiment for Snapshot {
         );
         tissue_snapshot(&out.join(format!("{}.svg", self.name)), &tissue, &title)
     }
-    fn judge(&self, _: &Table, _: &Path) -> Result<Vec<Claim>> {
+    fn judge(&self, _: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![])
     }
 }
@@ -299,6 +304,8 @@ struct TraceRow {
     largest_extensile: usize,
     largest_contractile: usize,
 }
+
+impl Record for TraceRow {}
 
 /// At each replicate's last sample, the fraction of the extensile and of the contractile
 /// cells in their type's largest cluster (claim 1's contiguity), and the earliest of those
@@ -381,7 +388,17 @@ impl Experiment for SiTrace {
     fn longer(&self) -> Check {
         Check::Made
     }
-    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
+    fn drawn(&self, _: &[Planned]) -> Vec<usize> {
+        Vec::new()
+    }
+    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
+        showcase_check(s, plan)
+    }
+}
+
+impl Figure for SiTrace {
+    type Rows = Vec<TraceRow>;
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
         let c = run.config();
         let replicate = plan[index].replicate;
         let rows: Vec<TraceRow> = run
@@ -399,14 +416,10 @@ impl Experiment for SiTrace {
                 largest_contractile: s.largest_cluster_second,
             })
             .collect();
-        Ok(Table::of(&rows))
+        Ok(rows)
     }
-    fn drawn(&self, _: &[Planned]) -> Vec<usize> {
-        Vec::new()
-    }
-    fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
-        let rows: Vec<TraceRow> = table.records(&out.join("fig1c.csv"))?;
-        let groups = by_replicate(&rows);
+    fn plot(&self, _: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+        let groups = by_replicate(rows);
         // The other replicates faint, then the fig1a/b run (replicate 0) on top.
         let mut series: Vec<Series> = groups
             .iter()
@@ -450,12 +463,8 @@ impl Experiment for SiTrace {
             },
         )
     }
-    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
-        showcase_check(s, plan)
-    }
-    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
-        let rows: Vec<TraceRow> = table.records(source)?;
-        let groups = by_replicate(&rows);
+    fn judge(&self, rows: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
+        let groups = by_replicate(rows);
         let start = Point {
             x: 0.0,
             values: groups.iter().map(|g| g[0].si).collect(),
@@ -617,32 +626,34 @@ impl Experiment for SiGrid {
     fn check(&self) -> Check {
         Check::None("the scale study fig1-scale is claims 2 and 3's check, on larger and longer runs")
     }
-    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
-        Ok(mixture_rows(FAMILY, plan, index, run))
-    }
     fn drawn(&self, _: &[Planned]) -> Vec<usize> {
         Vec::new()
-    }
-    fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
-        let name = self.name();
-        let rows: Vec<MixtureRow> = table.records(&out.join(format!("{name}.csv")))?;
-        line_plot(
-            &out.join(format!("{name}.svg")),
-            &grid_plot(&rows, self.versus_contractile),
-        )
     }
     fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
         showcase_check(s, plan)
     }
-    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
-        Ok(Some(compared_si(&table.records(source)?)))
+}
+
+impl Figure for SiGrid {
+    type Rows = Vec<MixtureRow>;
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
+        Ok(mixture_rows(FAMILY, plan, index, run))
     }
-    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
-        let rows: Vec<MixtureRow> = table.records(source)?;
+    fn plot(&self, _: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+        let name = self.name();
+        line_plot(
+            &out.join(format!("{name}.svg")),
+            &grid_plot(rows, self.versus_contractile),
+        )
+    }
+    fn compared(&self, rows: &Self::Rows) -> Option<Compared> {
+        Some(compared_si(rows))
+    }
+    fn judge(&self, rows: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![if self.versus_contractile {
-            monotonic_in_contractility(&rows)
+            monotonic_in_contractility(rows)
         } else {
-            interior_maximum_in_extensility(&rows)
+            interior_maximum_in_extensility(rows)
         }])
     }
 }
@@ -776,7 +787,7 @@ static FIG1E: SiGrid = SiGrid {
     versus_contractile: false,
 };
 
-pub(super) fn experiments() -> Vec<&'static dyn Experiment> {
+pub(super) fn experiments() -> Vec<&'static dyn Tabled> {
     vec![&FIG1A, &FIG1B, &FIG1C, &FIG1D, &FIG1E]
 }
 

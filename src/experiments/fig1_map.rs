@@ -15,7 +15,7 @@
 use super::fig1::{self, FAMILY};
 use super::stats::mean;
 use super::sweep::{compared_si, distinct, mixture_rows, MixtureRow, MixtureSweep};
-use super::{Check, Claim, Compared, Experiment, Planned, Scale, Table, Verdict};
+use super::{Check, Claim, Compared, Experiment, Figure, Planned, Scale, Verdict};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{heat_map, HeatMap};
@@ -61,17 +61,23 @@ impl Experiment for SiMap {
     fn check(&self) -> Check {
         Check::None("it locates a boundary and judges none of the paper's claims")
     }
-    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
-        Ok(mixture_rows(FAMILY, plan, index, run))
-    }
     fn drawn(&self, _: &[Planned]) -> Vec<usize> {
         Vec::new()
     }
-    fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
-        let rows: Vec<MixtureRow> = table.records(&out.join("fig1-map.csv"))?;
-        let zes = distinct(&rows, |r| r.zeta_extensile);
+    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
+        fig1::showcase_check(s, plan)
+    }
+}
+
+impl Figure for SiMap {
+    type Rows = Vec<MixtureRow>;
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
+        Ok(mixture_rows(FAMILY, plan, index, run))
+    }
+    fn plot(&self, _: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+        let zes = distinct(rows, |r| r.zeta_extensile);
         // Columns by |ζc| ascending.
-        let strengths = distinct(&rows, |r| r.zeta_contractile.abs());
+        let strengths = distinct(rows, |r| r.zeta_contractile.abs());
         let values: Vec<Vec<f64>> = zes
             .iter()
             .map(|&ze| {
@@ -104,8 +110,8 @@ impl Experiment for SiMap {
                 (col, row)
             })
             .collect();
-        let n = distinct(&rows, |r| r.replicate as f64).len();
-        let claim = fig1::monotonic_in_contractility(&rows);
+        let n = distinct(rows, |r| r.replicate as f64).len();
+        let claim = fig1::monotonic_in_contractility(rows);
         let failing: Vec<&str> = claim
             .parts
             .iter()
@@ -139,15 +145,11 @@ impl Experiment for SiMap {
             },
         )
     }
-    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
-        fig1::showcase_check(s, plan)
-    }
     /// Claim 2's rule on every row of the map (beyond the paper's grid): where it holds.
-    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
-        Ok(Some(compared_si(&table.records(source)?)))
+    fn compared(&self, rows: &Self::Rows) -> Option<Compared> {
+        Some(compared_si(rows))
     }
-    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
-        let rows: Vec<MixtureRow> = table.records(source)?;
-        Ok(vec![fig1::monotonic_in_contractility(&rows)])
+    fn judge(&self, rows: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
+        Ok(vec![fig1::monotonic_in_contractility(rows)])
     }
 }

@@ -22,7 +22,7 @@ use super::fig1::{self, interior_maximum_in_extensility, monotonic_in_contractil
 use super::scales::PerScale;
 use super::stats::{ranking, Point};
 use super::sweep::{curve, distinct, MixtureRow, MixtureSweep};
-use super::{Check, Claim, ClaimPart, Experiment, Planned, Scale, Table, Verdict};
+use super::{Check, Claim, ClaimPart, Experiment, Figure, Planned, Scale, Verdict};
 use crate::error::{Error, Result};
 use crate::jobs::RunData;
 use crate::plot::{line_plots, Legend, LinePlot};
@@ -264,7 +264,21 @@ impl Experiment for ScaleStudy {
     fn check(&self) -> Check {
         Check::None("the study is itself the check of claims 1–3, on larger and longer runs")
     }
-    fn rows(&self, s: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
+    /// One of the study's own runs: claim 1's point among the longer runs. (A larger run
+    /// costs four times as much; any change to the physics changes every trajectory, and
+    /// the larger runs' configs are checked by their sha256 like every other run's.)
+    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
+        let probe = longer(s).run(SHOWCASE, 0);
+        plan.iter().position(|p| p.config == probe).into_iter().collect()
+    }
+    fn drawn(&self, _: &[Planned]) -> Vec<usize> {
+        Vec::new()
+    }
+}
+
+impl Figure for ScaleStudy {
+    type Rows = Vec<MixtureRow>;
+    fn rows(&self, s: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
         let c = run.config();
         let replicate = plan[index].replicate;
         // The arm a run belongs to: the one of its lattice and t_end (they differ
@@ -290,27 +304,16 @@ impl Experiment for ScaleStudy {
             .iter()
             .map(|&h| MixtureRow::of(family, run, replicate, h))
             .collect();
-        Ok(Table::of(&rows))
+        Ok(rows)
     }
-    /// One of the study's own runs: claim 1's point among the longer runs. (A larger run
-    /// costs four times as much; any change to the physics changes every trajectory, and
-    /// the larger runs' configs are checked by their sha256 like every other run's.)
-    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
-        let probe = longer(s).run(SHOWCASE, 0);
-        plan.iter().position(|p| p.config == probe).into_iter().collect()
-    }
-    fn drawn(&self, _: &[Planned]) -> Vec<usize> {
-        Vec::new()
-    }
-    fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
-        let rows: Vec<MixtureRow> = table.records(&out.join("fig1-scale.csv"))?;
+    fn plot(&self, _: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
         let (top_e, top_c) = (
-            *distinct(&rows, |r| r.zeta_extensile).last().expect("rows"),
-            distinct(&rows, |r| r.zeta_contractile)[0],
+            *distinct(rows, |r| r.zeta_extensile).last().expect("rows"),
+            distinct(rows, |r| r.zeta_contractile)[0],
         );
         let panel =
             |title: String, x_label: &str, fixed: &dyn Fn(&MixtureRow) -> bool, x: &dyn Fn(&MixtureRow) -> f64| {
-                let series = setups(&rows)
+                let series = setups(rows)
                     .into_iter()
                     .map(|(label, rows)| mean_and_error(label, curve(&rows, fixed, x)))
                     .filter(|s| s.points.len() > 1)
@@ -345,9 +348,8 @@ impl Experiment for ScaleStudy {
             ],
         )
     }
-    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
-        let rows: Vec<MixtureRow> = table.records(source)?;
-        let all = setups(&rows);
+    fn judge(&self, rows: &Self::Rows, source: &Path) -> Result<Vec<Claim>> {
+        let all = setups(rows);
         let Some((_, reference)) = all.first().filter(|(label, _)| label.starts_with("reduced")) else {
             return Err(crate::error::Error::BadData {
                 path: source.into(),

@@ -27,7 +27,8 @@ use super::curves::{mean_and_error, mean_trace, traces_of, Trace};
 use super::paper::{ClaimText, Quote};
 use super::scales::{why, PerScale, RunScale};
 use super::stats::{at_least, exceeds, least_squares_slope, mean, within, Point};
-use super::{Check, Claim, ClaimPart, Experiment, Planned, Scale, Table};
+use super::table::Record;
+use super::{Check, Claim, ClaimPart, Experiment, Figure, Planned, Scale, Tabled};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{line_plot, Legend, LinePlot, Series};
@@ -141,6 +142,8 @@ struct MsdRow {
     final_state_sha256: String,
 }
 
+impl Record for MsdRow {}
+
 /// A run's MSD from its t0 on: (population, t − t0, MSD) per sample after t0 — in a pure
 /// tissue all cells (`extensile` or `contractile`), in a mixture each type, extensile first.
 pub(super) fn msd_samples(run: &RunData) -> Vec<(&'static str, f64, f64)> {
@@ -160,7 +163,7 @@ pub(super) fn msd_samples(run: &RunData) -> Vec<(&'static str, f64, f64)> {
     out
 }
 
-fn rows(plan: &[Planned], index: usize, run: &RunData) -> Table {
+fn rows(plan: &[Planned], index: usize, run: &RunData) -> Vec<MsdRow> {
     let c = run.config();
     let tissue = TISSUES
         .iter()
@@ -179,11 +182,10 @@ fn rows(plan: &[Planned], index: usize, run: &RunData) -> Table {
         msd,
         final_state_sha256: run.record.final_state_sha256.clone(),
     };
-    let out: Vec<MsdRow> = msd_samples(run)
+    msd_samples(run)
         .into_iter()
         .map(|(population, lag, msd)| row(population, lag, msd))
-        .collect();
-    Table::of(&out)
+        .collect()
 }
 
 /// A run's MSD at its last lag.
@@ -298,7 +300,7 @@ struct Motility {
 const FIG2A: Motility = Motility { pure: true };
 const FIG2B: Motility = Motility { pure: false };
 
-pub(super) fn experiments() -> Vec<&'static dyn Experiment> {
+pub(super) fn experiments() -> Vec<&'static dyn Tabled> {
     vec![&FIG2A, &FIG2B]
 }
 
@@ -340,15 +342,23 @@ impl Experiment for Motility {
     fn longer(&self) -> Check {
         Check::Made
     }
-    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
-        Ok(rows(plan, index, run))
-    }
     fn drawn(&self, _: &[Planned]) -> Vec<usize> {
         Vec::new()
     }
-    fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
+    /// The first pure extensile run (fig2a; s4's plan holds it too, so one
+    /// re-simulation checks both tables) or the last mixture run (fig2b).
+    fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
+        vec![if self.pure { 0 } else { plan.len() - 1 }]
+    }
+}
+
+impl Figure for Motility {
+    type Rows = Vec<MsdRow>;
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
+        Ok(rows(plan, index, run))
+    }
+    fn plot(&self, _: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
         let name = self.name();
-        let rows: Vec<MsdRow> = table.records(&out.join(format!("{name}.csv")))?;
         let shown: &[(&str, &str, &str)] = if self.pure {
             &[
                 ("pure extensile", "extensile", "pure extensile (ζ = 0.1)"),
@@ -363,7 +373,7 @@ impl Experiment for Motility {
         let mut series = Vec::new();
         let mut all: Vec<(f64, f64)> = Vec::new();
         for &(tissue, population, label) in shown {
-            let cs = curves(&rows, tissue, population);
+            let cs = curves(rows, tissue, population);
             for c in &cs {
                 series.push(Series {
                     points: c.points.clone(),
@@ -403,19 +413,13 @@ impl Experiment for Motility {
             },
         )
     }
-    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
-        let rows: Vec<MsdRow> = table.records(source)?;
+    fn judge(&self, rows: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
         let parts = if self.pure {
-            pure_parts(&rows)
+            pure_parts(rows)
         } else {
-            mixture_parts(&rows)
+            mixture_parts(rows)
         };
         Ok(vec![Claim::from_parts("4", CLAIM_4, rule(self.pure), parts)])
-    }
-    /// The first pure extensile run (fig2a; s4's plan holds it too, so one
-    /// re-simulation checks both tables) or the last mixture run (fig2b).
-    fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
-        vec![if self.pure { 0 } else { plan.len() - 1 }]
     }
 }
 

@@ -38,10 +38,10 @@ use super::cluster::{cluster_rows, compared_sizes, final_curve, size_plot, trace
 use super::curves::{mean_series, point, Trace};
 use super::paper::{ClaimText, Quote};
 use super::scales::{PerScale, RunScale, CLUSTER_REDUCED, CLUSTER_SMOKE, LARGER_NOTE, LONGER_NOTE, NO_CLAIM};
-use super::snapshot::{cell_rows, cluster_panel, tissue_of};
+use super::snapshot::{cell_rows, cluster_panel, tissue_of, CellRow};
 use super::stats::{exceeds, rising};
 use super::sweep::{distinct, MixtureSweep};
-use super::{Check, Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale, Tabled};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::largest_cluster_cells;
@@ -172,7 +172,7 @@ struct Map;
 const FIG3B: Curves = Curves { zeta_e: ZETA_E_B };
 const FIG3C: Curves = Curves { zeta_e: ZETA_E_C };
 
-pub(super) fn experiments() -> Vec<&'static dyn Experiment> {
+pub(super) fn experiments() -> Vec<&'static dyn Tabled> {
     vec![&Snapshots, &FIG3B, &FIG3C, &Map]
 }
 
@@ -226,12 +226,21 @@ impl Experiment for Snapshots {
     fn check(&self) -> Check {
         Check::None(NO_CLAIM)
     }
-    fn rows(&self, _: Scale, _: &[Planned], _: usize, run: &RunData) -> Result<Table> {
+    /// The (0.1, −0.1) snapshot, the cheapest of the three at 1024 cells (the fewest
+    /// T1s: 316 s against 506 and 520 s on one core here).
+    fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
+        position(plan, SNAPSHOTS[0])
+    }
+}
+
+impl Figure for Snapshots {
+    type Rows = Vec<CellRow>;
+    fn rows(&self, _: Scale, _: &[Planned], _: usize, run: &RunData) -> Result<Self::Rows> {
         let tissue = tissue_of(run, &run.final_state)?;
         let cluster = largest_cluster_cells(&tissue, CellType::SECOND);
         Ok(cell_rows(&tissue, run.final_state.time, Some(&cluster)))
     }
-    fn plot(&self, runs: &[RunData], _: &Table, out: &Path) -> Result<()> {
+    fn plot(&self, runs: &[RunData], _: &Self::Rows, out: &Path) -> Result<()> {
         let tissues = runs
             .iter()
             .map(|r| tissue_of(r, &r.final_state))
@@ -252,13 +261,8 @@ impl Experiment for Snapshots {
             .collect();
         panels(&out.join("fig3a.svg"), &[row])
     }
-    fn judge(&self, _: &Table, _: &Path) -> Result<Vec<Claim>> {
+    fn judge(&self, _: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![])
-    }
-    /// The (0.1, −0.1) snapshot, the cheapest of the three at 1024 cells (the fewest
-    /// T1s: 316 s against 506 and 520 s on one core here).
-    fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
-        position(plan, SNAPSHOTS[0])
     }
 }
 
@@ -305,25 +309,32 @@ impl Experiment for Curves {
     fn longer(&self) -> Check {
         Check::Made
     }
-    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
-        Ok(cluster_rows(plan, index, run))
-    }
     fn drawn(&self, _: &[Planned]) -> Vec<usize> {
         Vec::new()
     }
-    fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
+    /// A ζe = 0.2 run (fig3b's; fig3c's plan holds it too): one re-simulation for both.
+    fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
+        position(plan, (ZETA_E_B, -0.4))
+    }
+}
+
+impl Figure for Curves {
+    type Rows = Vec<ClusterRow>;
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
+        Ok(cluster_rows(plan, index, run))
+    }
+    fn plot(&self, _: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
         let name = self.name();
-        let rows: Vec<ClusterRow> = table.records(&out.join(format!("{name}.csv")))?;
         let mut series = Vec::new();
         for &zc in ZETA_C {
             if self.zeta_e == ZETA_E_C {
                 // The same ζc at ζe = 0.2, pale, in this curve's colour.
                 series.push(Series {
                     faint: true,
-                    ..mean_series(String::new(), &traces(&rows, ZETA_E_B, zc))
+                    ..mean_series(String::new(), &traces(rows, ZETA_E_B, zc))
                 });
             }
-            let ts = traces(&rows, self.zeta_e, zc);
+            let ts = traces(rows, self.zeta_e, zc);
             series.push(mean_series(format!("ζc = {zc} (n = {})", ts.len()), &ts));
         }
         let r = &rows[0];
@@ -345,14 +356,13 @@ impl Experiment for Curves {
             ),
         )
     }
-    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
-        Ok(Some(compared_sizes(&table.records(source)?)))
+    fn compared(&self, rows: &Self::Rows) -> Option<Compared> {
+        Some(compared_sizes(rows))
     }
-    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
-        let rows: Vec<ClusterRow> = table.records(source)?;
-        let mut parts = vec![larger_with_contractility(&rows, self.zeta_e)];
+    fn judge(&self, rows: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
+        let mut parts = vec![larger_with_contractility(rows, self.zeta_e)];
         if self.zeta_e == ZETA_E_C {
-            parts.extend(ZETA_C.iter().map(|&zc| faster_with_extensility(&rows, zc)));
+            parts.extend(ZETA_C.iter().map(|&zc| faster_with_extensility(rows, zc)));
         }
         Ok(vec![Claim::from_parts(
             "5",
@@ -360,10 +370,6 @@ impl Experiment for Curves {
             rule(self.zeta_e == ZETA_E_C),
             parts,
         )])
-    }
-    /// A ζe = 0.2 run (fig3b's; fig3c's plan holds it too): one re-simulation for both.
-    fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
-        position(plan, (ZETA_E_B, -0.4))
     }
 }
 
@@ -394,22 +400,28 @@ impl Experiment for Map {
     fn check(&self) -> Check {
         Check::None(NO_CLAIM)
     }
-    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
-        Ok(cluster_rows(plan, index, run))
-    }
     fn drawn(&self, _: &[Planned]) -> Vec<usize> {
         Vec::new()
     }
-    fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
-        let rows: Vec<ClusterRow> = table.records(&out.join("fig3d.csv"))?;
-        let zes = distinct(&rows, |r| r.zeta_bulk);
+    fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
+        position(plan, (ZETA_E_B, -0.4))
+    }
+}
+
+impl Figure for Map {
+    type Rows = Vec<ClusterRow>;
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
+        Ok(cluster_rows(plan, index, run))
+    }
+    fn plot(&self, _: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+        let zes = distinct(rows, |r| r.zeta_bulk);
         let strengths: Vec<f64> = ZETA_C.iter().map(|z| z.abs()).collect();
         let values: Vec<Vec<f64>> = zes
             .iter()
             .map(|&ze| {
                 ZETA_C
                     .iter()
-                    .map(|&zc| traces(&rows, ze, zc).first().map_or(f64::NAN, Trace::final_mean))
+                    .map(|&zc| traces(rows, ze, zc).first().map_or(f64::NAN, Trace::final_mean))
                     .collect()
             })
             .collect();
@@ -434,11 +446,8 @@ impl Experiment for Map {
             },
         )
     }
-    fn judge(&self, _: &Table, _: &Path) -> Result<Vec<Claim>> {
+    fn judge(&self, _: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![])
-    }
-    fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
-        position(plan, (ZETA_E_B, -0.4))
     }
 }
 

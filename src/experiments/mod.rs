@@ -45,6 +45,7 @@ pub use committed::{rejudge_committed, verify_committed, Redraw, Resimulate};
 pub use report::{checks_page, claims_document, review_page, with_experiments_table};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+use table::Rows as _;
 pub use table::Table;
 
 /// How big a run is (SPEC §2).
@@ -117,7 +118,8 @@ pub fn configs(plan: &[Planned]) -> Vec<RunConfig> {
     plan.iter().map(|p| p.config.clone()).collect()
 }
 
-/// A figure panel of the paper as a named, runnable description.
+/// A figure panel of the paper as a named, runnable description: its runs per scale and
+/// its checks. What it derives from the runs is its [`Figure`] impl.
 ///
 /// Every experiment has a table (`NAME.csv`): rows that each come from one run, holding the
 /// plotted data and everything its claims are judged on, so that its claims can be judged
@@ -177,34 +179,10 @@ pub trait Experiment: Sync {
             _ => self.scale_note(scale),
         }
     }
-    /// The table rows (without the `run` column) of run `index` of `plan` (what `runs`
-    /// gave), from that finished run alone.
-    fn rows(&self, scale: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table>;
-    /// Draws `NAME.svg` into `out` from the table and the finished runs [`Experiment::drawn`]
-    /// names (in plan order).
-    fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()>;
-    /// The claims, judged from the table alone (`source` names it in errors).
-    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>>;
-    /// For a scan, whose runs depend on what earlier ones found: the runs to add to
-    /// `plan` (what `runs` gave, plus what earlier calls added) now that its runs have
-    /// given `table` (their rows, in plan order). Asked again after each addition until
-    /// it adds none; by default it adds none. It must read the table alone, so that
-    /// `verify` can replay the plan from a committed table. (`slurm` and `status` know a
-    /// scan's first stage only, the runs `runs` gives.)
-    fn more_runs(&self, _scale: Scale, _seeds: Option<usize>, _plan: &[Planned], _table: &Table) -> Vec<Planned> {
-        Vec::new()
-    }
     /// Whether it is a scan (it has `more_runs`): what is known of its runs before they
     /// run is its first stage only.
     fn scans(&self) -> bool {
         false
-    }
-    /// The value its claims compare between points, each point with its replicates (e.g.
-    /// SI at t_end per (ζe, ζc)), read from its table: what the checks page compares
-    /// between the reduced scale and its check (whether a pair of points ordered at one is
-    /// reversed at the other). None by default: a figure of one point, or none to compare.
-    fn compared(&self, _table: &Table, _source: &Path) -> Result<Option<Compared>> {
-        Ok(None)
     }
     /// The runs (indices into `plan`) whose files `plot` reads — by default every run;
     /// none for a plot drawn from the table alone — so that `rejudge` can draw a plot
@@ -224,8 +202,80 @@ pub trait Experiment: Sync {
     }
 }
 
+/// What an experiment derives from its runs, typed: its rows (a run's alone), and from all
+/// its rows its plot, its claims and the points they compare. The harness writes the rows
+/// as the experiment's table (`NAME.csv`) and reads them back from it
+/// ([`table::Rows`]), so that every claim can be judged from the committed table alone.
+pub trait Figure: Experiment {
+    /// Its rows: `Vec` of one record type, or (rows of several kinds) a struct of them
+    /// laid out in one table.
+    type Rows: table::Rows;
+    /// The rows of run `index` of `plan` (what `runs` gave), from that finished run alone.
+    fn rows(&self, scale: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows>;
+    /// Draws `NAME.svg` into `out` from all its rows and the finished runs
+    /// [`Experiment::drawn`] names (in plan order).
+    fn plot(&self, runs: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()>;
+    /// The claims, judged from the rows alone (`source`, the table they come from, names it
+    /// in messages and locates tables beside it).
+    fn judge(&self, rows: &Self::Rows, source: &Path) -> Result<Vec<Claim>>;
+    /// The value its claims compare between points, each point with its replicates (e.g.
+    /// SI at t_end per (ζe, ζc)): what the checks page compares between the reduced scale
+    /// and its check (whether a pair of points ordered at one is reversed at the other).
+    /// None by default: a figure of one point, or none to compare.
+    fn compared(&self, _rows: &Self::Rows) -> Option<Compared> {
+        None
+    }
+    /// For a scan, whose runs depend on what earlier ones found: the runs to add to
+    /// `plan` (what `runs` gave, plus what earlier calls added) now that its runs have
+    /// given `rows` (in plan order). Asked again after each addition until it adds none; by
+    /// default it adds none. It reads the rows alone, so that `verify` can replay the plan
+    /// from a committed table. (`slurm` and `status` know a scan's first stage only, the
+    /// runs `runs` gives.)
+    fn more_runs(&self, _scale: Scale, _seeds: Option<usize>, _plan: &[Planned], _rows: &Self::Rows) -> Vec<Planned> {
+        Vec::new()
+    }
+}
+
+/// An experiment as the harness sees it, through its table: a [`Figure`]'s methods with
+/// its rows written to and read from a [`Table`]. Every `Figure` is one.
+pub trait Tabled: Experiment {
+    /// [`Figure::rows`] as a table (without the `run` column).
+    fn rows_table(&self, scale: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table>;
+    /// [`Figure::plot`] from the table.
+    fn plot_table(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()>;
+    /// [`Figure::judge`] from the table (`source` names it).
+    fn judge_table(&self, table: &Table, source: &Path) -> Result<Vec<Claim>>;
+    /// [`Figure::compared`] from the table (`source` names it).
+    fn compared_table(&self, table: &Table, source: &Path) -> Result<Option<Compared>>;
+    /// [`Figure::more_runs`] from the table of the runs so far. A table that does not read
+    /// as its rows asks for no more (the plan it then gives does not verify).
+    fn more_runs_table(&self, scale: Scale, seeds: Option<usize>, plan: &[Planned], table: &Table) -> Vec<Planned>;
+}
+
+impl<F: Figure> Tabled for F {
+    fn rows_table(&self, scale: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
+        Ok(self.rows(scale, plan, index, run)?.to_table())
+    }
+    fn plot_table(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
+        let source = out.join(format!("{}.csv", self.name()));
+        self.plot(runs, &F::Rows::from_table(table, &source)?, out)
+    }
+    fn judge_table(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
+        self.judge(&F::Rows::from_table(table, source)?, source)
+    }
+    fn compared_table(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
+        Ok(self.compared(&F::Rows::from_table(table, source)?))
+    }
+    fn more_runs_table(&self, scale: Scale, seeds: Option<usize>, plan: &[Planned], table: &Table) -> Vec<Planned> {
+        match F::Rows::from_table(table, Path::new("(scan)")) {
+            Ok(rows) => self.more_runs(scale, seeds, plan, &rows),
+            Err(_) => Vec::new(),
+        }
+    }
+}
+
 /// The points an experiment's claims compare, by name, each with its replicates' values
-/// of `what` ([`Experiment::compared`]). Points of one run are left out: a single run has
+/// of `what` ([`Figure::compared`]). Points of one run are left out: a single run has
 /// no spread to order a pair by.
 #[derive(Debug, Clone)]
 pub struct Compared {
@@ -269,7 +319,7 @@ pub enum Check {
 }
 
 /// Every experiment, in the paper's order.
-pub fn registry() -> Vec<&'static dyn Experiment> {
+pub fn registry() -> Vec<&'static dyn Tabled> {
     let mut all = fig1::experiments();
     all.push(&fig1_scale::ScaleStudy);
     all.push(&fig1_map::SiMap);
@@ -290,7 +340,7 @@ pub fn registry() -> Vec<&'static dyn Experiment> {
 }
 
 /// The experiment of that name, or an error listing the known names.
-pub fn find(name: &str) -> Result<&'static dyn Experiment> {
+pub fn find(name: &str) -> Result<&'static dyn Tabled> {
     registry().into_iter().find(|e| e.name() == name).ok_or_else(|| {
         let known: Vec<&str> = registry().iter().map(|e| e.name()).collect();
         // The nearest name, if a typo away (two edits at most).
@@ -326,7 +376,7 @@ pub struct FigureOptions {
 
 /// The distinct runs (by cache key) the experiments need, in the order they first
 /// appear.
-pub fn distinct_runs(experiments: &[&dyn Experiment], scale: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
+pub fn distinct_runs(experiments: &[&dyn Tabled], scale: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
     distinct_configs(experiments.iter().flat_map(|e| e.plan(scale, seeds)))
 }
 
@@ -352,7 +402,7 @@ pub fn plan_command(command: &str, name: &str, scale: Scale, seeds: Option<usize
 
 /// At the full scale (unless `local`), an error naming the runs not yet in the cache
 /// and the commands that submit them and show their progress.
-fn check_full_scale_runs(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Result<()> {
+fn check_full_scale_runs(experiments: &[&dyn Tabled], opts: &FigureOptions) -> Result<()> {
     if opts.scale != Scale::Full || opts.local {
         return Ok(());
     }
@@ -389,17 +439,17 @@ fn check_full_scale_runs(experiments: &[&dyn Experiment], opts: &FigureOptions) 
 }
 
 /// An experiment's table from its finished runs (in the order of `plan`).
-pub fn table_of(exp: &dyn Experiment, scale: Scale, plan: &[Planned], runs: &[RunData]) -> Result<Table> {
+pub fn table_of(exp: &dyn Tabled, scale: Scale, plan: &[Planned], runs: &[RunData]) -> Result<Table> {
     let mut table = Table::default();
     for (i, run) in runs.iter().enumerate() {
-        table.push_run(i, exp.rows(scale, plan, i, run)?)?;
+        table.push_run(i, exp.rows_table(scale, plan, i, run)?)?;
     }
     Ok(table)
 }
 
 /// Runs (or reuses) what the experiments need — all their runs at once, in parallel —
 /// then writes each one's table, plot and claims. Returns each experiment's claims file.
-pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Result<Vec<ClaimsFile>> {
+pub fn make_figures(experiments: &[&dyn Tabled], opts: &FigureOptions) -> Result<Vec<ClaimsFile>> {
     if opts.seeds == Some(0) {
         return Err(Error::invalid("--seeds", "must be at least 1"));
     }
@@ -432,7 +482,7 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
             let new_here = plan.len() - runs[i].len();
             runs[i].extend(fresh.by_ref().take(new_here));
             tables[i] = table_of(*exp, opts.scale, plan, &runs[i])?;
-            let more = exp.more_runs(opts.scale, opts.seeds, plan, &tables[i]);
+            let more = exp.more_runs_table(opts.scale, opts.seeds, plan, &tables[i]);
             growing[i] = !more.is_empty();
             plan.extend(more);
         }
@@ -454,7 +504,7 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
             scale: opts.scale,
             seeds: opts.seeds,
             scale_note: exp.note(opts.scale),
-            claims: exp.judge(&table, &csv_path)?,
+            claims: exp.judge_table(&table, &csv_path)?,
             runs: runs
                 .iter()
                 .zip(prefixes)
@@ -482,7 +532,7 @@ pub fn make_figures(experiments: &[&dyn Experiment], opts: &FigureOptions) -> Re
 
 /// The runs of `plan` whose files the experiment's plot reads ([`Experiment::drawn`]), in
 /// plan order, each once.
-fn drawn(exp: &dyn Experiment, plan: &[Planned]) -> Vec<usize> {
+fn drawn(exp: &dyn Tabled, plan: &[Planned]) -> Vec<usize> {
     let mut drawn = exp.drawn(plan);
     drawn.sort_unstable();
     drawn.dedup();
@@ -491,13 +541,13 @@ fn drawn(exp: &dyn Experiment, plan: &[Planned]) -> Vec<usize> {
 
 /// Draws an experiment's plot from its table and, of its finished runs (`runs`, in the
 /// order of `plan`), those it reads.
-fn draw(exp: &dyn Experiment, plan: &[Planned], runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
+fn draw(exp: &dyn Tabled, plan: &[Planned], runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
     let drawn = drawn(exp, plan);
     if drawn.len() == runs.len() {
-        exp.plot(runs, table, out)
+        exp.plot_table(runs, table, out)
     } else {
         let shown: Vec<RunData> = drawn.iter().map(|&i| runs[i].clone()).collect();
-        exp.plot(&shown, table, out)
+        exp.plot_table(&shown, table, out)
     }
 }
 
@@ -529,7 +579,7 @@ pub fn list() -> String {
 
 /// "N runs, H CPU-h": the experiments' distinct runs at `scale` (a scan's first stage)
 /// and their CPU time at [`LIST_NS_PER_CELL_STEP`].
-pub fn plan_cost(experiments: &[&dyn Experiment], scale: Scale) -> String {
+pub fn plan_cost(experiments: &[&dyn Tabled], scale: Scale) -> String {
     run_cost(&distinct_runs(experiments, scale, None))
 }
 
@@ -592,22 +642,27 @@ mod tests {
         fn runs(&self, _: Scale, _: Option<usize>) -> Vec<Planned> {
             vec![Planned::new(tiny(1), 0)]
         }
-        fn rows(&self, _: Scale, _: &[Planned], _: usize, run: &RunData) -> Result<Table> {
-            Ok(Table::of(&[SeedRow {
-                seed: run.config().seed,
-            }]))
-        }
-        fn plot(&self, _: &[RunData], _: &Table, _: &Path) -> Result<()> {
-            Ok(())
-        }
-        fn judge(&self, _: &Table, _: &Path) -> Result<Vec<Claim>> {
-            Ok(vec![])
-        }
         fn scans(&self) -> bool {
             true
         }
-        fn more_runs(&self, _: Scale, _: Option<usize>, plan: &[Planned], table: &Table) -> Vec<Planned> {
-            let rows: Vec<SeedRow> = table.records(Path::new("(scan)")).unwrap();
+    }
+
+    impl table::Record for SeedRow {}
+
+    impl Figure for Scan {
+        type Rows = Vec<SeedRow>;
+        fn rows(&self, _: Scale, _: &[Planned], _: usize, run: &RunData) -> Result<Self::Rows> {
+            Ok(vec![SeedRow {
+                seed: run.config().seed,
+            }])
+        }
+        fn plot(&self, _: &[RunData], _: &Self::Rows, _: &Path) -> Result<()> {
+            Ok(())
+        }
+        fn judge(&self, _: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
+            Ok(vec![])
+        }
+        fn more_runs(&self, _: Scale, _: Option<usize>, plan: &[Planned], rows: &Self::Rows) -> Vec<Planned> {
             match rows.last() {
                 Some(last) if rows.len() == plan.len() && plan.len() < 3 => vec![Planned::new(tiny(last.seed + 1), 0)],
                 _ => Vec::new(),
@@ -695,7 +750,7 @@ mod tests {
 
     /// Whether `e` declares runs at `s`: every experiment at every scale but the checks,
     /// where those whose check there is made or declared.
-    fn declares(e: &dyn Experiment, s: Scale) -> bool {
+    fn declares(e: &dyn Tabled, s: Scale) -> bool {
         !matches!(e.check_at(s), Some(Check::None(_)))
     }
 

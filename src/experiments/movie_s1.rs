@@ -11,7 +11,8 @@
 
 use super::fig1::{self, SHOWCASE};
 use super::scales::NO_CLAIM;
-use super::{Check, Claim, Experiment, Planned, Scale, Table};
+use super::table::Record;
+use super::{Check, Claim, Experiment, Figure, Planned, Scale};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -40,13 +41,15 @@ fn run(s: Scale) -> RunConfig {
 
 /// One frame.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-struct FrameRow {
+pub(super) struct FrameRow {
     frame: usize,
     t: f64,
     si: f64,
     /// sha256 of the frame's tissue's exact bits (as `final_state_sha256` of a run).
     tissue_sha256: String,
 }
+
+impl Record for FrameRow {}
 
 /// The tissues of a run's frames.
 fn frames(run: &RunData) -> Result<Vec<(Tissue, &TissueState)>> {
@@ -91,8 +94,12 @@ impl Experiment for Movie {
     fn check(&self) -> Check {
         Check::None(NO_CLAIM)
     }
-    fn rows(&self, _: Scale, _: &[Planned], _: usize, run: &RunData) -> Result<Table> {
-        let rows: Vec<FrameRow> = frames(run)?
+}
+
+impl Figure for Movie {
+    type Rows = Vec<FrameRow>;
+    fn rows(&self, _: Scale, _: &[Planned], _: usize, run: &RunData) -> Result<Self::Rows> {
+        Ok(frames(run)?
             .iter()
             .enumerate()
             .map(|(frame, (tissue, state))| FrameRow {
@@ -101,10 +108,9 @@ impl Experiment for Movie {
                 si: segregation_index(tissue),
                 tissue_sha256: tissue_digest(tissue),
             })
-            .collect();
-        Ok(Table::of(&rows))
+            .collect())
     }
-    fn plot(&self, runs: &[RunData], _: &Table, out: &Path) -> Result<()> {
+    fn plot(&self, runs: &[RunData], _: &Self::Rows, out: &Path) -> Result<()> {
         let frames = frames(&runs[0])?;
         let snapshots: Vec<Snapshot> = frames.iter().map(|(t, s)| Snapshot::plain(t, title(t, s))).collect();
         tissue_movie(&out.join("movie-s1.gif"), &snapshots, FRAME_WIDTH, FRAME_MS)?;
@@ -115,7 +121,7 @@ impl Experiment for Movie {
             .collect();
         panels(&out.join("movie-s1.svg"), &[shown])
     }
-    fn judge(&self, _: &Table, _: &Path) -> Result<Vec<Claim>> {
+    fn judge(&self, _: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![])
     }
 }

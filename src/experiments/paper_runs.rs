@@ -26,7 +26,8 @@ use super::scales::NO_CLAIM;
 use super::snapshot::{mixture_panel, tissue_of};
 use super::stats::final_window;
 use super::sweep::FINAL_WINDOW;
-use super::{fig1, s4, s8, target_shape, Check, Claim, Experiment, Planned, Scale, Table};
+use super::table::Record;
+use super::{fig1, s4, s8, target_shape, Check, Claim, Experiment, Figure, Planned, Scale};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::{area_stats, largest_cluster, segregation_index};
@@ -109,6 +110,8 @@ pub(super) struct PaperRunRow {
     pub final_state_sha256: String,
 }
 
+impl Record for PaperRunRow {}
+
 /// The paper's runs (beyond the paper's figures: its printed numbers, run by run).
 pub(super) struct PaperRuns;
 
@@ -147,7 +150,15 @@ impl Experiment for PaperRuns {
     fn check(&self) -> Check {
         Check::None(NO_CLAIM)
     }
-    fn rows(&self, s: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
+    /// The Fig. 1(b) run, which fig1a/b's own check re-simulates too.
+    fn spot_checks(&self, _: Scale, _: &[Planned]) -> Vec<usize> {
+        vec![0]
+    }
+}
+
+impl Figure for PaperRuns {
+    type Rows = Vec<PaperRunRow>;
+    fn rows(&self, s: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
         let c = run.config();
         let tissue = tissue_of(run, &run.final_state)?;
         let name = RUNS
@@ -161,7 +172,7 @@ impl Experiment for PaperRuns {
             let all = tissue.cell_types().iter().filter(|&&t| t == k).count();
             largest_cluster(&tissue, k) as f64 / all as f64
         });
-        Ok(Table::of(&[PaperRunRow {
+        Ok(vec![PaperRunRow {
             paper_run: name.into(),
             replicate: plan[index].replicate,
             seed: c.seed,
@@ -180,17 +191,16 @@ impl Experiment for PaperRuns {
             largest_cluster_first,
             largest_cluster_second,
             final_state_sha256: run.record.final_state_sha256.clone(),
-        }]))
+        }])
     }
-    fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
-        let rows: Vec<PaperRunRow> = table.records(&out.join("paper-runs.csv"))?;
+    fn plot(&self, runs: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
         let tissues = runs
             .iter()
             .map(|r| tissue_of(r, &r.final_state))
             .collect::<Result<Vec<_>>>()?;
         let shown: Vec<Panel> = tissues
             .iter()
-            .zip(&rows)
+            .zip(rows)
             .zip(runs)
             .map(|((t, r), run)| {
                 let title = format!(
@@ -203,12 +213,8 @@ impl Experiment for PaperRuns {
         let grid: Vec<Vec<Panel>> = shown.chunks(3).map(<[Panel]>::to_vec).collect();
         panels(&out.join("paper-runs.svg"), &grid)
     }
-    fn judge(&self, _: &Table, _: &Path) -> Result<Vec<Claim>> {
+    fn judge(&self, _: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![])
-    }
-    /// The Fig. 1(b) run, which fig1a/b's own check re-simulates too.
-    fn spot_checks(&self, _: Scale, _: &[Planned]) -> Vec<usize> {
-        vec![0]
     }
 }
 

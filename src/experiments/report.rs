@@ -7,7 +7,7 @@
 use super::paper::{all as claim_texts, ClaimText};
 use super::paper_numbers::paper_numbers;
 use super::stats::ranking;
-use super::{find, plan_cost, registry, Check, ClaimsFile, Experiment, Scale, Table, Verdict};
+use super::{find, plan_cost, registry, Check, ClaimsFile, Scale, Table, Tabled, Verdict};
 use crate::error::Result;
 use crate::run::RunConfig;
 use std::path::Path;
@@ -50,7 +50,7 @@ fn overall(files: &[(&'static str, Option<ClaimsFile>)], text: &ClaimText) -> Ve
 /// How a figure's reduced scale differs from its full one (the paper's sizes and times,
 /// and its run counts where it states them), from the two plans: cells, t_end, points
 /// and runs per point; generated, so it cannot drift from the code.
-pub fn differs_from_paper(exp: &dyn Experiment) -> String {
+pub fn differs_from_paper(exp: &dyn Tabled) -> String {
     struct Shape {
         cells: Vec<usize>,
         t_end: Vec<f64>,
@@ -593,7 +593,7 @@ pub fn checks_page(dir: &Path) -> Result<String> {
         let e = find(name)?;
         let compared = |d: &Path| -> Result<Option<super::Compared>> {
             let path = d.join(format!("{name}.csv"));
-            e.compared(&Table::read(&path)?, &path)
+            e.compared_table(&Table::read(&path)?, &path)
         };
         let at_reduced = compared(dir)?;
         for ((scale, sub), _) in CHECK_SCALES.iter().zip(checks).filter(|(_, c)| c.is_some()) {

@@ -11,7 +11,8 @@
 
 use super::scales::NO_CLAIM;
 use super::snapshot::tissue_of;
-use super::{Check, Claim, Experiment, Planned, Scale, Table};
+use super::table::Record;
+use super::{Check, Claim, Experiment, Figure, Planned, Scale};
 use crate::error::{Error, Result};
 use crate::jobs::RunData;
 use crate::plot::{panels, Panel, Snapshot, MARK_RED};
@@ -26,7 +27,7 @@ const NEW_LENGTH: f64 = 0.4;
 
 /// One vertex of one of the four cells, before or after.
 #[derive(Debug, Serialize, Deserialize)]
-struct VertexRow {
+pub(super) struct VertexRow {
     /// `before` or `after`.
     stage: String,
     /// The schematic's label, 1–4.
@@ -36,6 +37,8 @@ struct VertexRow {
     x: f64,
     y: f64,
 }
+
+impl Record for VertexRow {}
 
 fn demo(run: &RunData) -> Result<T1Demo> {
     let tissue = tissue_of(run, &run.initial_state)?;
@@ -100,7 +103,11 @@ impl Experiment for T1Schematic {
     fn check(&self) -> Check {
         Check::None(NO_CLAIM)
     }
-    fn rows(&self, _: Scale, _: &[Planned], _: usize, run: &RunData) -> Result<Table> {
+}
+
+impl Figure for T1Schematic {
+    type Rows = Vec<VertexRow>;
+    fn rows(&self, _: Scale, _: &[Planned], _: usize, run: &RunData) -> Result<Self::Rows> {
         let d = demo(run)?;
         let mut rows = Vec::new();
         for (stage, tissue) in [("before", &d.before), ("after", &d.after)] {
@@ -118,9 +125,9 @@ impl Experiment for T1Schematic {
                 }
             }
         }
-        Ok(Table::of(&rows))
+        Ok(rows)
     }
-    fn plot(&self, runs: &[RunData], _: &Table, out: &Path) -> Result<()> {
+    fn plot(&self, runs: &[RunData], _: &Self::Rows, out: &Path) -> Result<()> {
         let d = demo(&runs[0])?;
         let row = vec![
             Panel::Tissue(panel(&d, &d.before, "before: cells 3 and 4 share the junction")),
@@ -128,7 +135,7 @@ impl Experiment for T1Schematic {
         ];
         panels(&out.join("s1.svg"), &[row])
     }
-    fn judge(&self, _: &Table, _: &Path) -> Result<Vec<Claim>> {
+    fn judge(&self, _: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![])
     }
 }

@@ -42,8 +42,8 @@ use super::paper::{ClaimText, Quote};
 use super::scales::why;
 use super::stats::{mean, more_often, some_named_at_least, Point};
 use super::sweep::{distinct, mixture_point, points_of, MixtureRow};
-use super::table::{Union, NO_NUMBER};
-use super::{Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
+use super::table::{Rows, Union, NO_NUMBER};
+use super::{Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, Legend, LinePlot, Panel, Series};
@@ -114,7 +114,7 @@ fn tissue_run(s: Scale, pair: (f64, f64), tissue: usize, replicate: usize) -> Ru
 
 /// A row of a cut's mixture run: its SI, and whether it still moves over the last third.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-struct CutRow {
+pub(super) struct CutRow {
     t1_threshold: f64,
     t1_new_length: f64,
     /// `mixture`.
@@ -134,7 +134,7 @@ struct CutRow {
 
 /// One sample of one population's MSD in a Fig. 2 tissue.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-struct MsdRow {
+pub(super) struct MsdRow {
     t1_threshold: f64,
     t1_new_length: f64,
     /// Fig. 2's tissue: `pure extensile`, `pure contractile`, or `mixture msd` (the
@@ -184,12 +184,27 @@ const COLUMNS: Union = Union {
     ],
 };
 
-/// The cuts' rows and the MSD samples' of a table.
-fn kinds(table: &Table, source: &Path) -> Result<(Vec<CutRow>, Vec<MsdRow>)> {
-    Ok((
-        table.records_where("tissue", |t| t == CUT, source)?,
-        table.records_where("tissue", |t| t != CUT, source)?,
-    ))
+/// s10's rows: the cuts' (one per mixture run) and the MSD samples', in one table of
+/// [`COLUMNS`].
+#[derive(Debug, Default)]
+pub(super) struct ThresholdRows {
+    cuts: Vec<CutRow>,
+    msd: Vec<MsdRow>,
+}
+
+impl Rows for ThresholdRows {
+    fn to_table(&self) -> Table {
+        Table::concat(vec![
+            Table::of_kind(&COLUMNS, &self.cuts),
+            Table::of_kind(&COLUMNS, &self.msd),
+        ])
+    }
+    fn from_table(table: &Table, source: &Path) -> Result<Self> {
+        Ok(ThresholdRows {
+            cuts: table.records_where("tissue", |t| t == CUT, source)?,
+            msd: table.records_where("tissue", |t| t != CUT, source)?,
+        })
+    }
 }
 
 const CUT: &str = "mixture";
@@ -328,7 +343,21 @@ impl Experiment for T1Thresholds {
             })
             .collect()
     }
-    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
+    fn drawn(&self, _: &[Planned]) -> Vec<usize> {
+        Vec::new()
+    }
+    /// Replicate 0 of the showcase mixture under the last pair (the smallest thresholds,
+    /// the one furthest from Fig. 1's runs); the default pair's runs are Fig. 1's and
+    /// Fig. 2's, which their own spot checks re-simulate.
+    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
+        let probe = mixture_run(s, PAIRS[3], fig1::SHOWCASE, 0);
+        plan.iter().position(|p| p.config == probe).into_iter().collect()
+    }
+}
+
+impl Figure for T1Thresholds {
+    type Rows = ThresholdRows;
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
         let c = run.config();
         let replicate = plan[index].replicate;
         if c.msd_t0 == 0.0 {
@@ -357,14 +386,17 @@ impl Experiment for T1Thresholds {
                 msd_change: msd_at(c.t_end) - msd_at(2.0 * c.t_end / 3.0),
                 final_state_sha256: run.record.final_state_sha256.clone(),
             };
-            return Ok(Table::of_kind(&COLUMNS, &[row]));
+            return Ok(ThresholdRows {
+                cuts: vec![row],
+                ..ThresholdRows::default()
+            });
         }
         let tissue = match c.initial {
             Initial::PureFirst => fig2::TISSUES[0].0,
             Initial::PureSecond => fig2::TISSUES[1].0,
             _ => MIXTURE_MSD,
         };
-        let out: Vec<MsdRow> = fig2::msd_samples(run)
+        let msd = fig2::msd_samples(run)
             .into_iter()
             .map(|(population, lag, msd)| MsdRow {
                 t1_threshold: c.t1_threshold,
@@ -382,14 +414,14 @@ impl Experiment for T1Thresholds {
                 final_state_sha256: run.record.final_state_sha256.clone(),
             })
             .collect();
-        Ok(Table::of_kind(&COLUMNS, &out))
+        Ok(ThresholdRows {
+            msd,
+            ..ThresholdRows::default()
+        })
     }
-    fn drawn(&self, _: &[Planned]) -> Vec<usize> {
-        Vec::new()
-    }
-    fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
-        let (cuts, msd) = kinds(table, &out.join("s10.csv"))?;
-        let pairs = pairs_present(&cuts, &msd);
+    fn plot(&self, _: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+        let (cuts, msd) = (&rows.cuts, &rows.msd);
+        let pairs = pairs_present(cuts, msd);
         let replicates: Vec<usize> = cuts
             .iter()
             .map(|r| r.replicate)
@@ -407,10 +439,10 @@ impl Experiment for T1Thresholds {
             series: pairs
                 .iter()
                 .map(|&pair| {
-                    let changes = si_cut(&cuts, pair, versus_contractile, |r| r.msd_change);
+                    let changes = si_cut(cuts, pair, versus_contractile, |r| r.msd_change);
                     Series {
                         hollow: changes.iter().map(|p| mean(&p.values) < ARRESTED).collect(),
-                        ..mean_and_error(pair_label(pair), si_cut(&cuts, pair, versus_contractile, |r| r.si_end))
+                        ..mean_and_error(pair_label(pair), si_cut(cuts, pair, versus_contractile, |r| r.si_end))
                     }
                 })
                 .collect(),
@@ -428,7 +460,7 @@ impl Experiment for T1Thresholds {
             y_label: "MSD".into(),
             series: pairs
                 .iter()
-                .map(|&pair| mean_series(pair_label(pair), &msd_traces(&msd, pair, tissue, population)))
+                .map(|&pair| mean_series(pair_label(pair), &msd_traces(msd, pair, tissue, population)))
                 .collect(),
             dotted_y: Vec::new(),
             dashed_x: Vec::new(),
@@ -456,41 +488,33 @@ impl Experiment for T1Thresholds {
             ],
         )
     }
-    /// Replicate 0 of the showcase mixture under the last pair (the smallest thresholds,
-    /// the one furthest from Fig. 1's runs); the default pair's runs are Fig. 1's and
-    /// Fig. 2's, which their own spot checks re-simulate.
-    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
-        let probe = mixture_run(s, PAIRS[3], fig1::SHOWCASE, 0);
-        plan.iter().position(|p| p.config == probe).into_iter().collect()
-    }
     /// SI at t_end of every cut point under every pair: what claim 14's sorting parts
     /// read.
-    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
-        let (cuts, _) = kinds(table, source)?;
-        Ok(Some(Compared::of(
+    fn compared(&self, rows: &Self::Rows) -> Option<Compared> {
+        Some(Compared::of(
             "SI at t_end",
-            cuts.iter().map(|r| {
+            rows.cuts.iter().map(|r| {
                 let pair = pair_label((r.t1_threshold, r.t1_new_length));
                 (
                     format!("{pair}: {}", point_name(r.zeta_extensile, r.zeta_contractile)),
                     r.si_end,
                 )
             }),
-        )))
+        ))
     }
-    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
-        let (rows, msd) = kinds(table, source)?;
+    fn judge(&self, rows: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
+        let (rows, msd) = (&rows.cuts, &rows.msd);
         let threshold = 0.5 + fig1::WELL_ABOVE;
-        let present = pairs_present(&rows, &msd);
+        let present = pairs_present(rows, msd);
         let parts = present
             .iter()
             .copied()
             .map(|pair| {
-                let points = all_cut_points(&rows, pair);
+                let points = all_cut_points(rows, pair);
                 let named: Vec<(String, &Point)> = points.iter().map(|(n, p)| (n.clone(), p)).collect();
                 ClaimPart::of(pair_label(pair), some_named_at_least(&named, threshold))
             })
-            .chain(arrests_more_often(&rows, &present))
+            .chain(arrests_more_often(rows, &present))
             .collect();
         Ok(vec![Claim::from_parts(
             "14",

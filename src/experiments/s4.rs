@@ -40,8 +40,8 @@ use super::scales::why;
 use super::snapshot::{final_at, first_at, mixture_panel};
 use super::stats::{least_squares_slope, rising, some_at_least, within, Point};
 use super::sweep::{distinct, points_of, MixtureRow, MixtureSweep};
-use super::table::{Union, NO_NUMBER};
-use super::{Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
+use super::table::{Rows, Union, NO_NUMBER};
+use super::{Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -166,7 +166,7 @@ fn pure_run(s: Scale, zeta: f64, replicate: usize) -> RunConfig {
 
 /// A mixture run's row: SI at its start and at t_end.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-struct SiRow {
+pub(super) struct SiRow {
     /// The curve's name.
     curve: String,
     #[serde(rename = "zeta_extensile")]
@@ -186,7 +186,7 @@ struct SiRow {
 
 /// One sample of a pure extensile run's MSD.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-struct MsdRow {
+pub(super) struct MsdRow {
     /// `pure extensile`.
     curve: String,
     #[serde(rename = "zeta_extensile")]
@@ -233,12 +233,27 @@ const COLUMNS: Union = Union {
 
 const PURE: &str = "pure extensile";
 
-/// The mixture runs' rows and the pure runs' of a table.
-fn kinds(table: &Table, source: &Path) -> Result<(Vec<SiRow>, Vec<MsdRow>)> {
-    Ok((
-        table.records_where("curve", |c| c != PURE, source)?,
-        table.records_where("curve", |c| c == PURE, source)?,
-    ))
+/// s4's rows: the mixture runs' (one each) and the pure runs' (one per MSD sample), in
+/// one table of [`COLUMNS`].
+#[derive(Debug, Default)]
+pub(super) struct SameSignRows {
+    mixtures: Vec<SiRow>,
+    pure: Vec<MsdRow>,
+}
+
+impl Rows for SameSignRows {
+    fn to_table(&self) -> Table {
+        Table::concat(vec![
+            Table::of_kind(&COLUMNS, &self.mixtures),
+            Table::of_kind(&COLUMNS, &self.pure),
+        ])
+    }
+    fn from_table(table: &Table, source: &Path) -> Result<Self> {
+        Ok(SameSignRows {
+            mixtures: table.records_where("curve", |c| c != PURE, source)?,
+            pure: table.records_where("curve", |c| c == PURE, source)?,
+        })
+    }
 }
 
 /// One value per run along one curve: a point per varied ζ (ascending) with its
@@ -314,11 +329,29 @@ impl Experiment for SameSign {
             .flat_map(|&z| (0..n).map(move |r| Planned::new(pure_run(s, z, r), r)));
         mixtures.chain(pure).collect()
     }
-    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
+    /// The first run at each shown point.
+    fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
+        SHOWN
+            .iter()
+            .filter_map(|&(k, z)| first_at(plan, CURVES[k].point(z)))
+            .collect()
+    }
+    /// Replicate 0 of the pure extensile tissue at ζe = 0.1: Fig. 2's run, which fig2a
+    /// re-simulates too (one run checks both tables; the other runs' configs are checked
+    /// by their sha256, and any change to the physics changes every trajectory).
+    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
+        let probe = fig2::pure_extensile(s, 0);
+        plan.iter().position(|p| p.config == probe).into_iter().collect()
+    }
+}
+
+impl Figure for SameSign {
+    type Rows = SameSignRows;
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
         let c = run.config();
         let replicate = plan[index].replicate;
         if c.initial == Initial::PureFirst {
-            let rows: Vec<MsdRow> = run
+            let pure = run
                 .samples
                 .iter()
                 .filter(|s| s.t > c.msd_t0)
@@ -336,7 +369,10 @@ impl Experiment for SameSign {
                     final_state_sha256: run.record.final_state_sha256.clone(),
                 })
                 .collect();
-            return Ok(Table::of_kind(&COLUMNS, &rows));
+            return Ok(SameSignRows {
+                pure,
+                ..SameSignRows::default()
+            });
         }
         let (curve, zeta) = CURVES
             .iter()
@@ -348,9 +384,8 @@ impl Experiment for SameSign {
             })
             .expect("a mixture of the plan is on a curve");
         let si = MixtureRow::of(FAMILY, run, replicate, c.t_end);
-        Ok(Table::of_kind(
-            &COLUMNS,
-            &[SiRow {
+        Ok(SameSignRows {
+            mixtures: vec![SiRow {
                 curve: curve.name.into(),
                 zeta_first: c.zeta_first,
                 zeta_second: c.zeta_second,
@@ -363,17 +398,11 @@ impl Experiment for SameSign {
                 si_end: si.si_end,
                 final_state_sha256: run.record.final_state_sha256.clone(),
             }],
-        ))
+            ..SameSignRows::default()
+        })
     }
-    /// The first run at each shown point.
-    fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
-        SHOWN
-            .iter()
-            .filter_map(|&(k, z)| first_at(plan, CURVES[k].point(z)))
-            .collect()
-    }
-    fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
-        let (si, msd_rows) = kinds(table, &out.join("s4.csv"))?;
+    fn plot(&self, runs: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+        let (si, msd_rows) = (&rows.mixtures, &rows.pure);
         let mut shown = Vec::new();
         for (k, z) in SHOWN {
             shown.extend(final_at(runs, CURVES[k].point(z))?);
@@ -405,7 +434,7 @@ impl Experiment for SameSign {
             series: CURVES
                 .iter()
                 .filter(|c| c.sorts == sorts)
-                .map(|c| mean_and_error(format!("{} (partner ζ = {})", c.name, c.partner), si_curve(&si, c)))
+                .map(|c| mean_and_error(format!("{} (partner ζ = {})", c.name, c.partner), si_curve(si, c)))
                 .collect(),
             dotted_y: vec![0.5],
             dashed_x: Vec::new(),
@@ -417,9 +446,9 @@ impl Experiment for SameSign {
             title: format!("MSD of pure extensile tissues, t0 = t_end / 2 (± s.e. of {n})"),
             x_label: "t − t0".into(),
             y_label: "MSD".into(),
-            series: pure_present(&msd_rows)
+            series: pure_present(msd_rows)
                 .into_iter()
-                .map(|z| mean_and_error(format!("ζe = {z}"), mean_trace(&msd_traces(&msd_rows, z))))
+                .map(|z| mean_and_error(format!("ζe = {z}"), mean_trace(&msd_traces(msd_rows, z))))
                 .collect(),
             dotted_y: Vec::new(),
             dashed_x: Vec::new(),
@@ -436,18 +465,18 @@ impl Experiment for SameSign {
         panels(&out.join("s4.svg"), &[row])
     }
     /// The mixtures' rise of SI (the pure tissues' MSD rows left out).
-    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
-        let (rows, _) = kinds(table, source)?;
+    fn compared(&self, rows: &Self::Rows) -> Option<Compared> {
         let values = rows
+            .mixtures
             .iter()
             .map(|r| (format!("{} {}", r.curve, r.zeta), r.si_end - r.si_start));
-        Ok(Some(Compared::of("SI's rise SI_end − SI(0)", values)))
+        Some(Compared::of("SI's rise SI_end − SI(0)", values))
     }
-    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
-        let (rows, msd_rows) = kinds(table, source)?;
+    fn judge(&self, rows: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
+        let (rows, msd_rows) = (&rows.mixtures, &rows.pure);
         let mut parts = Vec::new();
         for c in &CURVES {
-            let rise = rises(&rows, c);
+            let rise = rises(rows, c);
             if c.sorts {
                 parts.push(ClaimPart::of(
                     format!("{}: sorts somewhat", c.name),
@@ -462,9 +491,9 @@ impl Experiment for SameSign {
                 }
             }
         }
-        let diffusion: Vec<Point> = pure_present(&msd_rows)
+        let diffusion: Vec<Point> = pure_present(msd_rows)
             .into_iter()
-            .map(|z| point(&msd_traces(&msd_rows, z), z, |t| diffusion_coefficient(t).log10()))
+            .map(|z| point(&msd_traces(msd_rows, z), z, |t| diffusion_coefficient(t).log10()))
             .collect();
         parts.push(ClaimPart::of(
             "pure extensile: log₁₀ D grows with ζe",
@@ -485,13 +514,6 @@ impl Experiment for SameSign {
             ),
             parts,
         )])
-    }
-    /// Replicate 0 of the pure extensile tissue at ζe = 0.1: Fig. 2's run, which fig2a
-    /// re-simulates too (one run checks both tables; the other runs' configs are checked
-    /// by their sha256, and any change to the physics changes every trajectory).
-    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
-        let probe = fig2::pure_extensile(s, 0);
-        plan.iter().position(|p| p.config == probe).into_iter().collect()
     }
 }
 
@@ -530,6 +552,7 @@ pub(super) static CLAIM_TEXT_8: ClaimText = ClaimText {
 
 #[cfg(test)]
 mod tests {
+    use super::super::Tabled;
     use super::super::Verdict::{Fail, Pass};
     use super::*;
 
@@ -608,7 +631,7 @@ mod tests {
     }
 
     fn verdicts(t: &Table) -> Vec<super::super::Verdict> {
-        let claim = SameSign.judge(t, Path::new("(test)")).unwrap().remove(0);
+        let claim = SameSign.judge_table(t, Path::new("(test)")).unwrap().remove(0);
         claim.parts.iter().map(|p| p.verdict).collect()
     }
 
@@ -626,8 +649,9 @@ mod tests {
         let source = Path::new("(test)");
         let text = String::from_utf8(t.to_csv()).unwrap();
         let back = Table::parse(&text, source).unwrap();
-        let (si, msd) = kinds(&back, source).unwrap();
-        assert_eq!(si.len() + msd.len(), t.len());
+        let rows = SameSignRows::from_table(&back, source).unwrap();
+        assert_eq!(rows.mixtures.len() + rows.pure.len(), t.len());
+        assert_eq!(rows.to_table(), t);
         assert_eq!(
             (back.value(0, "msd"), back.value(t.len() - 1, "si_end")),
             (Some("NaN"), Some("NaN"))

@@ -26,7 +26,7 @@ use super::scales::{PerScale, RunScale, CLUSTER_SMOKE, LARGER_NOTE, LONGER_NOTE}
 use super::snapshot::{cluster_panel, first_where, polar_arrows, tissue_of};
 use super::stats::rising;
 use super::sweep::MixtureSweep;
-use super::{Check, Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, Panel, Snapshot, MARK_RED};
@@ -125,9 +125,6 @@ impl Experiment for PolarCluster {
     fn longer(&self) -> Check {
         Check::None("its reduced runs already reach the paper's time, 2.5×10⁴")
     }
-    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
-        Ok(cluster_rows(plan, index, run))
-    }
     /// The first run at the initial-condition panel's ζc and at each shown one.
     fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
         std::iter::once(INITIAL_SHOWN)
@@ -135,8 +132,21 @@ impl Experiment for PolarCluster {
             .filter_map(|zc| first_where(plan, |c| c.zeta_second == zc))
             .collect()
     }
-    fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
-        let rows: Vec<ClusterRow> = table.records(&out.join("s5.csv"))?;
+    /// Replicate 0 of ζc = −0.8.
+    fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
+        plan.iter()
+            .position(|p| p.config.zeta_second == -0.8)
+            .into_iter()
+            .collect()
+    }
+}
+
+impl Figure for PolarCluster {
+    type Rows = Vec<ClusterRow>;
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
+        Ok(cluster_rows(plan, index, run))
+    }
+    fn plot(&self, runs: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
         let first = |zc: f64| runs.iter().find(|r| r.config().zeta_second == zc);
         let mut tissues = Vec::new();
         if let Some(r) = first(INITIAL_SHOWN) {
@@ -165,7 +175,7 @@ impl Experiment for PolarCluster {
         let series = ZETA_C
             .iter()
             .map(|&zc| {
-                let ts = traces(&rows, ZETA_BULK, zc);
+                let ts = traces(rows, ZETA_BULK, zc);
                 mean_series(format!("ζc = {zc} (n = {})", ts.len()), &ts)
             })
             .collect();
@@ -182,11 +192,10 @@ impl Experiment for PolarCluster {
         row.push(Panel::Line(curves));
         panels(&out.join("s5.svg"), &[row])
     }
-    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
-        Ok(Some(compared_sizes(&table.records(source)?)))
+    fn compared(&self, rows: &Self::Rows) -> Option<Compared> {
+        Some(compared_sizes(rows))
     }
-    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
-        let rows: Vec<ClusterRow> = table.records(source)?;
+    fn judge(&self, rows: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![Claim::from_parts(
             "9",
             CLAIM_9,
@@ -196,16 +205,9 @@ impl Experiment for PolarCluster {
                 .into(),
             vec![ClaimPart::of(
                 "passive bulk: larger with |ζc|",
-                rising(&final_curve(&rows, ZETA_BULK, ZETA_C), "|ζc|"),
+                rising(&final_curve(rows, ZETA_BULK, ZETA_C), "|ζc|"),
             )],
         )])
-    }
-    /// Replicate 0 of ζc = −0.8.
-    fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
-        plan.iter()
-            .position(|p| p.config.zeta_second == -0.8)
-            .into_iter()
-            .collect()
     }
 }
 

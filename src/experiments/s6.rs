@@ -11,7 +11,7 @@
 //! on its vertices as arrows.
 //!
 //! The scan: every (ζc, replicate) starts at α = 0 and, stage by stage
-//! (`Experiment::more_runs`), adds the next α until its pair separates (or α reaches
+//! (`Figure::more_runs`), adds the next α until its pair separates (or α reaches
 //! the scale's `max_alpha`, reported as not separated). A replicate is its own tissue
 //! (seed); every α of its scan starts from that same tissue.
 //!
@@ -37,7 +37,8 @@ use super::paper::{ClaimText, Quote};
 use super::scales::{PerScale, RunScale, LONGER_NOTE};
 use super::stats::{least_squares_slope, mean, t_quantile, Point};
 use super::sweep::mixture_point;
-use super::{Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
+use super::table::Record;
+use super::{Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::active_forces_on;
@@ -160,7 +161,7 @@ enum Role {
 
 /// One run: the snapshot run or a step of a scan.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-struct PairRow {
+pub(super) struct PairRow {
     role: Role,
     zeta_contractile: f64,
     polar_alpha: f64,
@@ -171,6 +172,8 @@ struct PairRow {
     separated_at: f64,
     final_state_sha256: String,
 }
+
+impl Record for PairRow {}
 
 impl PairRow {
     fn separated(&self) -> bool {
@@ -367,15 +370,24 @@ impl Experiment for PairApart {
     fn scans(&self) -> bool {
         true
     }
-    fn more_runs(&self, s: Scale, _: Option<usize>, plan: &[Planned], table: &Table) -> Vec<Planned> {
-        let Ok(rows) = table.records::<PairRow>(Path::new("(s6 scan)")) else {
-            return Vec::new();
-        };
+    /// The first run (the pair shown).
+    fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
+        (0..plan.len().min(1)).collect()
+    }
+    /// The snapshot run.
+    fn spot_checks(&self, _: Scale, _: &[Planned]) -> Vec<usize> {
+        vec![0]
+    }
+}
+
+impl Figure for PairApart {
+    type Rows = Vec<PairRow>;
+    fn more_runs(&self, s: Scale, _: Option<usize>, plan: &[Planned], rows: &Self::Rows) -> Vec<Planned> {
         if rows.len() != plan.len() {
             return Vec::new();
         }
         // A scan that has separated is done; else it runs the next α.
-        scans(&rows)
+        scans(rows)
             .iter()
             .filter(|l| l.alpha_star.is_nan() && l.highest < scale(s).max_alpha)
             .map(|l| {
@@ -384,18 +396,17 @@ impl Experiment for PairApart {
             })
             .collect()
     }
-    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
-        let rows: Vec<PairRow> = table.records(source)?;
-        Ok(Some(Compared::of(
+    fn compared(&self, rows: &Self::Rows) -> Option<Compared> {
+        Some(Compared::of(
             "α*",
-            scans(&rows)
+            scans(rows)
                 .iter()
                 .map(|s| (format!("|ζc| = {}", s.zeta_contractile.abs()), s.alpha_star)),
-        )))
+        ))
     }
-    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
         let c = run.config();
-        Ok(Table::of(&[PairRow {
+        Ok(vec![PairRow {
             role: if index == 0 { Role::Snapshot } else { Role::Scan },
             zeta_contractile: c.zeta_second,
             polar_alpha: c.polar_alpha,
@@ -408,15 +419,10 @@ impl Experiment for PairApart {
                 .find(|x| x.largest_cluster_second <= 1)
                 .map_or(f64::NAN, |x| x.t),
             final_state_sha256: run.record.final_state_sha256.clone(),
-        }]))
+        }])
     }
-    /// The first run (the pair shown).
-    fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
-        (0..plan.len().min(1)).collect()
-    }
-    fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
-        let rows: Vec<PairRow> = table.records(&out.join("s6.csv"))?;
-        let scans = scans(&rows);
+    fn plot(&self, runs: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+        let scans = scans(rows);
         let points = thresholds(&scans);
         let mut series: Vec<Series> = Vec::new();
         let replicates = points.iter().map(|p| p.n()).max().unwrap_or(0);
@@ -512,8 +518,7 @@ impl Experiment for PairApart {
             &[vec![Panel::Line(curve), Panel::Tissue(snapshot)]],
         )
     }
-    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
-        let rows: Vec<PairRow> = table.records(source)?;
+    fn judge(&self, rows: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![Claim::from_parts(
             "10",
             CLAIM_10,
@@ -522,12 +527,8 @@ impl Experiment for PairApart {
                  the least-squares slope of α* vs |ζc| has its 95 % interval above 0 and the line explains at least \
                  {MIN_R2} of the variance of the per-ζc means"
             ),
-            vec![judge_rows(&rows)],
+            vec![judge_rows(rows)],
         )])
-    }
-    /// The snapshot run.
-    fn spot_checks(&self, _: Scale, _: &[Planned]) -> Vec<usize> {
-        vec![0]
     }
 }
 

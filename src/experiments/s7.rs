@@ -47,7 +47,8 @@ use super::scales::{LARGER_NOTE, LONGER_NOTE};
 use super::snapshot::tissue_of;
 use super::stats::{at_least, exceeds, Point};
 use super::sweep::{mixture_point, FINAL_WINDOW};
-use super::{Check, Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
+use super::table::Record;
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale};
 use crate::error::{Error, Result};
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -148,7 +149,7 @@ fn replicates(s: Scale) -> usize {
 
 /// One sample of one run.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-struct EnergyRow {
+pub(super) struct EnergyRow {
     start: String,
     /// ζ of the first population (the bulk of a disk start) and of the second.
     #[serde(rename = "zeta_extensile")]
@@ -165,6 +166,8 @@ struct EnergyRow {
     energy_per_cell_e3: f64,
     final_state_sha256: String,
 }
+
+impl Record for EnergyRow {}
 
 /// The traces of one start's runs of one measure, in replicate order.
 fn traces(rows: &[EnergyRow], start: Start, value: fn(&EnergyRow) -> f64) -> Vec<Trace> {
@@ -240,7 +243,19 @@ impl Experiment for PassiveEnergy {
     fn longer(&self) -> Check {
         Check::Made
     }
-    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
+    /// The first replicate of each start.
+    fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
+        (0..plan.len()).filter(|&i| plan[i].replicate == 0).collect()
+    }
+    /// The fig1a/b run (the mixed start's replicate 0), Fig. 1's spot check too.
+    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
+        fig1::showcase_check(s, plan)
+    }
+}
+
+impl Figure for PassiveEnergy {
+    type Rows = Vec<EnergyRow>;
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
         let start = Start::of(run)?;
         let c = run.config();
         let n_cells = c.n_cells();
@@ -261,14 +276,9 @@ impl Experiment for PassiveEnergy {
                 final_state_sha256: run.record.final_state_sha256.clone(),
             })
             .collect();
-        Ok(Table::of(&rows))
+        Ok(rows)
     }
-    /// The first replicate of each start.
-    fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
-        (0..plan.len()).filter(|&i| plan[i].replicate == 0).collect()
-    }
-    fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
-        let rows: Vec<EnergyRow> = table.records(&out.join("s7.csv"))?;
+    fn plot(&self, runs: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
         let mut shown = Vec::new();
         for r in runs {
             shown.push((
@@ -299,7 +309,7 @@ impl Experiment for PassiveEnergy {
             STARTS
                 .iter()
                 .map(|&start| {
-                    let ts = traces(&rows, start, value);
+                    let ts = traces(rows, start, value);
                     mean_series(format!("{} (n = {})", start.name(), ts.len()), &ts)
                 })
                 .collect()
@@ -349,21 +359,19 @@ impl Experiment for PassiveEnergy {
         panels(&out.join("s7.svg"), &[starts, ends])
     }
     /// Each start's e_VM per cell after the onset, what the claim's first three parts compare.
-    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
-        let rows: Vec<EnergyRow> = table.records(source)?;
+    fn compared(&self, rows: &Self::Rows) -> Option<Compared> {
         let points = STARTS
             .iter()
-            .map(|&start| (start.name().to_string(), after_onset(&traces(&rows, start, energy))))
+            .map(|&start| (start.name().to_string(), after_onset(&traces(rows, start, energy))))
             .filter(|(_, p)| p.n() >= 2)
             .collect();
-        Ok(Some(Compared {
+        Some(Compared {
             what: "10³ e_VM/N after the onset",
             points,
-        }))
+        })
     }
-    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
-        let rows: Vec<EnergyRow> = table.records(source)?;
-        let mixed = after_onset(&traces(&rows, Start::Mixed, energy));
+    fn judge(&self, rows: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
+        let mixed = after_onset(&traces(rows, Start::Mixed, energy));
         let mut parts: Vec<ClaimPart> = STARTS[1..]
             .iter()
             .map(|&start| {
@@ -371,7 +379,7 @@ impl Experiment for PassiveEnergy {
                     format!("{} above mixed", start.name()),
                     exceeds(
                         &mixed,
-                        &after_onset(&traces(&rows, start, energy)),
+                        &after_onset(&traces(rows, start, energy)),
                         0.0,
                         &format!("10³ e_VM/N after the onset, {} − mixed", start.name()),
                     ),
@@ -380,26 +388,26 @@ impl Experiment for PassiveEnergy {
             .collect();
         let mut rise = ClaimPart::of(
             "mixed: e_VM rises",
-            at_least(&change(&traces(&rows, Start::Mixed, energy)), 0.0),
+            at_least(&change(&traces(rows, Start::Mixed, energy)), 0.0),
         );
         rise.numbers = format!(
             "10³ e_VM/N final fifth − fifth after the onset: {}; stripes, for comparison: {}",
             rise.numbers,
-            change(&traces(&rows, Start::Stripes, energy)).describe()
+            change(&traces(rows, Start::Stripes, energy)).describe()
         );
         parts.push(rise);
         parts.push(ClaimPart::of(
             "mixed: e_VM rises more than the stripes' (the drift every start shares)",
             exceeds(
-                &change(&traces(&rows, Start::Stripes, energy)),
-                &change(&traces(&rows, Start::Mixed, energy)),
+                &change(&traces(rows, Start::Stripes, energy)),
+                &change(&traces(rows, Start::Mixed, energy)),
                 0.0,
                 "10³ e_VM/N change, mixed − stripes",
             ),
         ));
         let mut sorts = ClaimPart::of(
             "mixed: SI rises meanwhile",
-            at_least(&change(&traces(&rows, Start::Mixed, si)), 0.0),
+            at_least(&change(&traces(rows, Start::Mixed, si)), 0.0),
         );
         sorts.numbers = format!("SI final fifth − fifth after the onset: {}", sorts.numbers);
         parts.push(sorts);
@@ -416,10 +424,6 @@ impl Experiment for PassiveEnergy {
             ),
             parts,
         )])
-    }
-    /// The fig1a/b run (the mixed start's replicate 0), Fig. 1's spot check too.
-    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
-        fig1::showcase_check(s, plan)
     }
 }
 
@@ -453,6 +457,7 @@ pub(super) static CLAIM_TEXT_11: ClaimText = ClaimText {
 #[cfg(test)]
 mod tests {
     use super::super::Verdict::{Fail, Pass};
+    use super::super::{Table, Tabled};
     use super::*;
 
     /// Ten replicates of each start sampled every 100 to t = 1000: e_VM / N (×10³) at
@@ -501,7 +506,7 @@ mod tests {
     }
 
     fn verdicts(t: &Table) -> Vec<super::super::Verdict> {
-        let claim = PassiveEnergy.judge(t, Path::new("(test)")).unwrap().remove(0);
+        let claim = PassiveEnergy.judge_table(t, Path::new("(test)")).unwrap().remove(0);
         claim.parts.iter().map(|p| p.verdict).collect()
     }
 

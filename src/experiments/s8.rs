@@ -22,7 +22,8 @@ use super::paper::{ClaimText, Quote};
 use super::scales::{why, PerScale, LARGER_REPLICATES};
 use super::stats::{final_window, level, rising, Point};
 use super::sweep::{distinct, mixture_point, points_of, FINAL_WINDOW};
-use super::{Check, Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
+use super::table::Record;
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, Legend, LinePlot, Panel};
@@ -84,7 +85,7 @@ pub(super) fn run(s: Scale, k_area: f64, replicate: usize) -> RunConfig {
 
 /// One run at t_end (each value the mean over the final fifth of the run).
 #[derive(Debug, Clone, Serialize, Deserialize)]
-struct AreaRow {
+pub(super) struct AreaRow {
     k_area: f64,
     replicate: usize,
     seed: u64,
@@ -97,6 +98,8 @@ struct AreaRow {
     area_difference: f64,
     final_state_sha256: String,
 }
+
+impl Record for AreaRow {}
 
 /// The curve of `value` over k_A, one point per k_A with its replicates.
 fn curve(rows: &[AreaRow], value: impl Fn(&AreaRow) -> f64) -> Vec<Point> {
@@ -138,14 +141,25 @@ impl Experiment for AreaElasticity {
     fn longer(&self) -> Check {
         Check::Made
     }
-    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
+    fn drawn(&self, _: &[Planned]) -> Vec<usize> {
+        Vec::new()
+    }
+    /// The fig1a/b run (k_A = 1, replicate 0), Fig. 1's spot check too.
+    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
+        fig1::showcase_check(s, plan)
+    }
+}
+
+impl Figure for AreaElasticity {
+    type Rows = Vec<AreaRow>;
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
         let c = run.config();
         let t: Vec<f64> = run.samples.iter().map(|s| s.t).collect();
         let at_end = |v: &dyn Fn(&crate::run::Sample) -> f64| {
             final_window(&t, &run.samples.iter().map(v).collect::<Vec<_>>(), FINAL_WINDOW).value
         };
         let (e, k) = (at_end(&|s| s.area_mean_first), at_end(&|s| s.area_mean_second));
-        Ok(Table::of(&[AreaRow {
+        Ok(vec![AreaRow {
             k_area: c.k_area,
             replicate: plan[index].replicate,
             seed: c.seed,
@@ -156,14 +170,10 @@ impl Experiment for AreaElasticity {
             area_contractile: k,
             area_difference: (e - k).abs(),
             final_state_sha256: run.record.final_state_sha256.clone(),
-        }]))
+        }])
     }
-    fn drawn(&self, _: &[Planned]) -> Vec<usize> {
-        Vec::new()
-    }
-    fn plot(&self, _: &[RunData], table: &Table, out: &Path) -> Result<()> {
-        let rows: Vec<AreaRow> = table.records(&out.join("s8.csv"))?;
-        let n = distinct(&rows, |r| r.replicate as f64).len();
+    fn plot(&self, _: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+        let n = distinct(rows, |r| r.replicate as f64).len();
         let r = &rows[0];
         let areas = LinePlot {
             title: format!(
@@ -173,8 +183,8 @@ impl Experiment for AreaElasticity {
             x_label: "k_A".into(),
             y_label: "mean area".into(),
             series: vec![
-                mean_and_error("extensile (ζe = 0.1)".into(), curve(&rows, |r| r.area_extensile)),
-                mean_and_error("contractile (ζc = −0.4)".into(), curve(&rows, |r| r.area_contractile)),
+                mean_and_error("extensile (ζe = 0.1)".into(), curve(rows, |r| r.area_extensile)),
+                mean_and_error("contractile (ζc = −0.4)".into(), curve(rows, |r| r.area_contractile)),
             ],
             dotted_y: vec![1.0],
             dashed_x: Vec::new(),
@@ -186,7 +196,7 @@ impl Experiment for AreaElasticity {
             title: format!("SI at t_end ({} cells; ± s.e. of {n})", r.n_cells),
             x_label: "k_A".into(),
             y_label: "SI".into(),
-            series: vec![mean_and_error("SI".into(), curve(&rows, |r| r.si_end))],
+            series: vec![mean_and_error("SI".into(), curve(rows, |r| r.si_end))],
             dotted_y: vec![0.5],
             dashed_x: Vec::new(),
             y_range: Some((0.4, 1.0)),
@@ -195,14 +205,12 @@ impl Experiment for AreaElasticity {
         };
         panels(&out.join("s8.svg"), &[vec![Panel::Line(areas), Panel::Line(si)]])
     }
-    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
-        let rows: Vec<AreaRow> = table.records(source)?;
+    fn compared(&self, rows: &Self::Rows) -> Option<Compared> {
         let values = rows.iter().map(|r| (format!("k_A = {}", r.k_area), r.area_difference));
-        Ok(Some(Compared::of("|Ā_e − Ā_c| at t_end", values)))
+        Some(Compared::of("|Ā_e − Ā_c| at t_end", values))
     }
-    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
-        let rows: Vec<AreaRow> = table.records(source)?;
-        let shrinking = curve(&rows, |r| -r.area_difference);
+    fn judge(&self, rows: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
+        let shrinking = curve(rows, |r| -r.area_difference);
         Ok(vec![Claim::from_parts(
             "12",
             CLAIM_12,
@@ -217,13 +225,9 @@ impl Experiment for AreaElasticity {
                     "−|Ā_e − Ā_c| vs k_A (rising: the difference shrinks)",
                     rising(&shrinking, "k_A"),
                 ),
-                ClaimPart::of("SI vs k_A", level(&curve(&rows, |r| r.si_end), MIXED_BAND, "k_A")),
+                ClaimPart::of("SI vs k_A", level(&curve(rows, |r| r.si_end), MIXED_BAND, "k_A")),
             ],
         )])
-    }
-    /// The fig1a/b run (k_A = 1, replicate 0), Fig. 1's spot check too.
-    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
-        fig1::showcase_check(s, plan)
     }
 }
 
@@ -249,6 +253,7 @@ pub(super) static CLAIM_TEXT_12: ClaimText = ClaimText {
 
 #[cfg(test)]
 mod tests {
+    use super::super::{Table, Tabled};
     use super::*;
 
     /// Rows of five replicates per k_A, the area difference falling by `shrink` and SI
@@ -280,7 +285,10 @@ mod tests {
     }
 
     fn verdicts(table: &Table) -> Vec<super::super::Verdict> {
-        let claim = AreaElasticity.judge(table, Path::new("(test)")).unwrap().remove(0);
+        let claim = AreaElasticity
+            .judge_table(table, Path::new("(test)"))
+            .unwrap()
+            .remove(0);
         claim.parts.iter().map(|p| p.verdict).collect()
     }
 

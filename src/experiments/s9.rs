@@ -38,7 +38,7 @@ use super::scales::{why, PerScale, RunScale, CLUSTER_REDUCED, CLUSTER_SMOKE};
 use super::snapshot::{cluster_panel, final_at, first_at};
 use super::stats::{at_least, at_most, exceeds};
 use super::sweep::mixture_point;
-use super::{Check, Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table};
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, HeatMap, Panel};
@@ -199,15 +199,25 @@ impl Experiment for Dispersion {
     fn longer(&self) -> Check {
         Check::Made
     }
-    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
-        Ok(cluster_rows(plan, index, run))
-    }
     /// The first run at each snapshot's point.
     fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
         SHOWN.iter().filter_map(|&p| first_at(plan, p)).collect()
     }
-    fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
-        let rows: Vec<ClusterRow> = table.records(&out.join("s9.csv"))?;
+    /// Replicate 0 of (−0.1, −0.8), the contractile pair (the least T1-heavy claim point).
+    fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
+        plan.iter()
+            .position(|p| (p.config.zeta_first, p.config.zeta_second) == (-0.1, -0.8))
+            .into_iter()
+            .collect()
+    }
+}
+
+impl Figure for Dispersion {
+    type Rows = Vec<ClusterRow>;
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
+        Ok(cluster_rows(plan, index, run))
+    }
+    fn plot(&self, runs: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
         let mut shown = Vec::new();
         for point in SHOWN {
             shown.extend(final_at(runs, point)?);
@@ -229,7 +239,7 @@ impl Experiment for Dispersion {
             .iter()
             .map(|&bu| {
                 GRID.iter()
-                    .map(|&cl| traces(&rows, bu, cl).first().map_or(f64::NAN, Trace::final_mean))
+                    .map(|&cl| traces(rows, bu, cl).first().map_or(f64::NAN, Trace::final_mean))
                     .collect()
             })
             .collect();
@@ -255,11 +265,10 @@ impl Experiment for Dispersion {
         row.push(Panel::Heat(map));
         panels(&out.join("s9.svg"), &[row])
     }
-    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
-        Ok(Some(compared_sizes(&table.records(source)?)))
+    fn compared(&self, rows: &Self::Rows) -> Option<Compared> {
+        Some(compared_sizes(rows))
     }
-    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
-        let rows: Vec<ClusterRow> = table.records(source)?;
+    fn judge(&self, rows: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![Claim::from_parts(
             "13",
             CLAIM_13,
@@ -270,15 +279,8 @@ impl Experiment for Dispersion {
                  (−0.1, 0.4), and the size at (−0.1, 0.1) exceeds that at (−0.1, 0.4) (95 % intervals of the \
                  differences above 0)"
             ),
-            parts(&rows),
+            parts(rows),
         )])
-    }
-    /// Replicate 0 of (−0.1, −0.8), the contractile pair (the least T1-heavy claim point).
-    fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
-        plan.iter()
-            .position(|p| (p.config.zeta_first, p.config.zeta_second) == (-0.1, -0.8))
-            .into_iter()
-            .collect()
     }
 }
 

@@ -1,7 +1,8 @@
 //! What a snapshot panel tabulates: one row per cell of a saved tissue (shared by every
 //! experiment that draws tissues: fig1a/b, fig3a, the supplement's snapshots).
 
-use super::{Planned, Table};
+use super::table::Record;
+use super::Planned;
 use crate::error::{Error, Result};
 use crate::jobs::RunData;
 use crate::measure::largest_cluster_cells;
@@ -63,13 +64,15 @@ pub struct CellRow {
     pub in_largest_cluster: Option<bool>,
 }
 
+impl Record for CellRow {}
+
 /// The rows of a tissue at time `t`: every cell, centres wrapped into the box; the
 /// polar columns where some cell has a polar force, and the cluster column where
 /// `cluster` (its cells) is given.
-pub fn cell_rows(tissue: &Tissue, t: f64, cluster: Option<&[usize]>) -> Table {
+pub fn cell_rows(tissue: &Tissue, t: f64, cluster: Option<&[usize]>) -> Vec<CellRow> {
     let b = tissue.periodic_box();
     let polar = tissue.polar_activities().iter().any(|&a| a != 0.0);
-    let rows: Vec<CellRow> = (0..tissue.n_cells())
+    (0..tissue.n_cells())
         .map(|c| {
             let s = cell_shape(tissue, c);
             let centre = cell_centre(tissue, c);
@@ -89,8 +92,7 @@ pub fn cell_rows(tissue: &Tissue, t: f64, cluster: Option<&[usize]>) -> Table {
                 in_largest_cluster: cluster.map(|cells| cells.binary_search(&c).is_ok()),
             }
         })
-        .collect();
-    Table::of(&rows)
+        .collect()
 }
 
 /// A panel of a tissue with the largest cluster of the second population (the

@@ -4,7 +4,8 @@
 //! makes and the per-run record those experiments tabulate; it never steps a tissue.
 
 use super::stats::{final_window, Point};
-use super::{Planned, Table};
+use super::table::Record;
+use super::Planned;
 use crate::jobs::RunData;
 use crate::run::RunConfig;
 use serde::{Deserialize, Serialize};
@@ -103,6 +104,8 @@ pub struct MixtureRow {
     pub final_state_sha256: String,
 }
 
+impl Record for MixtureRow {}
+
 impl MixtureRow {
     /// The row of one finished run, with SI at t_end taken at `horizon` (≤ the run's
     /// t_end: the run as if it had stopped there, for the scale study's time horizons).
@@ -142,8 +145,8 @@ pub fn compared_si(rows: &[MixtureRow]) -> super::Compared {
 }
 
 /// The table rows of run `index` of a sweep's plan: its one row at its t_end.
-pub fn mixture_rows(family: &str, plan: &[Planned], index: usize, run: &RunData) -> Table {
-    Table::of(&[MixtureRow::of(family, run, plan[index].replicate, run.config().t_end)])
+pub fn mixture_rows(family: &str, plan: &[Planned], index: usize, run: &RunData) -> Vec<MixtureRow> {
+    vec![MixtureRow::of(family, run, plan[index].replicate, run.config().t_end)]
 }
 
 /// The curve of SI at t_end along one axis: the rows with `fixed(row)` true, one point

@@ -10,6 +10,29 @@ use serde::de::DeserializeOwned;
 use serde::Serialize;
 use std::path::Path;
 
+/// A figure's rows as they go to its table and come back from it
+/// ([`super::Figure::Rows`]): `Vec` of a [`Record`] for rows of one kind; for rows of
+/// several kinds, a struct of them laid out in a [`Union`]'s columns.
+pub trait Rows: Sized {
+    /// The rows as a table (without the `run` column).
+    fn to_table(&self) -> Table;
+    /// The rows of a table (extra columns such as `run` ignored; `source` names it in
+    /// errors).
+    fn from_table(table: &Table, source: &Path) -> Result<Self>;
+}
+
+/// A row type of one kind: its fields are its table's columns.
+pub trait Record: Serialize + DeserializeOwned {}
+
+impl<T: Record> Rows for Vec<T> {
+    fn to_table(&self) -> Table {
+        Table::of(self)
+    }
+    fn from_table(table: &Table, source: &Path) -> Result<Self> {
+        table.records(source)
+    }
+}
+
 /// The columns of a table whose rows are of several kinds, each kind a record type of its
 /// own (e.g. s4's mixture runs, one row each with SI, and its pure runs, a row per MSD
 /// sample): every column in the CSV's order, and what a row of a kind without a column

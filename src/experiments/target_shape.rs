@@ -58,7 +58,7 @@ use super::scales::why;
 use super::snapshot::{final_at, first_at};
 use super::stats::{all_within, similar, some_at_least, Point};
 use super::sweep::{compared_si, curve, distinct, mixture_rows, points_of, MixtureRow, MixtureSweep};
-use super::{Check, Claim, ClaimPart, Compared, Experiment, Planned, Scale, Table, Verdict};
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale, Table, Tabled, Verdict};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -90,6 +90,8 @@ pub(super) struct TargetShape {
     larger_on_critical_curves: bool,
     /// Whether its larger check is made.
     check: Check,
+    /// Whether its longer check is made.
+    longer: Check,
     /// The snapshot's point (replicate 0 at t_end).
     shown: (f64, f64),
     /// A dashed line on the ζe axis.
@@ -416,15 +418,32 @@ impl Experiment for TargetShape {
     fn check(&self) -> Check {
         self.check
     }
-    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table> {
-        Ok(mixture_rows(self.family, plan, index, run))
+    fn longer(&self) -> Check {
+        self.longer
     }
     /// The first run at the snapshot's point.
     fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
         first_at(plan, self.shown).into_iter().collect()
     }
-    fn plot(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
-        let rows: Vec<MixtureRow> = table.records(&out.join(format!("{}.csv", self.name)))?;
+    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
+        // The snapshot's run: both activities on, at the figure's target shape; where the
+        // snapshot's point is not run (s2's critical curves), the first run with both on.
+        let probe = self.sweep(s, None).run(self.shown, 0);
+        let both_on = |p: &Planned| p.config.zeta_first != 0.0 && p.config.zeta_second != 0.0;
+        plan.iter()
+            .position(|p| p.config == probe)
+            .or_else(|| plan.iter().position(both_on))
+            .into_iter()
+            .collect()
+    }
+}
+
+impl Figure for TargetShape {
+    type Rows = Vec<MixtureRow>;
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
+        Ok(mixture_rows(self.family, plan, index, run))
+    }
+    fn plot(&self, runs: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
         let shown = final_at(runs, self.shown)?;
         let mut row = Vec::new();
         if let Some((t, r)) = &shown {
@@ -440,30 +459,18 @@ impl Experiment for TargetShape {
                 ),
             )));
         }
-        row.push(Panel::Line(grid_plot(&rows, true)));
+        row.push(Panel::Line(grid_plot(rows, true)));
         row.push(Panel::Line(LinePlot {
             dashed_x: self.threshold.into_iter().collect(),
-            ..grid_plot(&rows, false)
+            ..grid_plot(rows, false)
         }));
         panels(&out.join(format!("{}.svg", self.name)), &[row])
     }
-    fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
-        // The snapshot's run: both activities on, at the figure's target shape; where the
-        // snapshot's point is not run (s2's critical curves), the first run with both on.
-        let probe = self.sweep(s, None).run(self.shown, 0);
-        let both_on = |p: &Planned| p.config.zeta_first != 0.0 && p.config.zeta_second != 0.0;
-        plan.iter()
-            .position(|p| p.config == probe)
-            .or_else(|| plan.iter().position(both_on))
-            .into_iter()
-            .collect()
+    fn compared(&self, rows: &Self::Rows) -> Option<Compared> {
+        Some(compared_si(rows))
     }
-    fn compared(&self, table: &Table, source: &Path) -> Result<Option<Compared>> {
-        Ok(Some(compared_si(&table.records(source)?)))
-    }
-    fn judge(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
-        let rows: Vec<MixtureRow> = table.records(source)?;
-        Ok(vec![(self.judge)(&rows, source)?])
+    fn judge(&self, rows: &Self::Rows, source: &Path) -> Result<Vec<Claim>> {
+        Ok(vec![(self.judge)(rows, source)?])
     }
 }
 
@@ -476,6 +483,7 @@ static S2: TargetShape = TargetShape {
     grid: fig1_grid,
     larger_on_critical_curves: true,
     check: Check::Made,
+    longer: Check::Declared,
     shown: fig1::SHOWCASE,
     threshold: None,
     judge: claims_2_and_3_hold_and_similar,
@@ -490,12 +498,13 @@ static S3: TargetShape = TargetShape {
     grid: s3_grid,
     larger_on_critical_curves: false,
     check: Check::Made,
+    longer: Check::Declared,
     shown: (0.6, -1.2),
     threshold: Some(THRESHOLD),
     judge: sorting_above_the_threshold_from,
 };
 
-pub(super) fn experiments() -> Vec<&'static dyn Experiment> {
+pub(super) fn experiments() -> Vec<&'static dyn Tabled> {
     vec![&S2, &S3]
 }
 
