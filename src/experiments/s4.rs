@@ -29,8 +29,9 @@
 //! The reduced scale is Fig. 1's and Fig. 2's: 256 cells (16 × 16), t_end = 3×10⁴, 5
 //! replicates per point (the paper: 1024 cells, 6×10⁵). Fig. 1's scale study measures
 //! that its grid's ranking has settled by then, and Fig. 2's module doc that its MSD
-//! verdicts hold on runs twice as long and four times as large; the same-sign mixtures
-//! have no check of their own at a larger scale yet.
+//! verdicts hold on runs twice as long and four times as large. Its own checks run every
+//! point in 1024 cells (`larger`, 3 replicates) and to 6×10⁴ (`longer`, 5 replicates),
+//! seeds of their own; docs/SCALES.md ("Same-sign mixtures") says what they find.
 
 use super::curves::{mean_and_error, mean_trace, point, traces_of, Trace};
 use super::fig1::{self, MIXED_BAND};
@@ -41,7 +42,7 @@ use super::snapshot::{final_at, first_at, mixture_panel};
 use super::stats::{least_squares_slope, rising, some_at_least, within, Point};
 use super::sweep::{distinct, points_of, MixtureRow, MixtureSweep};
 use super::table::{Rows, Union, NO_NUMBER};
-use super::{Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale, Table};
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -329,6 +330,11 @@ impl Experiment for SameSign {
             .flat_map(|&z| (0..n).map(move |r| Planned::new(pure_run(s, z, r), r)));
         mixtures.chain(pure).collect()
     }
+    /// Time matters here: SI's rise is read at t_end, and a mixture that sorts "somewhat"
+    /// may sort further.
+    fn longer(&self) -> Check {
+        Check::Made
+    }
     /// The first run at each shown point.
     fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
         SHOWN
@@ -544,8 +550,11 @@ pub(super) static CLAIM_TEXT_8: ClaimText = ClaimText {
               curve (Bonferroni over its points); \"a higher diffusion coefficient\" as log₁₀ D rising with ζe, D a \
               quarter of the slope of MSD against lag over the lags where Fig. 2's motion is diffusive. Until \
               December 2026 the last part read the MSD at the last lag instead of a diffusion coefficient.",
-    scale_checks: "The mixtures with a passive half are Fig. 1's runs, whose ranking the scale study checks; no \
-                   longer runs of its own.",
+    scale_checks: "The mixtures with a passive half are Fig. 1's runs, whose ranking the scale study checks. The \
+                   larger check runs every point in 1024 cells (3 replicates of seeds of its own), the longer check \
+                   every point to 6×10⁴ (5 replicates). On the longer runs \"extensile–extensile: sorts somewhat\" \
+                   FAILs: the rises do not shrink, but they differ more from seed to seed than at 3×10⁴, and the best \
+                   point's lower bound falls below the band (docs/SCALES.md, \"Same-sign mixtures\").",
     deviations: "None beyond the scale; the SI the captions print for S4(a) and (b) are in the table of the \
                  paper's numbers.",
 };
