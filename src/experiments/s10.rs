@@ -194,16 +194,11 @@ pub(super) struct ThresholdRows {
 
 impl Rows for ThresholdRows {
     fn to_table(&self) -> Table {
-        Table::concat(vec![
-            Table::of_kind(&COLUMNS, &self.cuts),
-            Table::of_kind(&COLUMNS, &self.msd),
-        ])
+        Table::of_kinds(&COLUMNS, &self.cuts, &self.msd)
     }
     fn from_table(table: &Table, source: &Path) -> Result<Self> {
-        Ok(ThresholdRows {
-            cuts: table.records_where("tissue", |t| t == CUT, source)?,
-            msd: table.records_where("tissue", |t| t != CUT, source)?,
-        })
+        let (cuts, msd) = table.kinds("tissue", |t| t == CUT, source)?;
+        Ok(ThresholdRows { cuts, msd })
     }
 }
 

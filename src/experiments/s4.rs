@@ -244,16 +244,11 @@ pub(super) struct SameSignRows {
 
 impl Rows for SameSignRows {
     fn to_table(&self) -> Table {
-        Table::concat(vec![
-            Table::of_kind(&COLUMNS, &self.mixtures),
-            Table::of_kind(&COLUMNS, &self.pure),
-        ])
+        Table::of_kinds(&COLUMNS, &self.mixtures, &self.pure)
     }
     fn from_table(table: &Table, source: &Path) -> Result<Self> {
-        Ok(SameSignRows {
-            mixtures: table.records_where("curve", |c| c != PURE, source)?,
-            pure: table.records_where("curve", |c| c == PURE, source)?,
-        })
+        let (mixtures, pure) = table.kinds("curve", |c| c != PURE, source)?;
+        Ok(SameSignRows { mixtures, pure })
     }
 }
 
@@ -633,10 +628,7 @@ mod tests {
                 }
             }
         }
-        Table::concat(vec![
-            Table::of_kind(&COLUMNS, &mixtures),
-            Table::of_kind(&COLUMNS, &pure),
-        ])
+        Table::of_kinds(&COLUMNS, &mixtures, &pure)
     }
 
     fn verdicts(t: &Table) -> Vec<super::super::Verdict> {

@@ -98,6 +98,25 @@ impl Table {
         }
     }
 
+    /// Records of two kinds laid out in `union`'s columns, the first kind's rows first.
+    pub fn of_kinds<A: Serialize, B: Serialize>(union: &Union, first: &[A], second: &[B]) -> Table {
+        Table::concat(vec![Table::of_kind(union, first), Table::of_kind(union, second)])
+    }
+
+    /// The rows of a table of two kinds as records of each: of the first kind those whose
+    /// `column` holds a value `is_first` accepts, of the second the others.
+    pub fn kinds<A: DeserializeOwned, B: DeserializeOwned>(
+        &self,
+        column: &str,
+        is_first: impl Fn(&str) -> bool,
+        source: &Path,
+    ) -> Result<(Vec<A>, Vec<B>)> {
+        Ok((
+            self.records_where(column, &is_first, source)?,
+            self.records_where(column, |v| !is_first(v), source)?,
+        ))
+    }
+
     /// The rows of `parts` (each of the same columns) one after another.
     pub fn concat(parts: Vec<Table>) -> Table {
         let mut all = Table::default();
@@ -241,7 +260,7 @@ impl Table {
 
     /// The rows of one kind, those whose `column` holds a value `pick` accepts, as typed
     /// records of that kind; an error if the table has no such column.
-    pub fn records_where<T: DeserializeOwned>(
+    fn records_where<T: DeserializeOwned>(
         &self,
         column: &str,
         pick: impl Fn(&str) -> bool,

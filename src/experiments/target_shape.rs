@@ -166,7 +166,8 @@ fn prefixed(claim: Claim, prefix: &str) -> impl Iterator<Item = ClaimPart> + '_ 
 /// Fig. 1's rows of s2's tissue and time, or why there are none to compare with: at the
 /// tissue and time of the scale study's larger arm (s2's larger check, written to
 /// figures/checks/), that arm's rows in fig1-scale's committed table, in the directory
-/// that holds checks/; otherwise fig1d's committed table beside s2's.
+/// that holds checks/; at the longer check's, none (fig1d makes no runs that long);
+/// otherwise fig1d's committed table beside s2's.
 fn fig1_beside(source: &Path, rows: &[MixtureRow]) -> Result<std::result::Result<Vec<MixtureRow>, String>> {
     let setup = |r: &MixtureRow| (r.n_cells, r.t_end);
     let Some(ours) = rows.first().map(setup) else {
@@ -178,6 +179,14 @@ fn fig1_beside(source: &Path, rows: &[MixtureRow]) -> Result<std::result::Result
     } else {
         (source.with_file_name(format!("{FIG1_TABLE}.csv")), FIG1_TABLE)
     };
+    let longer = fig1::scale(Scale::Longer).run;
+    if made_by == FIG1_TABLE && ours == (longer.cells(), longer.t_end) {
+        return Ok(Err(format!(
+            "undecided: no run of Fig. 1's grid is {} cells to t = {} ({FIG1_TABLE} makes no longer check: claims 2 \
+             and 3's time is checked by {FIG1_LARGER}, whose longer arm ends at another t)",
+            ours.0, ours.1
+        )));
+    }
     if !path.exists() {
         return Ok(Err(format!(
             "undecided: {} is not made (`cargo run --release -- figure {made_by}`)",
@@ -716,5 +725,45 @@ mod tests {
         let c = judged(&rows_of("s2", 1024, -0.2));
         assert_eq!(part(&c, "similar to Fig. 1, ζe = 0.8").verdict, Verdict::Fail);
         assert_eq!(part(&c, "similar to Fig. 1, ζe = 0.1").verdict, Verdict::Pass);
+    }
+
+    /// At the longer check, no table of Fig. 1 has runs that long, even one beside s2's
+    /// (of the reduced t_end): the comparison is undecided and says why, and claims 2 and 3
+    /// are judged on s2's rows alone.
+    #[test]
+    fn s2_at_the_longer_check_has_no_fig1_rows_to_compare_with() {
+        let dir = tempfile::tempdir().unwrap();
+        let source = dir.path().join("s2.csv");
+        let (ze, zc) = fig1_grid(Scale::Reduced);
+        let points = MixtureSweep::grid(ze, zc);
+        let rows_at = |t_end: f64| -> Vec<MixtureRow> {
+            points
+                .iter()
+                .flat_map(|&p| (0..3).map(move |r| (p, r)))
+                .map(|((e, c), r)| MixtureRow {
+                    t_end,
+                    ..row(
+                        "s2",
+                        (e, c),
+                        r,
+                        256,
+                        0.55 + 0.2 * c.abs() + 0.4 * e * (1.0 - e) + 0.01 * r as f64,
+                    )
+                })
+                .collect()
+        };
+        std::fs::write(dir.path().join("fig1d.csv"), Table::of(&rows_at(3e4)).to_csv()).unwrap();
+        let longer = fig1::scale(Scale::Longer).run.t_end;
+        let c = claims_2_and_3_hold_and_similar(&rows_at(longer), &source).unwrap();
+        let similar: Vec<&ClaimPart> = c.parts.iter().filter(|p| p.scope.starts_with("similar")).collect();
+        assert_eq!(similar.len(), ze.len());
+        for p in similar {
+            assert_eq!(p.verdict, Verdict::Undecided, "{p:?}");
+            assert!(p.numbers.contains("makes no longer check"), "{}", p.numbers);
+        }
+        assert!(c
+            .parts
+            .iter()
+            .any(|p| p.scope.starts_with("claim 2") && p.verdict == Verdict::Pass));
     }
 }
