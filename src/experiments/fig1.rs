@@ -271,7 +271,7 @@ impl Figure for Snapshot {
         let state = self.state(run);
         Ok(cell_rows(&tissue_of(run, state)?, state.time, None))
     }
-    fn plot(&self, runs: &[RunData], _: &Self::Rows, out: &Path) -> Result<()> {
+    fn plot(&self, runs: &[RunData], _: &Self::Rows, svg: &Path) -> Result<()> {
         let run = &runs[0];
         let state = self.state(run);
         let tissue = tissue_of(run, state)?;
@@ -283,7 +283,7 @@ impl Figure for Snapshot {
             state.time,
             segregation_index(&tissue)
         );
-        tissue_snapshot(&out.join(format!("{}.svg", self.name)), &tissue, &title)
+        tissue_snapshot(svg, &tissue, &title)
     }
     fn judge(&self, _: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![])
@@ -418,7 +418,7 @@ impl Figure for SiTrace {
             .collect();
         Ok(rows)
     }
-    fn plot(&self, _: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+    fn plot(&self, _: &[RunData], rows: &Self::Rows, svg: &Path) -> Result<()> {
         let groups = by_replicate(rows);
         // The other replicates faint, then the fig1a/b run (replicate 0) on top.
         let mut series: Vec<Series> = groups
@@ -446,7 +446,7 @@ impl Figure for SiTrace {
             ..Series::default()
         });
         line_plot(
-            &out.join("fig1c.svg"),
+            svg,
             &LinePlot {
                 title: format!(
                     "SI(t), ζe = {}, ζc = {}",
@@ -639,12 +639,8 @@ impl Figure for SiGrid {
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
         Ok(mixture_rows(FAMILY, plan, index, run))
     }
-    fn plot(&self, _: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
-        let name = self.name();
-        line_plot(
-            &out.join(format!("{name}.svg")),
-            &grid_plot(rows, self.versus_contractile),
-        )
+    fn plot(&self, _: &[RunData], rows: &Self::Rows, svg: &Path) -> Result<()> {
+        line_plot(svg, &grid_plot(rows, self.versus_contractile))
     }
     fn compared(&self, rows: &Self::Rows) -> Option<Compared> {
         Some(compared_si(rows))

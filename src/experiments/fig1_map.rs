@@ -74,7 +74,7 @@ impl Figure for SiMap {
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
         Ok(mixture_rows(FAMILY, plan, index, run))
     }
-    fn plot(&self, _: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+    fn plot(&self, _: &[RunData], rows: &Self::Rows, svg: &Path) -> Result<()> {
         let zes = distinct(rows, |r| r.zeta_extensile);
         // Columns by |ζc| ascending.
         let strengths = distinct(rows, |r| r.zeta_contractile.abs());
@@ -127,7 +127,7 @@ impl Figure for SiMap {
             )
         };
         heat_map(
-            &out.join("fig1-map.svg"),
+            svg,
             &HeatMap {
                 title: format!(
                     "SI at t_end = {} ({} cells, mean of {n} replicates)",

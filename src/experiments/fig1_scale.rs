@@ -306,7 +306,7 @@ impl Figure for ScaleStudy {
             .collect();
         Ok(rows)
     }
-    fn plot(&self, _: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+    fn plot(&self, _: &[RunData], rows: &Self::Rows, svg: &Path) -> Result<()> {
         let (top_e, top_c) = (
             *distinct(rows, |r| r.zeta_extensile).last().expect("rows"),
             distinct(rows, |r| r.zeta_contractile)[0],
@@ -331,7 +331,7 @@ impl Figure for ScaleStudy {
                 }
             };
         line_plots(
-            &out.join("fig1-scale.svg"),
+            svg,
             &[
                 panel(
                     format!("claim 2: SI vs |ζc| at ζe = {top_e}"),

@@ -357,8 +357,7 @@ impl Figure for Motility {
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
         Ok(rows(plan, index, run))
     }
-    fn plot(&self, _: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
-        let name = self.name();
+    fn plot(&self, _: &[RunData], rows: &Self::Rows, svg: &Path) -> Result<()> {
         let shown: &[(&str, &str, &str)] = if self.pure {
             &[
                 ("pure extensile", "extensile", "pure extensile (ζ = 0.1)"),
@@ -399,7 +398,7 @@ impl Figure for Motility {
         }
         let r = &rows[0];
         line_plot(
-            &out.join(format!("{name}.svg")),
+            svg,
             &LinePlot {
                 title: format!("MSD, {} cells, t0 = {} (pale: single runs)", r.n_cells, r.t0),
                 x_label: "t − t0".into(),

@@ -240,7 +240,7 @@ impl Figure for Snapshots {
         let cluster = largest_cluster_cells(&tissue, CellType::SECOND);
         Ok(cell_rows(&tissue, run.final_state.time, Some(&cluster)))
     }
-    fn plot(&self, runs: &[RunData], _: &Self::Rows, out: &Path) -> Result<()> {
+    fn plot(&self, runs: &[RunData], _: &Self::Rows, svg: &Path) -> Result<()> {
         let tissues = runs
             .iter()
             .map(|r| tissue_of(r, &r.final_state))
@@ -259,7 +259,7 @@ impl Figure for Snapshots {
                 ))
             })
             .collect();
-        panels(&out.join("fig3a.svg"), &[row])
+        panels(svg, &[row])
     }
     fn judge(&self, _: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![])
@@ -323,8 +323,7 @@ impl Figure for Curves {
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
         Ok(cluster_rows(plan, index, run))
     }
-    fn plot(&self, _: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
-        let name = self.name();
+    fn plot(&self, _: &[RunData], rows: &Self::Rows, svg: &Path) -> Result<()> {
         let mut series = Vec::new();
         for &zc in ZETA_C {
             if self.zeta_e == ZETA_E_C {
@@ -339,7 +338,7 @@ impl Figure for Curves {
         }
         let r = &rows[0];
         line_plot(
-            &out.join(format!("{name}.svg")),
+            svg,
             &size_plot(
                 format!(
                     "largest contractile cluster, ζe = {}, {} cells{}",
@@ -413,7 +412,7 @@ impl Figure for Map {
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
         Ok(cluster_rows(plan, index, run))
     }
-    fn plot(&self, _: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+    fn plot(&self, _: &[RunData], rows: &Self::Rows, svg: &Path) -> Result<()> {
         let zes = distinct(rows, |r| r.zeta_bulk);
         let strengths: Vec<f64> = ZETA_C.iter().map(|z| z.abs()).collect();
         let values: Vec<Vec<f64>> = zes
@@ -427,7 +426,7 @@ impl Figure for Map {
             .collect();
         let r = &rows[0];
         heat_map(
-            &out.join("fig3d.svg"),
+            svg,
             &HeatMap {
                 title: format!(
                     "largest contractile cluster at t_end = {} ({} cells, one run per point)",

@@ -212,9 +212,10 @@ pub trait Figure: Experiment {
     type Rows: table::Rows;
     /// The rows of run `index` of `plan` (what `runs` gave), from that finished run alone.
     fn rows(&self, scale: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows>;
-    /// Draws `NAME.svg` into `out` from all its rows and the finished runs
+    /// Draws the figure into `svg` (`NAME.svg` in the output directory; a figure with a
+    /// movie writes it beside, as `NAME.gif`) from all its rows and the finished runs
     /// [`Experiment::drawn`] names (in plan order).
-    fn plot(&self, runs: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()>;
+    fn plot(&self, runs: &[RunData], rows: &Self::Rows, svg: &Path) -> Result<()>;
     /// The claims, judged from the rows alone (`source`, the table they come from, names it
     /// in messages and locates tables beside it).
     fn judge(&self, rows: &Self::Rows, source: &Path) -> Result<Vec<Claim>>;
@@ -241,7 +242,7 @@ pub trait Figure: Experiment {
 pub trait Tabled: Experiment {
     /// [`Figure::rows`] as a table (without the `run` column).
     fn rows_table(&self, scale: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Table>;
-    /// [`Figure::plot`] from the table.
+    /// [`Figure::plot`] from the table, into `NAME.svg` in `out`.
     fn plot_table(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()>;
     /// [`Figure::judge`] from the table (`source` names it).
     fn judge_table(&self, table: &Table, source: &Path) -> Result<Vec<Claim>>;
@@ -257,8 +258,8 @@ impl<F: Figure> Tabled for F {
         Ok(self.rows(scale, plan, index, run)?.to_table())
     }
     fn plot_table(&self, runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
-        let source = out.join(format!("{}.csv", self.name()));
-        self.plot(runs, &F::Rows::from_table(table, &source)?, out)
+        let file = |extension: &str| out.join(format!("{}.{extension}", self.name()));
+        self.plot(runs, &F::Rows::from_table(table, &file("csv"))?, &file("svg"))
     }
     fn judge_table(&self, table: &Table, source: &Path) -> Result<Vec<Claim>> {
         self.judge(&F::Rows::from_table(table, source)?, source)

@@ -110,16 +110,16 @@ impl Figure for Movie {
             })
             .collect())
     }
-    fn plot(&self, runs: &[RunData], _: &Self::Rows, out: &Path) -> Result<()> {
+    fn plot(&self, runs: &[RunData], _: &Self::Rows, svg: &Path) -> Result<()> {
         let frames = frames(&runs[0])?;
         let snapshots: Vec<Snapshot> = frames.iter().map(|(t, s)| Snapshot::plain(t, title(t, s))).collect();
-        tissue_movie(&out.join("movie-s1.gif"), &snapshots, FRAME_WIDTH, FRAME_MS)?;
+        tissue_movie(&svg.with_extension("gif"), &snapshots, FRAME_WIDTH, FRAME_MS)?;
         let last = frames.len() - 1;
         let shown: Vec<Panel> = [0, last / 3, 2 * last / 3, last]
             .iter()
             .map(|&k| Panel::Tissue(snapshots[k].clone()))
             .collect();
-        panels(&out.join("movie-s1.svg"), &[shown])
+        panels(svg, &[shown])
     }
     fn judge(&self, _: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![])

@@ -193,7 +193,7 @@ impl Figure for PaperRuns {
             final_state_sha256: run.record.final_state_sha256.clone(),
         }])
     }
-    fn plot(&self, runs: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+    fn plot(&self, runs: &[RunData], rows: &Self::Rows, svg: &Path) -> Result<()> {
         let tissues = runs
             .iter()
             .map(|r| tissue_of(r, &r.final_state))
@@ -211,7 +211,7 @@ impl Figure for PaperRuns {
             })
             .collect();
         let grid: Vec<Vec<Panel>> = shown.chunks(3).map(<[Panel]>::to_vec).collect();
-        panels(&out.join("paper-runs.svg"), &grid)
+        panels(svg, &grid)
     }
     fn judge(&self, _: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![])

@@ -127,13 +127,13 @@ impl Figure for T1Schematic {
         }
         Ok(rows)
     }
-    fn plot(&self, runs: &[RunData], _: &Self::Rows, out: &Path) -> Result<()> {
+    fn plot(&self, runs: &[RunData], _: &Self::Rows, svg: &Path) -> Result<()> {
         let d = demo(&runs[0])?;
         let row = vec![
             Panel::Tissue(panel(&d, &d.before, "before: cells 3 and 4 share the junction")),
             Panel::Tissue(panel(&d, &d.after, "after the T1: cells 1 and 2 share the new one")),
         ];
-        panels(&out.join("s1.svg"), &[row])
+        panels(svg, &[row])
     }
     fn judge(&self, _: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![])

@@ -414,7 +414,7 @@ impl Figure for T1Thresholds {
             ..ThresholdRows::default()
         })
     }
-    fn plot(&self, _: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+    fn plot(&self, _: &[RunData], rows: &Self::Rows, svg: &Path) -> Result<()> {
         let (cuts, msd) = (&rows.cuts, &rows.msd);
         let pairs = pairs_present(cuts, msd);
         let replicates: Vec<usize> = cuts
@@ -465,7 +465,7 @@ impl Figure for T1Thresholds {
         };
         let (pure_e, pure_c) = (fig2::TISSUES[0].0, fig2::TISSUES[1].0);
         panels(
-            &out.join("s10.svg"),
+            svg,
             &[
                 vec![Panel::Line(si_plot(false)), Panel::Line(si_plot(true))],
                 vec![

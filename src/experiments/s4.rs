@@ -402,7 +402,7 @@ impl Figure for SameSign {
             ..SameSignRows::default()
         })
     }
-    fn plot(&self, runs: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+    fn plot(&self, runs: &[RunData], rows: &Self::Rows, svg: &Path) -> Result<()> {
         let (si, msd_rows) = (&rows.mixtures, &rows.pure);
         let mut shown = Vec::new();
         for (k, z) in SHOWN {
@@ -463,7 +463,7 @@ impl Figure for SameSign {
             Panel::Line(si_plot(true, "ζ of the varied extensile half")),
             Panel::Line(msd),
         ]);
-        panels(&out.join("s4.svg"), &[row])
+        panels(svg, &[row])
     }
     /// The mixtures' rise of SI (the pure tissues' MSD rows left out).
     fn compared(&self, rows: &Self::Rows) -> Option<Compared> {

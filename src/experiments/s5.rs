@@ -146,7 +146,7 @@ impl Figure for PolarCluster {
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
         Ok(cluster_rows(plan, index, run))
     }
-    fn plot(&self, runs: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+    fn plot(&self, runs: &[RunData], rows: &Self::Rows, svg: &Path) -> Result<()> {
         let first = |zc: f64| runs.iter().find(|r| r.config().zeta_second == zc);
         let mut tissues = Vec::new();
         if let Some(r) = first(INITIAL_SHOWN) {
@@ -190,7 +190,7 @@ impl Figure for PolarCluster {
         );
         let mut row = snapshots;
         row.push(Panel::Line(curves));
-        panels(&out.join("s5.svg"), &[row])
+        panels(svg, &[row])
     }
     fn compared(&self, rows: &Self::Rows) -> Option<Compared> {
         Some(compared_sizes(rows))

@@ -421,7 +421,7 @@ impl Figure for PairApart {
             final_state_sha256: run.record.final_state_sha256.clone(),
         }])
     }
-    fn plot(&self, runs: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+    fn plot(&self, runs: &[RunData], rows: &Self::Rows, svg: &Path) -> Result<()> {
         let scans = scans(rows);
         let points = thresholds(&scans);
         let mut series: Vec<Series> = Vec::new();
@@ -513,10 +513,7 @@ impl Figure for PairApart {
                 ),
             )
         };
-        panels(
-            &out.join("s6.svg"),
-            &[vec![Panel::Line(curve), Panel::Tissue(snapshot)]],
-        )
+        panels(svg, &[vec![Panel::Line(curve), Panel::Tissue(snapshot)]])
     }
     fn judge(&self, rows: &Self::Rows, _: &Path) -> Result<Vec<Claim>> {
         Ok(vec![Claim::from_parts(

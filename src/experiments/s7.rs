@@ -278,7 +278,7 @@ impl Figure for PassiveEnergy {
             .collect();
         Ok(rows)
     }
-    fn plot(&self, runs: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+    fn plot(&self, runs: &[RunData], rows: &Self::Rows, svg: &Path) -> Result<()> {
         let mut shown = Vec::new();
         for r in runs {
             shown.push((
@@ -356,7 +356,7 @@ impl Figure for PassiveEnergy {
         starts.push(Panel::Line(si_plot));
         let mut ends = row(true);
         ends.push(Panel::Line(energy_plot));
-        panels(&out.join("s7.svg"), &[starts, ends])
+        panels(svg, &[starts, ends])
     }
     /// Each start's e_VM per cell after the onset, what the claim's first three parts compare.
     fn compared(&self, rows: &Self::Rows) -> Option<Compared> {

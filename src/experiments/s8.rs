@@ -172,7 +172,7 @@ impl Figure for AreaElasticity {
             final_state_sha256: run.record.final_state_sha256.clone(),
         }])
     }
-    fn plot(&self, _: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+    fn plot(&self, _: &[RunData], rows: &Self::Rows, svg: &Path) -> Result<()> {
         let n = distinct(rows, |r| r.replicate as f64).len();
         let r = &rows[0];
         let areas = LinePlot {
@@ -203,7 +203,7 @@ impl Figure for AreaElasticity {
             log_axes: false,
             legend: Legend::UpperRight,
         };
-        panels(&out.join("s8.svg"), &[vec![Panel::Line(areas), Panel::Line(si)]])
+        panels(svg, &[vec![Panel::Line(areas), Panel::Line(si)]])
     }
     fn compared(&self, rows: &Self::Rows) -> Option<Compared> {
         let values = rows.iter().map(|r| (format!("k_A = {}", r.k_area), r.area_difference));

@@ -217,7 +217,7 @@ impl Figure for Dispersion {
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
         Ok(cluster_rows(plan, index, run))
     }
-    fn plot(&self, runs: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+    fn plot(&self, runs: &[RunData], rows: &Self::Rows, svg: &Path) -> Result<()> {
         let mut shown = Vec::new();
         for point in SHOWN {
             shown.extend(final_at(runs, point)?);
@@ -263,7 +263,7 @@ impl Figure for Dispersion {
         // One row: the map beside the snapshots, not alone in a row of its own.
         let mut row = snapshots;
         row.push(Panel::Heat(map));
-        panels(&out.join("s9.svg"), &[row])
+        panels(svg, &[row])
     }
     fn compared(&self, rows: &Self::Rows) -> Option<Compared> {
         Some(compared_sizes(rows))

@@ -452,7 +452,7 @@ impl Figure for TargetShape {
     fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
         Ok(mixture_rows(self.family, plan, index, run))
     }
-    fn plot(&self, runs: &[RunData], rows: &Self::Rows, out: &Path) -> Result<()> {
+    fn plot(&self, runs: &[RunData], rows: &Self::Rows, svg: &Path) -> Result<()> {
         let shown = final_at(runs, self.shown)?;
         let mut row = Vec::new();
         if let Some((t, r)) = &shown {
@@ -473,7 +473,7 @@ impl Figure for TargetShape {
             dashed_x: self.threshold.into_iter().collect(),
             ..grid_plot(rows, false)
         }));
-        panels(&out.join(format!("{}.svg", self.name)), &[row])
+        panels(svg, &[row])
     }
     fn compared(&self, rows: &Self::Rows) -> Option<Compared> {
         Some(compared_si(rows))
