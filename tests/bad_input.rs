@@ -166,8 +166,8 @@ fn cases() -> Vec<Case> {
         case(
             "verify a check declared but not made",
             &[],
-            &["verify", "s4", "--scale", "longer"],
-            Usage("s4 has no runs at scale longer"),
+            &["verify", "s10", "--scale", "longer"],
+            Usage("s10 has no runs at scale longer"),
         ),
         case("unknown command", &[], &["simulat"], Usage("unrecognized subcommand")),
         case(

@@ -449,7 +449,7 @@ fn status_follows_a_declared_check() {
         .into_iter()
         .flat_map(|e| [Scale::Larger, Scale::Longer].map(|s| (e, s)))
         .find(|(e, s)| matches!(e.check_at(*s), Some(Check::Declared)))
-        .expect("a check declared and not made (s4's longer one, say)");
+        .expect("a check declared and not made (s10's longer one, say)");
     let scratch_dir = scratch("status-declared");
     let cache = scratch_dir.path().join("cache");
     std::fs::create_dir(&cache).unwrap();
