@@ -33,10 +33,9 @@
 //!
 //! The reduced scale is Fig. 1's: 256 cells (16 × 16), t_end = 3×10⁴, 5 replicates per
 //! point (the paper: 1024 cells, 6×10⁵). Fig. 1's scale study (`fig1_scale`) measures at
-//! p0 = 3.95 that the grid's ranking has settled by then. For s2 the measured check is
-//! within its runs (a copy of this module reading each run as if it had ended at
-//! 2×10⁴): every part of claims 2 and 3 keeps its verdict at 2×10⁴, and Kendall τ of the
-//! 25 active points' means between the two is 0.83; no longer runs of its own. Its larger
+//! p0 = 3.95 that the grid's ranking has settled by then. s2's longer check runs its
+//! whole grid to 6×10⁴: every part of claims 2 and 3 keeps its verdict; the comparison
+//! with Fig. 1 is undecided there (no run of Fig. 1's grid is that long). Its larger
 //! check is Fig. 1's critical curves (`fig1::critical_points`) in 1024 cells, claim 2
 //! judged on the whole ζe curve among them, each point compared with
 //! fig1-scale's larger arm (docs/SCALES.md: "A stiffer target shape"). For s3 the same
@@ -492,7 +491,7 @@ static S2: TargetShape = TargetShape {
     grid: fig1_grid,
     larger_on_critical_curves: true,
     check: Check::Made,
-    longer: Check::Declared,
+    longer: Check::Made,
     shown: fig1::SHOWCASE,
     threshold: None,
     judge: claims_2_and_3_hold_and_similar,
@@ -554,11 +553,11 @@ pub(super) static CLAIM_TEXT_6: ClaimText = ClaimText {
               Bonferroni over the curve's points, UNDECIDED otherwise). ±0.05 is the tolerance the project \
               reads SI's \"approximately the same\" with (claim 12): a tenth of the way from a random mix to full \
               separation, twice one run's seed-to-seed spread; fixed before the comparison was judged.",
-    scale_checks: "Within its runs: read as if they had ended at 2×10⁴, every part of claims 2 and 3 keeps its \
-                   verdict (Kendall τ of the 25 active points' means 0.83; docs/SCALES.md, \"A stiffer target \
-                   shape\"). The larger check runs Fig. 1's critical curves in 1024 cells at p0 = 3.85 (3 \
-                   replicates) and compares them with the scale study's 1024-cell runs of the same points at p0 = \
-                   3.95. No longer runs.",
+    scale_checks: "The larger check runs Fig. 1's critical curves in 1024 cells at p0 = 3.85 (3 replicates) and \
+                   compares them with the scale study's 1024-cell runs of the same points at p0 = 3.95. The longer \
+                   check runs the whole grid to 6×10⁴ (5 replicates of seeds of its own): every part of claims 2 and \
+                   3 keeps its reduced verdict there; \"similar to Fig. 1\" is undecided at that time, as no run of \
+                   Fig. 1's grid is that long (docs/SCALES.md, \"A stiffer target shape\").",
     deviations: "None beyond the scale; the SI the caption prints (0.90) is in the table of the paper's numbers.",
 };
 
