@@ -178,13 +178,16 @@ fn fig1_beside(source: &Path, rows: &[MixtureRow]) -> Result<std::result::Result
     } else {
         (source.with_file_name(format!("{FIG1_TABLE}.csv")), FIG1_TABLE)
     };
+    // At the longer check's tissue and time, fig1d's table is there only if fig1d declares
+    // that check; if it has none, say why (its own reason).
     let longer = fig1::scale(Scale::Longer).run;
     if made_by == FIG1_TABLE && ours == (longer.cells(), longer.t_end) {
-        return Ok(Err(format!(
-            "undecided: no run of Fig. 1's grid is {} cells to t = {} ({FIG1_TABLE} makes no longer check: claims 2 \
-             and 3's time is checked by {FIG1_LARGER}, whose longer arm ends at another t)",
-            ours.0, ours.1
-        )));
+        if let Some(Check::None(why)) = super::find(FIG1_TABLE)?.check_at(Scale::Longer) {
+            return Ok(Err(format!(
+                "undecided: no run of Fig. 1's grid is {} cells to t = {} ({FIG1_TABLE} makes no longer check: {why})",
+                ours.0, ours.1
+            )));
+        }
     }
     if !path.exists() {
         return Ok(Err(format!(
