@@ -21,8 +21,8 @@
 //! significantly ordered fall from 84 (10⁴) and 43 (2×10⁴) to 15 (3×10⁴) and 10 (4×10⁴);
 //! Kendall τ of the point means against 5×10⁴ is 0.78, 0.90, 0.93, 0.99. So t_end = 3×10⁴
 //! ranks where the points end rather than how fast they get there (at 2×10⁴ the strongly
-//! contractile, strongly extensile points still lag: SI at (0.4, −0.8) is 0.69 at 2×10⁴
-//! and 0.80 at 5×10⁴). Every claim verdict, curve by curve, is the same at the reduced
+//! contractile, strongly extensile points still lag: SI at (0.4, −0.8) is 0.72 at 2×10⁴
+//! and 0.81 at 5×10⁴). Every claim verdict, curve by curve, is the same at the reduced
 //! scale as in the longer runs at every time from 2×10⁴ to 5×10⁴ (docs/SCALES.md; the review page's fig1-scale section).
 //! Why 16 × 16 cells: the study's larger arm (32 × 32, the paper's tissue, to the reduced
 //! t_end, 3 replicates at the 10 points of the ζe = 0.8 and ζc = −0.8 curves) gives the

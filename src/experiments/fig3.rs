@@ -32,7 +32,9 @@
 //! to 5×10⁴, 3 replicates per point; figures/checks/): every part passes as at 256 cells,
 //! with larger contrasts, but one: at ζc = −0.8 the mean size at ζe = 0.2 exceeds that at
 //! 0.4 by 13.5 ± 5.3 cells (256 cells: 2.6 ± 0.5), an interval that with 3 replicates
-//! still reaches below 0 (FAIL). docs/SCALES.md: "Fig. 3".
+//! still reaches below 0 (FAIL). The check at the paper's time (`--scale longer`, 256
+//! cells to 10⁵, 4 replicates per point) passes every part, that one included.
+//! docs/SCALES.md: "Fig. 3".
 
 use super::cluster::{cluster_rows, compared_sizes, final_curve, size_plot, traces, ClusterRow};
 use super::curves::{mean_series, point, Trace};
@@ -476,7 +478,10 @@ pub(super) static CLAIM_TEXT_5: ClaimText = ClaimText {
               the final fifth) rising with |ζc| along each ζe's curve; \"aids in breaking the cluster apart\" as a \
               smaller mean size over the run at ζe = 0.4 than at 0.2, at each ζc (the sooner it breaks up, the \
               smaller). The fig3a snapshots' sentences are shown, not judged.",
-    scale_checks: "The paper's time 10⁵ is not checked.",
+    scale_checks: "The longer check runs the curves to the paper's time for them, 10⁵ (256 cells, 4 replicates of \
+                   seeds of their own). At 1024 cells the ζc = −0.8 contrast of \"faster at ζe = 0.4\" is larger than \
+                   at 256 cells, but with 3 replicates its interval still reaches below 0 (docs/SCALES.md, \"Fig. \
+                   3\").",
     deviations: "The paper runs the clusters to t = 10⁵ and reads Fig. 3(a) at 5×10⁴ and Fig. 3(d) at 10⁵; here \
                  fig3a is the paper's (1024 cells to 5×10⁴: at (0.4, −0.1) its largest component has 5 cells, \
                  \"only a few\"), while fig3b–d's cluster runs are 256 cells and end at 5×10⁴, half the paper's \

@@ -13,11 +13,11 @@
 //!
 //! The reduced scale keeps the paper's cluster, α and time (t_end = 2.5×10⁴) and
 //! reduces the tissue to 256 cells (16 × 16), with 4 replicates per ζc (the paper: 10).
-//! Measured at the paper's 1024 cells, 3 replicates per ζc (docs/SCALES.md, "The cluster
-//! figures"): the verdict and the curve's shape are the same (trend
-//! +16.9 per step [+12.5, +21.3] against +13.9 [+11.2, +16.6], the same insignificant dip
-//! at −0.8), every contractile point agrees within its error, and at ζc = 0 the larger
-//! tissue breaks the cluster up further (4 cells against 15), widening the contrast.
+//! Its larger check (`--scale larger`: 1024 cells, 3 replicates per ζc of seeds of their
+//! own; figures/checks/) passes as the reduced scale does, the curve rising more steeply:
+//! at ζc = 0 the larger tissue breaks the cluster up further (about 4 cells left against
+//! 15), and it has no dip at −0.8 (docs/SCALES.md, "The cluster figures"). No longer
+//! check: the reduced runs already reach the paper's time.
 
 use super::cluster::{cluster_rows, compared_sizes, final_curve, size_plot, traces, ClusterRow};
 use super::curves::mean_series;

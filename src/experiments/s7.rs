@@ -11,7 +11,7 @@
 //! independent replicates (distinct seeds, so distinct tissues). Every start begins from
 //! the same perturbed hexagonal lattice, whose energy does not depend on which cell is
 //! which; the activities then deform the cells within about 10³ time units (e_VM / N
-//! rises from 0.0016 to 0.0035 by t = 10³ in Fig. 1's runs), so every window below
+//! rises from 0.8×10⁻³ to 3.6×10⁻³ by t = 10³ in every start), so every window below
 //! starts after the first tenth of the run ([`ONSET`]):
 //! - for each separated start, e_VM / N averaged over the run after the onset
 //!   (t ≥ t_end/10) exceeds the mixed start's (Welch, 95 % interval of the difference
@@ -30,7 +30,9 @@
 //! start — fig1c's 10 runs of the point are the mixed start's (the paper: 1024 cells,
 //! 6×10⁵, 20 runs). Measured by hand at the paper's 1024 cells to the same time
 //! (docs/SCALES.md, "Passive energy"; 8 replicates of the mixed and stripes starts, 5 of
-//! the disks): every part passes, each estimate with the reduced scale's sign, but the
+//! the disks): every part then judged passed, each estimate with the reduced scale's
+//! sign (the part "more than the stripes'", added later, would not have: the stripes
+//! drifted by +0.020 ± 0.016 ×10⁻³ there), but the
 //! stripes' excess (0.053 against 0.097 ×10⁻³) and the mixed start's rise (0.035
 //! against 0.069) are about half as large — the reduction judges the signs the claim is
 //! about, not their size. The checks (`--scale larger`, 3 replicates; `--scale longer`,

@@ -24,12 +24,11 @@
 //!
 //! The reduced scale keeps the paper's cluster and reduces the tissue to 256 cells
 //! (16 × 16) and t_end to 5×10⁴ (the paper: 10⁵), with 4 replicates at the claim's eight
-//! points and one run at every other point of the map. Measured at the paper's 1024
-//! cells (2 replicates of (−0.1, 0.4), (−0.8, 0.4), (−0.1, 0.1); docs/SCALES.md, "The cluster
-//! figures"): the last two parts' contrasts keep their sign but
-//! are half as large (+14.6 and +16.2 cells against +29.3 and +30.2), because there the
-//! extensile cluster in the bulk −0.1 holds at about 47 cells instead of breaking up
-//! further. The first two parts and the paper's time are not checked yet.
+//! points and one run at every other point of the map. Its larger check (`--scale
+//! larger`: the claim's eight points in 1024 cells, 3 replicates) passes every part as
+//! the reduced scale does; its longer check (256 cells to the paper's 10⁵, 4 replicates)
+//! FAILs "held by the more contractile bulk", the cluster in the −0.1 bulk dispersing less
+//! in its seeds than in the reduced scale's (docs/SCALES.md, "The cluster figures").
 
 use super::cluster::{cluster_rows, compared_sizes, traces, ClusterRow};
 use super::curves::{point, Trace};
