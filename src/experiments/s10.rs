@@ -18,8 +18,10 @@
 //! Bonferroni over the cuts' points) is at least 0.5 + `fig1::WELL_ABOVE` (0.65, claim
 //! 1's "well above"). And, fixed before it was judged (December 2026), one part per ℓ_T1
 //! for "for the cases where ℓT1 = ℓ'T1, motion in the extensile-contractile mixture
-//! more often arrests over time at some lower activity magnitudes": the cuts' runs
-//! whose own MSD change is below [`ARRESTED`] are counted under (ℓ, ℓ) and (ℓ, 1.1 ℓ),
+//! more often arrests over time at some lower activity magnitudes": the cuts' runs of
+//! that mixture (ζe > 0 and ζc < 0; until December 2026 every cut run, the passive-half
+//! points included) whose own MSD change is below [`ARRESTED`] are counted under (ℓ, ℓ)
+//! and (ℓ, 1.1 ℓ),
 //! and Fisher's one-sided exact test at 2.5 % decides (the reverse direction at 2.5 %
 //! fails it; neither leaves it undecided).
 //!
@@ -275,12 +277,18 @@ fn msd_traces(rows: &[MsdRow], pair: (f64, f64), tissue: &str, population: &str)
 }
 
 /// Claim 14's arrest parts: for each ℓ_T1 with both its pairs present, whether the cuts'
-/// runs arrest more often with ℓ'_T1 = ℓ_T1 than with ℓ'_T1 = 1.1 ℓ_T1 ("for the cases
-/// where ℓT1 = ℓ'T1, motion in the extensile-contractile mixture more often arrests").
-/// Each run counts once (the showcase point is on both cuts).
+/// runs of the extensile–contractile mixture arrest more often with ℓ'_T1 = ℓ_T1 than
+/// with ℓ'_T1 = 1.1 ℓ_T1 ("for the cases where ℓT1 = ℓ'T1, motion in the
+/// extensile-contractile mixture more often arrests over time"). The cuts' points with a
+/// passive population are not that mixture: at ζe = 0 the tissue makes no T1s and never
+/// moves (it cannot arrest over time), at ζc = 0 it is extensile–passive. Each run counts
+/// once (the showcase point is on both cuts).
 fn arrests_more_often(rows: &[CutRow], present: &[(f64, f64)]) -> Vec<ClaimPart> {
     let count = |pair: (f64, f64)| {
-        let runs: Vec<&CutRow> = rows.iter().filter(|r| of_pair(r, pair)).collect();
+        let runs: Vec<&CutRow> = rows
+            .iter()
+            .filter(|r| of_pair(r, pair) && is_extensile_contractile(r))
+            .collect();
         let arrested = runs.iter().filter(|r| r.msd_change < ARRESTED).count();
         (arrested as u64, runs.len() as u64)
     };
@@ -296,6 +304,11 @@ fn arrests_more_often(rows: &[CutRow], present: &[(f64, f64)]) -> Vec<ClaimPart>
             ))
         })
         .collect()
+}
+
+/// A run of the extensile–contractile mixture: both activities non-zero, of their signs.
+fn is_extensile_contractile(r: &CutRow) -> bool {
+    r.zeta_extensile > 0.0 && r.zeta_contractile < 0.0
 }
 
 fn pair_label((threshold, new_length): (f64, f64)) -> String {
@@ -518,8 +531,8 @@ impl Figure for T1Thresholds {
                 "per (ℓ_T1, ℓ'_T1) pair, over independent replicates: at some point of its two cuts (ζe = {CUT_ZETA_E} \
                  over ζc, ζc = {CUT_ZETA_C} over ζe) SI at t_end (mean over the final fifth) has its one-sided lower \
                  bound (2.5 % / points, Bonferroni over the cuts' points) at least {threshold}; and for each ℓ_T1, \
-                 the cuts' runs under ℓ'_T1 = ℓ_T1 arrest (MSD change over the last third below {ARRESTED}) more often \
-                 than those under ℓ'_T1 = 1.1 ℓ_T1: PASS when Fisher's one-sided exact test on the counts of arrested \
+                 the cuts' runs of the extensile–contractile mixture (ζe > 0 and ζc < 0) under ℓ'_T1 = ℓ_T1 arrest \
+                 (MSD change over the last third below {ARRESTED}) more often than those under ℓ'_T1 = 1.1 ℓ_T1: PASS when Fisher's one-sided exact test on the counts of arrested \
                  runs says so at 2.5 %, FAIL when it says the reverse, UNDECIDED otherwise"
             ),
             parts,
@@ -546,11 +559,15 @@ pub(super) static CLAIM_TEXT_14: ClaimText = ClaimText {
     judged_by: &["s10"],
     reading: "\"Phase separation always takes place for appropriate activities\" is read, per pair, as some point \
               of Fig. 1's two cuts through the showcase point with SI at t_end well above 0.5 (lower bound at least \
-              0.65, Bonferroni over the cuts' points); \"more often arrests\" as more of the cuts' runs arrested \
-              (MSD change over the last third of the run below 0.001) under ℓ'T1 = ℓT1 than under ℓ'T1 = 1.1 ℓT1, \
-              by Fisher's one-sided exact test at 2.5 % (counts over all the cuts' activities, not only the lower \
-              ones: weaker than the words' \"at some lower activity magnitudes\" in where it looks, stricter in \
-              asking it of the counts). \"The qualitative results remain similar\" — claims 2–4 under each pair — \
+              0.65, Bonferroni over the cuts' points); \"more often arrests\" as more of the cuts' runs of the \
+              extensile–contractile mixture (ζe > 0 and ζc < 0) arrested (MSD change over the last third of the run \
+              below 0.001) under ℓ'T1 = ℓT1 than under ℓ'T1 = 1.1 ℓT1, by Fisher's one-sided exact test at 2.5 % \
+              (counts over all those activities, not only the lower ones: weaker than the words' \"at some lower \
+              activity magnitudes\" in where it looks, stricter in asking it of the counts). Until December 2026 \
+              every cut run was counted, the ζe = 0 ones (which make no T1s and never move) and the \
+              extensile–passive ζc = 0 ones included, against the words' \"extensile-contractile mixture\" and \
+              \"over time\"; corrected on a review's reading of the words, with the verdict UNDECIDED before and \
+              after. \"The qualitative results remain similar\" — claims 2–4 under each pair — \
               is not judged yet.",
     scale_checks: "Within its runs: read as if they had ended at 2×10⁴ or 2.5×10⁴, the sorting part passes for \
                    every pair (docs/SCALES.md, \"T1 thresholds\"). The paper's 6×10⁵ is not checked.",
@@ -559,3 +576,55 @@ pub(super) static CLAIM_TEXT_14: ClaimText = ClaimText {
                  1(d),(e)'s content); here Fig. 1's two cuts through the showcase point and Fig. 2's tissues. The arrest threshold 0.001 is the paper's, over the last third \
                  of a 20 times shorter run.",
 };
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiments::Verdict;
+
+    fn cut(pair: (f64, f64), (ze, zc): (f64, f64), replicate: usize, msd_change: f64) -> CutRow {
+        CutRow {
+            t1_threshold: pair.0,
+            t1_new_length: pair.1,
+            tissue: CUT.into(),
+            zeta_extensile: ze,
+            zeta_contractile: zc,
+            replicate,
+            seed: 0,
+            n_cells: 256,
+            t_end: 3e4,
+            si_start: 0.5,
+            si_end: 0.7,
+            msd_change,
+            final_state_sha256: String::new(),
+        }
+    }
+
+    /// Only the extensile–contractile mixture's runs are counted: the arrested runs at
+    /// ζe = 0 (which never move) and at ζc = 0 (extensile–passive) are not that mixture.
+    #[test]
+    fn arrests_are_counted_in_the_extensile_contractile_mixture_only() {
+        let (equal, longer) = ((0.01, 0.01), (0.01, 0.011));
+        let mut rows = Vec::new();
+        for r in 0..10 {
+            for pair in [equal, longer] {
+                rows.push(cut(pair, (0.0, -0.4), r, 0.0));
+                rows.push(cut(pair, (0.1, -0.4), r, 1.0));
+            }
+            rows.push(cut(equal, (0.1, 0.0), r, 0.0));
+        }
+        let parts = arrests_more_often(&rows, &[equal, longer]);
+        assert_eq!(parts.len(), 1);
+        assert_eq!(parts[0].verdict, Verdict::Undecided, "{}", parts[0].numbers);
+        assert!(parts[0].numbers.contains("0 of 10 runs"), "{}", parts[0].numbers);
+
+        // Arrests in the mixture itself, under ℓ'_T1 = ℓ_T1 only: more often.
+        for r in 0..10 {
+            rows.push(cut(equal, (0.05, -0.4), r, 0.0));
+            rows.push(cut(longer, (0.05, -0.4), r, 1.0));
+        }
+        let parts = arrests_more_often(&rows, &[equal, longer]);
+        assert_eq!(parts[0].verdict, Verdict::Pass, "{}", parts[0].numbers);
+        assert!(parts[0].numbers.contains("10 of 20 runs"), "{}", parts[0].numbers);
+    }
+}
