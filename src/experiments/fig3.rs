@@ -477,14 +477,16 @@ pub(super) static CLAIM_TEXT_5: ClaimText = ClaimText {
     reading: "\"Holds the cluster together better\" is read as the size at t_end (the largest cluster's mean over \
               the final fifth) rising with |ζc| along each ζe's curve; \"aids in breaking the cluster apart\" as a \
               smaller mean size over the run at ζe = 0.4 than at 0.2, at each ζc (the sooner it breaks up, the \
-              smaller). The fig3a snapshots' sentences are shown, not judged.",
+              smaller). The fig3a snapshots' sentences are shown, not judged: they are single runs, as \
+              the paper's (their numbers are below).",
     scale_checks: "The longer check runs the curves to the paper's time for them, 10⁵ (256 cells, 4 replicates of \
                    seeds of their own). At 1024 cells the ζc = −0.8 contrast of \"faster at ζe = 0.4\" is larger than \
                    at 256 cells, but with 3 replicates its interval still reaches below 0 (docs/SCALES.md, \"Fig. \
                    3\").",
     deviations: "The paper runs the clusters to t = 10⁵ and reads Fig. 3(a) at 5×10⁴ and Fig. 3(d) at 10⁵; here \
-                 fig3a is the paper's (1024 cells to 5×10⁴: at (0.4, −0.1) its largest component has 5 cells, \
-                 \"only a few\"), while fig3b–d's cluster runs are 256 cells and end at 5×10⁴, half the paper's \
+                 fig3a is the paper's (1024 cells to 5×10⁴, one run per point: at (0.1, −0.1) 63 of the 64 \
+                 contractile cells stay in the largest component, \"the majority\", and at (0.4, −0.1) it has 5 \
+                 cells, \"only a few\"), while fig3b–d's cluster runs are 256 cells and end at 5×10⁴, half the paper's \
                  time, and fig3d is read there. In 256 cells the broken cluster's fragments meet again (at (0.4, \
                  −0.1) dozens of cells stay connected), so fig3b–d's broken-up sizes are larger than the paper's; \
                  the claim is judged on the ordering, which the 1024-cell check keeps.",

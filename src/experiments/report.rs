@@ -270,10 +270,14 @@ fn checked(dir: &Path) -> Result<Vec<(&'static str, Scale, Option<ClaimsFile>)>>
         .collect()
 }
 
-const VERDICTS: &str = "**PASS**: the claim's rule holds on the data, with every part. **FAIL**: the data show \
-     it does not hold, with the numbers (a claim that fails at a scale is reported so, never tuned). **UNDECIDED**: \
-     the data can neither show nor refute it — too much spread, a grid too coarse, or a part only a longer or larger \
-     run can judge — with the reason; never counted as a pass.";
+const VERDICTS: &str = "**PASS**: the claim's rule holds on the data, with every part. **FAIL**: the rule does \
+     not hold on the data, with the numbers (a claim that fails at a scale is reported so, never tuned). Most parts \
+     ask a 95 % interval to clear a threshold; for them FAIL covers both an interval on the other side of it (the \
+     data show the opposite) and one that reaches across it (the data do not show the claim), and the numbers say \
+     which. The rules that tell the two apart (claim 1's contiguity, claims 2 and 3, claim 6's \"similar to Fig. \
+     1\", claim 7's onset, claim 14's arrests) give the second UNDECIDED. **UNDECIDED**: the data can neither show \
+     nor refute it — too much spread, a grid too coarse, or a part only a longer or larger run can judge — with the \
+     reason; never counted as a pass.";
 
 const HORIZONS: &str = "The studies `fig1-scale` and `fig1-map` judge claims 1–3 again, beyond the paper: \
      fig1-scale on other setups (the reduced runs read at horizons from 10⁴ to 5×10⁴, and the paper's 1024 cells \
