@@ -300,6 +300,11 @@ fn export_writes_a_vtp_per_state_and_a_pvd_that_a_vtk_reader_opens() {
         .output()
         .is_ok_and(|o| o.status.success());
     if !has_vtk {
+        // CI installs it (.ci/run) and says so: there the check must run.
+        assert!(
+            std::env::var_os("CELLSORT_REQUIRE_VTK").is_none(),
+            "CELLSORT_REQUIRE_VTK is set, but Python's vtk is not installed (pip install vtk)"
+        );
         eprintln!("skipped the VTK reader check: Python's vtk is not installed (pip install vtk)");
         return;
     }

@@ -1230,7 +1230,10 @@ mod tests {
             .enumerate()
             .map(|(i, y)| y + if i % 2 == 0 { 0.1 } else { -0.1 })
             .collect();
+        // By hand: the zigzag's slope on t is Σ(t − 4.5)z / Σ(t − 4.5)² = −0.5 / 82.5, so
+        // the residuals' sum of squares is 0.1 − 0.5² / 82.5, over n = 10 points.
         let s = detrended_std(&t, &zigzag);
-        assert!((s - 0.1).abs() < 0.01, "{s}");
+        let exact = ((0.1 - 0.25 / 82.5) / 10.0f64).sqrt();
+        assert!((s - exact).abs() < 1e-12, "{s} vs {exact}");
     }
 }

@@ -721,7 +721,11 @@ mod tests {
         assert_eq!(part(&c, "claim 2, ζe = 0.8").verdict, Verdict::Pass);
         assert!(c.parts.iter().all(|p| !p.scope.starts_with("claim 2, ζe = 0.1")));
         assert_eq!(part(&c, "claim 3, ζe = 0, ζc = -0.8").verdict, Verdict::Pass);
-        part(&c, "claim 3, peak at ζc = -0.8");
+        // At ζc = −0.8 the peak (ζe = 0.4) stands 0.032 above the ζe = 0.8 end, with a
+        // standard error of 0.0082 (3 replicates spread by ±0.01 each side): t = 3.9 on 4
+        // degrees of freedom, short of the 2.5 % / 4 interior points' 4.3; and no end stands
+        // above every interior point. Undecided.
+        assert_eq!(part(&c, "claim 3, peak at ζc = -0.8").verdict, Verdict::Undecided);
 
         // s2's ζe = 0.8 curve 0.2 below Fig. 1's: that curve is not similar, the others are.
         let c = judged(&rows_of("s2", 1024, -0.2));

@@ -67,10 +67,7 @@ mod tests {
         }
         let mut expected = vec![Vec2::zeros(); t.n_vertices()];
         for c in 0..t.n_cells() {
-            let per_vertex = junction_forces(&t, c);
-            let net: Vec2 = per_vertex.iter().map(|(_, f)| f).sum();
-            assert!(net.norm() < 1e-14, "net active force on cell {c} is {net}");
-            for (v, f) in per_vertex {
+            for (v, f) in junction_forces(&t, c) {
                 expected[v as usize] += f;
             }
         }
@@ -78,6 +75,28 @@ mod tests {
         compute_forces(&t, &active_only(), 0.0, &mut buf);
         for (v, (a, b)) in buf.forces.iter().zip(&expected).enumerate() {
             assert!((a - b).norm() < 1e-14, "vertex {v}: {a} vs {b}");
+        }
+        // The code's own forces: with a single active cell, they act on its vertices
+        // only and sum to zero there.
+        for cell in [0, 7, 20] {
+            let mut one = t.clone();
+            for c in 0..one.n_cells() {
+                one.set_cell(c, crate::tissue::CellType(0), if c == cell { -0.8 } else { 0.0 });
+            }
+            compute_forces(&one, &active_only(), 0.0, &mut buf);
+            let own = one.cell_vertices(cell).to_vec();
+            let net: Vec2 = own.iter().map(|&v| buf.forces[v as usize]).sum();
+            let size: f64 = own.iter().map(|&v| buf.forces[v as usize].norm()).sum();
+            assert!(size > 1e-3, "cell {cell} feels no active force");
+            assert!(
+                net.norm() < 1e-14 * size.max(1.0),
+                "net active force on cell {cell} is {net}"
+            );
+            for v in 0..one.n_vertices() as u32 {
+                if !own.contains(&v) {
+                    assert_eq!(buf.forces[v as usize], Vec2::zeros(), "vertex {v} outside cell {cell}");
+                }
+            }
         }
     }
 

@@ -160,15 +160,23 @@ mod tests {
         expected.dedup();
         assert_eq!(forces.iter().map(|f| f.vertex).collect::<Vec<_>>(), expected);
         assert!(expected.len() < 12, "the pair shares a junction");
+        // Each polar cell pushes each of its vertices by α n̂ / 3 (a vertex has three
+        // cells): α/3 on a vertex of one of the pair, 2α/3 on one of both.
+        let n = Vec2::new(0.3f64.cos(), 0.3f64.sin());
         for f in &forces {
             assert_eq!(f.at, t.positions()[f.vertex as usize]);
             assert_eq!(f.nematic.norm(), 0.0);
-            assert!(f.polar.norm() > 0.0 && f.polar.norm() <= 2.0 * alpha + 1e-12, "{f:?}");
+            let holders = [14, 15]
+                .iter()
+                .filter(|&&c| t.cell_vertices(c).contains(&f.vertex))
+                .count();
+            let want = holders as f64 * alpha / 3.0 * n;
+            assert!((f.polar - want).norm() < 1e-15, "{f:?}: want {want}");
         }
     }
 
     #[test]
-    fn stripes_and_checkers_have_the_analytic_index() {
+    fn stripes_and_halves_have_the_analytic_index() {
         // Rows alternate type every two rows: each hexagon has 2 same-row neighbours
         // and, of its 4 off-row neighbours, 2 in its own row pair → SI = 4/6.
         let mut t = lattice(8, 8);
@@ -178,8 +186,8 @@ mod tests {
         }
         assert!((segregation_index(&t) - 4.0 / 6.0).abs() < 1e-12);
         assert_eq!(largest_cluster(&t, CellType(0)), 16);
-        // Half the box (rows 0..4 vs 4..8): only the cells on the two interfaces
-        // (2 rows each side of each interface = 4 rows of 8) have 2 unlike neighbours.
+        // Half the box (rows 0..4 vs 4..8): only the cells on the two interfaces (one
+        // row each side of each, 4 rows of 8) have 2 unlike neighbours.
         for c in 0..t.n_cells() {
             t.set_cell(c, CellType((c / 8 >= 4) as u8), 0.0);
         }
@@ -215,9 +223,38 @@ mod tests {
 
     #[test]
     fn area_stats_of_unit_lattice() {
-        let t = lattice(4, 4);
-        let (m, s) = area_stats(&t, CellType(0));
-        assert!((m - 1.0).abs() < 0.02 && s < 0.05, "{m} {s}");
+        let mut t = lattice(4, 4);
+        // The cells tile a box of area n_cells: their mean area is 1.
+        let (m, _) = area_stats(&t, CellType(0));
+        assert!((m - 1.0).abs() < 1e-12, "{m}");
         assert!(area_stats(&t, CellType(1)).0.is_nan());
+        // Per type: mean and population standard deviation of the shoelace areas.
+        for c in (0..t.n_cells()).step_by(3) {
+            t.set_cell(c, CellType(1), 0.0);
+        }
+        let shoelace = |c: usize| {
+            let p = t.cell_polygon(c);
+            (0..p.len())
+                .map(|k| {
+                    let (a, b) = (p[k], p[(k + 1) % p.len()]);
+                    a.x * b.y - b.x * a.y
+                })
+                .sum::<f64>()
+                / 2.0
+        };
+        for kind in [CellType(0), CellType(1)] {
+            let areas: Vec<f64> = (0..t.n_cells())
+                .filter(|&c| t.cell_types()[c] == kind)
+                .map(shoelace)
+                .collect();
+            let mean = areas.iter().sum::<f64>() / areas.len() as f64;
+            let sd = (areas.iter().map(|a| (a - mean) * (a - mean)).sum::<f64>() / areas.len() as f64).sqrt();
+            let (m, s) = area_stats(&t, kind);
+            assert!(sd > 1e-4, "the perturbed lattice's areas differ");
+            assert!(
+                (m - mean).abs() < 1e-12 && (s - sd).abs() < 1e-12,
+                "{kind:?}: {m} {s} vs {mean} {sd}"
+            );
+        }
     }
 }

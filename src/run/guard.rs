@@ -163,8 +163,12 @@ pub fn guard_digest_in(kernel: Kernel) -> Result<Vec<(&'static str, String)>> {
     super::checkpoint::quiet(|| PARTS.iter().map(|&(name, part)| Ok((name, part(kernel)?))).collect())
 }
 
-/// Runs `configs` through the real run path (checkpointing every 333 steps, which
-/// divides no sampling interval) and hashes their files into `h` (the snapshots after
+/// Steps between the guard runs' checkpoints: a number that divides no sampling
+/// interval, so that every run resumes between samples.
+const CHECKPOINT_EVERY: u64 = 333;
+
+/// Runs `configs` through the real run path (checkpointing every [`CHECKPOINT_EVERY`]
+/// steps) and hashes their files into `h` (the snapshots after
 /// the data files, where there are any).
 fn hash_runs(h: &mut Sha256, configs: &[RunConfig], kernel: Kernel) -> Result<()> {
     // Removed when dropped, whether the runs succeed or not.
@@ -175,7 +179,7 @@ fn hash_runs(h: &mut Sha256, configs: &[RunConfig], kernel: Kernel) -> Result<()
     for (i, config) in configs.iter().enumerate() {
         let dir = scratch.path().join(i.to_string());
         let options = RunOptions {
-            checkpoint_every: Some(333),
+            checkpoint_every: Some(CHECKPOINT_EVERY),
             kernel: Some(kernel),
             ..Default::default()
         };
@@ -329,15 +333,15 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_guard_reaches_t1s_the_msd_origin_and_its_checkpoints() {
+    fn the_guard_reaches_t1s_the_msd_origin_and_checkpoints_between_samples() {
         let config = &guard_configs()[0];
         let out = super::super::execute(config, &indicatif::ProgressBar::hidden()).unwrap();
         let t1s = out.simulation.t1_stats().made;
         assert!(t1s > 50, "only {t1s} T1s");
         let with_origin = out.samples.iter().filter(|s| s.msd.is_finite()).count();
         assert!(with_origin > 1 && with_origin < out.samples.len());
-        // Checkpoints every 333 steps fall between samples (every 1000 steps).
-        assert!(config.total_steps() > 3 * 333 && !config.sample_steps().is_multiple_of(333));
+        // The checkpoints fall between samples, several times in the run.
+        assert!(config.total_steps() > 3 * CHECKPOINT_EVERY && !config.sample_steps().is_multiple_of(CHECKPOINT_EVERY));
     }
 
     #[test]
