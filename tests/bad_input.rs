@@ -152,6 +152,60 @@ fn cases() -> Vec<Case> {
             Usage("unknown experiment `fig9z`"),
         ),
         case(
+            "a very long unknown experiment name, quoted short",
+            &[],
+            &["figure", "aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa"],
+            Usage("unknown experiment `aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa…`"),
+        ),
+        case(
+            "a figure --out that is a file",
+            &[("file", "")],
+            &["figure", "fig1c", "--scale", "smoke", "--cache", "@/c", "--out", "@/file"],
+            Usage("`--out`: "),
+        ),
+        case(
+            "a figure --cache that is a file",
+            &[("file", "")],
+            &["figure", "fig1c", "--scale", "smoke", "--cache", "@/file", "--out", "@/o"],
+            Usage("`--cache`: "),
+        ),
+        case(
+            "--replace without --out",
+            &[],
+            &["figure", "fig1c", "--scale", "smoke", "--cache", "@/c", "--replace"],
+            Usage("`--replace`: needs --out DIR"),
+        ),
+        case(
+            "a simulate --out that is a file",
+            &[("file", ""), ("c.toml", SMALL)],
+            &["simulate", "--config", "@/c.toml", "--out", "@/file"],
+            Usage("is a file, not a directory"),
+        ),
+        case(
+            "a lattice of three numbers",
+            &[("c.toml", "lattice = [4, 4, 4]\n")],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Usage("expected [nx, ny], two numbers, not 3 of them"),
+        ),
+        case(
+            "a lattice too large to hold",
+            &[("c.toml", "lattice = [100000, 100000]\n")],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Usage("more than 16777216 cells"),
+        ),
+        case(
+            "more steps than a run can count",
+            &[("c.toml", "lattice = [4, 4]\nt_end = 1e300\n")],
+            &["simulate", "--config", "@/c.toml", "--out", "@/o"],
+            Usage("more than a run can count exactly"),
+        ),
+        case(
+            "export of a directory that does not exist",
+            &[],
+            &["export", "@/nowhere"],
+            Usage("nowhere does not exist"),
+        ),
+        case(
             "unknown scale",
             &[],
             &["figure", "fig1d", "--scale", "huge"],
@@ -258,7 +312,7 @@ fn cases() -> Vec<Case> {
             "unreadable config",
             &[],
             &["simulate", "--config", "@/missing.toml", "--out", "@/o"],
-            Error("missing.toml: No such file"),
+            Usage("missing.toml: cannot read it: No such file"),
         ),
         case(
             "unwritable output",
@@ -399,7 +453,7 @@ fn cases() -> Vec<Case> {
                 "a finished run directory",
                 &[],
                 &["simulate", "--config", "@/small.toml", "--out", "@/done"],
-                Error("already holds finished results"),
+                Usage("already holds finished results"),
             )
         },
         Case {
@@ -517,7 +571,7 @@ fn cases() -> Vec<Case> {
             "status of a missing cache",
             &[],
             &["status", "fig1d", "--cache", "@/nowhere"],
-            Error("nowhere: no run cache here (--cache)"),
+            Usage("nowhere: no run cache here (--cache)"),
         ),
         case(
             "a full-scale figure with runs missing",

@@ -318,8 +318,17 @@ impl FigureArgs {
         if self.checkpoint_every == Some(0) {
             return Err(Error::invalid("--checkpoint-every", "must be at least 1 step"));
         }
+        if self.replace && self.out.is_none() {
+            return Err(Error::invalid(
+                "--replace",
+                "needs --out DIR: the default directories (the committed record among them) are never replaced",
+            ));
+        }
+        let cache = self.cache.unwrap_or_else(crate::jobs::default_cache_dir);
+        a_directory_or_nothing("--cache", &cache)?;
         let out = match self.out {
             Some(out) => {
+                a_directory_or_nothing("--out", &out)?;
                 if !self.replace {
                     refuse_figure_results_in(&out)?;
                 }
@@ -335,7 +344,7 @@ impl FigureArgs {
             seeds: self.seeds,
             jobs,
             out,
-            cache: self.cache.unwrap_or_else(crate::jobs::default_cache_dir),
+            cache,
             progress: true,
             checkpoint_every: self.checkpoint_every,
             local: self.local,
@@ -344,6 +353,17 @@ impl FigureArgs {
 }
 
 /// An error unless `out` holds no figure results (`*.claims.json`).
+/// `path` is a directory, or nothing yet (to be made): not a file.
+fn a_directory_or_nothing(flag: &'static str, path: &std::path::Path) -> Result<()> {
+    if path.exists() && !path.is_dir() {
+        return Err(Error::invalid(
+            flag,
+            format!("{} is a file, not a directory", path.display()),
+        ));
+    }
+    Ok(())
+}
+
 fn refuse_figure_results_in(out: &std::path::Path) -> Result<()> {
     let Ok(entries) = std::fs::read_dir(out) else {
         return Ok(());
@@ -403,7 +423,10 @@ pub fn main() -> ExitCode {
             // Every error's text already includes its cause.
             eprintln!("error: {e}");
             match e {
-                Error::InvalidParameter { .. } | Error::Config { .. } => ExitCode::from(EXIT_INVALID_INPUT),
+                // Refused before anything was done: invalid input too.
+                Error::InvalidParameter { .. } | Error::Config { .. } | Error::WouldOverwrite { .. } => {
+                    ExitCode::from(EXIT_INVALID_INPUT)
+                }
                 _ => ExitCode::FAILURE,
             }
         }
@@ -444,6 +467,7 @@ fn dispatch(cli: Cli) -> Result<()> {
         }
         Command::Export { run_dir, vtp: _, out } => {
             let out = out.unwrap_or_else(|| run_dir.join("vtk"));
+            a_directory_or_nothing("--out", &out)?;
             for path in run::vtk::export_run(&run_dir, &out)? {
                 eprintln!("wrote {}", path.display());
             }
@@ -576,10 +600,13 @@ fn dispatch(cli: Cli) -> Result<()> {
                 } else {
                     "the default ./cache"
                 };
-                return Err(Error::BadData {
-                    path: cache,
-                    message: format!("no run cache here ({said}); give the cache with --cache DIR"),
-                });
+                return Err(Error::invalid(
+                    "--cache",
+                    format!(
+                        "{}: no run cache here ({said}); give the cache with --cache DIR",
+                        cache.display()
+                    ),
+                ));
             }
             let standing = slurm::Standing::of(&cache, &runs);
             let declared = if declared {
@@ -817,6 +844,7 @@ fn simulate(config: Option<PathBuf>, out: PathBuf, checkpoint_every: Option<u64>
     if checkpoint_every == Some(0) {
         return Err(Error::invalid("--checkpoint-every", "must be at least 1 step"));
     }
+    a_directory_or_nothing("--out", &out)?;
     run::ensure_fresh(&out)?;
     let bar = run::progress_bar(config.total_steps());
     let record = run::run_in_dir(

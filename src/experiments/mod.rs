@@ -354,9 +354,21 @@ pub fn find(name: &str) -> Result<&'static dyn Tabled> {
             .unwrap_or_default();
         Error::invalid(
             "experiment",
-            format!("unknown experiment `{name}`{near}; known: {}, all", known.join(", ")),
+            format!(
+                "unknown experiment `{}`{near}; known: {}, all",
+                shortened(name),
+                known.join(", ")
+            ),
         )
     })
+}
+
+/// A name as an error message quotes it: at most 40 characters, then "…".
+fn shortened(name: &str) -> String {
+    match name.char_indices().nth(40) {
+        Some((end, _)) => format!("{}…", &name[..end]),
+        None => name.to_string(),
+    }
 }
 
 /// How to make figures.

@@ -12,6 +12,7 @@ use std::path::Path;
 #[serde(deny_unknown_fields, default)]
 pub struct RunConfig {
     /// [nx, ny]: cells per row and number of rows (even). Default [32, 32].
+    #[serde(deserialize_with = "two_numbers")]
     pub lattice: [usize; 2],
     /// Vertex perturbation of the initial lattice, as a fraction of the hexagon side a
     /// (each coordinate uniform in ±perturbation·a). Default 0.05.
@@ -126,7 +127,10 @@ impl Default for RunConfig {
 impl RunConfig {
     /// Reads and validates a config file.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Config {
+            path: path.into(),
+            message: format!("cannot read it: {e}"),
+        })?;
         let config: RunConfig = toml::from_str(&text).map_err(|e| Error::Config {
             path: path.into(),
             message: one_line(&text, &e),
@@ -189,6 +193,16 @@ impl RunConfig {
                 format!("{} must be a non-negative number", self.t_end),
             ));
         }
+        let steps = self.t_end / self.dt;
+        if steps >= MAX_STEPS {
+            return Err(Error::invalid(
+                "t_end",
+                format!(
+                    "t_end / dt = {} / {} = {steps:e} steps, more than a run can count exactly (2⁵³)",
+                    self.t_end, self.dt
+                ),
+            ));
+        }
         if !(self.sample_every.is_finite() && self.sample_every >= self.dt) {
             return Err(Error::invalid(
                 "sample_every",
@@ -236,6 +250,17 @@ impl RunConfig {
         serde_json::to_string(self).expect("config serialises")
     }
 }
+
+/// `[nx, ny]`, refusing a list of another length (which serde's array would read from
+/// its first two numbers, dropping the rest).
+fn two_numbers<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<[usize; 2], D::Error> {
+    let v = Vec::<usize>::deserialize(d)?;
+    <[usize; 2]>::try_from(v.as_slice())
+        .map_err(|_| serde::de::Error::custom(format!("expected [nx, ny], two numbers, not {} of them", v.len())))
+}
+
+/// Steps a run may take: t = step · Δt stays exact in f64 below 2⁵³.
+const MAX_STEPS: f64 = 9007199254740992.0;
 
 /// A TOML error on one line: where (line and column) and what.
 fn one_line(text: &str, e: &toml::de::Error) -> String {

@@ -130,7 +130,11 @@ pub fn export_run(run_dir: &Path, out: &Path) -> Result<Vec<PathBuf>> {
     if !record_path.is_file() {
         return Err(Error::invalid(
             "RUN_DIR",
-            format!("{} is not a finished run (no run.json)", run_dir.display()),
+            if run_dir.exists() {
+                format!("{} is not a finished run (no run.json)", run_dir.display())
+            } else {
+                format!("{} does not exist", run_dir.display())
+            },
         ));
     }
     let text = std::fs::read_to_string(&record_path).map_err(|e| Error::io(&record_path, e))?;

@@ -23,6 +23,9 @@ pub struct LatticeSpec {
     pub perturbation: f64,
 }
 
+/// The most cells a tissue may have (4096 × 4096).
+pub const MAX_CELLS: usize = 1 << 24;
+
 impl LatticeSpec {
     pub fn new(nx: usize, ny: usize) -> Self {
         LatticeSpec {
@@ -37,6 +40,16 @@ impl LatticeSpec {
             return Err(Error::invalid(
                 "lattice",
                 format!("[{}, {}]: need at least 2 × 2 cells", self.nx, self.ny),
+            ));
+        }
+        if self.nx.saturating_mul(self.ny) > MAX_CELLS {
+            return Err(Error::invalid(
+                "lattice",
+                format!(
+                    "[{}, {}]: more than {MAX_CELLS} cells (2²⁴; each takes about 1.3 KB, and the force pass \
+                     indexes its slots in 32 bits)",
+                    self.nx, self.ny
+                ),
             ));
         }
         if !self.ny.is_multiple_of(2) {
