@@ -89,7 +89,7 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
-    /// Write the review page, FIGURES/README.md, and the claims document, DOCS/CLAIMS.md:
+    /// Write the review page, `<figures>/README.md`, and the claims document, `<docs>/CLAIMS.md`:
     /// every claim with the paper's words and each part's verdict and numbers, the paper's
     /// numbers beside ours, and every figure, from the committed claims files and tables.
     Report {
@@ -170,8 +170,11 @@ enum Command {
     /// into its cache (skipped if finished, resumed if interrupted). Exits 75 when it
     /// stopped with a checkpoint before its time limit.
     RunOne {
+        /// The manifest `cellsort slurm` wrote (CACHE/slurm/NAME-SCALE-TIME/manifest.json): the runs
+        /// of the array, in task order, and their cache.
         #[arg(long)]
         manifest: PathBuf,
+        /// Which run of the manifest (the array task's index, from 0).
         #[arg(long)]
         index: usize,
     },
