@@ -38,16 +38,13 @@
 //! with Fig. 1 is undecided there (no run of Fig. 1's grid is that long). Its larger
 //! check is Fig. 1's critical curves (`fig1::critical_points`) in 1024 cells, claim 2
 //! judged on the whole ζe curve among them, each point compared with
-//! fig1-scale's larger arm (docs/SCALES.md: "A stiffer target shape"). For s3 the same
-//! check, at 2×10⁴ and 2.5×10⁴: every part's verdict is the same as at 3×10⁴, and
-//! Kendall τ of the 30 active points' means is 0.96 and 0.97. At ζe = 0.4, the curve
-//! that fails claim 2's rule, SI stops changing by t ≈ 10⁴: over the last third every
-//! run's SI changes by at most 0.005 and the MSD by 0.001–0.02 (mean per ζc), though the
-//! runs make 18–23 T1s per step, back and forth. The mixture jams just above the pure
-//! tissue's threshold, so longer runs would not turn that part; nor does halving Δt
-//! (replicate 0 at (0.4, −1.2) at Δt = 0.005 jams at SI 0.57–0.59 too; docs/SCALES.md). The ζe = 1 point at the
-//! strongest ζc still rises (0.684, 0.693, 0.703 at 2, 2.5, 3×10⁴), so claim 3's part
-//! could only get further from passing. Its larger check is the whole grid in 1024 cells
+//! fig1-scale's larger arm (docs/SCALES.md: "A stiffer target shape"). s3's checks are its
+//! whole grid in 1024 cells (larger, 3 replicates) and to 6×10⁴ (longer, 5 replicates):
+//! claim 7 is UNDECIDED at all three scales. Its ζe = 0.4 mixture jams just above the pure
+//! tissue's threshold — SI stops changing by t ≈ 10⁴ though the runs make 18–23 T1s per
+//! step, back and forth, and halving Δt does not change that — so its flat curve passes
+//! claim 2's rule as non-decreasing at 3×10⁴ and at 1024 cells and is undecided at 6×10⁴;
+//! the peaks at the two strongest ζc, undecided at 3×10⁴ and at 1024 cells, pass at 6×10⁴
 //! (docs/SCALES.md: "A solid target shape").
 
 use super::fig1::{self, grid_plot, interior_maximum_in_extensility, monotonic_in_contractility, MIXED_BAND};
@@ -509,7 +506,7 @@ static S3: TargetShape = TargetShape {
     grid: s3_grid,
     larger_on_critical_curves: false,
     check: Check::Made,
-    longer: Check::Declared,
+    longer: Check::Made,
     shown: (0.6, -1.2),
     threshold: Some(THRESHOLD),
     judge: sorting_above_the_threshold_from,
@@ -593,10 +590,11 @@ pub(super) static CLAIM_TEXT_7: ClaimText = ClaimText {
               which something does — lying within 0.37 ± 0.1 (UNDECIDED when the grid's bracket is wider than \
               that). \"Monotonic\" and \"non-monotonic\" are claims 2's and 3's rules (on the ζe above the \
               threshold, and on every ζc < 0 curve).",
-    scale_checks: "Within its runs only: read as if they had ended at 2×10⁴ or 2.5×10⁴, every part's verdict is \
-                   the same (docs/SCALES.md, \"A solid target shape\"). At ζe = 0.4 the mixture jams by t ≈ 10⁴, and \
-                   halving Δt does not change that. The larger check runs the whole grid in 1024 cells (3 \
-                   replicates).",
+    scale_checks: "The larger check runs the whole grid in 1024 cells (3 replicates), the longer check to 6×10⁴ (5 \
+                   replicates of seeds of its own); the claim is UNDECIDED at all three scales. At ζe = 0.4 the \
+                   mixture jams by t ≈ 10⁴ (halving Δt does not change that), and its flat curve is a hair from the \
+                   non-decreasing rule's δ either way; the peaks at ζc = −0.8 and −1.2 are resolved only in the longer \
+                   check's seeds (docs/SCALES.md, \"A solid target shape\").",
     deviations: "The grid is this project's (ζe to 1.0, ζc to −1.2, as the caption's snapshot point 0.6 / −1.2 \
                  needs); it steps from ζe = 0.2 to 0.4, so it brackets the onset only to 0.2.",
 };
