@@ -29,7 +29,7 @@
 //!   [`MIXED_BAND`] (`stats::some_at_least`, Bonferroni over those ζe);
 //! - *monotonic in |ζc|*: claim 2's rule on every ζe above the threshold (below it
 //!   nothing sorts, and a flat curve is not a rising one);
-//! - *non-monotonic in ζe*: claim 3's interior-maximum rule at the strongest ζc.
+//! - *non-monotonic in ζe*: claim 3's interior-maximum rule on every ζc < 0 curve.
 //!
 //! The reduced scale is Fig. 1's: 256 cells (16 × 16), t_end = 3×10⁴, 5 replicates per
 //! point (the paper: 1024 cells, 6×10⁵). Fig. 1's scale study (`fig1_scale`) measures at
