@@ -355,7 +355,6 @@ impl FigureArgs {
     }
 }
 
-/// An error unless `out` holds no figure results (`*.claims.json`).
 /// `path` is a directory, or nothing yet (to be made): not a file.
 fn a_directory_or_nothing(flag: &'static str, path: &std::path::Path) -> Result<()> {
     if path.exists() && !path.is_dir() {
@@ -367,6 +366,7 @@ fn a_directory_or_nothing(flag: &'static str, path: &std::path::Path) -> Result<
     Ok(())
 }
 
+/// An error unless `out` holds no figure results (`*.claims.json`).
 fn refuse_figure_results_in(out: &std::path::Path) -> Result<()> {
     let Ok(entries) = std::fs::read_dir(out) else {
         return Ok(());

@@ -532,8 +532,9 @@ impl Figure for T1Thresholds {
                  over ζc, ζc = {CUT_ZETA_C} over ζe) SI at t_end (mean over the final fifth) has its one-sided lower \
                  bound (2.5 % / points, Bonferroni over the cuts' points) at least {threshold}; and for each ℓ_T1, \
                  the cuts' runs of the extensile–contractile mixture (ζe > 0 and ζc < 0) under ℓ'_T1 = ℓ_T1 arrest \
-                 (MSD change over the last third below {ARRESTED}) more often than those under ℓ'_T1 = 1.1 ℓ_T1: PASS when Fisher's one-sided exact test on the counts of arrested \
-                 runs says so at 2.5 %, FAIL when it says the reverse, UNDECIDED otherwise"
+                 (MSD change over the last third below {ARRESTED}) more often than those under ℓ'_T1 = 1.1 ℓ_T1: \
+                 PASS when Fisher's one-sided exact test on the counts of arrested runs says so at 2.5 %, FAIL when \
+                 it says the reverse, UNDECIDED otherwise"
             ),
             parts,
         )])

@@ -260,7 +260,7 @@ fn two_numbers<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<[u
 }
 
 /// Steps a run may take: t = step · Δt stays exact in f64 below 2⁵³.
-const MAX_STEPS: f64 = 9007199254740992.0;
+const MAX_STEPS: f64 = (1u64 << 53) as f64;
 
 /// A TOML error on one line: where (line and column) and what.
 fn one_line(text: &str, e: &toml::de::Error) -> String {
