@@ -676,6 +676,27 @@ mod tests {
         assert_eq!(with_experiments_table("no markers"), None);
     }
 
+    /// The committed review page, claims document and checks page are what `cellsort report`
+    /// writes from the committed claims files and the current code: no number on them is
+    /// copied by hand, and none is left behind when a figure or a claim's text changes.
+    #[test]
+    fn the_committed_pages_are_what_report_writes() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let figures = root.join("figures");
+        let pages = [
+            ("figures/README.md", review_page(&figures).unwrap()),
+            ("docs/CLAIMS.md", claims_document(&figures).unwrap()),
+            ("figures/checks/README.md", checks_page(&figures).unwrap()),
+        ];
+        for (path, now) in pages {
+            let committed = std::fs::read_to_string(root.join(path)).unwrap();
+            assert!(
+                now == committed,
+                "{path} is out of date: run `cargo run --release -- report`"
+            );
+        }
+    }
+
     #[test]
     fn table_cells_escape_pipes() {
         assert_eq!(cell("SI rises with |ζc|\nagain"), "SI rises with \\|ζc\\| again");
