@@ -238,7 +238,7 @@ pub fn rejudge_committed(
     let drawn: Vec<Vec<usize>> = experiments
         .iter()
         .zip(&committed)
-        .map(|(e, c)| super::drawn(*e, &c.plan))
+        .map(|(e, c)| super::harness::drawn(*e, &c.plan))
         .collect();
     let mut not_redrawn = Vec::new();
     let mut shown: Vec<Option<Vec<RunData>>> = Vec::new();

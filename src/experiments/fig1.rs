@@ -66,7 +66,7 @@ use super::snapshot::{cell_rows, tissue_of, CellRow};
 use super::stats::{at_least, final_window, interior_maximum, non_decreasing, within, Point};
 use super::sweep::{compared_si, curve, distinct, mixture_rows, MixtureRow, MixtureSweep, FINAL_WINDOW};
 use super::table::Record;
-use super::{Check, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale, Table, Tabled};
+use super::{spot_of, Check, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale, Table, Tabled};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -191,7 +191,7 @@ pub(super) fn showcase_run(s: Scale, replicate: usize) -> RunConfig {
 /// trajectory; the other runs' configs are checked by their sha256.)
 pub(super) fn showcase_check(s: Scale, plan: &[Planned]) -> Vec<usize> {
     let probe = sweep(s, None).run(SHOWCASE, 0);
-    plan.iter().position(|p| p.config == probe).into_iter().collect()
+    spot_of(plan, &probe)
 }
 /// The project's one tolerance on SI, with which it reads the paper's "≈ 0.5" (a random
 /// mixture's SI lies within this of 0.5), "no sorting" (claim 3: a rise within ± this),

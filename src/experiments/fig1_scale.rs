@@ -22,7 +22,7 @@ use super::fig1::{self, interior_maximum_in_extensility, monotonic_in_contractil
 use super::scales::PerScale;
 use super::stats::{ranking, Point};
 use super::sweep::{curve, distinct, MixtureRow, MixtureSweep};
-use super::{Check, Claim, ClaimPart, Experiment, Figure, Planned, Scale, Verdict};
+use super::{spot_of, Check, Claim, ClaimPart, Experiment, Figure, Planned, Scale, Verdict};
 use crate::error::{Error, Result};
 use crate::jobs::RunData;
 use crate::plot::{line_plots, Legend, LinePlot};
@@ -269,7 +269,7 @@ impl Experiment for ScaleStudy {
     /// the larger runs' configs are checked by their sha256 like every other run's.)
     fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
         let probe = longer(s).run(SHOWCASE, 0);
-        plan.iter().position(|p| p.config == probe).into_iter().collect()
+        spot_of(plan, &probe)
     }
     fn drawn(&self, _: &[Planned]) -> Vec<usize> {
         Vec::new()

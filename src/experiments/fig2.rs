@@ -100,7 +100,7 @@ fn scale(s: Scale) -> RunScale {
 fn plan(s: Scale, seeds: Option<usize>) -> Vec<Planned> {
     let n = scale(s).replicates(seeds);
     (0..TISSUES.len())
-        .flat_map(|k| (0..n).map(move |r| Planned::new(run(s, k, r), r)))
+        .flat_map(|k| Planned::replicates(n, move |r| run(s, k, r)))
         .collect()
 }
 

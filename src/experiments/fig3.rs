@@ -39,8 +39,8 @@
 use super::cluster::{cluster_rows, compared_sizes, final_curve, size_plot, traces, ClusterRow};
 use super::curves::{mean_series, point, Trace};
 use super::paper::{ClaimText, Quote};
-use super::scales::{PerScale, RunScale, CLUSTER_REDUCED, CLUSTER_SMOKE, LARGER_NOTE, LONGER_NOTE, NO_CLAIM};
-use super::snapshot::{cell_rows, cluster_panel, tissue_of, CellRow};
+use super::scales::{self, PerScale, RunScale, CLUSTER_REDUCED, CLUSTER_SMOKE, NO_CLAIM};
+use super::snapshot::{cell_rows, final_cluster_panel, tissue_of, CellRow};
 use super::stats::{exceeds, rising};
 use super::sweep::{distinct, MixtureSweep};
 use super::{Check, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale, Tabled};
@@ -188,13 +188,11 @@ fn base_note(lattice: [usize; 2]) -> String {
 fn why(s: Scale) -> &'static str {
     match s {
         Scale::Full => "the paper's sizes, times and repeats",
-        Scale::Reduced => {
+        _ => scales::why(
+            s,
             "1/4 the cells, the paper's cluster, and fig3a's time 5×10⁴ for every panel (the paper runs the curves \
-             and the map to 10⁵); docs/SCALES.md and the larger check say why it judges claim 5"
-        }
-        Scale::Smoke => "plumbing only",
-        Scale::Larger => LARGER_NOTE,
-        Scale::Longer => LONGER_NOTE,
+             and the map to 10⁵); docs/SCALES.md and the larger check say why it judges claim 5",
+        ),
     }
 }
 
@@ -250,16 +248,7 @@ impl Figure for Snapshots {
         let row: Vec<Panel> = tissues
             .iter()
             .zip(runs)
-            .map(|(t, r)| {
-                let c = r.config();
-                Panel::Tissue(cluster_panel(
-                    t,
-                    &format!(
-                        "ζe = {}, ζc = {}, t = {}",
-                        c.zeta_first, c.zeta_second, r.final_state.time
-                    ),
-                ))
-            })
+            .map(|(t, r)| final_cluster_panel(t, r, ["ζe", "ζc"]))
             .collect();
         panels(svg, &[row])
     }

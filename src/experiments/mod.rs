@@ -14,10 +14,12 @@ mod fig1_map;
 mod fig1_scale;
 mod fig2;
 mod fig3;
+mod harness;
 mod movie_s1;
 mod paper;
 mod paper_numbers;
 mod paper_runs;
+mod present;
 mod report;
 mod s1;
 mod s10;
@@ -35,16 +37,15 @@ mod table;
 mod target_shape;
 
 use crate::error::{Error, Result};
-use crate::jobs::{Cache, RunData};
-use crate::run::{write_atomic, RunConfig};
-pub use claim::{
-    claims_table, parse_verdict_snapshot, verdict_lines, verdict_snapshot, Claim, ClaimPart, ClaimsFile, RunRef,
-    Verdict,
-};
+use crate::jobs::RunData;
+use crate::run::RunConfig;
+pub use claim::{Claim, ClaimPart, ClaimsFile, RunRef, Verdict};
 pub use committed::{rejudge_committed, verify_committed, Redraw, Resimulate};
+pub use harness::{distinct_configs, distinct_runs, make_figures, plan_command, FigureOptions};
+pub use present::{claims_table, list, parse_verdict_snapshot, plan_cost, run_cost, verdict_lines, verdict_snapshot};
 pub use report::{checks_page, claims_document, review_page, with_experiments_table};
 use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use table::Rows as _;
 pub use table::Table;
 
@@ -111,6 +112,22 @@ impl Planned {
     pub fn new(config: RunConfig, replicate: usize) -> Planned {
         Planned { config, replicate }
     }
+
+    /// Replicates 0, 1, …, `n` − 1 of a point, replicate r's run `config(r)`.
+    pub fn replicates(n: usize, config: impl Fn(usize) -> RunConfig) -> impl Iterator<Item = Planned> {
+        (0..n).map(move |r| Planned::new(config(r), r))
+    }
+}
+
+/// The spot check that [`Experiment::spot_checks`] names by its config: the first run of
+/// `plan` that is `probe` (none if the plan does not hold it).
+pub(super) fn spot_of(plan: &[Planned], probe: &RunConfig) -> Vec<usize> {
+    spot_where(plan, |c| c == probe)
+}
+
+/// The first run of `plan` that `at` picks, as a spot check (none if it picks none).
+pub(super) fn spot_where(plan: &[Planned], at: impl Fn(&RunConfig) -> bool) -> Vec<usize> {
+    snapshot::first_where(plan, at).into_iter().collect()
 }
 
 /// The configs of a plan, in its order.
@@ -371,254 +388,6 @@ fn shortened(name: &str) -> String {
     }
 }
 
-/// How to make figures.
-#[derive(Debug, Clone)]
-pub struct FigureOptions {
-    pub scale: Scale,
-    pub seeds: Option<usize>,
-    pub jobs: usize,
-    pub out: PathBuf,
-    pub cache: PathBuf,
-    pub progress: bool,
-    /// Steps between the checkpoints of each run [default: a hundredth of the run].
-    pub checkpoint_every: Option<u64>,
-    /// At the full scale, compute missing runs here rather than stop and say how to
-    /// submit them to a cluster.
-    pub local: bool,
-}
-
-/// The distinct runs (by cache key) the experiments need, in the order they first
-/// appear.
-pub fn distinct_runs(experiments: &[&dyn Tabled], scale: Scale, seeds: Option<usize>) -> Vec<RunConfig> {
-    distinct_configs(experiments.iter().flat_map(|e| e.plan(scale, seeds)))
-}
-
-/// The distinct runs (by cache key) of planned runs, in the order they first appear.
-pub fn distinct_configs(plan: impl IntoIterator<Item = Planned>) -> Vec<RunConfig> {
-    let mut seen = std::collections::HashSet::new();
-    plan.into_iter()
-        .map(|p| p.config)
-        .filter(|c| seen.insert(crate::jobs::run_key(c)))
-        .collect()
-}
-
-/// The command line `cellsort COMMAND NAME --scale S [--seeds K] --cache CACHE`, for
-/// messages that tell what to run next.
-pub fn plan_command(command: &str, name: &str, scale: Scale, seeds: Option<usize>, cache: &Path) -> String {
-    let seeds = seeds.map_or(String::new(), |k| format!(" --seeds {k}"));
-    format!(
-        "cellsort {command} {name} --scale {}{seeds} --cache {}",
-        scale.name(),
-        cache.display()
-    )
-}
-
-/// At the full scale (unless `local`), an error naming the runs not yet in the cache
-/// and the commands that submit them and show their progress.
-fn check_full_scale_runs(experiments: &[&dyn Tabled], opts: &FigureOptions) -> Result<()> {
-    if opts.scale != Scale::Full || opts.local {
-        return Ok(());
-    }
-    let runs = distinct_runs(experiments, opts.scale, opts.seeds);
-    let standing = crate::jobs::slurm::Standing::of(&opts.cache, &runs);
-    let missing = standing.not_finished();
-    if missing.is_empty() {
-        return Ok(());
-    }
-    let names: Vec<&str> = experiments.iter().map(|e| e.name()).collect();
-    let name = if names.len() == 1 { names[0] } else { "all" };
-    let command = |c: &str| plan_command(c, name, opts.scale, opts.seeds, &opts.cache);
-    let keys: Vec<String> = missing
-        .iter()
-        .take(6)
-        .map(|c| crate::jobs::run_key(c)[..12].to_string())
-        .collect();
-    let more = if missing.len() > keys.len() {
-        format!(" and {} more", missing.len() - keys.len())
-    } else {
-        String::new()
-    };
-    Err(Error::Refused {
-        message: format!(
-            "{} of {} runs of {name} at scale full are not in the cache {} ({}{more}): submit them with `{}` and follow them with `{}`, or compute them on this machine with `--local`",
-            missing.len(),
-            runs.len(),
-            opts.cache.display(),
-            keys.join(", "),
-            command("slurm"),
-            command("status")
-        ),
-    })
-}
-
-/// An experiment's table from its finished runs (in the order of `plan`).
-pub fn table_of(exp: &dyn Tabled, scale: Scale, plan: &[Planned], runs: &[RunData]) -> Result<Table> {
-    let mut table = Table::default();
-    for (i, run) in runs.iter().enumerate() {
-        table.push_run(i, exp.rows_table(scale, plan, i, run)?)?;
-    }
-    Ok(table)
-}
-
-/// Runs (or reuses) what the experiments need — all their runs at once, in parallel —
-/// then writes each one's table, plot and claims. Returns each experiment's claims file.
-pub fn make_figures(experiments: &[&dyn Tabled], opts: &FigureOptions) -> Result<Vec<ClaimsFile>> {
-    if opts.seeds == Some(0) {
-        return Err(Error::invalid("--seeds", "must be at least 1"));
-    }
-    check_full_scale_runs(experiments, opts)?;
-    let mut plans: Vec<Vec<Planned>> = experiments.iter().map(|e| e.plan(opts.scale, opts.seeds)).collect();
-    let cache = Cache::new(&opts.cache).with_options(crate::run::RunOptions {
-        checkpoint_every: opts.checkpoint_every,
-        ..Default::default()
-    });
-    // Every experiment's runs at once; then a scan's next stage, until none asks for
-    // more. Each stage asks the cache for that stage's new runs only, and tabulates
-    // again only the experiments that grew (an experiment that asked for nothing more
-    // is done: its plan and table no longer change).
-    let n = experiments.len();
-    let mut runs: Vec<Vec<RunData>> = (0..n).map(|_| Vec::new()).collect();
-    let mut tables: Vec<Table> = (0..n).map(|_| Table::default()).collect();
-    let mut growing = vec![true; n];
-    while growing.contains(&true) {
-        let new: Vec<RunConfig> = plans
-            .iter()
-            .zip(&runs)
-            .flat_map(|(plan, done)| configs(&plan[done.len()..]))
-            .collect();
-        let mut fresh = cache.ensure(&new, opts.jobs, opts.progress)?.into_iter();
-        for (i, exp) in experiments.iter().enumerate() {
-            if !growing[i] {
-                continue;
-            }
-            let plan = &mut plans[i];
-            let new_here = plan.len() - runs[i].len();
-            runs[i].extend(fresh.by_ref().take(new_here));
-            tables[i] = table_of(*exp, opts.scale, plan, &runs[i])?;
-            let more = exp.more_runs_table(opts.scale, opts.seeds, plan, &tables[i]);
-            growing[i] = !more.is_empty();
-            plan.extend(more);
-        }
-    }
-    std::fs::create_dir_all(&opts.out).map_err(|e| Error::io(&opts.out, e))?;
-    let prefixes: Vec<Vec<crate::run::Prefix>> = runs
-        .iter()
-        .map(|r| cache.prefixes(r, opts.jobs, opts.progress))
-        .collect::<Result<_>>()?;
-    let mut files = Vec::new();
-    for ((((exp, plan), runs), table), prefixes) in experiments.iter().zip(&plans).zip(&runs).zip(tables).zip(prefixes)
-    {
-        let csv_path = opts.out.join(format!("{}.csv", exp.name()));
-        write_atomic(&csv_path, &table.to_csv())?;
-        draw(*exp, plan, runs, &table, &opts.out)?;
-        let file = ClaimsFile {
-            experiment: exp.name().into(),
-            caption: exp.caption().into(),
-            scale: opts.scale,
-            seeds: opts.seeds,
-            scale_note: exp.note(opts.scale),
-            claims: exp.judge_table(&table, &csv_path)?,
-            runs: runs
-                .iter()
-                .zip(prefixes)
-                .map(|(r, prefix)| RunRef {
-                    key: r.key.clone(),
-                    config_sha256: r.record.config_sha256.clone(),
-                    final_state_sha256: r.record.final_state_sha256.clone(),
-                    prefix: Some(prefix),
-                })
-                .collect(),
-            cpu_hours: opts
-                .scale
-                .is_check()
-                .then(|| runs.iter().map(|r| r.record.wall_seconds).sum::<f64>() / 3600.0),
-        };
-        let path = opts.out.join(format!("{}.claims.json", exp.name()));
-        write_atomic(
-            &path,
-            serde_json::to_string_pretty(&file).expect("serialisable").as_bytes(),
-        )?;
-        files.push(file);
-    }
-    Ok(files)
-}
-
-/// The runs of `plan` whose files the experiment's plot reads ([`Experiment::drawn`]), in
-/// plan order, each once.
-fn drawn(exp: &dyn Tabled, plan: &[Planned]) -> Vec<usize> {
-    let mut drawn = exp.drawn(plan);
-    drawn.sort_unstable();
-    drawn.dedup();
-    drawn
-}
-
-/// Draws an experiment's plot from its table and, of its finished runs (`runs`, in the
-/// order of `plan`), those it reads.
-fn draw(exp: &dyn Tabled, plan: &[Planned], runs: &[RunData], table: &Table, out: &Path) -> Result<()> {
-    let drawn = drawn(exp, plan);
-    if drawn.len() == runs.len() {
-        exp.plot_table(runs, table, out)
-    } else {
-        let shown: Vec<RunData> = drawn.iter().map(|&i| runs[i].clone()).collect();
-        exp.plot_table(&shown, table, out)
-    }
-}
-
-/// `cellsort list`: every experiment with its caption and scales.
-pub fn list() -> String {
-    let mut s = format!(
-        "Each scale: what it runs, then [distinct runs, CPU-hours at {LIST_NS_PER_CELL_STEP} ns per cell-step \
-         (a 2-core AVX2 machine; strong activity costs more); a scan's first stage only, and \
-         runs that stop early counted in full].\n\n"
-    );
-    for e in registry() {
-        s += &format!("{:<8} {}\n", e.name(), e.caption());
-        for scale in Scale::ALL {
-            // A check not made asks for no runs (its note says why, or what it would cost).
-            let cost = if e.plan(scale, None).is_empty() {
-                "no runs".into()
-            } else {
-                plan_cost(&[e], scale)
-            };
-            s += &format!("{:<8}   {:<8} {} [{cost}]\n", "", scale.name(), e.note(scale));
-        }
-    }
-    s += "all      every experiment, their shared runs once\n";
-    for scale in Scale::ALL {
-        s += &format!("{:<8}   {:<8} [{}]\n", "", scale.name(), plan_cost(&registry(), scale));
-    }
-    s
-}
-
-/// "N runs, H CPU-h": the experiments' distinct runs at `scale` (a scan's first stage)
-/// and their CPU time at [`LIST_NS_PER_CELL_STEP`].
-pub fn plan_cost(experiments: &[&dyn Tabled], scale: Scale) -> String {
-    run_cost(&distinct_runs(experiments, scale, None))
-}
-
-/// "N runs, H CPU-h": the runs and their CPU time at [`LIST_NS_PER_CELL_STEP`].
-pub fn run_cost(runs: &[RunConfig]) -> String {
-    let cell_steps: f64 = runs.iter().map(RunConfig::cell_steps).sum();
-    let hours = cell_steps * LIST_NS_PER_CELL_STEP * 1e-9 / 3600.0;
-    format!("{}, {}", crate::jobs::counted(runs.len(), "run"), cpu_hours(hours))
-}
-
-/// The cost per cell-step `list` estimates with: 256-cell runs on the development
-/// machine (AVX2, two at a time on its two cores) took 39–48 ns per cell-step at
-/// moderate activity and 55 at (ζe, ζc) = (0.8, −0.8).
-const LIST_NS_PER_CELL_STEP: f64 = 48.0;
-
-/// "0.2 CPU-h", "12 CPU-h", "< 0.01 CPU-h".
-fn cpu_hours(h: f64) -> String {
-    if h < 0.01 {
-        "< 0.01 CPU-h".into()
-    } else if h < 10.0 {
-        format!("{h:.2} CPU-h")
-    } else {
-        format!("{h:.0} CPU-h")
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -681,18 +450,6 @@ mod tests {
                 _ => Vec::new(),
             }
         }
-    }
-
-    #[test]
-    fn list_costs_a_plan_as_its_cell_steps_at_the_stated_rate() {
-        // Fig. 1(d) reduced: 150 runs of 256 cells, 3×10⁴ / 0.01 = 3×10⁶ steps each.
-        let hours = 150.0 * 256.0 * 3e6 * LIST_NS_PER_CELL_STEP * 1e-9 / 3600.0;
-        let fig1d = find("fig1d").unwrap();
-        assert_eq!(
-            plan_cost(&[fig1d], Scale::Reduced),
-            format!("150 runs, {hours:.2} CPU-h")
-        );
-        assert!(list().contains(&format!("[150 runs, {hours:.2} CPU-h]")));
     }
 
     /// A spot check that finds no run re-simulates nothing of its experiment's table.

@@ -144,7 +144,7 @@ impl Experiment for PaperRuns {
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         let n = seeds.unwrap_or(replicates(s));
         RUNS.iter()
-            .flat_map(|p| (0..n).map(move |r| Planned::new((p.config)(s, r), r)))
+            .flat_map(|p| Planned::replicates(n, move |r| (p.config)(s, r)))
             .collect()
     }
     fn check(&self) -> Check {

@@ -45,7 +45,7 @@ use super::scales::why;
 use super::stats::{mean, more_often, some_named_at_least, Point};
 use super::sweep::{distinct, mixture_point, points_of, MixtureRow};
 use super::table::{Rows, Union, NO_NUMBER};
-use super::{Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale, Table};
+use super::{spot_of, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, Legend, LinePlot, Panel, Series};
@@ -344,9 +344,9 @@ impl Experiment for T1Thresholds {
             .flat_map(|&pair| {
                 let cuts = points
                     .iter()
-                    .flat_map(move |&p| (0..n).map(move |r| Planned::new(mixture_run(s, pair, p, r), r)));
+                    .flat_map(move |&p| Planned::replicates(n, move |r| mixture_run(s, pair, p, r)));
                 let tissues = (0..fig2::TISSUES.len())
-                    .flat_map(move |k| (0..n).map(move |r| Planned::new(tissue_run(s, pair, k, r), r)));
+                    .flat_map(move |k| Planned::replicates(n, move |r| tissue_run(s, pair, k, r)));
                 cuts.chain(tissues).collect::<Vec<_>>()
             })
             .collect()
@@ -359,7 +359,7 @@ impl Experiment for T1Thresholds {
     /// Fig. 2's, which their own spot checks re-simulate.
     fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
         let probe = mixture_run(s, PAIRS[3], fig1::SHOWCASE, 0);
-        plan.iter().position(|p| p.config == probe).into_iter().collect()
+        spot_of(plan, &probe)
     }
 }
 

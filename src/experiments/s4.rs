@@ -42,7 +42,7 @@ use super::snapshot::{final_at, first_at, mixture_panel};
 use super::stats::{least_squares_slope, rising, some_at_least, within, Point};
 use super::sweep::{distinct, points_of, MixtureRow, MixtureSweep};
 use super::table::{Rows, Union, NO_NUMBER};
-use super::{Check, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale, Table};
+use super::{spot_of, Check, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale, Table};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::segregation_index;
@@ -318,11 +318,11 @@ impl Experiment for SameSign {
         let mixtures = CURVES.iter().flat_map(|c| {
             varied(s, c)
                 .iter()
-                .flat_map(move |&z| (0..n).map(move |r| Planned::new(mixture_run(s, c, z, r), r)))
+                .flat_map(move |&z| Planned::replicates(n, move |r| mixture_run(s, c, z, r)))
         });
         let pure = pure_zeta(s)
             .iter()
-            .flat_map(|&z| (0..n).map(move |r| Planned::new(pure_run(s, z, r), r)));
+            .flat_map(|&z| Planned::replicates(n, move |r| pure_run(s, z, r)));
         mixtures.chain(pure).collect()
     }
     /// Time matters here: SI's rise is read at t_end, and a mixture that sorts "somewhat"
@@ -342,7 +342,7 @@ impl Experiment for SameSign {
     /// by their sha256, and any change to the physics changes every trajectory).
     fn spot_checks(&self, s: Scale, plan: &[Planned]) -> Vec<usize> {
         let probe = fig2::pure_extensile(s, 0);
-        plan.iter().position(|p| p.config == probe).into_iter().collect()
+        spot_of(plan, &probe)
     }
 }
 

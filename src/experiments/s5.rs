@@ -26,7 +26,7 @@ use super::scales::{PerScale, RunScale, CLUSTER_SMOKE, LARGER_NOTE, LONGER_NOTE}
 use super::snapshot::{cluster_panel, first_where, polar_arrows, tissue_of};
 use super::stats::rising;
 use super::sweep::MixtureSweep;
-use super::{Check, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale};
+use super::{spot_where, Check, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, Panel, Snapshot, MARK_RED};
@@ -134,10 +134,7 @@ impl Experiment for PolarCluster {
     }
     /// Replicate 0 of ζc = −0.8.
     fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
-        plan.iter()
-            .position(|p| p.config.zeta_second == -0.8)
-            .into_iter()
-            .collect()
+        spot_where(plan, |c| c.zeta_second == -0.8)
     }
 }
 

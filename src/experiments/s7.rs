@@ -238,7 +238,7 @@ impl Experiment for PassiveEnergy {
         let n = seeds.unwrap_or(replicates(s));
         STARTS
             .iter()
-            .flat_map(|&start| (0..n).map(move |r| Planned::new(start.run(s, r), r)))
+            .flat_map(|&start| Planned::replicates(n, move |r| start.run(s, r)))
             .collect()
     }
     /// Time matters here: the mixed start's energy is judged on its rise over the run.

@@ -133,7 +133,7 @@ impl Experiment for AreaElasticity {
         let n = seeds.unwrap_or(p.replicates);
         p.k_area
             .iter()
-            .flat_map(|&k| (0..n).map(move |r| Planned::new(run(s, k, r), r)))
+            .flat_map(|&k| Planned::replicates(n, move |r| run(s, k, r)))
             .collect()
     }
     /// Whether the areas and SI read at t_end are steady: at k_A = 1 its runs are

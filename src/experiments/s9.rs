@@ -34,10 +34,10 @@ use super::cluster::{cluster_rows, compared_sizes, traces, ClusterRow};
 use super::curves::{point, Trace};
 use super::paper::{ClaimText, Quote};
 use super::scales::{why, PerScale, RunScale, CLUSTER_REDUCED, CLUSTER_SMOKE};
-use super::snapshot::{cluster_panel, final_at, first_at};
+use super::snapshot::{final_at, final_cluster_panel, first_at};
 use super::stats::{at_least, at_most, exceeds};
 use super::sweep::mixture_point;
-use super::{Check, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale};
+use super::{spot_where, Check, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::plot::{panels, HeatMap, Panel};
@@ -204,10 +204,7 @@ impl Experiment for Dispersion {
     }
     /// Replicate 0 of (−0.1, −0.8), the contractile pair (the least T1-heavy claim point).
     fn spot_checks(&self, _: Scale, plan: &[Planned]) -> Vec<usize> {
-        plan.iter()
-            .position(|p| (p.config.zeta_first, p.config.zeta_second) == (-0.1, -0.8))
-            .into_iter()
-            .collect()
+        spot_where(plan, |c| (c.zeta_first, c.zeta_second) == (-0.1, -0.8))
     }
 }
 
@@ -223,16 +220,7 @@ impl Figure for Dispersion {
         }
         let snapshots: Vec<Panel> = shown
             .iter()
-            .map(|(t, r)| {
-                let c = r.config();
-                Panel::Tissue(cluster_panel(
-                    t,
-                    &format!(
-                        "ζbu = {}, ζcl = {}, t = {}",
-                        c.zeta_first, c.zeta_second, r.final_state.time
-                    ),
-                ))
-            })
+            .map(|(t, r)| final_cluster_panel(t, r, ["ζbu", "ζcl"]))
             .collect();
         let values: Vec<Vec<f64>> = GRID
             .iter()

@@ -6,7 +6,7 @@ use super::Planned;
 use crate::error::{Error, Result};
 use crate::jobs::RunData;
 use crate::measure::largest_cluster_cells;
-use crate::plot::{Arrow, RGBColor, Snapshot};
+use crate::plot::{Arrow, Panel, RGBColor, Snapshot};
 use crate::run::{RunConfig, TissueState};
 use crate::tissue::{cell_centre, cell_shape, CellType, Tissue, Vec2};
 use serde::{Deserialize, Serialize};
@@ -106,6 +106,17 @@ pub fn cluster_panel<'a>(tissue: &'a Tissue, title: &str) -> Snapshot<'a> {
         directors: false,
         ..Snapshot::plain(tissue, "")
     }
+}
+
+/// [`cluster_panel`] of a run's final tissue, titled with the run's two activities (named
+/// `names`, e.g. `["ζe", "ζc"]`) and its time.
+pub fn final_cluster_panel<'a>(tissue: &'a Tissue, run: &RunData, names: [&str; 2]) -> Panel<'a> {
+    let (c, t) = (run.config(), run.final_state.time);
+    let title = format!(
+        "{} = {}, {} = {}, t = {t}",
+        names[0], c.zeta_first, names[1], c.zeta_second
+    );
+    Panel::Tissue(cluster_panel(tissue, &title))
 }
 
 /// A panel of a two-population tissue, every cell in its activity's colour; but where
