@@ -353,6 +353,7 @@ fn cases() -> Vec<Case> {
             Usage("unknown experiment `nosuch`"),
         ),
         case("verify --jobs 0", &[], &["verify", "--jobs", "0"], Usage("`--jobs`")),
+        case("verify --seeds 0", &[], &["verify", "fig1c", "--seeds", "0"], Usage("`--seeds`")),
         case(
             "bench with odd rows",
             &[],

@@ -31,7 +31,7 @@ fn options(scale: Scale, dir: &Path) -> FigureOptions {
 
 /// The error `verify_committed` gives for one experiment's files in `dir` at smoke scale.
 fn verify_error(exp: &dyn Tabled, dir: &Path) -> String {
-    match verify_committed(&[exp], Scale::Smoke, dir, 2, false, Resimulate::SpotChecks) {
+    match verify_committed(&[exp], Scale::Smoke, None, dir, 2, false, Resimulate::SpotChecks) {
         Ok(_) => panic!("{}: verify accepted tampered files", exp.name()),
         Err(e) => e.to_string(),
     }
@@ -71,11 +71,12 @@ fn every_experiment_runs_at_smoke_scale_and_its_files_verify() {
         again.iter().map(|f| &f.runs).collect::<Vec<_>>()
     );
     // The files verify: same runs, same claims, spot checks re-simulated bit for bit.
-    let (verified, rerun) = verify_committed(&all, Scale::Smoke, &opts.out, 2, false, Resimulate::SpotChecks).unwrap();
+    let (verified, rerun) =
+        verify_committed(&all, Scale::Smoke, None, &opts.out, 2, false, Resimulate::SpotChecks).unwrap();
     assert_eq!(verdict_lines(&verified), verdict_lines(&files));
     assert!(rerun >= 3, "{rerun} runs re-simulated");
     // And to their prefixes, which every claims file records.
-    let (_, rerun) = verify_committed(&all, Scale::Smoke, &opts.out, 2, false, Resimulate::Prefixes).unwrap();
+    let (_, rerun) = verify_committed(&all, Scale::Smoke, None, &opts.out, 2, false, Resimulate::Prefixes).unwrap();
     assert!(rerun >= 3, "{rerun} runs re-simulated to their prefixes");
 }
 
@@ -135,7 +136,7 @@ fn verify_catches_tables_claims_and_runs_that_are_not_the_codes() {
         j["runs"][9]["prefix"]["state_sha256"].as_str().unwrap().to_string()
     };
     std::fs::write(&claims, claims_text.replacen(&prefix, &"0".repeat(64), 1)).unwrap();
-    let e = verify_committed(&[fig], Scale::Smoke, &opts.out, 2, false, Resimulate::Prefixes).unwrap_err();
+    let e = verify_committed(&[fig], Scale::Smoke, None, &opts.out, 2, false, Resimulate::Prefixes).unwrap_err();
     assert!(e.to_string().contains("run 9 re-simulated for"), "{e}");
     let without: serde_json::Value = {
         let mut j: serde_json::Value = serde_json::from_str(&claims_text).unwrap();
@@ -166,15 +167,30 @@ fn verify_catches_tables_claims_and_runs_that_are_not_the_codes() {
     std::fs::write(&csv, without_last.join("\n") + "\n").unwrap();
     assert!(verify_error(fig, &opts.out).contains("holds rows of 11 runs"));
     restore();
-    // Files made with another replicate count than the experiment's.
+    // Files made with another replicate count than the experiment's: refused as the
+    // record, verified as what `--seeds 4` makes (and refused as another count's).
     let more = FigureOptions {
         seeds: Some(4),
         ..options(Scale::Smoke, dir)
     };
-    make_figures(&[fig], &more).unwrap();
+    let made = make_figures(&[fig], &more).unwrap();
     assert!(verify_error(fig, &opts.out).contains("--seeds 4"));
+    let (four, _) = verify_committed(&[fig], Scale::Smoke, Some(4), &opts.out, 2, false, Resimulate::Prefixes).unwrap();
+    assert_eq!((four[0].runs.len(), verdict_lines(&four)), (16, verdict_lines(&made)));
+    let e = verify_committed(&[fig], Scale::Smoke, Some(5), &opts.out, 2, false, Resimulate::Prefixes).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("with --seeds 4, not at scale smoke with --seeds 5"),
+        "{e}"
+    );
     restore();
-    verify_committed(&[fig], Scale::Smoke, &opts.out, 2, false, Resimulate::SpotChecks).unwrap();
+    verify_committed(&[fig], Scale::Smoke, None, &opts.out, 2, false, Resimulate::SpotChecks).unwrap();
+    let e = verify_committed(&[fig], Scale::Smoke, Some(4), &opts.out, 2, false, Resimulate::Prefixes).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("with its default replicates, not at scale smoke with --seeds 4"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -224,7 +240,7 @@ fn committed_reduced_figures_verify_and_their_verdicts_are_the_snapshot() {
         costly.len()
     );
     let verify = |experiments: &[&dyn Tabled], how| {
-        verify_committed(experiments, Scale::Reduced, &figures, 2, false, how).unwrap_or_else(|e| panic!("{e}"))
+        verify_committed(experiments, Scale::Reduced, None, &figures, 2, false, how).unwrap_or_else(|e| panic!("{e}"))
     };
     let (mut files, rerun) = verify(&whole, Resimulate::SpotChecks);
     assert!(rerun >= 4, "{rerun} runs re-simulated");
@@ -254,7 +270,7 @@ fn committed_checks_verify_to_their_prefixes_and_their_verdicts_are_the_snapshot
             .filter(|e| !e.plan(scale, None).is_empty())
             .collect();
         assert!(made.len() >= at_least, "{} checks made at {scale:?}", made.len());
-        let (files, rerun) = verify_committed(&made, scale, &figures.join(dir), 2, false, Resimulate::Prefixes)
+        let (files, rerun) = verify_committed(&made, scale, None, &figures.join(dir), 2, false, Resimulate::Prefixes)
             .unwrap_or_else(|e| panic!("{e}"));
         assert!(
             rerun >= at_least,
@@ -276,7 +292,7 @@ fn committed_checks_verify_to_their_prefixes_and_their_verdicts_are_the_snapshot
 fn the_committed_paper_runs_verify_to_their_prefix() {
     let full = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures/full");
     let paper_runs = find_experiment("paper-runs").unwrap();
-    let (files, rerun) = verify_committed(&[paper_runs], Scale::Full, &full, 2, false, Resimulate::Prefixes)
+    let (files, rerun) = verify_committed(&[paper_runs], Scale::Full, None, &full, 2, false, Resimulate::Prefixes)
         .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!((files.len(), rerun), (1, 1));
 }

@@ -218,14 +218,21 @@ struct CommittedArgs {
     /// The scale the committed figures were made at.
     #[arg(long, value_enum, default_value_t = Scale::Reduced)]
     scale: Scale,
-    /// Where the committed figures are [default: where `figure` writes at that scale].
+    /// The repeats per point they were made with (`figure --seeds K`) [default: the
+    /// experiment's own at that scale].
+    #[arg(long)]
+    seeds: Option<usize>,
+    /// Where the committed figures are [default: where `figure` writes at that scale,
+    /// with those seeds].
     #[arg(long)]
     figures: Option<PathBuf>,
 }
 
 impl CommittedArgs {
     fn figures(&self) -> PathBuf {
-        self.figures.clone().unwrap_or_else(|| default_figures(self.scale))
+        self.figures
+            .clone()
+            .unwrap_or_else(|| figures_dir(self.scale, self.seeds))
     }
 }
 
@@ -337,10 +344,7 @@ impl FigureArgs {
                 }
                 out
             }
-            None => match self.seeds {
-                Some(k) => PathBuf::from("figures").join(format!("{}-seeds-{k}", self.scale.name())),
-                None => default_figures(self.scale),
-            },
+            None => figures_dir(self.scale, self.seeds),
         };
         Ok(FigureOptions {
             scale: self.scale,
@@ -532,6 +536,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             let done = experiments::rejudge_committed(
                 &chosen(&committed.name, committed.scale)?,
                 committed.scale,
+                no_zero_seeds(committed.seeds)?,
                 &figures,
                 redraw.as_ref(),
             )?;
@@ -572,7 +577,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             committed,
             jobs,
             prefixes,
-        } => verify(&committed.name, committed.scale, &committed.figures(), jobs, prefixes),
+        } => verify(&committed, jobs, prefixes),
         Command::Slurm {
             plan,
             scale,
@@ -734,6 +739,15 @@ fn validate(opts: FigureOptions, expected: Option<PathBuf>, update: bool) -> Res
 /// Where figures go by default: `figures/` at the reduced scale, `figures/checks/` at
 /// its check `larger` and `figures/checks/longer/` at `longer` (the committed record),
 /// `figures/SCALE/` at the others, so that they never replace it.
+/// Where `figure` writes at a scale by default: [`default_figures`], or with a replicate
+/// override K, `figures/SCALE-seeds-K/` (never the record).
+fn figures_dir(scale: Scale, seeds: Option<usize>) -> PathBuf {
+    match seeds {
+        Some(k) => PathBuf::from("figures").join(format!("{}-seeds-{k}", scale.name())),
+        None => default_figures(scale),
+    }
+}
+
 fn default_figures(scale: Scale) -> PathBuf {
     match (scale, scale.check_dir()) {
         (Scale::Reduced, _) => PathBuf::from("figures"),
@@ -762,6 +776,14 @@ fn chosen(name: &str, scale: Scale) -> Result<Vec<&'static dyn experiments::Tabl
         ));
     }
     Ok(vec![e])
+}
+
+/// `--seeds` as given, refusing 0.
+fn no_zero_seeds(seeds: Option<usize>) -> Result<Option<usize>> {
+    match seeds {
+        Some(0) => Err(Error::invalid("--seeds", "must be at least 1")),
+        k => Ok(k),
+    }
 }
 
 fn jobs_or_cores(jobs: Option<usize>) -> Result<usize> {
@@ -808,8 +830,10 @@ fn submit(plan: &PlanArgs, scale: Scale, opts: &slurm::SlurmOptions, dry_run: bo
     Ok(())
 }
 
-fn verify(name: &str, scale: Scale, figures: &std::path::Path, jobs: Option<usize>, prefixes: bool) -> Result<()> {
-    let chosen = chosen(name, scale)?;
+fn verify(committed: &CommittedArgs, jobs: Option<usize>, prefixes: bool) -> Result<()> {
+    let (scale, figures) = (committed.scale, &committed.figures());
+    let seeds = no_zero_seeds(committed.seeds)?;
+    let chosen = chosen(&committed.name, scale)?;
     let start = Instant::now();
     let (resimulate, what) = if prefixes {
         (
@@ -823,7 +847,7 @@ fn verify(name: &str, scale: Scale, figures: &std::path::Path, jobs: Option<usiz
         )
     };
     let (files, rerun) =
-        experiments::verify_committed(&chosen, scale, figures, jobs_or_cores(jobs)?, true, resimulate)?;
+        experiments::verify_committed(&chosen, scale, seeds, figures, jobs_or_cores(jobs)?, true, resimulate)?;
     print!("{}", experiments::claims_table(&files));
     eprintln!(
         "verified {} experiment(s) in {}: runs and claims are the current code's, and {} {what} ({:.1} s)",

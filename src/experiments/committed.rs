@@ -18,14 +18,20 @@ struct Committed {
     plan: Vec<Planned>,
 }
 
-fn mismatch(path: &Path, name: &str, scale: Scale, message: String) -> Error {
+fn mismatch(path: &Path, name: &str, scale: Scale, seeds: Option<usize>, message: String) -> Error {
     Error::BadData {
         path: path.into(),
         message: format!(
-            "{message}; remake it with `cellsort figure {name} --scale {}` and commit the result",
-            scale.name()
+            "{message}; remake it with `cellsort figure {name} --scale {}{}` and commit the result",
+            scale.name(),
+            with_seeds(seeds)
         ),
     }
+}
+
+/// " --seeds K" for a replicate override, nothing without one.
+fn with_seeds(seeds: Option<usize>) -> String {
+    seeds.map_or(String::new(), |k| format!(" --seeds {k}"))
 }
 
 /// The columns a table row may carry that follow from its planned run (its replicate and
@@ -44,13 +50,13 @@ fn identity_columns(planned: &Planned, run: &RunRef) -> [(&'static str, String);
 
 /// Reads an experiment's committed `NAME.claims.json` and `NAME.csv` from `dir` and checks,
 /// without simulating, that they are the current code's description of `scale`: the
-/// claims file names this experiment at that scale, without a replicate override, with
-/// its current caption and scale note; it lists exactly the runs the experiment asks
+/// claims file names this experiment at that scale, with the replicate override `seeds`
+/// (`--seeds`; None: the scale's own replicates) and its current caption and scale note; it lists exactly the runs the experiment asks
 /// for (by config sha256, in order); the table has rows of each of them, in run order,
 /// whose replicate, seed, activities, size and final-state sha256 (where the table has them) are
 /// those runs'; and its claims are what the table gives.
-fn read_committed(exp: &dyn Tabled, scale: Scale, dir: &Path) -> Result<Committed> {
-    read_committed_as(exp, scale, dir, Reading::Verify)
+fn read_committed(exp: &dyn Tabled, scale: Scale, seeds: Option<usize>, dir: &Path) -> Result<Committed> {
+    read_committed_as(exp, scale, seeds, dir, Reading::Verify)
 }
 
 /// How strictly [`read_committed_as`] reads: `verify` demands that the description and the
@@ -61,20 +67,29 @@ enum Reading {
     Rejudge,
 }
 
-fn read_committed_as(exp: &dyn Tabled, scale: Scale, dir: &Path, reading: Reading) -> Result<Committed> {
+fn read_committed_as(
+    exp: &dyn Tabled,
+    scale: Scale,
+    seeds: Option<usize>,
+    dir: &Path,
+    reading: Reading,
+) -> Result<Committed> {
     let name = exp.name();
     let claims_path = dir.join(format!("{name}.claims.json"));
     let csv_path = dir.join(format!("{name}.csv"));
-    let stale = |path: &Path, message: String| mismatch(path, name, scale, message);
+    let stale = |path: &Path, message: String| mismatch(path, name, scale, seeds, message);
     let file = ClaimsFile::read(&claims_path)?;
-    if file.scale != scale || file.seeds.is_some() {
+    if file.scale != scale || file.seeds != seeds {
+        let replicates =
+            |k: Option<usize>| k.map_or(" with its default replicates".into(), |k| format!(" with --seeds {k}"));
         return Err(stale(
             &claims_path,
             format!(
-                "made at scale {}{}, not at scale {} with its default replicates",
+                "made at scale {}{}, not at scale {}{}",
                 file.scale.name(),
-                file.seeds.map_or(String::new(), |k| format!(" with --seeds {k}")),
-                scale.name()
+                replicates(file.seeds),
+                scale.name(),
+                replicates(seeds)
             ),
         ));
     }
@@ -88,9 +103,9 @@ fn read_committed_as(exp: &dyn Tabled, scale: Scale, dir: &Path, reading: Readin
     }
     let table = Table::read(&csv_path)?;
     // A scan's plan replayed from the committed table, stage by stage.
-    let mut plan = exp.plan(scale, None);
+    let mut plan = exp.plan(scale, seeds);
     loop {
-        let more = exp.more_runs_table(scale, None, &plan, &table.first_runs(plan.len()));
+        let more = exp.more_runs_table(scale, seeds, &plan, &table.first_runs(plan.len()));
         if more.is_empty() || plan.len() > file.runs.len() {
             break;
         }
@@ -122,8 +137,9 @@ fn read_committed_as(exp: &dyn Tabled, scale: Scale, dir: &Path, reading: Readin
         return Err(stale(
             &claims_path,
             format!(
-                "run {i} records no prefix of the current length (`cellsort rejudge {name} --scale {}` adds them)",
-                scale.name()
+                "run {i} records no prefix of the current length (`cellsort rejudge {name} --scale {}{}` adds them)",
+                scale.name(),
+                with_seeds(seeds)
             ),
         ));
     }
@@ -212,13 +228,14 @@ pub struct Rejudged {
 pub fn rejudge_committed(
     experiments: &[&dyn Tabled],
     scale: Scale,
+    seeds: Option<usize>,
     dir: &Path,
     redraw: Option<&Redraw>,
 ) -> Result<Rejudged> {
     use rayon::prelude::*;
     let committed: Vec<Committed> = experiments
         .iter()
-        .map(|e| read_committed_as(*e, scale, dir, Reading::Rejudge))
+        .map(|e| read_committed_as(*e, scale, seeds, dir, Reading::Rejudge))
         .collect::<Result<_>>()?;
     // The prefixes missing anywhere, each distinct run simulated once.
     let mut lacking: std::collections::BTreeMap<&str, &RunConfig> = Default::default();
@@ -323,7 +340,8 @@ pub enum Resimulate {
     Prefixes,
 }
 
-/// Judges experiments from their committed files in `dir` (made at `scale`) and proves
+/// Judges experiments from their committed files in `dir` (made at `scale`, with the
+/// replicate override `seeds`) and proves
 /// that those files come from the current code: [`read_committed`]'s checks, then (with
 /// [`Resimulate::SpotChecks`]) every experiment's spot-check runs are simulated afresh
 /// (in a temporary cache, all at once, on `jobs` threads) and must give the committed
@@ -333,6 +351,7 @@ pub enum Resimulate {
 pub fn verify_committed(
     experiments: &[&dyn Tabled],
     scale: Scale,
+    seeds: Option<usize>,
     dir: &Path,
     jobs: usize,
     progress: bool,
@@ -340,7 +359,7 @@ pub fn verify_committed(
 ) -> Result<(Vec<ClaimsFile>, usize)> {
     let committed: Vec<Committed> = experiments
         .iter()
-        .map(|e| read_committed(*e, scale, dir))
+        .map(|e| read_committed(*e, scale, seeds, dir))
         .collect::<Result<_>>()?;
     let checks: Vec<(usize, usize)> = experiments
         .iter()
@@ -367,7 +386,7 @@ pub fn verify_committed(
     for (&(k, i), run) in checks.iter().zip(&fresh) {
         let c = &committed[k];
         let name = experiments[k].name();
-        let stale = |path: &Path, message: String| mismatch(path, name, scale, message);
+        let stale = |path: &Path, message: String| mismatch(path, name, scale, c.file.seeds, message);
         let what = format!(
             "run {i} of {name} (ζe = {}, ζc = {}, seed {})",
             run.config().zeta_first,
@@ -419,6 +438,7 @@ fn verify_prefixes(
                 &c.claims_path,
                 experiments[k].name(),
                 scale,
+                c.file.seeds,
                 format!(
                     "run {i} re-simulated for {} steps reaches another state (sha256 {}, committed {})",
                     p.steps, p.state_sha256, recorded.state_sha256
