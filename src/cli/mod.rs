@@ -258,9 +258,7 @@ impl PlanArgs {
         if self.name != "all" && scale.is_check() {
             let e = experiments::find(&self.name)?;
             if matches!(e.check_at(scale), Some(experiments::Check::Declared)) {
-                if self.seeds == Some(0) {
-                    return Err(Error::invalid("--seeds", "must be at least 1"));
-                }
+                no_zero_seeds(self.seeds)?;
                 let runs = experiments::distinct_configs(e.runs(scale, self.seeds));
                 return Ok((true, runs, self.cache_dir()));
             }
@@ -272,9 +270,7 @@ impl PlanArgs {
     /// The experiments' names, their distinct runs at `scale` and the cache.
     fn resolve(&self, scale: Scale) -> Result<(Vec<String>, Vec<RunConfig>, PathBuf)> {
         let chosen = chosen(&self.name, scale)?;
-        if self.seeds == Some(0) {
-            return Err(Error::invalid("--seeds", "must be at least 1"));
-        }
+        no_zero_seeds(self.seeds)?;
         let names = chosen.iter().map(|e| e.name().to_string()).collect();
         let runs = experiments::distinct_runs(&chosen, scale, self.seeds);
         Ok((names, runs, self.cache_dir()))
@@ -507,7 +503,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             let readme = match readme {
                 Some(path) => {
                     let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
-                    experiments::with_experiments_table(&text).map(|t| (path, t))
+                    experiments::with_experiments_table(&text, &figures)?.map(|t| (path, t))
                 }
                 None => None,
             };
@@ -678,9 +674,7 @@ fn figure(name: &str, opts: FigureOptions) -> Result<()> {
 /// `figure --dry-run`: the runs a figure needs and how many of them the cache has (of a
 /// scan, its first stage only), nothing run or written.
 fn figure_dry_run(name: &str, opts: &FigureOptions) -> Result<()> {
-    if opts.seeds == Some(0) {
-        return Err(Error::invalid("--seeds", "must be at least 1"));
-    }
+    no_zero_seeds(opts.seeds)?;
     let chosen = chosen(name, opts.scale)?;
     let runs = experiments::distinct_runs(&chosen, opts.scale, opts.seeds);
     let standing = slurm::Standing::of(&opts.cache, &runs);
@@ -736,9 +730,6 @@ fn validate(opts: FigureOptions, expected: Option<PathBuf>, update: bool) -> Res
     })
 }
 
-/// Where figures go by default: `figures/` at the reduced scale, `figures/checks/` at
-/// its check `larger` and `figures/checks/longer/` at `longer` (the committed record),
-/// `figures/SCALE/` at the others, so that they never replace it.
 /// Where `figure` writes at a scale by default: [`default_figures`], or with a replicate
 /// override K, `figures/SCALE-seeds-K/` (never the record).
 fn figures_dir(scale: Scale, seeds: Option<usize>) -> PathBuf {
@@ -748,6 +739,9 @@ fn figures_dir(scale: Scale, seeds: Option<usize>) -> PathBuf {
     }
 }
 
+/// Where figures go by default: `figures/` at the reduced scale, `figures/checks/` at
+/// its check `larger` and `figures/checks/longer/` at `longer` (the committed record),
+/// `figures/SCALE/` at the others, so that they never replace it.
 fn default_figures(scale: Scale) -> PathBuf {
     match (scale, scale.check_dir()) {
         (Scale::Reduced, _) => PathBuf::from("figures"),

@@ -414,8 +414,9 @@ pub const README_TABLE: [&str; 2] = ["<!-- experiments:begin -->", "<!-- experim
 
 /// The README's table of experiments: each one's claims and its runs and estimated
 /// CPU-hours at the reduced scale, its larger and longer checks and the full scale, then all of them
-/// (their shared runs once). From the registry and the claim texts alone.
-pub fn experiments_table() -> String {
+/// (their shared runs once). From the registry and the claim texts, and for a check made, the
+/// CPU-hours its runs took as its committed claims file in `figures` records them.
+pub fn experiments_table(figures: &Path) -> Result<String> {
     let mut s = String::from(
         "| experiment | what | claims | reduced | larger check | longer check | full (the paper's) |\n|---|---|---|---|---|---|---|\n",
     );
@@ -425,15 +426,33 @@ pub fn experiments_table() -> String {
             .filter(|t| t.judged_by.contains(&e.name()))
             .map(|t| t.id)
             .collect();
-        let check = |scale: Scale| match e.check_at(scale) {
-            Some(Check::Made) => plan_cost(&[e], scale),
-            Some(Check::Declared) => format!(
-                "not made yet ({})",
-                super::run_cost(&super::configs(&e.runs(scale, None)))
-            ),
-            Some(Check::None(_)) | None => "—".into(),
+        let recorded = |scale: Scale| -> Result<String> {
+            let dir = figures.join(scale.check_dir().expect("a check scale"));
+            let planned = super::distinct_runs(&[e], scale, None).len();
+            Ok(match read(&dir, e.name())? {
+                // A scan's file lists all its stages' runs, the plan its first stage.
+                Some(ClaimsFile {
+                    cpu_hours: Some(h),
+                    runs,
+                    ..
+                }) if runs.len() != planned => {
+                    format!("; {h:.2} recorded ({} runs)", runs.len())
+                }
+                Some(ClaimsFile { cpu_hours: Some(h), .. }) => format!("; {h:.2} recorded"),
+                _ => String::new(),
+            })
         };
-        let (larger, longer) = (check(Scale::Larger), check(Scale::Longer));
+        let check = |scale: Scale| -> Result<String> {
+            Ok(match e.check_at(scale) {
+                Some(Check::Made) => plan_cost(&[e], scale) + &recorded(scale)?,
+                Some(Check::Declared) => format!(
+                    "not made yet ({})",
+                    super::run_cost(&super::configs(&e.runs(scale, None)))
+                ),
+                Some(Check::None(_)) | None => "—".into(),
+            })
+        };
+        let (larger, longer) = (check(Scale::Larger)?, check(Scale::Longer)?);
         // The caption up to its first clause.
         let caption = e.caption();
         let mut what = &caption[..[": ", "; "]
@@ -465,21 +484,26 @@ pub fn experiments_table() -> String {
         plan_cost(&registry(), Scale::Longer),
         plan_cost(&registry(), Scale::Full)
     );
-    s
+    Ok(s)
 }
 
 /// `readme` with its table of experiments (between [`README_TABLE`]'s markers) the
-/// current one; None if it has no markers.
-pub fn with_experiments_table(readme: &str) -> Option<String> {
+/// current one, the checks' recorded CPU-hours read from `figures`; None if it has no
+/// markers.
+pub fn with_experiments_table(readme: &str, figures: &Path) -> Result<Option<String>> {
     let [begin, end] = README_TABLE;
-    let start = readme.find(begin)? + begin.len();
-    let stop = start + readme[start..].find(end)?;
-    Some(format!(
+    let Some(start) = readme.find(begin).map(|i| i + begin.len()) else {
+        return Ok(None);
+    };
+    let Some(stop) = readme[start..].find(end).map(|i| start + i) else {
+        return Ok(None);
+    };
+    Ok(Some(format!(
         "{}\n{}{}",
         &readme[..start],
-        experiments_table(),
+        experiments_table(figures)?,
         &readme[stop..]
-    ))
+    )))
 }
 
 /// The check scales, each with the directory (under `figures/`) its files are in
@@ -661,7 +685,10 @@ mod tests {
     fn the_readmes_table_of_experiments_is_up_to_date() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md");
         let readme = std::fs::read_to_string(path).unwrap();
-        let now = with_experiments_table(&readme).expect("README.md has the table's markers");
+        let figures = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures");
+        let now = with_experiments_table(&readme, &figures)
+            .unwrap()
+            .expect("README.md has the table's markers");
         assert!(
             now == readme,
             "README.md's table of experiments is out of date: run `cargo run --release -- report`"
@@ -673,7 +700,7 @@ mod tests {
                 e.name()
             );
         }
-        assert_eq!(with_experiments_table("no markers"), None);
+        assert_eq!(with_experiments_table("no markers", &figures).unwrap(), None);
     }
 
     /// The committed review page, claims document and checks page are what `cellsort report`
