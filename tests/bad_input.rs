@@ -355,6 +355,12 @@ fn cases() -> Vec<Case> {
         case("verify --jobs 0", &[], &["verify", "--jobs", "0"], Usage("`--jobs`")),
         case("verify --seeds 0", &[], &["verify", "fig1c", "--seeds", "0"], Usage("`--seeds`")),
         case(
+            "verify all --seeds K where no figure was made with them",
+            &[],
+            &["verify", "--scale", "larger", "--seeds", "3", "--figures", "@"],
+            Usage("holds no claims file of any experiment"),
+        ),
+        case(
             "bench with odd rows",
             &[],
             &["bench", "--side", "7"],

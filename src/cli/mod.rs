@@ -234,6 +234,27 @@ impl CommittedArgs {
             .clone()
             .unwrap_or_else(|| figures_dir(self.scale, self.seeds))
     }
+
+    /// The experiments named, as [`chosen`]; but with `--seeds`, `all` means those whose
+    /// claims file is in the directory (a replicate override is made one figure at a time).
+    fn chosen(&self) -> Result<Vec<&'static dyn experiments::Tabled>> {
+        let every = chosen(&self.name, self.scale)?;
+        if self.seeds.is_none() || self.name != "all" {
+            return Ok(every);
+        }
+        let figures = self.figures();
+        let here: Vec<_> = every
+            .into_iter()
+            .filter(|e| figures.join(format!("{}.claims.json", e.name())).is_file())
+            .collect();
+        if here.is_empty() {
+            return Err(Error::invalid(
+                "--seeds",
+                format!("{} holds no claims file of any experiment", figures.display()),
+            ));
+        }
+        Ok(here)
+    }
 }
 
 /// An experiment's runs at a scale, in a cache (for `slurm` and `status`).
@@ -529,10 +550,11 @@ fn dispatch(cli: Cli) -> Result<()> {
                 }),
                 false => None,
             };
+            let seeds = no_zero_seeds(committed.seeds)?;
             let done = experiments::rejudge_committed(
-                &chosen(&committed.name, committed.scale)?,
+                &committed.chosen()?,
                 committed.scale,
-                no_zero_seeds(committed.seeds)?,
+                seeds,
                 &figures,
                 redraw.as_ref(),
             )?;
@@ -827,7 +849,7 @@ fn submit(plan: &PlanArgs, scale: Scale, opts: &slurm::SlurmOptions, dry_run: bo
 fn verify(committed: &CommittedArgs, jobs: Option<usize>, prefixes: bool) -> Result<()> {
     let (scale, figures) = (committed.scale, &committed.figures());
     let seeds = no_zero_seeds(committed.seeds)?;
-    let chosen = chosen(&committed.name, scale)?;
+    let chosen = committed.chosen()?;
     let start = Instant::now();
     let (resimulate, what) = if prefixes {
         (

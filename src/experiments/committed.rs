@@ -3,6 +3,7 @@
 //! and (in `verify`) a sample of its runs re-simulated bit for bit — and its claims judged
 //! again from its table under the current rules (`rejudge`).
 
+use super::harness::with_seeds;
 use super::{ClaimsFile, Planned, RunRef, Scale, Table, Tabled};
 use crate::error::{Error, Result};
 use crate::jobs::{Cache, RunData};
@@ -29,11 +30,6 @@ fn mismatch(path: &Path, name: &str, scale: Scale, seeds: Option<usize>, message
     }
 }
 
-/// " --seeds K" for a replicate override, nothing without one.
-fn with_seeds(seeds: Option<usize>) -> String {
-    seeds.map_or(String::new(), |k| format!(" --seeds {k}"))
-}
-
 /// The columns a table row may carry that follow from its planned run (its replicate and
 /// config) or its record alone: checked for every row of every run, without simulating.
 fn identity_columns(planned: &Planned, run: &RunRef) -> [(&'static str, String); 6] {
@@ -51,9 +47,10 @@ fn identity_columns(planned: &Planned, run: &RunRef) -> [(&'static str, String);
 /// Reads an experiment's committed `NAME.claims.json` and `NAME.csv` from `dir` and checks,
 /// without simulating, that they are the current code's description of `scale`: the
 /// claims file names this experiment at that scale, with the replicate override `seeds`
-/// (`--seeds`; None: the scale's own replicates) and its current caption and scale note; it lists exactly the runs the experiment asks
-/// for (by config sha256, in order); the table has rows of each of them, in run order,
-/// whose replicate, seed, activities, size and final-state sha256 (where the table has them) are
+/// (`--seeds`; None: the scale's own replicates) and its current caption and scale note;
+/// it lists exactly the runs the experiment asks for (by config sha256, in order); the
+/// table has rows of each of them, in run order, whose replicate, seed, activities, size
+/// and final-state sha256 (where the table has them) are
 /// those runs'; and its claims are what the table gives.
 fn read_committed(exp: &dyn Tabled, scale: Scale, seeds: Option<usize>, dir: &Path) -> Result<Committed> {
     read_committed_as(exp, scale, seeds, dir, Reading::Verify)
@@ -82,16 +79,29 @@ fn read_committed_as(
     if file.scale != scale || file.seeds != seeds {
         let replicates =
             |k: Option<usize>| k.map_or(" with its default replicates".into(), |k| format!(" with --seeds {k}"));
-        return Err(stale(
-            &claims_path,
-            format!(
-                "made at scale {}{}, not at scale {}{}",
-                file.scale.name(),
-                replicates(file.seeds),
+        let made = format!(
+            "made at scale {}{}, not at scale {}{}",
+            file.scale.name(),
+            replicates(file.seeds),
+            scale.name(),
+            replicates(seeds)
+        );
+        if file.scale != scale {
+            return Err(stale(&claims_path, made));
+        }
+        // Only the replicate count differs: the file may be sound, read as it was made.
+        let command = match reading {
+            Reading::Verify => "verify",
+            Reading::Rejudge => "rejudge",
+        };
+        return Err(Error::BadData {
+            path: claims_path,
+            message: format!(
+                "{made}; read it as it was made with `cellsort {command} {name} --scale {}{}`",
                 scale.name(),
-                replicates(seeds)
+                with_seeds(file.seeds)
             ),
-        ));
+        });
     }
     if file.experiment != name
         || (reading == Reading::Verify && (file.caption != exp.caption() || file.scale_note != exp.note(scale)))
@@ -386,7 +396,7 @@ pub fn verify_committed(
     for (&(k, i), run) in checks.iter().zip(&fresh) {
         let c = &committed[k];
         let name = experiments[k].name();
-        let stale = |path: &Path, message: String| mismatch(path, name, scale, c.file.seeds, message);
+        let stale = |path: &Path, message: String| mismatch(path, name, scale, seeds, message);
         let what = format!(
             "run {i} of {name} (ζe = {}, ζc = {}, seed {})",
             run.config().zeta_first,

@@ -43,7 +43,7 @@ use super::scales::{self, PerScale, RunScale, CLUSTER_REDUCED, CLUSTER_SMOKE, NO
 use super::snapshot::{cell_rows, final_cluster_panel, tissue_of, CellRow};
 use super::stats::{exceeds, rising};
 use super::sweep::{distinct, MixtureSweep};
-use super::{Check, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale, Tabled};
+use super::{spot_where, Check, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale, Tabled};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::largest_cluster_cells;
@@ -119,10 +119,7 @@ fn curve_runs(s: Scale, seeds: Option<usize>, ze: f64) -> Vec<Planned> {
 
 /// The position of the run of `point`, replicate 0, in a plan.
 fn position(plan: &[Planned], (ze, zc): (f64, f64)) -> Vec<usize> {
-    plan.iter()
-        .position(|p| p.config.zeta_first == ze && p.config.zeta_second == zc)
-        .into_iter()
-        .collect()
+    spot_where(plan, |c| c.zeta_first == ze && c.zeta_second == zc)
 }
 
 fn rule(faster: bool) -> String {

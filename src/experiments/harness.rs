@@ -43,12 +43,17 @@ pub fn distinct_configs(plan: impl IntoIterator<Item = Planned>) -> Vec<RunConfi
 /// The command line `cellsort COMMAND NAME --scale S [--seeds K] --cache CACHE`, for
 /// messages that tell what to run next.
 pub fn plan_command(command: &str, name: &str, scale: Scale, seeds: Option<usize>, cache: &Path) -> String {
-    let seeds = seeds.map_or(String::new(), |k| format!(" --seeds {k}"));
     format!(
-        "cellsort {command} {name} --scale {}{seeds} --cache {}",
+        "cellsort {command} {name} --scale {}{} --cache {}",
         scale.name(),
+        with_seeds(seeds),
         cache.display()
     )
+}
+
+/// " --seeds K" for a replicate override, nothing without one.
+pub(super) fn with_seeds(seeds: Option<usize>) -> String {
+    seeds.map_or(String::new(), |k| format!(" --seeds {k}"))
 }
 
 /// At the full scale (unless `local`), an error naming the runs not yet in the cache
@@ -181,7 +186,8 @@ pub fn make_figures(experiments: &[&dyn Tabled], opts: &FigureOptions) -> Result
     Ok(files)
 }
 
-/// The runs of `plan` whose files the experiment's plot reads ([`Experiment::drawn`]), in
+/// The runs of `plan` whose files the experiment's plot reads
+/// ([`Experiment::drawn`](super::Experiment::drawn)), in
 /// plan order, each once.
 pub(super) fn drawn(exp: &dyn Tabled, plan: &[Planned]) -> Vec<usize> {
     let mut drawn = exp.drawn(plan);

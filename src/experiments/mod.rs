@@ -580,16 +580,18 @@ mod tests {
         };
         let files = make_figures(&[&Scan], &opts).unwrap();
         assert_eq!(files[0].runs.len(), 3);
-        let (_, rerun) = verify_committed(
-            &[&Scan],
-            Scale::Smoke,
-            None,
-            &opts.out,
-            2,
-            false,
-            Resimulate::SpotChecks,
-        )
-        .unwrap();
+        let verify = || {
+            verify_committed(
+                &[&Scan],
+                Scale::Smoke,
+                None,
+                &opts.out,
+                2,
+                false,
+                Resimulate::SpotChecks,
+            )
+        };
+        let (_, rerun) = verify().unwrap();
         assert_eq!(rerun, 2, "the default spot checks: the middle and the last run");
         // A committed table that stops after the second stage asks for a third run the
         // claims file lists, but whose rows are not there.
@@ -597,17 +599,7 @@ mod tests {
         let text = std::fs::read_to_string(&csv).unwrap();
         let kept: Vec<&str> = text.lines().filter(|l| !l.starts_with("2,")).collect();
         std::fs::write(&csv, kept.join("\n") + "\n").unwrap();
-        let e = verify_committed(
-            &[&Scan],
-            Scale::Smoke,
-            None,
-            &opts.out,
-            2,
-            false,
-            Resimulate::SpotChecks,
-        )
-        .unwrap_err()
-        .to_string();
+        let e = verify().unwrap_err().to_string();
         assert!(e.contains("rows of 2 runs, not of each of the 3"), "{e}");
         std::fs::remove_dir_all(&root).unwrap();
     }

@@ -1,6 +1,6 @@
 //! What the terminal and the verdict snapshots show: the claims table, the verdict lines
-//! and their snapshot format, and `cellsort list` with its cost estimates. (The review
-//! page, the claims document and the checks page are `report`.)
+//! and their snapshot format, and `cellsort list` with its cost estimates. (The pages —
+//! review page, claims document, checks page and the README's table — are `report`.)
 
 use super::harness::distinct_runs;
 use super::{registry, ClaimsFile, Scale, Tabled};

@@ -551,8 +551,7 @@ pub(super) static CLAIM_TEXT_10: ClaimText = ClaimText {
     reading: "\"Increases\" is read as the least-squares slope of α* against |ζc| above 0 (95 % interval); \
               \"approximately linearly\" as the line explaining at least 90 % of the variance of the per-ζc means \
               (R² ≥ 0.9). Where this is weaker than the words: R² over five means is a loose test of \
-              \"approximately linearly\" (a curve that bends can pass it), and α* depends on how long a pair is \
-              given to separate — the paper's 5×10⁴ against 10⁴ here.",
+              \"approximately linearly\" — a curve that bends can pass it.",
     scale_checks: "The same scans in the paper's 1024 cells (the larger check) give the same verdict, with α* the \
                    same at ζc = 0 and −0.1, within a step or two at −0.2 and −0.4, and 0.62–0.67 against 0.58–0.64 \
                    at −0.8 (docs/SCALES.md, \"The cluster figures\"). At ζc = −0.8 separation is sporadic in α at \

@@ -248,8 +248,8 @@ pub(super) static CLAIM_TEXT_12: ClaimText = ClaimText {
               \"remains approximately the same\" as SI at t_end level: the change over the range that its trend \
               gives within ±0.05 (95 % interval). Where this is weaker than the words: it tests the trend over \
               the whole range, so one kA off the level by more than 0.05 with a flat trend would pass; read point \
-              by point against kA = 1 with the same band, kA = 4 (SI higher by 0.027, its 95 % interval reaching \
-              past +0.05, from figures/s8.csv) would be UNDECIDED.",
+              by point against kA = 1 with the same band, kA = 4 would be UNDECIDED (SI higher by 0.027, 95 % \
+              interval [−0.010, +0.064], Welch over 5 + 5 replicates of figures/s8.csv).",
     scale_checks: "The paper's time 6×10⁵ is not checked.",
     deviations: "None beyond the scale; the areas the supplement prints are in the table of the paper's numbers.",
 };

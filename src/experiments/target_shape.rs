@@ -556,8 +556,9 @@ pub(super) static CLAIM_TEXT_6: ClaimText = ClaimText {
               this is stricter than the words: since claims 2 and 3 must hold on s2's grid, claim 2's own FAIL on \
               the ζe = 0.8 curve (SI falls with |ζc| there, as on Fig. 1's) makes this claim FAIL while its \
               similarity parts pass or are undecided; reading \"similar\" as \"like Fig. 1's, its failures \
-              included\" would judge the similarity parts alone. The rule stays as it was written before its \
-              verdicts were seen; the parts say which reading fails.",
+              included\" would judge the similarity parts alone, and the claim would be UNDECIDED wherever one \
+              of them is. The rule stays as it was written before its verdicts were seen; the parts say which \
+              reading fails.",
     scale_checks: "The larger check runs Fig. 1's critical curves in 1024 cells at p0 = 3.85 (3 replicates) and \
                    compares them with the scale study's 1024-cell runs of the same points at p0 = 3.95. The longer \
                    check runs the whole grid to 6×10⁴ (5 replicates of seeds of its own): every part of claims 2 and \
