@@ -174,7 +174,8 @@ fn verify_catches_tables_claims_and_runs_that_are_not_the_codes() {
         ..options(Scale::Smoke, dir)
     };
     let made = make_figures(&[fig], &more).unwrap();
-    assert!(verify_error(fig, &opts.out).contains("--seeds 4"));
+    assert!(verify_error(fig, &opts.out)
+        .contains("read it as it was made with `cellsort verify fig1d --scale smoke --seeds 4`"));
     let (four, _) = verify_committed(&[fig], Scale::Smoke, Some(4), &opts.out, 2, false, Resimulate::Prefixes).unwrap();
     assert_eq!((four[0].runs.len(), verdict_lines(&four)), (16, verdict_lines(&made)));
     let e = verify_committed(&[fig], Scale::Smoke, Some(5), &opts.out, 2, false, Resimulate::Prefixes).unwrap_err();
@@ -281,6 +282,35 @@ fn committed_checks_verify_to_their_prefixes_and_their_verdicts_are_the_snapshot
             insta::assert_snapshot!(format!("claims-{}", scale.name()), report);
         });
     }
+}
+
+/// Figures made with `--seeds K` and committed beside the record (`figures/SCALE-seeds-K/`:
+/// s7's larger check with 8 replicates) are proved as the record is: plan, rows and claims
+/// the current code's at K replicates, their spot checks re-simulated to their prefixes.
+#[test]
+fn committed_figures_of_other_replicate_counts_verify_to_their_prefixes() {
+    let figures = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures");
+    let mut verified = Vec::new();
+    for entry in std::fs::read_dir(&figures).unwrap() {
+        let dir = entry.unwrap().path();
+        let name = dir.file_name().unwrap().to_string_lossy().to_string();
+        let Some((scale, k)) = name.split_once("-seeds-") else {
+            continue;
+        };
+        let scale = *Scale::ALL.iter().find(|s| s.name() == scale).expect("a scale's name");
+        let k: usize = k.parse().expect("a number of seeds");
+        for file in std::fs::read_dir(&dir).unwrap() {
+            let file = file.unwrap().file_name().to_string_lossy().to_string();
+            let Some(experiment) = file.strip_suffix(".claims.json") else {
+                continue;
+            };
+            let exp = find_experiment(experiment).unwrap();
+            verify_committed(&[exp], scale, Some(k), &dir, 2, false, Resimulate::Prefixes)
+                .unwrap_or_else(|e| panic!("{e}"));
+            verified.push(format!("{name}/{experiment}"));
+        }
+    }
+    assert!(verified.contains(&"larger-seeds-8/s7".to_string()), "{verified:?}");
 }
 
 /// The paper's own runs at the paper's scale (`figures/full/`, made by `figure paper-runs

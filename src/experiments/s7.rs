@@ -28,19 +28,15 @@
 //!
 //! The reduced scale is Fig. 1's: 256 cells (16 × 16), t_end = 3×10⁴, 10 replicates per
 //! start — fig1c's 10 runs of the point are the mixed start's (the paper: 1024 cells,
-//! 6×10⁵, 20 runs). Measured by hand at the paper's 1024 cells to the same time
-//! (docs/SCALES.md, "Passive energy"; 8 replicates of the mixed and stripes starts, 5 of
-//! the disks): every part then judged passed, each estimate with the reduced scale's
-//! sign (the part "more than the stripes'", added later, would not have: the stripes
-//! drifted by +0.020 ± 0.016 ×10⁻³ there), but the
-//! stripes' excess (0.053 against 0.097 ×10⁻³) and the mixed start's rise (0.035
-//! against 0.069) are about half as large — the reduction judges the signs the claim is
-//! about, not their size. The checks (`--scale larger`, 3 replicates; `--scale longer`,
-//! 256 cells to 6×10⁴, 10 replicates) fail two parts each: every estimate keeps its
-//! sign, but at 1024 cells the rise is not resolved with 3 replicates, and by 6×10⁴ the
-//! mixed tissue has sorted nearly as far as the separated starts, so the contractile
-//! disk's excess and the mixed start's own rise are not resolved; the paper's 6×10⁵ is
-//! not checked.
+//! 6×10⁵, 20 runs). The checks (`--scale larger`, 3 replicates; `--scale longer`, 256
+//! cells to 6×10⁴, 10 replicates) fail two parts each: every estimate keeps its sign,
+//! but at 1024 cells the mixed start's rise is not resolved, and by 6×10⁴ the mixed
+//! tissue has sorted nearly as far as the separated starts, so the contractile disk's
+//! excess and the mixed start's own rise are not resolved. With 8 replicates per start at
+//! 1024 cells (`figure s7 --scale larger --seeds 8`, `figures/larger-seeds-8/`) the rise
+//! is still not resolved: the separated starts' excess is resolved at about half to
+//! two thirds of the reduced scale's size, the mixed start's rise is about 0.4 of it
+//! (docs/SCALES.md, "Passive energy"). The paper's 6×10⁵ is not checked.
 
 use super::curves::{mean_series, traces_of, Trace};
 use super::fig1::{self, SHOWCASE};
@@ -449,10 +445,11 @@ pub(super) static CLAIM_TEXT_11: ClaimText = ClaimText {
               December 2026), while its SI rises.",
     scale_checks: "Runs twice as long (the longer check) have the reduced scale's signs, but the mixed tissue has \
                    sorted nearly as far as the separated starts by then and two contrasts are no longer resolved \
-                   (docs/SCALES.md, \"Passive energy\"). By hand (a copy of the module, not yet a command): in 1024 \
-                   cells with 8 replicates of the mixed and stripes starts the mixed start's rise was resolved, about \
-                   half the reduced scale's; the stripes' own energy drifted by +0.020 ± 0.016 ×10⁻³ there. The \
-                   paper's 6×10⁵ is not checked.",
+                   (docs/SCALES.md, \"Passive energy\"). In 1024 cells the separated starts stay above the mixed one \
+                   and the mixed start's rise keeps its sign but is not resolved, with 3 replicates per start (the \
+                   larger check) or 8 (`figure s7 --scale larger --seeds 8`, figures/larger-seeds-8/): the part \
+                   \"mixed: e_VM rises\" FAILs there, as a two-outcome rule does when its interval reaches below 0. \
+                   The paper's 6×10⁵ is not checked.",
     deviations: "The paper averages 20 runs per start; the reduced scale 10.",
 };
 
