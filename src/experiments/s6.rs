@@ -28,9 +28,12 @@
 //! figures. Its larger check (`--scale larger`: the same scans from α = 0 in 1024
 //! cells, 3 replicates of seeds of their own) passes as the reduced scale does, with the
 //! same α* at ζc = 0 and −0.1, within a step or two at −0.2 and −0.4, and 0.62–0.67
-//! against 0.58–0.64 at −0.8 (docs/SCALES.md, "The cluster figures"). At ζc = −0.8
-//! separation is sporadic in α at every size: above α* most α's pairs hold, stretched,
-//! so α* there is the first α whose pair separates, not a threshold above which all do.
+//! against 0.58–0.64 at −0.8 (docs/SCALES.md, "The cluster figures"). Its longer check
+//! (`--scale longer`: 256 cells to 2×10⁴) passes too, with the same thresholds where they
+//! are sharp and, at −0.8, 0.64, 0.65 and 0.79: twice the time does not lower α*. At
+//! ζc = −0.8 separation is sporadic in α at every size: above α* most α's pairs hold,
+//! stretched, so α* there is the first α whose pair separates, not a threshold above
+//! which all do.
 
 use super::curves::mean_and_error;
 use super::paper::{ClaimText, Quote};
@@ -38,7 +41,7 @@ use super::scales::{PerScale, RunScale, LONGER_NOTE};
 use super::stats::{least_squares_slope, mean, t_quantile, Point};
 use super::sweep::mixture_point;
 use super::table::Record;
-use super::{Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale};
+use super::{Check, Claim, ClaimPart, Compared, Experiment, Figure, Planned, Scale};
 use crate::error::Result;
 use crate::jobs::RunData;
 use crate::measure::active_forces_on;
@@ -370,6 +373,10 @@ impl Experiment for PairApart {
     fn scans(&self) -> bool {
         true
     }
+    /// Time matters here: a pair given longer may separate at a lower α.
+    fn longer(&self) -> Check {
+        Check::Made
+    }
     /// The first run (the pair shown).
     fn drawn(&self, plan: &[Planned]) -> Vec<usize> {
         (0..plan.len().min(1)).collect()
@@ -554,7 +561,9 @@ pub(super) static CLAIM_TEXT_10: ClaimText = ClaimText {
               \"approximately linearly\" — a curve that bends can pass it.",
     scale_checks: "The same scans in the paper's 1024 cells (the larger check) give the same verdict, with α* the \
                    same at ζc = 0 and −0.1, within a step or two at −0.2 and −0.4, and 0.62–0.67 against 0.58–0.64 \
-                   at −0.8 (docs/SCALES.md, \"The cluster figures\"). At ζc = −0.8 separation is sporadic in α at \
-                   every size.",
+                   at −0.8 (docs/SCALES.md, \"The cluster figures\"). Scans twice as long (the longer check, 256 \
+                   cells to 2×10⁴) give the same verdict and the same thresholds where they are sharp; at −0.8 they \
+                   separate first at 0.64–0.79, so the time does not lower α* there. At ζc = −0.8 separation is \
+                   sporadic in α at every size.",
     deviations: "The reduced scans run to t = 10⁴, a fifth of the paper's time.",
 };
