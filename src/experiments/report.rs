@@ -428,16 +428,13 @@ pub fn experiments_table(figures: &Path) -> Result<String> {
             .collect();
         let recorded = |scale: Scale| -> Result<String> {
             let dir = figures.join(scale.check_dir().expect("a check scale"));
-            let planned = super::distinct_runs(&[e], scale, None).len();
             Ok(match read(&dir, e.name())? {
-                // A scan's file lists all its stages' runs, the plan its first stage.
+                // A scan's file lists all its stages' runs, the estimate its first stage's.
                 Some(ClaimsFile {
                     cpu_hours: Some(h),
                     runs,
                     ..
-                }) if runs.len() != planned => {
-                    format!("; {h:.2} recorded ({} runs)", runs.len())
-                }
+                }) if e.scans() => format!("; {h:.2} recorded ({} runs)", runs.len()),
                 Some(ClaimsFile { cpu_hours: Some(h), .. }) => format!("; {h:.2} recorded"),
                 _ => String::new(),
             })
