@@ -259,7 +259,7 @@ impl Experiment for ScaleStudy {
         if let Some(k) = seeds {
             arms.iter_mut().for_each(|sw| sw.replicates = k);
         }
-        arms.iter().flat_map(MixtureSweep::runs).collect()
+        arms.iter().enumerate().flat_map(|(k, arm)| arm.runs_in(k)).collect()
     }
     fn check(&self) -> Check {
         Check::None("the study is itself the check of claims 1–3, on larger and longer runs")
@@ -281,18 +281,7 @@ impl Figure for ScaleStudy {
     fn rows(&self, s: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
         let c = run.config();
         let replicate = plan[index].replicate;
-        // The arm a run belongs to: the one of its lattice and t_end (they differ
-        // between arms at every scale: tested).
-        let arm = arms(s)
-            .into_iter()
-            .find(|a| (a.base.lattice, a.base.t_end) == (c.lattice, c.t_end))
-            .ok_or_else(|| Error::BadData {
-                path: run.key.clone().into(),
-                message: format!(
-                    "a run of {:?} to t = {}, in none of fig1-scale's arms",
-                    c.lattice, c.t_end
-                ),
-            })?;
+        let arm = &arms(s)[plan[index].series];
         let family = arm.family;
         let p = scale(s);
         let horizons = if (c.lattice, c.t_end) == (p.longer_lattice, p.longer_t_end) {
@@ -351,7 +340,7 @@ impl Figure for ScaleStudy {
     fn judge(&self, rows: &Self::Rows, source: &Path) -> Result<Vec<Claim>> {
         let all = setups(rows);
         let Some((_, reference)) = all.first().filter(|(label, _)| label.starts_with("reduced")) else {
-            return Err(crate::error::Error::BadData {
+            return Err(Error::BadData {
                 path: source.into(),
                 message: "no rows of the reduced scale (family fig1) to compare with".into(),
             });
@@ -416,10 +405,10 @@ impl Figure for ScaleStudy {
 mod tests {
     use super::*;
 
-    /// A run's arm is told by its lattice and t_end: they differ between the arms at
-    /// every scale, and each run of the plan is in exactly one.
+    /// Each run is declared in the arm whose lattice and t_end it has (a longer run's rows
+    /// are read at the horizons by those), and they differ between the arms at every scale.
     #[test]
-    fn each_run_is_in_the_one_arm_of_its_lattice_and_t_end() {
+    fn each_run_is_declared_in_the_one_arm_of_its_lattice_and_t_end() {
         for s in Scale::ALL {
             let arms = arms(s);
             for (i, a) in arms.iter().enumerate() {
@@ -427,13 +416,9 @@ mod tests {
                     assert_ne!((a.base.lattice, a.base.t_end), (b.base.lattice, b.base.t_end), "{s:?}");
                 }
             }
-            for (k, arm) in arms.iter().enumerate() {
-                for p in arm.runs() {
-                    let of = arms
-                        .iter()
-                        .position(|a| (a.base.lattice, a.base.t_end) == (p.config.lattice, p.config.t_end));
-                    assert_eq!(of, Some(k), "{s:?}");
-                }
+            for p in ScaleStudy.runs(s, None) {
+                let arm = &arms[p.series];
+                assert_eq!((arm.base.lattice, arm.base.t_end), (p.config.lattice, p.config.t_end), "{s:?}");
             }
         }
     }

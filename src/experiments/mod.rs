@@ -99,18 +99,35 @@ impl Scale {
     }
 }
 
-/// One run of an experiment's plan: its config, and which replicate of its point it is
-/// (0, 1, … in the experiment's own count), given where the run is declared so that
-/// nothing downstream has to recover it from the config or the seed.
+/// One run of an experiment's plan: its config, where it sits in the experiment's own
+/// declaration (which series — a curve, an arm, a named run — and which point of it),
+/// and which replicate of its point it is (0, 1, … in the experiment's own count), all
+/// given where the run is declared so that nothing downstream has to recover them from
+/// the config or the seed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Planned {
     pub config: RunConfig,
+    /// The experiment's index of the series the run belongs to (0 where it declares one).
+    pub series: usize,
+    /// The index of the run's point within its series (0 where the module needs none).
+    pub point: usize,
     pub replicate: usize,
 }
 
 impl Planned {
+    /// Replicate `replicate` of a run, in series 0 at point 0 (see [`Planned::at`]).
     pub fn new(config: RunConfig, replicate: usize) -> Planned {
-        Planned { config, replicate }
+        Planned {
+            config,
+            series: 0,
+            point: 0,
+            replicate,
+        }
+    }
+
+    /// The same run, declared as point `point` of series `series`.
+    pub fn at(self, series: usize, point: usize) -> Planned {
+        Planned { series, point, ..self }
     }
 
     /// Replicates 0, 1, …, `n` − 1 of a point, replicate r's run `config(r)`.

@@ -144,7 +144,8 @@ impl Experiment for PaperRuns {
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         let n = seeds.unwrap_or(replicates(s));
         RUNS.iter()
-            .flat_map(|p| Planned::replicates(n, move |r| (p.config)(s, r)))
+            .enumerate()
+            .flat_map(|(k, p)| Planned::replicates(n, move |r| (p.config)(s, r)).map(move |p| p.at(k, 0)))
             .collect()
     }
     fn check(&self) -> Check {
@@ -158,13 +159,10 @@ impl Experiment for PaperRuns {
 
 impl Figure for PaperRuns {
     type Rows = Vec<PaperRunRow>;
-    fn rows(&self, s: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
+    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
         let c = run.config();
         let tissue = tissue_of(run, &run.final_state)?;
-        let name = RUNS
-            .iter()
-            .find(|p| (p.config)(s, plan[index].replicate) == *c)
-            .map_or("?", |p| p.name);
+        let name = RUNS[plan[index].series].name;
         let (t, si): (Vec<f64>, Vec<f64>) = run.samples.iter().map(|x| (x.t, x.si)).unzip();
         let kinds = [CellType::FIRST, CellType::SECOND];
         let [(area_first, area_first_sd), (area_second, area_second_sd)] = kinds.map(|k| area_stats(&tissue, k));

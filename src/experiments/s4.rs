@@ -315,10 +315,10 @@ impl Experiment for SameSign {
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
         let n = seeds.unwrap_or(replicates(s));
-        let mixtures = CURVES.iter().flat_map(|c| {
-            varied(s, c)
-                .iter()
-                .flat_map(move |&z| Planned::replicates(n, move |r| mixture_run(s, c, z, r)))
+        let mixtures = CURVES.iter().enumerate().flat_map(|(k, c)| {
+            varied(s, c).iter().enumerate().flat_map(move |(i, &z)| {
+                Planned::replicates(n, move |r| mixture_run(s, c, z, r)).map(move |p| p.at(k, i))
+            })
         });
         let pure = pure_zeta(s)
             .iter()
@@ -348,7 +348,7 @@ impl Experiment for SameSign {
 
 impl Figure for SameSign {
     type Rows = SameSignRows;
-    fn rows(&self, _: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
+    fn rows(&self, s: Scale, plan: &[Planned], index: usize, run: &RunData) -> Result<Self::Rows> {
         let c = run.config();
         let replicate = plan[index].replicate;
         if c.initial == Initial::PureFirst {
@@ -375,15 +375,8 @@ impl Figure for SameSign {
                 ..SameSignRows::default()
             });
         }
-        let (curve, zeta) = CURVES
-            .iter()
-            .find_map(|m| {
-                m.varied
-                    .iter()
-                    .find(|&&z| m.point(z) == (c.zeta_first, c.zeta_second))
-                    .map(|&z| (m, z))
-            })
-            .expect("a mixture of the plan is on a curve");
+        let curve = &CURVES[plan[index].series];
+        let zeta = varied(s, curve)[plan[index].point];
         let si = MixtureRow::of(FAMILY, run, replicate, c.t_end);
         Ok(SameSignRows {
             mixtures: vec![SiRow {

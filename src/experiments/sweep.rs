@@ -70,12 +70,19 @@ impl MixtureSweep {
         Planned::new(self.run(point, replicate), replicate)
     }
 
-    /// Every run: the points in order, each with its replicates 0, 1, … in order.
-    pub fn runs(&self) -> Vec<Planned> {
+    /// Every run: the points in order, each with its replicates 0, 1, … in order, declared
+    /// as point k (its index in `points`) of series `series`.
+    pub fn runs_in(&self, series: usize) -> Vec<Planned> {
         self.points
             .iter()
-            .flat_map(|&p| (0..self.replicates).map(move |r| self.planned(p, r)))
+            .enumerate()
+            .flat_map(|(k, &p)| (0..self.replicates).map(move |r| self.planned(p, r).at(series, k)))
             .collect()
+    }
+
+    /// Every run, as [`MixtureSweep::runs_in`] series 0.
+    pub fn runs(&self) -> Vec<Planned> {
+        self.runs_in(0)
     }
 }
 
