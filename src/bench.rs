@@ -2,6 +2,8 @@
 //! ζ_c = −0.4) is warmed up into the T1-heavy sorted steady state, then a fixed number
 //! of steps is timed on one thread, a few times over from the same warmed-up state;
 //! the fastest repeat counts. The last printed line is `ns_per_cell_step=<x>`.
+//! `--t1-threshold` and `--t1-new-length` set the T1 pair (Fig. S10's): with ℓ'_T1 = ℓ_T1
+//! the steps are bound by their T1s, which the T1 stage's ns per T1 made then measures.
 //!
 //! It runs in the process's kernel (`--kernel`, see `crate::kernel`) and prints the
 //! sha256 of the state the timed steps end in, which is the same whichever kernel ran
@@ -26,12 +28,17 @@ pub struct BenchOptions {
     /// Repeats of the timed steps from the same warmed-up state (the fastest counts).
     pub repeats: u32,
     pub seed: u64,
+    /// ℓ_T1 and ℓ'_T1.
+    pub t1_threshold: f64,
+    pub t1_new_length: f64,
 }
 
 pub fn run(opts: BenchOptions) -> Result<f64> {
     let config = RunConfig {
         lattice: [opts.side, opts.side],
         seed: opts.seed,
+        t1_threshold: opts.t1_threshold,
+        t1_new_length: opts.t1_new_length,
         ..RunConfig::default()
     };
     config.validate()?;
@@ -84,6 +91,10 @@ pub fn run(opts: BenchOptions) -> Result<f64> {
     println!("{:<28} {}", "cells", cells);
     println!("{:<28} {}", "vertices", sim.tissue().n_vertices());
     println!(
+        "{:<28} ℓ_T1 = {}, ℓ'_T1 = {}",
+        "T1 thresholds", opts.t1_threshold, opts.t1_new_length
+    );
+    println!(
         "{:<28} {:.1} s ({:.1} ns/cell-step)",
         "warm-up",
         warm_secs,
@@ -124,6 +135,11 @@ pub fn run(opts: BenchOptions) -> Result<f64> {
         per(stage_secs[1]),
         per(stage_secs[2])
     );
+    // The staged pass makes the same T1s as each timed repeat (same state, deterministic).
+    let made = t1_after.made - t1_before.made;
+    if made > 0 {
+        println!("{:<28} {:.0}", "T1 stage ns per T1 made", stage_secs[2] * 1e9 / made as f64);
+    }
     println!("{:<28} {end_digest}", "final state sha256");
     match peak_memory_bytes() {
         Some(bytes) => println!(

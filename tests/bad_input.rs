@@ -218,10 +218,10 @@ fn cases() -> Vec<Case> {
             Usage("s1 has no runs at scale larger: no check: it judges no claim"),
         ),
         case(
-            "verify a check declared but not made",
+            "verify an experiment with no check at the check scale",
             &[],
-            &["verify", "s10", "--scale", "longer"],
-            Usage("s10 has no runs at scale longer"),
+            &["verify", "s5", "--scale", "longer"],
+            Usage("s5 has no runs at scale longer: no check:"),
         ),
         case("unknown command", &[], &["simulat"], Usage("unrecognized subcommand")),
         case(
@@ -365,6 +365,18 @@ fn cases() -> Vec<Case> {
             &[],
             &["bench", "--side", "7"],
             Usage("must be even"),
+        ),
+        case(
+            "bench with a new junction shorter than the threshold",
+            &[],
+            &["bench", "--t1-threshold", "0.02"],
+            Usage("0.011 is shorter than t1_threshold = 0.02"),
+        ),
+        case(
+            "bench with a T1 threshold that is not a number",
+            &[],
+            &["bench", "--t1-threshold", "nan"],
+            Usage("t1_threshold"),
         ),
         case(
             "verify without figures",

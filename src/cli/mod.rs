@@ -206,6 +206,14 @@ enum Command {
         /// Seed of the benchmark tissue.
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// ℓ_T1, the junction length below which a T1 is made [default: the model's, 0.01].
+        #[arg(long)]
+        t1_threshold: Option<f64>,
+        /// ℓ'_T1, the new junction's length [default: the model's, 0.011]. Equal to ℓ_T1
+        /// (Fig. S10's pairs without hysteresis) it times the T1-bound regime: a junction
+        /// made at the threshold length often flips back.
+        #[arg(long)]
+        t1_new_length: Option<f64>,
     },
 }
 
@@ -652,6 +660,8 @@ fn dispatch(cli: Cli) -> Result<()> {
             steps,
             repeats,
             seed,
+            t1_threshold,
+            t1_new_length,
         } => {
             if !(warmup.is_finite() && warmup >= 0.0) {
                 return Err(Error::invalid(
@@ -665,12 +675,15 @@ fn dispatch(cli: Cli) -> Result<()> {
             if repeats == 0 {
                 return Err(Error::invalid("--repeats", "must be at least 1"));
             }
+            let model = RunConfig::default();
             bench::run(BenchOptions {
                 side,
                 warmup,
                 steps,
                 repeats,
                 seed,
+                t1_threshold: t1_threshold.unwrap_or(model.t1_threshold),
+                t1_new_length: t1_new_length.unwrap_or(model.t1_new_length),
             })
             .map(|_| ())
         }
