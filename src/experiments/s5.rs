@@ -22,7 +22,7 @@
 use super::cluster::{cluster_rows, compared_sizes, final_curve, size_plot, traces, ClusterRow};
 use super::curves::mean_series;
 use super::paper::{ClaimText, Quote};
-use super::scales::{PerScale, RunScale, CLUSTER_SMOKE, LARGER_NOTE, LONGER_NOTE};
+use super::scales::{why, PerScale, RunScale, CLUSTER_SMOKE};
 use super::snapshot::{cluster_panel, first_where, polar_arrows, tissue_of};
 use super::stats::rising;
 use super::sweep::MixtureSweep;
@@ -109,14 +109,10 @@ impl Experiment for PolarCluster {
             p.cells(),
             p.t_end,
             p.replicates,
-            match s {
-                Scale::Full => "the paper's sizes, times and repeats",
-                Scale::Reduced =>
-                    "1/4 the cells, the paper's cluster, α and time (docs/SCALES.md: the cluster figures)",
-                Scale::Smoke => "plumbing only",
-                Scale::Larger => LARGER_NOTE,
-                Scale::Longer => LONGER_NOTE,
-            }
+            why(
+                s,
+                "1/4 the cells, the paper's cluster, α and time (docs/SCALES.md: the cluster figures)"
+            )
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {

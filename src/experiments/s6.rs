@@ -37,7 +37,7 @@
 
 use super::curves::mean_and_error;
 use super::paper::{ClaimText, Quote};
-use super::scales::{PerScale, RunScale, LONGER_NOTE};
+use super::scales::{why, PerScale, RunScale};
 use super::stats::{least_squares_slope, mean, t_quantile, Point};
 use super::sweep::mixture_point;
 use super::table::Record;
@@ -355,11 +355,8 @@ impl Experiment for PairApart {
             p.replicates,
             max_alpha,
             match s {
-                Scale::Full => "the paper's sizes and times",
-                Scale::Reduced => "1/4 the cells, 1/5 the time (docs/SCALES.md: the cluster figures)",
-                Scale::Smoke => "plumbing only",
                 Scale::Larger => LARGER_SCAN_NOTE,
-                Scale::Longer => LONGER_NOTE,
+                _ => why(s, "1/4 the cells, 1/5 the time (docs/SCALES.md: the cluster figures)"),
             }
         )
     }

@@ -41,7 +41,7 @@
 use super::curves::{mean_series, traces_of, Trace};
 use super::fig1::{self, SHOWCASE};
 use super::paper::{ClaimText, Quote};
-use super::scales::{LARGER_NOTE, LONGER_NOTE};
+use super::scales::why;
 use super::snapshot::tissue_of;
 use super::stats::{at_least, exceeds, Point};
 use super::sweep::{mixture_point, FINAL_WINDOW};
@@ -221,13 +221,7 @@ impl Experiment for PassiveEnergy {
             f.run.cells(),
             f.run.t_end,
             replicates(s),
-            match s {
-                Scale::Full => "the paper's sizes, times and repeats",
-                Scale::Reduced => "Fig. 1's reduced scale (docs/SCALES.md: passive energy)",
-                Scale::Smoke => "plumbing only",
-                Scale::Larger => LARGER_NOTE,
-                Scale::Longer => LONGER_NOTE,
-            }
+            why(s, "Fig. 1's reduced scale (docs/SCALES.md: passive energy)")
         )
     }
     fn runs(&self, s: Scale, seeds: Option<usize>) -> Vec<Planned> {
