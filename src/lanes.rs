@@ -17,7 +17,7 @@
 
 use crate::error::Result;
 use crate::kernel::Kernel;
-use crate::layout::{Cells, PeriodicBox, Vec2, MAX_SIDES};
+use crate::layout::{PeriodicBox, Vec2, MAX_SIDES};
 use std::ops::{Add, Div, Mul, Sub};
 
 /// Code written once for every lane type (the step; tests that hold one kernel to
@@ -141,29 +141,15 @@ pub unsafe trait Lanes:
     /// Stores the WIDTH lanes into `out[..WIDTH]`.
     fn store(self, out: &mut [f64]);
 
-    /// The k-th vertex of each cell's ring (rings are padded with their first vertex,
-    /// so any k ≤ MAX_SIDES is valid; missing lanes read vertex 0).
-    fn vertex_at(cells: Cells, k: usize) -> Self::Index;
-    /// The k-th vertex of the cell in lane `lane` (< WIDTH). By default: a batch of eight.
-    #[inline(always)]
-    fn vertex_in_lane(cells: Cells, k: usize, lane: usize) -> u32 {
-        cells.slots.slots[k][lane]
-    }
     /// Bit i set where lane i of `mask` holds.
     fn bits(mask: Self::Mask) -> u8;
     /// Bit i set where lane i of `mask` holds and from_i < to_i.
     fn ordered_bits(mask: Self::Mask, from: Self::Index, to: Self::Index) -> u8;
-    /// The most sides among the batch's cells. By default: a batch of eight.
-    #[inline(always)]
-    fn max_sides(cells: Cells) -> usize {
-        cells.slots.sides.into_iter().max().unwrap_or(0) as usize
-    }
-    /// Each cell's number of sides.
-    fn side_counts(cells: Cells) -> Self::Index;
     /// x and y of the indexed vertices.
     fn gather(positions: &[Vec2], index: Self::Index) -> (Self, Self);
-    /// Each cell's last slot, n − 1 for n sides (0 for a lane with no cell).
-    fn last_slots(cells: Cells) -> Self::Index;
+    /// Each lane's n − 1 for an index n, and 0 for 0 (a cell's last slot from its number
+    /// of sides, 0 for a lane with no cell).
+    fn saturating_dec(index: Self::Index) -> Self::Index;
     /// Lane i of `rows[index_i]` (rows past the end read as the last row).
     fn pick(rows: &[Self; MAX_SIDES], index: Self::Index) -> Self;
     /// `WIDTH` indices from the start of `values`.
@@ -244,14 +230,6 @@ unsafe impl Lanes for f64 {
         out[0] = self;
     }
     #[inline(always)]
-    fn vertex_at(cells: Cells, k: usize) -> u32 {
-        cells.slots.slots[k][cells.lane]
-    }
-    #[inline(always)]
-    fn vertex_in_lane(cells: Cells, k: usize, _lane: usize) -> u32 {
-        cells.slots.slots[k][cells.lane]
-    }
-    #[inline(always)]
     fn bits(mask: bool) -> u8 {
         mask as u8
     }
@@ -260,21 +238,13 @@ unsafe impl Lanes for f64 {
         (mask && from < to) as u8
     }
     #[inline(always)]
-    fn max_sides(cells: Cells) -> usize {
-        cells.slots.sides[cells.lane] as usize
-    }
-    #[inline(always)]
-    fn side_counts(cells: Cells) -> u32 {
-        cells.slots.sides[cells.lane]
-    }
-    #[inline(always)]
     fn gather(positions: &[Vec2], index: u32) -> (Self, Self) {
         let r = positions[index as usize];
         (r.x, r.y)
     }
     #[inline(always)]
-    fn last_slots(cells: Cells) -> u32 {
-        cells.slots.sides[cells.lane].max(1) - 1
+    fn saturating_dec(index: u32) -> u32 {
+        index.max(1) - 1
     }
     #[inline(always)]
     fn pick(rows: &[Self; MAX_SIDES], index: u32) -> Self {
@@ -347,16 +317,8 @@ pub fn euler_move<L: Lanes>(positions: &mut [Vec2], forces: &[Vec2], dt: f64, bb
 macro_rules! array_indices {
     () => {
         #[inline(always)]
-        fn vertex_at(cells: Cells, k: usize) -> [u32; 8] {
-            cells.slots.slots[k]
-        }
-        #[inline(always)]
-        fn side_counts(cells: Cells) -> [u32; 8] {
-            cells.slots.sides
-        }
-        #[inline(always)]
-        fn last_slots(cells: Cells) -> [u32; 8] {
-            cells.slots.sides.map(|n| n.max(1) - 1)
+        fn saturating_dec(index: [u32; 8]) -> [u32; 8] {
+            index.map(|n| n.max(1) - 1)
         }
         #[inline(always)]
         fn load_index(values: &[u32]) -> [u32; 8] {
@@ -523,7 +485,7 @@ unsafe fn values_at(values: &[f64], index: [u32; 8]) -> [f64; 8] {
 #[cfg(target_arch = "x86_64")]
 mod avx512 {
     use super::{values_at, vertex_pair, Lanes};
-    use crate::layout::{Cells, Vec2, MAX_SIDES};
+    use crate::layout::{Vec2, MAX_SIDES};
     use std::arch::x86_64::*;
     use std::ops::{Add, Div, Mul, Sub};
 
@@ -609,23 +571,12 @@ mod avx512 {
             unsafe { _mm512_storeu_pd(out.as_mut_ptr(), self.0) }
         }
         #[inline(always)]
-        fn vertex_at(cells: Cells, k: usize) -> __m256i {
-            // SAFETY: a slot row is eight u32, 32-byte aligned (SlotBatch is align(64) and
-            // its rows start at a multiple of 32 bytes).
-            unsafe { _mm256_load_si256(cells.slots.slots[k].as_ptr() as *const __m256i) }
-        }
-        #[inline(always)]
         fn bits(mask: __mmask8) -> u8 {
             mask
         }
         #[inline(always)]
         fn ordered_bits(mask: __mmask8, from: __m256i, to: __m256i) -> u8 {
             mask & unsafe { _mm256_cmplt_epu32_mask(from, to) }
-        }
-        #[inline(always)]
-        fn side_counts(cells: Cells) -> __m256i {
-            // SAFETY: `sides` is eight u32, 32-byte aligned.
-            unsafe { _mm256_load_si256(cells.slots.sides.as_ptr() as *const __m256i) }
         }
         #[inline(always)]
         fn gather(positions: &[Vec2], index: __m256i) -> (Self, Self) {
@@ -649,10 +600,11 @@ mod avx512 {
             }
         }
         #[inline(always)]
-        fn last_slots(cells: Cells) -> __m256i {
+        fn saturating_dec(index: __m256i) -> __m256i {
+            // SAFETY: register arithmetic (see the module's note).
             unsafe {
                 let one = _mm256_set1_epi32(1);
-                _mm256_sub_epi32(_mm256_max_epu32(Self::side_counts(cells), one), one)
+                _mm256_sub_epi32(_mm256_max_epu32(index, one), one)
             }
         }
         #[inline(always)]
@@ -712,7 +664,7 @@ mod avx512 {
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::{values_at, vertex_pair, Lanes};
-    use crate::layout::{Cells, Vec2, MAX_SIDES};
+    use crate::layout::{Vec2, MAX_SIDES};
     use std::arch::x86_64::*;
     use std::ops::{Add, Div, Mul, Sub};
 

@@ -69,6 +69,34 @@ pub(crate) struct Cells<'a> {
     pub lane: usize,
 }
 
+impl<'a> Cells<'a> {
+    /// Slot k's vertex of each cell, from the first lane on (a kernel `WIDTH` lanes wide
+    /// loads its `WIDTH`). Rings are padded with their first vertex, so any k ≤
+    /// `MAX_SIDES` is valid; a lane with no cell reads vertex 0.
+    #[inline(always)]
+    pub fn slot(self, k: usize) -> &'a [u32] {
+        &self.slots.slots[k][self.lane..]
+    }
+
+    /// Each cell's number of sides, from the first lane on (0 for a lane with no cell).
+    #[inline(always)]
+    pub fn sides(self) -> &'a [u32] {
+        &self.slots.sides[self.lane..]
+    }
+
+    /// Slot k's vertex of the cell in lane `lane` of a kernel's `WIDTH` (`lane` < WIDTH).
+    #[inline(always)]
+    pub fn vertex(self, k: usize, lane: usize) -> u32 {
+        self.slots.slots[k][self.lane + lane]
+    }
+
+    /// The most sides among the cells of the first `width` lanes.
+    #[inline(always)]
+    pub fn max_sides(self, width: usize) -> usize {
+        self.sides()[..width].iter().copied().max().unwrap_or(0) as usize
+    }
+}
+
 /// A periodic rectangular box [0, lx) × [0, ly) (a torus).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]

@@ -135,7 +135,7 @@ pub(crate) fn compute_forces_in<L: Lanes>(
     let crossing_perimeter = L::splat(tissue.crossing_perimeter());
     out.batches = BatchCounts::default();
     for (first, cells) in tissue.batches::<L>() {
-        let sides = L::max_sides(cells);
+        let sides = cells.max_sides(L::WIDTH);
         let listed = out.short_junctions.len();
         let mut shapes = trace::<L>(
             tissue,

@@ -107,7 +107,7 @@ pub(crate) fn trace_cells<L: Lanes, const WRAP: bool>(
     let (hx, hy) = (L::splat(0.5 * bbox.lx), L::splat(0.5 * bbox.ly));
     let (mhx, mhy) = (L::splat(-0.5 * bbox.lx), L::splat(-0.5 * bbox.ly));
     let short = L::splat(short);
-    let mut from = L::vertex_at(cells, 0);
+    let mut from = L::load_index(cells.slot(0));
     let (mut px, mut py) = L::gather(positions, from);
     // vertex k relative to vertex 0
     let (mut rx, mut ry) = (zero, zero);
@@ -115,7 +115,7 @@ pub(crate) fn trace_cells<L: Lanes, const WRAP: bool>(
     // Bit i of short_bits[k]: junction k of lane i is short.
     let mut short_bits = [0u8; MAX_SIDES];
     for (k, short_bits) in short_bits.iter_mut().enumerate().take(sides) {
-        let to = L::vertex_at(cells, k + 1);
+        let to = L::load_index(cells.slot(k + 1));
         let (nx, ny) = L::gather(positions, to);
         // Past a cell's last side both ends are its first vertex: d = 0, so ℓ = 0 and
         // 1/ℓ is large but finite; every term below then adds exactly 0.
@@ -150,11 +150,11 @@ pub(crate) fn trace_cells<L: Lanes, const WRAP: bool>(
         while bits != 0 {
             let lane = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            short_out.push([L::vertex_in_lane(cells, k, lane), L::vertex_in_lane(cells, k + 1, lane)]);
+            short_out.push([cells.vertex(k, lane), cells.vertex(k + 1, lane)]);
         }
     }
     // The closing junction, n − 1 for a cell with n sides.
-    let last = L::last_slots(cells);
+    let last = L::saturating_dec(L::load_index(cells.sides()));
     junctions.closing = [
         L::pick(&junctions.dx, last),
         L::pick(&junctions.dy, last),
