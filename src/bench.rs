@@ -3,7 +3,7 @@
 //! of steps is timed on one thread, a few times over from the same warmed-up state;
 //! the fastest repeat counts. The last printed line is `ns_per_cell_step=<x>`.
 //! `--t1-threshold` and `--t1-new-length` set the T1 pair (Fig. S10's): with ℓ'_T1 = ℓ_T1
-//! the steps are bound by their T1s, which the T1 stage's ns per T1 made then measures.
+//! about half of each step is its T1s, whose cost the T1 stage's ns per T1 made measures.
 //!
 //! It runs in the process's kernel (`--kernel`, see `crate::kernel`) and prints the
 //! sha256 of the state the timed steps end in, which is the same whichever kernel ran
@@ -138,7 +138,11 @@ pub fn run(opts: BenchOptions) -> Result<f64> {
     // The staged pass makes the same T1s as each timed repeat (same state, deterministic).
     let made = t1_after.made - t1_before.made;
     if made > 0 {
-        println!("{:<28} {:.0}", "T1 stage ns per T1 made", stage_secs[2] * 1e9 / made as f64);
+        println!(
+            "{:<28} {:.0}",
+            "T1 stage ns per T1 made",
+            stage_secs[2] * 1e9 / made as f64
+        );
     }
     println!("{:<28} {end_digest}", "final state sha256");
     match peak_memory_bytes() {

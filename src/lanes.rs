@@ -2,8 +2,8 @@
 //! generic over `L: Lanes` and processes `L::WIDTH` cells at once: `f64` is one cell
 //! (used by measures and as the reference), `F64x8` eight cells side by side: as plain
 //! arrays, which the compiler vectorises for the CPU the kernel is compiled for
-//! (`portable::F64x8`, the AVX2 and portable kernels), or in one AVX-512 register
-//! (`avx512::F64x8`, the AVX-512 kernel). See `crate::kernel` for how one is chosen.
+//! (`portable::F64x8`, the portable kernel), in two 256-bit registers (`avx2::F64x8`,
+//! the AVX2 kernel), or in one AVX-512 register (`avx512::F64x8`, the AVX-512 kernel). See `crate::kernel` for how one is chosen.
 //!
 //! **Soundness by construction:** the AVX2 and AVX-512 lane types are private to this
 //! module, and code generic over [`Lanes`] runs with them only through [`Entry::run`],
@@ -1008,6 +1008,15 @@ mod tests {
         let rows_a: [A; MAX_SIDES] = std::array::from_fn(|k| A::splat(k as f64) + a);
         let rows_p: [P; MAX_SIDES] = std::array::from_fn(|k| P::splat(k as f64) + p);
         same(A::pick(&rows_a, A::load_index(&index)), P::pick(&rows_p, index), "pick");
+        // A closing junction's last slot from the side counts, 0 for a lane with no cell.
+        let sides = [0, 1, 2, 5, 0, MAX_SIDES as u32, 7, 3];
+        let last = [0, 0, 1, 4, 0, MAX_SIDES as u32 - 1, 6, 2];
+        assert_eq!(P::saturating_dec(sides), last);
+        same(
+            A::pick(&rows_a, A::saturating_dec(A::load_index(&sides))),
+            P::pick(&rows_p, last),
+            "last slot",
+        );
         // The move, with its scalar tail.
         let bbox = PeriodicBox { lx: 3.0, ly: 2.0 };
         let start: Vec<Vec2> = (0..11)

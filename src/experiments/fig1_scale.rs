@@ -418,7 +418,11 @@ mod tests {
             }
             for p in ScaleStudy.runs(s, None) {
                 let arm = &arms[p.series];
-                assert_eq!((arm.base.lattice, arm.base.t_end), (p.config.lattice, p.config.t_end), "{s:?}");
+                assert_eq!(
+                    (arm.base.lattice, arm.base.t_end),
+                    (p.config.lattice, p.config.t_end),
+                    "{s:?}"
+                );
             }
         }
     }
