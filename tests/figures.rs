@@ -285,8 +285,9 @@ fn committed_checks_verify_to_their_prefixes_and_their_verdicts_are_the_snapshot
 }
 
 /// Figures made with `--seeds K` and committed beside the record (`figures/SCALE-seeds-K/`:
-/// s7's larger check with 8 replicates) are proved as the record is: plan, rows and claims
-/// the current code's at K replicates, their spot checks re-simulated to their prefixes.
+/// s7's larger check, s9's longer check and s9 itself, each with 8 replicates) are proved
+/// as the record is: plan, rows and claims the current code's at K replicates, their spot
+/// checks re-simulated to their prefixes.
 #[test]
 fn committed_figures_of_other_replicate_counts_verify_to_their_prefixes() {
     let figures = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures");
@@ -310,7 +311,12 @@ fn committed_figures_of_other_replicate_counts_verify_to_their_prefixes() {
             verified.push(format!("{name}/{experiment}"));
         }
     }
-    assert!(verified.contains(&"larger-seeds-8/s7".to_string()), "{verified:?}");
+    for made in ["larger-seeds-8/s7", "longer-seeds-8/s9", "reduced-seeds-8/s9"] {
+        assert!(
+            verified.contains(&made.to_string()),
+            "{made} not verified: {verified:?}"
+        );
+    }
 }
 
 /// The paper's own runs at the paper's scale (`figures/full/`, made by `figure paper-runs

@@ -27,8 +27,10 @@
 //! points and one run at every other point of the map. Its larger check (`--scale
 //! larger`: the claim's eight points in 1024 cells, 3 replicates) passes every part as
 //! the reduced scale does; its longer check (256 cells to the paper's 10⁵, 4 replicates)
-//! FAILs "held by the more contractile bulk", the cluster in the −0.1 bulk dispersing less
-//! in its seeds than in the reduced scale's (docs/SCALES.md, "The cluster figures").
+//! FAILs "held by the more contractile bulk", and still does with 8 (`--seeds 8`,
+//! figures/longer-seeds-8/), where the reduced scale with 8 passes it: by 10⁵ the cluster
+//! in the −0.1 bulk has stopped dispersing in most seeds (docs/SCALES.md, "The cluster
+//! figures").
 
 use super::cluster::{cluster_rows, compared_sizes, traces, ClusterRow};
 use super::curves::{point, Trace};
@@ -289,10 +291,15 @@ pub(super) static CLAIM_TEXT_13: ClaimText = ClaimText {
               extensile-in-extensile point of the map (each with replicates; until December 2026 only (0.1, 0.4) was \
               judged); \"aids\" as a significant difference of the size at t_end between the two points compared.",
     scale_checks: "The longer check runs the claim's eight points in 256 cells to the paper's 10⁵ (4 replicates of \
-                   seeds of its own). \"Held by the more contractile bulk\" FAILs there, not because the −0.8 bulk \
-                   lets the cluster go but because in these seeds the cluster in the −0.1 bulk stops dispersing early: \
-                   the part's reduced verdict rests on a seed-to-seed spread wider than its four replicates show (the \
-                   runs' sizes in docs/SCALES.md, \"The cluster figures\").",
+                   seeds of its own). \"Held by the more contractile bulk\" FAILs there (−1.3 ± 7.2 cells), not \
+                   because the −0.8 bulk lets the cluster go but because in those seeds the cluster in the −0.1 bulk \
+                   stops dispersing early. With 8 replicates each (`--seeds 8`, figures/reduced-seeds-8/ and \
+                   figures/longer-seeds-8/) both verdicts stand: the reduced scale passes the part (+19.9 ± 3.9, \
+                   against +29.3 ± 3.4 with 4), the longer check fails it (+7.4 ± 4.5, interval [−2.2, 17.0]). The \
+                   cluster in the −0.1 bulk spreads widely from seed to seed (18–59 cells at 5×10⁴ over the 16 seeds) \
+                   and in each of the 8 run to 10⁵ it is frozen from 5×10⁴ on (its size moves by at most one cell), \
+                   while the −0.8 bulk's clusters break and gather again: at the paper's time the 256-cell tissue \
+                   does not tell the two bulks apart (docs/SCALES.md, \"The cluster figures\").",
     deviations: "The paper runs to t = 10⁵ and draws panels (a)–(d) at 5×10⁴; here every run ends at 5×10⁴ and the \
                  map is read there. The paper's map is one run per point; here the claim's points have 4.",
 };
