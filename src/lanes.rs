@@ -3,7 +3,8 @@
 //! (used by measures and as the reference), `F64x8` eight cells side by side: as plain
 //! arrays, which the compiler vectorises for the CPU the kernel is compiled for
 //! (`portable::F64x8`, the portable kernel), in two 256-bit registers (`avx2::F64x8`,
-//! the AVX2 kernel), or in one AVX-512 register (`avx512::F64x8`, the AVX-512 kernel). See `crate::kernel` for how one is chosen.
+//! the AVX2 kernel), or in one AVX-512 register (`avx512::F64x8`, the AVX-512 kernel).
+//! See `crate::kernel` for how one is chosen.
 //!
 //! **Soundness by construction:** the AVX2 and AVX-512 lane types are private to this
 //! module, and code generic over [`Lanes`] runs with them only through [`Entry::run`],
